@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.25)
+project(urplan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(URPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# --- MuJoCo 2.2.2 -------------------------------------------------------------------------------
+# Debian's mujocoConfig.cmake points at /usr/include/libqhull_r/, which is not installed, so the
+# header and library are found directly and wrapped in a target of our own.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY NAMES mujoco)
+if(NOT MUJOCO_INCLUDE_DIR OR NOT MUJOCO_LIBRARY)
+  message(FATAL_ERROR "MuJoCo not found: install Debian's libmujoco-dev (tools/install_deps.sh)")
+endif()
+file(STRINGS "${MUJOCO_INCLUDE_DIR}/mujoco/mujoco.h" _mj_version_line REGEX "#define mjVERSION_HEADER")
+string(REGEX MATCH "[0-9]+" MUJOCO_VERSION_HEADER "${_mj_version_line}")
+if(MUJOCO_VERSION_HEADER LESS 220)
+  message(FATAL_ERROR "MuJoCo ${MUJOCO_VERSION_HEADER} found; urplan needs 2.2 or newer")
+endif()
+add_library(urplan_mujoco INTERFACE)
+target_include_directories(urplan_mujoco SYSTEM INTERFACE "${MUJOCO_INCLUDE_DIR}")
+target_link_libraries(urplan_mujoco INTERFACE "${MUJOCO_LIBRARY}")
+message(STATUS "MuJoCo: ${MUJOCO_LIBRARY} (header version ${MUJOCO_VERSION_HEADER})")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# EGL for headless rendering (used by playback); found now so that a missing package shows early.
+find_package(OpenGL COMPONENTS EGL OpenGL)
+if(OpenGL_EGL_FOUND)
+  message(STATUS "EGL: ${OPENGL_egl_LIBRARY}")
+else()
+  message(WARNING "EGL not found: rendering will be unavailable (install libegl-dev libegl-mesa0)")
+endif()
+
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-Wall -Wextra -Wpedantic)
+endif()
+
+# --- the library ---------------------------------------------------------------------------------
+file(GLOB URPLAN_SOURCES CONFIGURE_DEPENDS src/*.cc planners/*.cc)
+add_library(urplan_core STATIC ${URPLAN_SOURCES})
+target_include_directories(urplan_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(urplan_core PUBLIC urplan_mujoco Eigen3::Eigen nlohmann_json::nlohmann_json
+                                         Threads::Threads)
+
+# --- the command line ----------------------------------------------------------------------------
+file(GLOB URPLAN_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cc)
+add_executable(urplan ${URPLAN_TOOL_SOURCES})
+target_link_libraries(urplan PRIVATE urplan_core CLI11::CLI11)
+
+# --- tests ---------------------------------------------------------------------------------------
+if(URPLAN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB URPLAN_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cc)
+  add_executable(urplan_tests ${URPLAN_TEST_SOURCES})
+  target_link_libraries(urplan_tests PRIVATE urplan_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(urplan_tests PRIVATE
+    URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    URPLAN_BINARY="$<TARGET_FILE:urplan>")
+  add_dependencies(urplan_tests urplan)
+  gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,98 @@
+#include "src/collision_checker.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace urplan {
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOptions options)
+    : scene_(std::move(scene)), options_(options) {
+  if (!(options_.padding >= 0.0) || !std::isfinite(options_.padding)) {
+    throw InputError("collision padding must be a finite distance >= 0 m");
+  }
+  data_ = mj_makeData(scene_->model());
+}
+
+CollisionChecker::~CollisionChecker() { mj_deleteData(data_); }
+
+void CollisionChecker::SetConfiguration(const JointVector& q) {
+  ++checks_;
+  scene_->SetArmQpos(q, data_->qpos);
+  mj_kinematics(scene_->model(), data_);
+}
+
+bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
+  const mjModel* m = scene_->model();
+  if (pair.rbound > 0) {
+    const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
+    const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;
+    const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
+    const double reach = pair.rbound + margin;
+    if (dx * dx + dy * dy + dz * dz > reach * reach) return false;
+  }
+  // MuJoCo's functions look for contacts closer than a non-negative margin; the filter below
+  // applies the margin asked for, which may be negative once a penetration has been found.
+  const int n =
+      pair.collide(m, data_, buffer_.data(), pair.geom1, pair.geom2, std::max(margin, 0.0));
+  int best = -1;
+  for (int i = 0; i < n; ++i) {
+    if (buffer_[i].dist < margin && (best < 0 || buffer_[i].dist < buffer_[best].dist)) best = i;
+  }
+  if (best < 0) return false;
+  if (out) {
+    const mjContact& c = buffer_[best];
+    out->geom1 = pair.geom1;
+    out->geom2 = pair.geom2;
+    out->dist = c.dist;
+    for (int k = 0; k < 3; ++k) {
+      out->pos[k] = c.pos[k];
+      out->normal[k] = c.frame[k];
+    }
+  }
+  return true;
+}
+
+bool CollisionChecker::IsValid(const JointVector& q) {
+  if (!scene_->WithinLimits(q)) {
+    ++checks_;
+    return false;
+  }
+  SetConfiguration(q);
+  const auto& pairs = scene_->collision_pairs();
+  if (pairs.empty()) return true;
+  if (Closest(pairs[last_hit_], options_.padding, nullptr)) return false;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (i != last_hit_ && Closest(pairs[i], options_.padding, nullptr)) {
+      last_hit_ = i;
+      return false;
+    }
+  }
+  return true;
+}
+
+double CollisionChecker::Clearance(const JointVector& q, double max_distance, Contact* nearest) {
+  SetConfiguration(q);
+  double best = max_distance;
+  Contact contact;
+  if (nearest) *nearest = Contact{};
+  for (const GeomPair& pair : scene_->collision_pairs()) {
+    // Each pair is asked only for contacts closer than the best so far.
+    if (Closest(pair, best, &contact)) {
+      best = contact.dist;
+      if (nearest) *nearest = contact;
+    }
+  }
+  return best;
+}
+
+std::vector<Contact> CollisionChecker::Contacts(const JointVector& q) {
+  SetConfiguration(q);
+  std::vector<Contact> out;
+  Contact contact;
+  for (const GeomPair& pair : scene_->collision_pairs()) {
+    if (Closest(pair, options_.padding, &contact)) out.push_back(contact);
+  }
+  return out;
+}
+
+}  // namespace urplan

@@ -1,0 +1,75 @@
+// CollisionChecker: is a configuration valid, how far is the arm from touching anything, and
+// which geoms touch. Backed by MuJoCo: mj_kinematics places the geoms, MuJoCo's own narrow-phase
+// functions (mjCOLLISIONFUNC) measure each pair of Scene::collision_pairs(). Distances come from
+// contacts found within a margin. One mjData per checker: use one checker per thread.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "src/scene.h"
+#include "src/types.h"
+
+namespace urplan {
+
+struct CheckerOptions {
+  // A configuration is valid when every checked pair is at least this far apart (metres, >= 0).
+  double padding = 0.0;
+};
+
+// One geom pair's nearest approach, as MuJoCo reports it.
+struct Contact {
+  int geom1 = -1;
+  int geom2 = -1;
+  double dist = 0.0;                // signed distance; negative: penetration depth
+  std::array<double, 3> pos{};      // midpoint between the two surfaces (world frame)
+  std::array<double, 3> normal{};   // from geom1 towards geom2
+};
+
+class CollisionChecker {
+ public:
+  // Distance beyond which Clearance stops looking; a clearance this large is a lower bound.
+  static constexpr double kDefaultMaxDistance = 1.0;
+
+  explicit CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOptions options = {});
+  ~CollisionChecker();
+  CollisionChecker(const CollisionChecker&) = delete;
+  CollisionChecker& operator=(const CollisionChecker&) = delete;
+
+  // Joint limits, then contacts: true when within limits and no pair is closer than the padding.
+  bool IsValid(const JointVector& q);
+  // The smallest signed distance over all checked pairs, capped at max_distance; exact for
+  // primitive geoms. When `nearest` is given it receives the closest pair (geom ids -1 if none
+  // is within max_distance).
+  double Clearance(const JointVector& q, double max_distance = kDefaultMaxDistance,
+                   Contact* nearest = nullptr);
+  // Every pair closer than the padding (deepest contact per pair), in pair order.
+  std::vector<Contact> Contacts(const JointVector& q);
+
+  // How many configurations this checker has been asked about.
+  std::int64_t checks() const { return checks_; }
+  const Scene& scene() const { return *scene_; }
+  const CheckerOptions& options() const { return options_; }
+  // The checker's mjData, holding the kinematics of the last configuration checked.
+  const mjData* data() const { return data_; }
+
+ private:
+  // Places the geoms for q (qpos, then mj_kinematics only).
+  void SetConfiguration(const JointVector& q);
+  // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
+  bool Closest(const GeomPair& pair, double margin, Contact* out);
+
+  std::shared_ptr<const Scene> scene_;
+  CheckerOptions options_;
+  mjData* data_ = nullptr;
+  std::int64_t checks_ = 0;
+  std::size_t last_hit_ = 0;  // the pair that failed the last check is tried first next time
+  std::array<mjContact, mjMAXCONPAIR> buffer_;
+};
+
+}  // namespace urplan

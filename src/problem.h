@@ -1,0 +1,25 @@
+// A planning problem as a JSON file: the scene, and start and goal configurations.
+//   {"scene": "../scenes/seed_workspace.xml", "start_deg": [6], "goal_deg": [6]}
+// ("start"/"goal" in radians instead; optional "joints": [6 names], "tcp_site": name).
+#pragma once
+
+#include <string>
+
+#include "src/scene.h"
+#include "src/types.h"
+
+namespace urplan {
+
+struct Problem {
+  std::string path;        // the problem file
+  std::string scene_path;  // resolved relative to the problem file
+  SceneOptions scene_options;
+  JointVector start = JointVector::Zero();
+  JointVector goal = JointVector::Zero();
+  bool degrees = false;    // whether the file gave degrees (for messages)
+};
+
+// Reads and checks a problem file. Throws InputError naming the file and field.
+Problem LoadProblem(const std::string& path);
+
+}  // namespace urplan

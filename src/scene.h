@@ -1,0 +1,112 @@
+// Scene: a compiled MuJoCo model and what urplan knows about it: which six hinge joints are the
+// arm, their limits, the TCP site, and which geoms belong to the arm, its base or the environment.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/types.h"
+
+namespace urplan {
+
+struct SceneOptions {
+  // The arm's joints, base to tip. Empty: auto-detect the one chain of six hinges.
+  std::vector<std::string> joint_names;
+  // The site that is the tool centre point.
+  std::string tcp_site = "tcp";
+};
+
+// Where a geom sits relative to the arm.
+enum class GeomRole {
+  kArm,          // on a body moved by the arm's joints
+  kBase,         // on the robot's fixed base (the body that carries the first joint, and its rest)
+  kEnvironment,  // everything else
+};
+
+// A pair of geoms whose distance depends on the arm's configuration, ready for MuJoCo's
+// narrow-phase function. geom1's type is <= geom2's, as mjCOLLISIONFUNC expects.
+struct GeomPair {
+  int geom1 = -1;
+  int geom2 = -1;
+  mjfCollision collide = nullptr;
+  double rbound = 0.0;  // sum of bounding-sphere radii; 0 when either geom is unbounded (plane)
+  bool self = false;    // robot vs robot (arm-arm or arm-base), otherwise arm vs environment
+};
+
+// A joint value outside its range.
+struct LimitViolation {
+  int joint = -1;  // index 0..5 in the arm
+  double value = 0.0;
+};
+
+class Scene {
+ public:
+  // Loads and compiles an MJCF file (includes resolve relative to it). Throws InputError naming
+  // the file and what is wrong.
+  static std::shared_ptr<const Scene> Load(const std::string& path,
+                                           const SceneOptions& options = {});
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  const mjModel* model() const { return model_; }
+  const std::string& path() const { return path_; }
+
+  const std::array<int, kArmJoints>& joint_ids() const { return joint_ids_; }
+  const std::array<int, kArmJoints>& qpos_addresses() const { return qpos_addresses_; }
+  const std::array<std::string, kArmJoints>& joint_names() const { return joint_names_; }
+  // Joint ranges in radians; unlimited hinges get [-2 pi, 2 pi].
+  const JointVector& lower() const { return lower_; }
+  const JointVector& upper() const { return upper_; }
+
+  bool WithinLimits(const JointVector& q) const;
+  // The joints outside their range (NaN counts as outside).
+  std::vector<LimitViolation> LimitViolations(const JointVector& q) const;
+  // "elbow_joint = 200° is outside [-180°, 180°]" (degrees) or the same in radians.
+  std::string DescribeViolation(const LimitViolation& v, bool degrees) const;
+
+  // Writes q into qpos (other joints keep their values).
+  void SetArmQpos(const JointVector& q, mjtNum* qpos) const;
+
+  // The TCP site's id; throws InputError listing the model's sites when there is none.
+  int tcp_site() const;
+  bool has_tcp_site() const { return tcp_site_ >= 0; }
+  const std::string& tcp_site_name() const { return tcp_site_name_; }
+  // A site by name; throws InputError listing the model's sites.
+  int FindSite(const std::string& name) const;
+
+  GeomRole geom_role(int geom) const { return geom_roles_[geom]; }
+  // The geom's name, or "<body>/geom<k>" (k-th geom of its body) when it has none.
+  std::string GeomName(int geom) const;
+  std::string BodyName(int body) const;
+
+  // The geom pairs a validity check must look at: arm vs environment, and arm vs robot (arm or
+  // base) for bodies that are not parent and child, honouring contype/conaffinity, <exclude> and
+  // <pair>. Pairs whose distance no arm motion changes (base vs environment) are left out.
+  const std::vector<GeomPair>& collision_pairs() const { return pairs_; }
+
+ private:
+  Scene() = default;
+  void FindArm(const SceneOptions& options);
+  void ClassifyGeoms();
+  void BuildPairs();
+  std::string SiteList() const;
+
+  mjModel* model_ = nullptr;
+  std::string path_;
+  std::array<int, kArmJoints> joint_ids_{};
+  std::array<int, kArmJoints> qpos_addresses_{};
+  std::array<std::string, kArmJoints> joint_names_;
+  JointVector lower_ = JointVector::Zero();
+  JointVector upper_ = JointVector::Zero();
+  int tcp_site_ = -1;
+  std::string tcp_site_name_;
+  std::vector<GeomRole> geom_roles_;
+  std::vector<GeomPair> pairs_;
+};
+
+}  // namespace urplan

@@ -1,0 +1,27 @@
+// Basic types shared by the whole library: joint vectors and the two kinds of error.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+
+namespace urplan {
+
+// Number of arm joints urplan plans for.
+inline constexpr int kArmJoints = 6;
+
+// A configuration of the arm's six joints, in radians, in the arm's joint order.
+using JointVector = Eigen::Matrix<double, kArmJoints, 1>;
+
+// Bad input from the user (file, field, value): the CLI exits with status 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The radian/degree conversions, for the edges of the program only.
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }
+inline constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
+
+}  // namespace urplan

@@ -1,0 +1,95 @@
+#include "tools/cli.h"
+
+#include <iostream>
+
+#include "src/joint_input.h"
+
+namespace urplan::cli {
+
+void SceneFlags::Add(CLI::App* app) {
+  app->add_option("--joints", joints,
+                  "The arm's six hinge joints, base to tip (default: auto-detect)")
+      ->delimiter(',')
+      ->expected(kArmJoints);
+  app->add_option("--tcp", tcp, "The tool centre point site")->capture_default_str();
+}
+
+SceneOptions SceneFlags::options() const {
+  SceneOptions options;
+  options.joint_names = joints;
+  options.tcp_site = tcp;
+  return options;
+}
+
+void ConfigurationInput::Add(CLI::App* app) {
+  auto* scene_opt = app->add_option("--scene", scene, "MJCF scene file");
+  auto* q_opt = app->add_option("--q", q, "Six comma-separated joint values (radians; see --deg)");
+  app->add_flag("--deg", degrees, "--q is in degrees");
+  auto* problem_opt =
+      app->add_option("--problem", problem, "Problem JSON: use its scene, start and goal");
+  scene_opt->needs(q_opt);
+  q_opt->needs(scene_opt);
+  problem_opt->excludes(scene_opt)->excludes(q_opt);
+  scene_flags.Add(app);
+}
+
+ConfigurationInput::Loaded ConfigurationInput::Load() const {
+  Loaded out;
+  if (!problem.empty()) {
+    const Problem p = LoadProblem(problem);
+    SceneOptions options = p.scene_options;
+    if (!scene_flags.joints.empty()) options.joint_names = scene_flags.joints;
+    if (scene_flags.tcp != "tcp") options.tcp_site = scene_flags.tcp;
+    out.scene = Scene::Load(p.scene_path, options);
+    out.configurations = {{"start", p.start}, {"goal", p.goal}};
+    out.source = p.path;
+    out.degrees = p.degrees;
+  } else if (!scene.empty()) {
+    // Parse --q before loading the scene so that a typo is reported without MuJoCo's work.
+    const JointVector value = ParseJointList(q, degrees, "--q");
+    out.scene = Scene::Load(scene, scene_flags.options());
+    out.configurations = {{"q", value}};
+    out.source = "--q";
+    out.degrees = degrees;
+  } else {
+    throw InputError("give --scene S.xml --q Q, or --problem P.json");
+  }
+  return out;
+}
+
+void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what,
+                         bool degrees) {
+  const auto violations = scene.LimitViolations(q);
+  if (violations.empty()) return;
+  std::string message = what + ": ";
+  for (std::size_t i = 0; i < violations.size(); ++i) {
+    message += (i ? "; " : "") + scene.DescribeViolation(violations[i], degrees);
+  }
+  throw InputError(message);
+}
+
+nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose) {
+  const Eigen::Vector4d quat = pose.quat();
+  return {{"site", site},
+          {"pos", {pose.pos[0], pose.pos[1], pose.pos[2]}},
+          {"quat", {quat[0], quat[1], quat[2], quat[3]}}};
+}
+
+nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact) {
+  const mjModel* m = scene.model();
+  return {{"geom1", scene.GeomName(contact.geom1)},
+          {"geom2", scene.GeomName(contact.geom2)},
+          {"body1", scene.BodyName(m->geom_bodyid[contact.geom1])},
+          {"body2", scene.BodyName(m->geom_bodyid[contact.geom2])},
+          {"dist", contact.dist}};
+}
+
+nlohmann::ordered_json JointsJson(const JointVector& q) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (int i = 0; i < kArmJoints; ++i) out.push_back(q[i]);
+  return out;
+}
+
+void PrintJson(const nlohmann::ordered_json& doc) { std::cout << doc.dump(2) << std::endl; }
+
+}  // namespace urplan::cli

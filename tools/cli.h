@@ -1,0 +1,74 @@
+// Shared pieces of the urplan command line: subcommand registration, scene options, JSON output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "src/collision_checker.h"
+#include "src/kinematics.h"
+#include "src/problem.h"
+#include "src/scene.h"
+
+namespace urplan::cli {
+
+// A subcommand and what runs it; the function returns the exit status.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+using Commands = std::vector<Command>;
+
+void RegisterFk(CLI::App& root, Commands& commands);
+void RegisterCheck(CLI::App& root, Commands& commands);
+void RegisterBench(CLI::App& root, Commands& commands);
+
+// Exit statuses (DESIGN.md): done/yes, a negative answer, bad input, internal error.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitNo = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 3;
+
+// --joints and --tcp, which every command that loads a scene accepts.
+struct SceneFlags {
+  std::vector<std::string> joints;
+  std::string tcp = "tcp";
+  void Add(CLI::App* app);
+  SceneOptions options() const;
+};
+
+// The scene, a configuration (or a problem's start and goal) as the user gave them.
+struct ConfigurationInput {
+  std::string scene;
+  std::string q;
+  std::string problem;
+  bool degrees = false;
+  SceneFlags scene_flags;
+  // Adds --scene, --q, --deg, --problem, --joints, --tcp.
+  void Add(CLI::App* app);
+  struct Loaded {
+    std::shared_ptr<const Scene> scene;
+    // The named configurations: ("q") or ("start", "goal"), in radians.
+    std::vector<std::pair<std::string, JointVector>> configurations;
+    std::string source;    // "--q" or the problem file, for messages
+    bool degrees = false;  // whether the user gave degrees, for messages
+  };
+  // Loads the scene and the configurations; limits are the caller's to check.
+  Loaded Load() const;
+};
+
+// Throws InputError naming the joints outside their limits.
+void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what,
+                         bool degrees);
+
+nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose);
+nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact);
+nlohmann::ordered_json JointsJson(const JointVector& q);
+
+// Prints a JSON document on stdout.
+void PrintJson(const nlohmann::ordered_json& doc);
+
+}  // namespace urplan::cli

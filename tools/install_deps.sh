@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs urplan's build and run-time dependencies from Debian's packages.
+# Idempotent: does nothing (and needs no root) when everything is present.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libmujoco-dev        # MuJoCo 2.2.2: models, kinematics, collision queries
+  libeigen3-dev        # linear algebra
+  nlohmann-json3-dev   # JSON in and out
+  libcli11-dev         # command-line parsing
+  libegl-dev libegl-mesa0 libgl-dev  # headless rendering (EGL, Mesa's surfaceless platform)
+  libgtest-dev libgmock-dev          # tests
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present" >&2
+  exit 0
+fi
+
+echo "install_deps: installing ${missing[*]}" >&2
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install_deps: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
