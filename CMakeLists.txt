@@ -65,7 +65,7 @@ if(URPLAN_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB URPLAN_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cc)
   add_executable(urplan_tests ${URPLAN_TEST_SOURCES})
-  target_link_libraries(urplan_tests PRIVATE urplan_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(urplan_tests PRIVATE urplan_core GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(urplan_tests PRIVATE
     URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     URPLAN_BINARY="$<TARGET_FILE:urplan>")

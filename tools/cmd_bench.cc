@@ -2,6 +2,7 @@
 // second of CollisionChecker::IsValid against the floor of bare mj_kinematics + mj_collision on
 // the same random configurations.
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <random>
 
@@ -35,74 +36,91 @@ double PassesPerSecond(double seconds, Pass pass) {
   return passes / elapsed;
 }
 
-int RunBenchChecker(const BenchCheckerOptions& options) {
-  const auto scene = Scene::Load(options.scene, options.scene_flags.options());
-  const mjModel* m = scene->model();
-  std::mt19937_64 rng(options.seed);
-  std::vector<JointVector> configs(options.configs);
-  for (auto& q : configs) {
-    for (int i = 0; i < kArmJoints; ++i) {
-      q[i] = std::uniform_real_distribution<double>(scene->lower()[i], scene->upper()[i])(rng);
-    }
-  }
-
-  CollisionChecker checker(scene);
-  int valid = 0;
-  for (const auto& q : configs) valid += checker.IsValid(q);
-
-  mjData* d = mj_makeData(m);
-  long floor_contacts = 0;
+struct Rates {
+  double ours = 0.0;   // CollisionChecker::IsValid, checks per second
+  double floor = 0.0;  // mj_kinematics + mj_collision, checks per second
   bool buffer_full = false;
-  auto floor_pass = [&] {
+};
+
+// Measures both on the same configurations, alternating, best of three rounds each.
+Rates Measure(const std::shared_ptr<const Scene>& scene, const std::vector<JointVector>& configs,
+              double seconds) {
+  const mjModel* m = scene->model();
+  CollisionChecker checker(scene);
+  mjData* d = mj_makeData(m);
+  Rates rates;
+  long sink = 0;  // keeps the results observable
+  auto ours = [&] {
+    for (const auto& q : configs) sink += checker.IsValid(q);
+  };
+  auto floor = [&] {
     for (const auto& q : configs) {
       scene->SetArmQpos(q, d->qpos);
       mj_kinematics(m, d);
       mj_collision(m, d);
-      floor_contacts += d->ncon;
-      buffer_full = buffer_full || d->ncon >= m->nconmax;
+      sink += d->ncon;
+      rates.buffer_full = rates.buffer_full || d->ncon >= m->nconmax;
     }
   };
-  int sink = 0;  // keeps the checks observable
-  auto checker_pass = [&] {
-    for (const auto& q : configs) sink += checker.IsValid(q);
-  };
-  // Alternate the two, best of three rounds each, so that both see the same machine state.
-  double ours = 0.0, floor = 0.0;
+  const double n = static_cast<double>(configs.size());
   for (int round = 0; round < 3; ++round) {
-    ours = std::max(ours, PassesPerSecond(options.seconds / 3, checker_pass));
-    floor = std::max(floor, PassesPerSecond(options.seconds / 3, floor_pass));
+    rates.ours = std::max(rates.ours, n * PassesPerSecond(seconds / 6, ours));
+    rates.floor = std::max(rates.floor, n * PassesPerSecond(seconds / 6, floor));
   }
   mj_deleteData(d);
-  if (sink < 0 || floor_contacts < 0) std::cerr << "";
-  const double n = static_cast<double>(configs.size());
+  if (sink < 0) std::cerr << "";
+  return rates;
+}
+
+int RunBenchChecker(const BenchCheckerOptions& options) {
+  const auto scene = Scene::Load(options.scene, options.scene_flags.options());
+  std::mt19937_64 rng(options.seed);
+  std::vector<JointVector> configs(options.configs), valid_configs;
+  CollisionChecker checker(scene);
+  for (auto& q : configs) {
+    for (int i = 0; i < kArmJoints; ++i) {
+      q[i] = std::uniform_real_distribution<double>(scene->lower()[i], scene->upper()[i])(rng);
+    }
+    if (checker.IsValid(q)) valid_configs.push_back(q);
+  }
+  // Random configurations (most end at the first colliding pair), then valid ones only (every
+  // pair is looked at: the case that planners' edge checks mostly hit).
+  const Rates all = Measure(scene, configs, options.seconds);
+  const Rates valid = valid_configs.empty() ? Rates{} : Measure(scene, valid_configs, options.seconds);
+  if (all.buffer_full || valid.buffer_full) {
+    std::cerr << "urplan bench: the model's contact buffer (nconmax " << scene->model()->nconmax
+              << ") filled up: mj_collision missed contacts, so the floor is too fast\n";
+  }
+  auto ratio = [](const Rates& r) { return r.floor > 0 ? r.ours / r.floor : 0.0; };
   nlohmann::ordered_json out = {
       {"scene", scene->path()},
       {"configs", configs.size()},
       {"seed", options.seed},
-      {"valid_fraction", valid / n},
+      {"valid_fraction", static_cast<double>(valid_configs.size()) / configs.size()},
       {"pairs", scene->collision_pairs().size()},
-      {"checks_per_s", ours * n},
-      {"floor_checks_per_s", floor * n},
-      {"ratio", ours / floor},
-      {"us_per_check", 1e6 / (ours * n)},
-      {"floor_us_per_check", 1e6 / (floor * n)},
+      {"checks_per_s", all.ours},
+      {"floor_checks_per_s", all.floor},
+      {"ratio", ratio(all)},
+      {"valid_checks_per_s", valid.ours},
+      {"valid_floor_checks_per_s", valid.floor},
+      {"valid_ratio", ratio(valid)},
   };
-  if (buffer_full) {
-    std::cerr << "urplan bench: the model's contact buffer (nconmax " << m->nconmax
-              << ") filled up: mj_collision missed contacts, so the floor is too fast\n";
-  }
   if (options.json) {
     PrintJson(out);
-  } else {
-    std::cout << "scene " << scene->path() << ": " << configs.size() << " random configurations, "
-              << 100.0 * valid / n << " % valid, " << scene->collision_pairs().size()
-              << " geom pairs\n"
-              << "CollisionChecker::IsValid       " << ours * n << " checks/s ("
-              << 1e6 / (ours * n) << " us)\n"
-              << "mj_kinematics + mj_collision    " << floor * n << " checks/s ("
-              << 1e6 / (floor * n) << " us)\n"
-              << "ratio " << ours / floor << "\n";
+    return kExitOk;
   }
+  auto line = [](const char* what, double rate) {
+    std::printf("  %-32s %10.0f checks/s  %6.2f us/check\n", what, rate, rate > 0 ? 1e6 / rate : 0.0);
+  };
+  std::printf("scene %s: %zu geom pairs\n", scene->path().c_str(), scene->collision_pairs().size());
+  std::printf("%zu random configurations (%.1f %% valid):\n", configs.size(),
+              100.0 * valid_configs.size() / configs.size());
+  line("CollisionChecker::IsValid", all.ours);
+  line("mj_kinematics + mj_collision", all.floor);
+  std::printf("  ratio %.2f\n%zu valid configurations only:\n", ratio(all), valid_configs.size());
+  line("CollisionChecker::IsValid", valid.ours);
+  line("mj_kinematics + mj_collision", valid.floor);
+  std::printf("  ratio %.2f\n", ratio(valid));
   return kExitOk;
 }
 

@@ -18,6 +18,19 @@ int main(int argc, char** argv) {
   RegisterCheck(app, commands);
   RegisterBench(app, commands);
 
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->check_name(argv[1]);
+    }
+    if (!known) {
+      std::cerr << "urplan: unknown command '" << argv[1] << "'; commands are: " << names
+                << ". Run 'urplan --help'.\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

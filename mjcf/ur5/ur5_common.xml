@@ -3,8 +3,8 @@
 <mujoco>
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" integrator="implicit"/>
-  <!-- Generous contact buffer for dynamic playback; urplan's checker sizes its own. -->
-  <size nconmax="500" njmax="2000"/>
+  <!-- MuJoCo's default contact buffer (nconmax 100) serves dynamic playback; urplan's checker
+       sizes its own. A larger njmax makes every mjData hundreds of MB in MuJoCo 2.2. -->
 
   <default>
     <default class="ur5">

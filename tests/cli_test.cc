@@ -1,0 +1,180 @@
+// End-to-end tests of the urplan command line: outputs, exit statuses and bad-input messages.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/test_util.h"
+
+namespace urplan {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunCli;
+using testing::SourcePath;
+
+const std::string kSeedScene = SourcePath("mjcf/scenes/seed_workspace.xml");
+const std::string kUr5 = SourcePath("mjcf/ur5.xml");
+
+TEST(Cli, FkPrintsTheTcpPose) {
+  const auto r = RunCli({"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0", "--site", "flange"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["site"], "flange");
+  EXPECT_NEAR(doc["pos"][0].get<double>(), -0.81725, 1e-12);
+  EXPECT_NEAR(doc["pos"][1].get<double>(), -0.19145, 1e-12);
+  EXPECT_EQ(doc["quat"].size(), 4u);
+}
+
+TEST(Cli, FkDegreesEqualRadians) {
+  const auto deg = RunCli({"fk", "--scene", kUr5, "--q", "10,-90,90,0,45,0", "--deg"});
+  const auto rad = RunCli({"fk", "--scene", kUr5, "--q",
+                           "0.17453292519943295,-1.5707963267948966,1.5707963267948966,0,"
+                           "0.7853981633974483,0"});
+  ASSERT_EQ(deg.exit_code, 0) << deg.err;
+  const auto a = nlohmann::json::parse(deg.out), b = nlohmann::json::parse(rad.out);
+  EXPECT_EQ(a["site"], "tcp");
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a["pos"][i].get<double>(), b["pos"][i].get<double>(), 1e-12);
+}
+
+TEST(Cli, CheckProblemReportsStartAndGoal) {
+  const auto r = RunCli({"check", "--problem", SourcePath("mjcf/problems/seed.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["valid"].get<bool>());
+  for (const char* which : {"start", "goal"}) {
+    EXPECT_TRUE(doc[which]["valid"].get<bool>());
+    EXPECT_TRUE(doc[which]["within_limits"].get<bool>());
+    EXPECT_GT(doc[which]["clearance"].get<double>(), 0.0);
+    EXPECT_TRUE(doc[which]["contacts"].empty());
+    EXPECT_EQ(doc[which]["tcp"]["pos"].size(), 3u);
+  }
+}
+
+TEST(Cli, CheckCollisionExitsOneAndNamesThePair) {
+  const auto r = RunCli({"check", "--scene", kSeedScene, "--q", "-212.5,-80,75,-85,-90,0", "--deg"});
+  EXPECT_EQ(r.exit_code, 1);
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(doc["valid"].get<bool>());
+  EXPECT_LT(doc["clearance"].get<double>(), 0.0);
+  bool post = false;
+  for (const auto& c : doc["contacts"]) {
+    post = post || (c["geom1"] == "obs_post" && c["geom2"] == "forearm_col");
+    EXPECT_LT(c["dist"].get<double>(), 0.0);
+  }
+  EXPECT_TRUE(post) << r.out;
+}
+
+TEST(Cli, CheckWorksOnMenagerieWithItsTcp) {
+  const std::string path = testing::SharedModel("menagerie_ur5e/scene_capsules.xml");
+  URPLAN_REQUIRE_SHARED(path);
+  const auto r = RunCli({"check", "--scene", path, "--q", "-90,-90,90,-90,-90,0", "--deg", "--tcp",
+                         "attachment_site"});
+  EXPECT_LE(r.exit_code, 1) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["tcp"]["site"], "attachment_site");
+}
+
+TEST(Cli, HelpListsTheCommands) {
+  const auto r = RunCli({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("fk"));
+  EXPECT_THAT(r.out, HasSubstr("check"));
+  EXPECT_THAT(r.out, HasSubstr("bench"));
+  const auto fk = RunCli({"fk", "--help"});
+  EXPECT_EQ(fk.exit_code, 0);
+  EXPECT_THAT(fk.out, HasSubstr("--site"));
+  EXPECT_THAT(fk.out, HasSubstr("Examples"));
+}
+
+TEST(Cli, BenchCheckerPrintsFigures) {
+  const auto r = RunCli({"bench", "checker", "--scene", kSeedScene, "--configs", "500",
+                         "--seconds", "0.06", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_GT(doc["checks_per_s"].get<double>(), 0.0);
+  EXPECT_GT(doc["floor_checks_per_s"].get<double>(), 0.0);
+  EXPECT_GT(doc["ratio"].get<double>(), 0.0);
+  EXPECT_GT(doc["valid_fraction"].get<double>(), 0.0);
+}
+
+struct BadInput {
+  std::string name;
+  std::vector<std::string> args;
+  int exit_code;
+  std::string message;  // a fragment of stderr
+};
+
+void PrintTo(const BadInput& input, std::ostream* os) { *os << input.name; }
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ClearMessageAndExitCode) {
+  const BadInput& c = GetParam();
+  const auto r = RunCli(c.args);
+  EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(c.message));
+}
+
+testing::TempDir& Dir() {
+  static testing::TempDir dir;
+  return dir;
+}
+
+std::vector<BadInput> BadInputs() {
+  const std::string broken = Dir().Write("broken.xml", "<mujoco>\n<worldbody>\n<geom size=\"1\">\n");
+  const std::string bad_json = Dir().Write("bad.json", "{\"scene\": ");
+  const std::string five = Dir().Write(
+      "five.json", "{\"scene\": \"" + kSeedScene + "\", \"start_deg\": [1,2,3,4,5], \"goal\": [0,0,0,0,0,0]}");
+  const std::string both = Dir().Write(
+      "both.json", "{\"scene\": \"" + kSeedScene +
+                       "\", \"start\": [0,0,0,0,0,0], \"start_deg\": [0,0,0,0,0,0], \"goal\": [0,0,0,0,0,0]}");
+  const std::string goal_limits = Dir().Write(
+      "limits.json", "{\"scene\": \"" + kSeedScene +
+                         "\", \"start_deg\": [-150,-80,75,-85,-90,0], \"goal_deg\": [0,0,200,0,0,0]}");
+  const std::string no_scene = Dir().Write("noscene.json", "{\"start\": [0,0,0,0,0,0]}");
+  return {
+      {"missing_scene_file", {"check", "--scene", "/nonexistent/s.xml", "--q", "0,0,0,0,0,0"}, 2,
+       "/nonexistent/s.xml: no such file"},
+      {"unparsable_scene", {"check", "--scene", broken, "--q", "0,0,0,0,0,0"}, 2, "XML parse error"},
+      {"five_values", {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0"}, 2,
+       "--q has 5 values; expected 6"},
+      {"seven_values", {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0,0"}, 2,
+       "--q has 7 values; expected 6"},
+      {"nan", {"check", "--scene", kSeedScene, "--q", "0,nan,0,0,0,0"}, 2,
+       "--q: value 2 is not a finite number"},
+      {"inf", {"fk", "--scene", kUr5, "--q", "0,0,inf,0,0,0"}, 2, "value 3 is not a finite number"},
+      {"not_a_number", {"fk", "--scene", kUr5, "--q", "0,0,x,0,0,0"}, 2,
+       "--q: value 3 ('x') is not a number"},
+      {"empty_value", {"fk", "--scene", kUr5, "--q", "0,,0,0,0,0"}, 2, "--q: value 2 is empty"},
+      {"outside_limits", {"check", "--scene", kSeedScene, "--q", "0,-90,200,-90,0,0", "--deg"}, 2,
+       "elbow_joint = 200° is outside [-180°, 180°]"},
+      {"fk_outside_limits", {"fk", "--scene", kUr5, "--q", "7,0,0,0,0,0"}, 2,
+       "shoulder_pan_joint = 7 is outside [-6.28319, 6.28319] rad"},
+      {"unknown_option", {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0,0", "--bogus"}, 2,
+       "--bogus"},
+      {"unknown_command", {"teleport"}, 2, "teleport"},
+      {"no_command", {}, 2, "subcommand"},
+      {"q_without_scene", {"check", "--q", "0,0,0,0,0,0"}, 2, "--scene"},
+      {"unknown_site", {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0", "--site", "nose"}, 2,
+       "no site named 'nose'; sites are: flange, tcp"},
+      {"unknown_joint", {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0", "--joints", "a,b,c,d,e,f"}, 2,
+       "no joint named 'a'"},
+      {"problem_missing", {"check", "--problem", "/nonexistent/p.json"}, 2,
+       "/nonexistent/p.json: cannot open"},
+      {"problem_bad_json", {"check", "--problem", bad_json}, 2, "not valid JSON"},
+      {"problem_five", {"check", "--problem", five}, 2, "field 'start_deg' has 5 values"},
+      {"problem_both", {"check", "--problem", both}, 2, "give exactly one of 'start_deg'"},
+      {"problem_no_scene", {"check", "--problem", no_scene}, 2, "field 'scene'"},
+      {"problem_goal_limits", {"check", "--problem", goal_limits}, 2,
+       "goal: elbow_joint = 200° is outside [-180°, 180°]"},
+      {"negative_padding", {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0,0", "--padding", "-1"},
+       2, "--padding"},
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(All, CliBadInput, ::testing::ValuesIn(BadInputs()),
+                         [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace urplan

@@ -1,0 +1,47 @@
+// Helpers shared by the tests: where the project's files are, temporary files, running the CLI.
+#pragma once
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace urplan::testing {
+
+// A path inside the source tree.
+std::string SourcePath(const std::string& relative);
+
+// A path inside ../shared/models; empty when the folder is absent (a user's clone has none).
+std::string SharedModel(const std::string& relative);
+
+// A fresh temporary folder, removed when the object goes.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+  // Writes `text` to `name` inside the folder and returns its path.
+  std::string Write(const std::string& name, const std::string& text) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs the urplan binary with these arguments (no shell expansion).
+CliResult RunCli(const std::vector<std::string>& args);
+
+}  // namespace urplan::testing
+
+// Skips the test, saying why, when a model from ../shared is absent.
+#define URPLAN_REQUIRE_SHARED(path)                                                  \
+  if ((path).empty()) {                                                              \
+    GTEST_SKIP() << "../shared/models is absent (a user's clone has none): skipped"; \
+  }
