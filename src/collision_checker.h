@@ -26,9 +26,9 @@ struct CheckerOptions {
 struct Contact {
   int geom1 = -1;
   int geom2 = -1;
-  double dist = 0.0;                // signed distance; negative: penetration depth
-  std::array<double, 3> pos{};      // midpoint between the two surfaces (world frame)
-  std::array<double, 3> normal{};   // from geom1 towards geom2
+  double dist = 0.0;               // signed distance; negative: penetration depth
+  std::array<double, 3> pos{};     // midpoint between the two surfaces (world frame)
+  std::array<double, 3> normal{};  // from geom1 towards geom2
 };
 
 class CollisionChecker {

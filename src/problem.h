@@ -16,7 +16,7 @@ struct Problem {
   SceneOptions scene_options;
   JointVector start = JointVector::Zero();
   JointVector goal = JointVector::Zero();
-  bool degrees = false;    // whether the file gave degrees (for messages)
+  bool degrees = false;  // whether the file gave degrees (for messages)
 };
 
 // Reads and checks a problem file. Throws InputError naming the file and field.

@@ -209,7 +209,8 @@ void Scene::BuildPairs() {
     pair.collide = collide;
     const double r1 = m->geom_rbound[g1], r2 = m->geom_rbound[g2];
     pair.rbound = (r1 > 0 && r2 > 0) ? r1 + r2 : 0.0;
-    pair.self = geom_roles_[g1] != GeomRole::kEnvironment && geom_roles_[g2] != GeomRole::kEnvironment;
+    pair.self =
+        geom_roles_[g1] != GeomRole::kEnvironment && geom_roles_[g2] != GeomRole::kEnvironment;
     pairs_.push_back(pair);
   };
 
@@ -254,8 +255,8 @@ std::string Scene::DescribeViolation(const LimitViolation& v, bool degrees) cons
   auto f = [degrees](double x) {
     return degrees ? FormatNumber(RadToDeg(x)) + "°" : FormatNumber(x);
   };
-  return joint_names_[v.joint] + " = " + f(v.value) + " is outside [" + f(lower_[v.joint]) +
-         ", " + f(upper_[v.joint]) + "]" + (degrees ? "" : " rad");
+  return joint_names_[v.joint] + " = " + f(v.value) + " is outside [" + f(lower_[v.joint]) + ", " +
+         f(upper_[v.joint]) + "]" + (degrees ? "" : " rad");
 }
 
 void Scene::SetArmQpos(const JointVector& q, mjtNum* qpos) const {

@@ -34,7 +34,8 @@ TEST(Cli, FkDegreesEqualRadians) {
   ASSERT_EQ(deg.exit_code, 0) << deg.err;
   const auto a = nlohmann::json::parse(deg.out), b = nlohmann::json::parse(rad.out);
   EXPECT_EQ(a["site"], "tcp");
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a["pos"][i].get<double>(), b["pos"][i].get<double>(), 1e-12);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(a["pos"][i].get<double>(), b["pos"][i].get<double>(), 1e-12);
 }
 
 TEST(Cli, CheckProblemReportsStartAndGoal) {
@@ -52,7 +53,8 @@ TEST(Cli, CheckProblemReportsStartAndGoal) {
 }
 
 TEST(Cli, CheckCollisionExitsOneAndNamesThePair) {
-  const auto r = RunCli({"check", "--scene", kSeedScene, "--q", "-212.5,-80,75,-85,-90,0", "--deg"});
+  const auto r =
+      RunCli({"check", "--scene", kSeedScene, "--q", "-212.5,-80,75,-85,-90,0", "--deg"});
   EXPECT_EQ(r.exit_code, 1);
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_FALSE(doc["valid"].get<bool>());
@@ -88,8 +90,8 @@ TEST(Cli, HelpListsTheCommands) {
 }
 
 TEST(Cli, BenchCheckerPrintsFigures) {
-  const auto r = RunCli({"bench", "checker", "--scene", kSeedScene, "--configs", "500",
-                         "--seconds", "0.06", "--json"});
+  const auto r = RunCli({"bench", "checker", "--scene", kSeedScene, "--configs", "500", "--seconds",
+                         "0.06", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_GT(doc["checks_per_s"].get<double>(), 0.0);
@@ -122,54 +124,87 @@ testing::TempDir& Dir() {
 }
 
 std::vector<BadInput> BadInputs() {
-  const std::string broken = Dir().Write("broken.xml", "<mujoco>\n<worldbody>\n<geom size=\"1\">\n");
+  const std::string broken =
+      Dir().Write("broken.xml", "<mujoco>\n<worldbody>\n<geom size=\"1\">\n");
   const std::string bad_json = Dir().Write("bad.json", "{\"scene\": ");
-  const std::string five = Dir().Write(
-      "five.json", "{\"scene\": \"" + kSeedScene + "\", \"start_deg\": [1,2,3,4,5], \"goal\": [0,0,0,0,0,0]}");
+  const std::string five =
+      Dir().Write("five.json", "{\"scene\": \"" + kSeedScene +
+                                   "\", \"start_deg\": [1,2,3,4,5], \"goal\": [0,0,0,0,0,0]}");
   const std::string both = Dir().Write(
-      "both.json", "{\"scene\": \"" + kSeedScene +
-                       "\", \"start\": [0,0,0,0,0,0], \"start_deg\": [0,0,0,0,0,0], \"goal\": [0,0,0,0,0,0]}");
-  const std::string goal_limits = Dir().Write(
-      "limits.json", "{\"scene\": \"" + kSeedScene +
-                         "\", \"start_deg\": [-150,-80,75,-85,-90,0], \"goal_deg\": [0,0,200,0,0,0]}");
+      "both.json",
+      "{\"scene\": \"" + kSeedScene +
+          "\", \"start\": [0,0,0,0,0,0], \"start_deg\": [0,0,0,0,0,0], \"goal\": [0,0,0,0,0,0]}");
+  const std::string goal_limits =
+      Dir().Write("limits.json",
+                  "{\"scene\": \"" + kSeedScene +
+                      "\", \"start_deg\": [-150,-80,75,-85,-90,0], \"goal_deg\": [0,0,200,0,0,0]}");
   const std::string no_scene = Dir().Write("noscene.json", "{\"start\": [0,0,0,0,0,0]}");
   return {
-      {"missing_scene_file", {"check", "--scene", "/nonexistent/s.xml", "--q", "0,0,0,0,0,0"}, 2,
+      {"missing_scene_file",
+       {"check", "--scene", "/nonexistent/s.xml", "--q", "0,0,0,0,0,0"},
+       2,
        "/nonexistent/s.xml: no such file"},
-      {"unparsable_scene", {"check", "--scene", broken, "--q", "0,0,0,0,0,0"}, 2, "XML parse error"},
-      {"five_values", {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0"}, 2,
+      {"unparsable_scene",
+       {"check", "--scene", broken, "--q", "0,0,0,0,0,0"},
+       2,
+       "XML parse error"},
+      {"five_values",
+       {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0"},
+       2,
        "--q has 5 values; expected 6"},
-      {"seven_values", {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0,0"}, 2,
+      {"seven_values",
+       {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0,0"},
+       2,
        "--q has 7 values; expected 6"},
-      {"nan", {"check", "--scene", kSeedScene, "--q", "0,nan,0,0,0,0"}, 2,
+      {"nan",
+       {"check", "--scene", kSeedScene, "--q", "0,nan,0,0,0,0"},
+       2,
        "--q: value 2 is not a finite number"},
       {"inf", {"fk", "--scene", kUr5, "--q", "0,0,inf,0,0,0"}, 2, "value 3 is not a finite number"},
-      {"not_a_number", {"fk", "--scene", kUr5, "--q", "0,0,x,0,0,0"}, 2,
+      {"not_a_number",
+       {"fk", "--scene", kUr5, "--q", "0,0,x,0,0,0"},
+       2,
        "--q: value 3 ('x') is not a number"},
       {"empty_value", {"fk", "--scene", kUr5, "--q", "0,,0,0,0,0"}, 2, "--q: value 2 is empty"},
-      {"outside_limits", {"check", "--scene", kSeedScene, "--q", "0,-90,200,-90,0,0", "--deg"}, 2,
+      {"outside_limits",
+       {"check", "--scene", kSeedScene, "--q", "0,-90,200,-90,0,0", "--deg"},
+       2,
        "elbow_joint = 200° is outside [-180°, 180°]"},
-      {"fk_outside_limits", {"fk", "--scene", kUr5, "--q", "7,0,0,0,0,0"}, 2,
+      {"fk_outside_limits",
+       {"fk", "--scene", kUr5, "--q", "7,0,0,0,0,0"},
+       2,
        "shoulder_pan_joint = 7 is outside [-6.28319, 6.28319] rad"},
-      {"unknown_option", {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0,0", "--bogus"}, 2,
+      {"unknown_option",
+       {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0,0", "--bogus"},
+       2,
        "--bogus"},
       {"unknown_command", {"teleport"}, 2, "teleport"},
       {"no_command", {}, 2, "subcommand"},
       {"q_without_scene", {"check", "--q", "0,0,0,0,0,0"}, 2, "--scene"},
-      {"unknown_site", {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0", "--site", "nose"}, 2,
+      {"unknown_site",
+       {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0", "--site", "nose"},
+       2,
        "no site named 'nose'; sites are: flange, tcp"},
-      {"unknown_joint", {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0", "--joints", "a,b,c,d,e,f"}, 2,
+      {"unknown_joint",
+       {"fk", "--scene", kUr5, "--q", "0,0,0,0,0,0", "--joints", "a,b,c,d,e,f"},
+       2,
        "no joint named 'a'"},
-      {"problem_missing", {"check", "--problem", "/nonexistent/p.json"}, 2,
+      {"problem_missing",
+       {"check", "--problem", "/nonexistent/p.json"},
+       2,
        "/nonexistent/p.json: cannot open"},
       {"problem_bad_json", {"check", "--problem", bad_json}, 2, "not valid JSON"},
       {"problem_five", {"check", "--problem", five}, 2, "field 'start_deg' has 5 values"},
       {"problem_both", {"check", "--problem", both}, 2, "give exactly one of 'start_deg'"},
       {"problem_no_scene", {"check", "--problem", no_scene}, 2, "field 'scene'"},
-      {"problem_goal_limits", {"check", "--problem", goal_limits}, 2,
+      {"problem_goal_limits",
+       {"check", "--problem", goal_limits},
+       2,
        "goal: elbow_joint = 200° is outside [-180°, 180°]"},
-      {"negative_padding", {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0,0", "--padding", "-1"},
-       2, "--padding"},
+      {"negative_padding",
+       {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0,0", "--padding", "-1"},
+       2,
+       "--padding"},
   };
 }
 

@@ -7,8 +7,8 @@
 
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 #include "src/problem.h"
 #include "tests/test_util.h"
@@ -43,8 +43,7 @@ JointVector RandomConfiguration(const Scene& scene, std::mt19937_64& rng) {
 
 class SeedWorkspace : public ::testing::Test {
  protected:
-  std::shared_ptr<const Scene> scene_ =
-      Scene::Load(SourcePath("mjcf/scenes/seed_workspace.xml"));
+  std::shared_ptr<const Scene> scene_ = Scene::Load(SourcePath("mjcf/scenes/seed_workspace.xml"));
   CollisionChecker checker_{scene_};
 
   void ExpectCollision(const JointVector& q, const std::string& a, const std::string& b) {
@@ -122,17 +121,17 @@ class Ur5Alone : public ::testing::Test {
 TEST_F(Ur5Alone, ForearmIntoTheBase) {
   const JointVector q = Deg(0, 75, -165, 0, -90, 0);
   EXPECT_FALSE(checker_.IsValid(q));
-  EXPECT_THAT(PairNames(*scene_, checker_.Contacts(q)),
-              ::testing::ElementsAre(std::make_pair(std::string("base_col"),
-                                                    std::string("forearm_col"))));
+  EXPECT_THAT(
+      PairNames(*scene_, checker_.Contacts(q)),
+      ::testing::ElementsAre(std::make_pair(std::string("base_col"), std::string("forearm_col"))));
 }
 
 TEST_F(Ur5Alone, ToolIntoTheUpperArm) {
   const JointVector q = Deg(0, -180, -150, 45, -90, 0);
   EXPECT_FALSE(checker_.IsValid(q));
   EXPECT_THAT(PairNames(*scene_, checker_.Contacts(q)),
-              ::testing::ElementsAre(std::make_pair(std::string("tool_col"),
-                                                    std::string("upper_arm_col"))));
+              ::testing::ElementsAre(
+                  std::make_pair(std::string("tool_col"), std::string("upper_arm_col"))));
 }
 
 TEST_F(Ur5Alone, AdjacentLinksNeverReportContact) {
@@ -205,7 +204,8 @@ TEST(Clearance, MatchesAnalyticCapsuleDistance) {
   int near = 0;
   for (int n = 0; n < 300; ++n) {
     JointVector q;
-    for (int i = 0; i < kArmJoints; ++i) q[i] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+    for (int i = 0; i < kArmJoints; ++i)
+      q[i] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
     Contact nearest;
     const double clearance = checker.Clearance(q, 10.0, &nearest);
     const mjData* d = checker.data();
@@ -213,10 +213,10 @@ TEST(Clearance, MatchesAnalyticCapsuleDistance) {
     const Eigen::Vector3d centre(d->geom_xpos + 3 * link);
     const Eigen::Vector3d axis = rot.transpose().col(2);
     const double half = m->geom_size[3 * link + 1];
-    const double expected = SegmentDistance(centre - half * axis, centre + half * axis,
-                                            Eigen::Vector3d(0.35, -0.4, 0.1),
-                                            Eigen::Vector3d(0.25, 0.5, 0.3)) -
-                            0.04 - 0.05;
+    const double expected =
+        SegmentDistance(centre - half * axis, centre + half * axis,
+                        Eigen::Vector3d(0.35, -0.4, 0.1), Eigen::Vector3d(0.25, 0.5, 0.3)) -
+        0.04 - 0.05;
     EXPECT_NEAR(clearance, expected, 1e-9) << "configuration " << n;
     near += clearance < 0.05;
   }

@@ -1,10 +1,11 @@
 // The UR5 model's forward kinematics against the published DH table, computed independently here.
+#include "src/kinematics.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <random>
 
-#include "src/kinematics.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -70,7 +71,8 @@ TEST_F(Ur5Kinematics, TcpIsTheToolLengthAlongFlangeZ) {
 }
 
 TEST_F(Ur5Kinematics, QuaternionIsUnitWithNonNegativeW) {
-  const Pose pose = kinematics_.TcpPose((JointVector() << 0.3, -1.2, 1.0, -0.5, 0.7, 2.0).finished());
+  const Pose pose =
+      kinematics_.TcpPose((JointVector() << 0.3, -1.2, 1.0, -0.5, 0.7, 2.0).finished());
   const Eigen::Vector4d quat = pose.quat();
   EXPECT_NEAR(quat.norm(), 1.0, 1e-12);
   EXPECT_GE(quat[0], 0.0);

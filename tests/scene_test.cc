@@ -179,8 +179,8 @@ TEST(Scene, RejectsModelsWithoutOneSixHingeChain) {
   std::string body = two.substr(two.find("<body name=\"b0\">"));
   body = body.substr(0, body.find("</worldbody>"));
   std::string copy = body;
-  for (const char* n : {"b0", "b1", "b2", "b3", "b4", "b5", "b6", "j1", "j2", "j3", "j4", "j5",
-                        "j6", "tip"}) {
+  for (const char* n :
+       {"b0", "b1", "b2", "b3", "b4", "b5", "b6", "j1", "j2", "j3", "j4", "j5", "j6", "tip"}) {
     const std::string from = std::string("\"") + n + "\"", to = std::string("\"") + n + "_b\"";
     for (auto at = copy.find(from); at != std::string::npos; at = copy.find(from, at + to.size())) {
       copy.replace(at, from.size(), to);
@@ -192,7 +192,8 @@ TEST(Scene, RejectsModelsWithoutOneSixHingeChain) {
 
 TEST(Scene, BrokenFilesGiveMujocosMessageAndTheFile) {
   testing::TempDir dir;
-  const std::string bad = dir.Write("bad.xml", "<mujoco>\n  <worldbody>\n    <geom type=\"capsule\"\n");
+  const std::string bad =
+      dir.Write("bad.xml", "<mujoco>\n  <worldbody>\n    <geom type=\"capsule\"\n");
   const std::string message = ErrorOf(bad);
   EXPECT_THAT(message, HasSubstr(bad));
   EXPECT_THAT(message, HasSubstr("MuJoCo cannot load it"));
@@ -201,8 +202,9 @@ TEST(Scene, BrokenFilesGiveMujocosMessageAndTheFile) {
   EXPECT_THAT(ErrorOf(dir.path().string() + "/absent.xml"), HasSubstr("no such file"));
   EXPECT_THAT(ErrorOf(dir.path().string()), HasSubstr("not a regular file"));
   EXPECT_THAT(ErrorOf(dir.Write("empty.xml", "")), HasSubstr("MuJoCo cannot load it"));
-  EXPECT_THAT(ErrorOf(dir.Write("noarm.xml", "<mujoco><worldbody><geom size=\"1\"/></worldbody></mujoco>")),
-              HasSubstr("cannot find the arm"));
+  EXPECT_THAT(
+      ErrorOf(dir.Write("noarm.xml", "<mujoco><worldbody><geom size=\"1\"/></worldbody></mujoco>")),
+      HasSubstr("cannot find the arm"));
 }
 
 TEST(Scene, LimitViolationsNameJointAndRange) {

@@ -15,7 +15,8 @@ std::string SourcePath(const std::string& relative) {
 }
 
 std::string SharedModel(const std::string& relative) {
-  const auto path = std::filesystem::path(URPLAN_SOURCE_DIR) / ".." / "shared" / "models" / relative;
+  const auto path =
+      std::filesystem::path(URPLAN_SOURCE_DIR) / ".." / "shared" / "models" / relative;
   return std::filesystem::exists(path) ? path.lexically_normal().string() : "";
 }
 

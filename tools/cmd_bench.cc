@@ -86,7 +86,8 @@ int RunBenchChecker(const BenchCheckerOptions& options) {
   // Random configurations (most end at the first colliding pair), then valid ones only (every
   // pair is looked at: the case that planners' edge checks mostly hit).
   const Rates all = Measure(scene, configs, options.seconds);
-  const Rates valid = valid_configs.empty() ? Rates{} : Measure(scene, valid_configs, options.seconds);
+  const Rates valid =
+      valid_configs.empty() ? Rates{} : Measure(scene, valid_configs, options.seconds);
   if (all.buffer_full || valid.buffer_full) {
     std::cerr << "urplan bench: the model's contact buffer (nconmax " << scene->model()->nconmax
               << ") filled up: mj_collision missed contacts, so the floor is too fast\n";
@@ -110,7 +111,8 @@ int RunBenchChecker(const BenchCheckerOptions& options) {
     return kExitOk;
   }
   auto line = [](const char* what, double rate) {
-    std::printf("  %-32s %10.0f checks/s  %6.2f us/check\n", what, rate, rate > 0 ? 1e6 / rate : 0.0);
+    std::printf("  %-32s %10.0f checks/s  %6.2f us/check\n", what, rate,
+                rate > 0 ? 1e6 / rate : 0.0);
   };
   std::printf("scene %s: %zu geom pairs\n", scene->path().c_str(), scene->collision_pairs().size());
   std::printf("%zu random configurations (%.1f %% valid):\n", configs.size(),

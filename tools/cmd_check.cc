@@ -12,8 +12,9 @@ struct CheckOptions {
   double padding = 0.0;
 };
 
-nlohmann::ordered_json CheckOne(CollisionChecker& checker, Kinematics& kinematics, const JointVector& q,
-                        const std::string& what, bool degrees, bool* valid, bool* in_limits) {
+nlohmann::ordered_json CheckOne(CollisionChecker& checker, Kinematics& kinematics,
+                                const JointVector& q, const std::string& what, bool degrees,
+                                bool* valid, bool* in_limits) {
   const Scene& scene = checker.scene();
   nlohmann::ordered_json out;
   out["q"] = JointsJson(q);
@@ -51,10 +52,10 @@ int RunCheck(const CheckOptions& options) {
   nlohmann::ordered_json out;
   for (const auto& [name, q] : loaded.configurations) {
     bool valid = false, in_limits = false;
-    nlohmann::ordered_json result = CheckOne(checker, kinematics, q,
-                                     loaded.configurations.size() == 1 ? loaded.source
-                                                                       : loaded.source + " " + name,
-                                     loaded.degrees, &valid, &in_limits);
+    nlohmann::ordered_json result =
+        CheckOne(checker, kinematics, q,
+                 loaded.configurations.size() == 1 ? loaded.source : loaded.source + " " + name,
+                 loaded.degrees, &valid, &in_limits);
     all_valid = all_valid && valid;
     all_in_limits = all_in_limits && in_limits;
     if (loaded.configurations.size() == 1) {

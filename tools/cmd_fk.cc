@@ -15,9 +15,9 @@ int RunFk(const FkOptions& options) {
   const int site = options.site.empty() ? scene.tcp_site() : scene.FindSite(options.site);
   const std::string site_name = mj_id2name(scene.model(), mjOBJ_SITE, site);
   for (const auto& [name, q] : loaded.configurations) {
-    RequireWithinLimits(scene, q,
-                        loaded.configurations.size() == 1 ? loaded.source : loaded.source + " " + name,
-                        loaded.degrees);
+    RequireWithinLimits(
+        scene, q, loaded.configurations.size() == 1 ? loaded.source : loaded.source + " " + name,
+        loaded.degrees);
   }
   Kinematics kinematics(loaded.scene);
   nlohmann::ordered_json out;
