@@ -32,6 +32,10 @@ message(STATUS "MuJoCo: ${MUJOCO_LIBRARY} (header version ${MUJOCO_VERSION_HEADE
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
+if(NOT NANOFLANN_INCLUDE_DIR)
+  message(FATAL_ERROR "nanoflann not found: install Debian's libnanoflann-dev (tools/install_deps.sh)")
+endif()
 find_package(Threads REQUIRED)
 
 # EGL for headless rendering (used by playback); found now so that a missing package shows early.
@@ -50,6 +54,7 @@ endif()
 file(GLOB URPLAN_SOURCES CONFIGURE_DEPENDS src/*.cc planners/*.cc)
 add_library(urplan_core STATIC ${URPLAN_SOURCES})
 target_include_directories(urplan_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_include_directories(urplan_core SYSTEM PRIVATE "${NANOFLANN_INCLUDE_DIR}")
 target_link_libraries(urplan_core PUBLIC urplan_mujoco Eigen3::Eigen nlohmann_json::nlohmann_json
                                          Threads::Threads)
 

@@ -85,6 +85,17 @@ double CollisionChecker::Clearance(const JointVector& q, double max_distance, Co
   return best;
 }
 
+void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
+                                     std::vector<double>* out) {
+  SetConfiguration(q);
+  const auto& pairs = scene_->collision_pairs();
+  out->resize(pairs.size());
+  Contact contact;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    (*out)[i] = Closest(pairs[i], max_distance, &contact) ? contact.dist : max_distance;
+  }
+}
+
 std::vector<Contact> CollisionChecker::Contacts(const JointVector& q) {
   SetConfiguration(q);
   std::vector<Contact> out;

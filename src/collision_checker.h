@@ -48,6 +48,9 @@ class CollisionChecker {
   // is within max_distance).
   double Clearance(const JointVector& q, double max_distance = kDefaultMaxDistance,
                    Contact* nearest = nullptr);
+  // The distance of every pair of Scene::collision_pairs() (same order), each capped at
+  // max_distance (a capped value is a lower bound).
+  void PairDistances(const JointVector& q, double max_distance, std::vector<double>* out);
   // Every pair closer than the padding (deepest contact per pair), in pair order.
   std::vector<Contact> Contacts(const JointVector& q);
 

@@ -84,6 +84,7 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   scene->tcp_site_name_ = options.tcp_site;
   scene->tcp_site_ = mj_name2id(model, mjOBJ_SITE, tcp);
   scene->ClassifyGeoms();
+  scene->ComputeMotionWeights();
   scene->BuildPairs();
   return scene;
 }
@@ -179,6 +180,31 @@ void Scene::ClassifyGeoms() {
       geom_roles_[g] = GeomRole::kBase;
     }
   }
+}
+
+void Scene::ComputeMotionWeights() {
+  // Distances between consecutive joint anchors, and from each geom to the anchor of the last arm
+  // joint that moves it, are the same in every configuration; chaining them bounds the reach.
+  const mjModel* m = model_;
+  mjData* d = mj_makeData(m);
+  mj_kinematics(m, d);
+  auto anchor = [&](int i) { return Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint_ids_[i]); };
+  geom_reach_.assign(m->ngeom, JointVector::Zero());
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (geom_roles_[g] != GeomRole::kArm) continue;
+    int last = -1;  // the deepest arm joint above the geom
+    for (int i = 0; i < kArmJoints; ++i) {
+      if (IsInSubtree(m, m->geom_bodyid[g], m->jnt_bodyid[joint_ids_[i]])) last = i;
+    }
+    if (last < 0) continue;
+    const Eigen::Vector3d centre(d->geom_xpos + 3 * g);
+    double reach = (centre - anchor(last)).norm() + m->geom_rbound[g];
+    for (int i = last; i >= 0; --i) {
+      geom_reach_[g][i] = reach;
+      if (i > 0) reach += (anchor(i) - anchor(i - 1)).norm();
+    }
+  }
+  mj_deleteData(d);
 }
 
 void Scene::BuildPairs() {

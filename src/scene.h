@@ -35,6 +35,10 @@ struct GeomPair {
   mjfCollision collide = nullptr;
   double rbound = 0.0;  // sum of bounding-sphere radii; 0 when either geom is unbounded (plane)
   bool self = false;    // robot vs robot (arm-arm or arm-base), otherwise arm vs environment
+  // How fast the pair's distance can change: for a joint-space move dq, no point of one geom moves
+  // relative to the other by more than sum_i motion_weight[i] * |dq_i| (metres). Joints that move
+  // both geoms rigidly together weigh 0.
+  JointVector motion_weight = JointVector::Zero();
 };
 
 // A joint value outside its range.
@@ -84,6 +88,10 @@ class Scene {
   std::string GeomName(int geom) const;
   std::string BodyName(int body) const;
 
+  // For each geom and arm joint i: an upper bound on the distance of any point of the geom from
+  // joint i's axis, in any configuration (0 when joint i does not move the geom).
+  const JointVector& geom_reach(int geom) const { return geom_reach_[geom]; }
+
   // The geom pairs a validity check must look at: arm vs environment, and arm vs robot (arm or
   // base) for bodies that are not parent and child, honouring contype/conaffinity, <exclude> and
   // <pair>. Pairs whose distance no arm motion changes (base vs environment) are left out.
@@ -94,6 +102,7 @@ class Scene {
   void FindArm(const SceneOptions& options);
   void ClassifyGeoms();
   void BuildPairs();
+  void ComputeMotionWeights();
   std::string SiteList() const;
 
   mjModel* model_ = nullptr;
@@ -107,6 +116,7 @@ class Scene {
   std::string tcp_site_name_;
   std::vector<GeomRole> geom_roles_;
   std::vector<GeomPair> pairs_;
+  std::vector<JointVector> geom_reach_;
 };
 
 }  // namespace urplan

@@ -25,6 +25,9 @@ using Commands = std::vector<Command>;
 void RegisterFk(CLI::App& root, Commands& commands);
 void RegisterCheck(CLI::App& root, Commands& commands);
 void RegisterBench(CLI::App& root, Commands& commands);
+void RegisterPlan(CLI::App& root, Commands& commands);
+// Adds `bench plan` under the bench command.
+void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 
 // Exit statuses (DESIGN.md): done/yes, a negative answer, bad input, internal error.
 inline constexpr int kExitOk = 0;

@@ -147,6 +147,7 @@ void RegisterBench(CLI::App& root, Commands& commands) {
   app->add_flag("--json", options->json, "Print the figures as JSON");
   app->footer("Example:\n  urplan bench checker --scene mjcf/scenes/seed_workspace.xml --json");
   commands.push_back({app, [options] { return RunBenchChecker(*options); }});
+  RegisterBenchPlan(*bench, commands);
 }
 
 }  // namespace urplan::cli

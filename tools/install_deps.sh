@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev        # linear algebra
   nlohmann-json3-dev   # JSON in and out
   libcli11-dev         # command-line parsing
+  libnanoflann-dev     # k-d tree for nearest neighbours in the planners
   libegl-dev libegl-mesa0 libgl-dev  # headless rendering (EGL, Mesa's surfaceless platform)
   libgtest-dev libgmock-dev          # tests
 )

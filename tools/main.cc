@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   Commands commands;
   RegisterFk(app, commands);
   RegisterCheck(app, commands);
+  RegisterPlan(app, commands);
   RegisterBench(app, commands);
 
   if (argc > 1 && argv[1][0] != '-') {

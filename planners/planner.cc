@@ -1,0 +1,156 @@
+#include "planners/planner.h"
+
+#include <cstdio>
+
+#include "planners/rrt.h"
+#include "planners/rrt_connect.h"
+#include "src/certifier.h"
+#include "src/smoother.h"
+
+namespace urplan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string Millimetres(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f mm", metres * 1000.0);
+  return buf;
+}
+
+// Why `q` cannot be a start or goal, or empty when it can.
+std::string ProblemWithEndpoint(const std::string& what, const JointVector& q,
+                                CollisionChecker& exact, double padding) {
+  const Scene& scene = exact.scene();
+  const auto violations = scene.LimitViolations(q);
+  if (!violations.empty()) {
+    return what + " is outside the joint limits: " + scene.DescribeViolation(violations[0], true);
+  }
+  const auto contacts = exact.Contacts(q);
+  if (!contacts.empty()) {
+    const Contact& c = contacts.front();
+    return what + " is in collision: " + scene.GeomName(c.geom1) + " vs " +
+           scene.GeomName(c.geom2) + " (" + Millimetres(-c.dist) + " deep)";
+  }
+  Contact nearest;
+  const double clearance = exact.Clearance(q, padding + 1e-3, &nearest);
+  if (clearance < padding) {
+    return what + " is " + Millimetres(clearance) + " from touching (" +
+           scene.GeomName(nearest.geom1) + " vs " + scene.GeomName(nearest.geom2) +
+           "), inside the planning padding of " + Millimetres(padding) + " (lower --padding)";
+  }
+  return "";
+}
+
+}  // namespace
+
+const char* ToString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSolved: return "solved";
+    case PlanStatus::kTimeout: return "timeout";
+    case PlanStatus::kMaxIterations: return "max_iterations";
+    case PlanStatus::kInvalidStart: return "invalid_start";
+    case PlanStatus::kInvalidGoal: return "invalid_goal";
+    case PlanStatus::kUncertified: return "uncertified";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> PlannerNames() { return {"rrt", "rrt-connect"}; }
+
+std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
+  if (name == "rrt") return std::make_unique<Rrt>();
+  if (name == "rrt-connect") return std::make_unique<RrtConnect>();
+  std::string known;
+  for (const auto& n : PlannerNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown planner '" + name + "'; planners are: " + known);
+}
+
+JointVector SampleUniform(const Scene& scene, std::mt19937_64& rng) {
+  JointVector q;
+  for (int i = 0; i < kArmJoints; ++i) {
+    q[i] = std::uniform_real_distribution<double>(scene.lower()[i], scene.upper()[i])(rng);
+  }
+  return q;
+}
+
+PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
+                    const JointVector& start, const JointVector& goal,
+                    const PlannerOptions& options) {
+  const auto t0 = Clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options.time_limit));
+  auto algorithm = MakeSearchAlgorithm(planner);
+  CheckerOptions padded_options;
+  padded_options.padding = options.padding;
+  CollisionChecker padded(scene, padded_options);
+  CollisionChecker exact(scene);
+  MotionValidator motion(padded, options.resolution);
+
+  PlanResult result;
+  auto finish = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.stats.checks = padded.checks() + exact.checks();
+    result.stats.total_ms = MillisecondsSince(t0);
+    result.stats.raw_waypoints = static_cast<int>(result.raw_path.size());
+    result.stats.raw_length = PathLength(result.raw_path);
+    result.stats.waypoints = static_cast<int>(result.path.size());
+    result.stats.length = PathLength(result.path);
+    return result;
+  };
+
+  if (auto why = ProblemWithEndpoint("start", start, exact, options.padding); !why.empty()) {
+    return finish(PlanStatus::kInvalidStart, why);
+  }
+  if (auto why = ProblemWithEndpoint("goal", goal, exact, options.padding); !why.empty()) {
+    return finish(PlanStatus::kInvalidGoal, why);
+  }
+
+  std::mt19937_64 rng(options.seed);
+  SearchContext context{start, goal, options, motion, rng, deadline};
+  SearchOutcome outcome = algorithm->Search(context);
+  result.stats.plan_ms = MillisecondsSince(t0);
+  result.stats.iterations = outcome.iterations;
+  result.stats.nodes = outcome.nodes;
+  result.raw_path = outcome.path;
+  if (outcome.status != PlanStatus::kSolved) {
+    const std::string why = outcome.status == PlanStatus::kTimeout
+                                ? "no path found within the time limit"
+                                : "no path found within the iteration limit";
+    return finish(outcome.status, why + " (" + std::to_string(outcome.iterations) +
+                                      " iterations, " + std::to_string(outcome.nodes) +
+                                      " nodes)");
+  }
+
+  Path path = options.smooth
+                  ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
+                  : RemoveCollinear(outcome.path);
+
+  // Certify every segment on the true (unpadded) geometry: samples alone prove nothing between
+  // them.
+  Certifier certifier(exact);
+  double min_clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const SegmentCertificate c = certifier.Certify(path[i - 1], path[i], deadline);
+    if (!c.certified) {
+      if (c.failure == SegmentCertificate::Failure::kTimeUp) {
+        return finish(PlanStatus::kTimeout, "the time limit ran out while certifying the path");
+      }
+      return finish(PlanStatus::kUncertified,
+                    "segment " + std::to_string(i - 1) + " of the path could not be certified: " +
+                        scene->GeomName(c.geom1) + " vs " + scene->GeomName(c.geom2) + " at " +
+                        Millimetres(c.min_clearance) + ", s = " + std::to_string(c.s));
+    }
+    min_clearance = std::min(min_clearance, c.min_clearance);
+  }
+  result.path = std::move(path);
+  result.stats.min_clearance = min_clearance;
+  return finish(PlanStatus::kSolved, "");
+}
+
+}  // namespace urplan

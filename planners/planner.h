@@ -1,0 +1,102 @@
+// The planner interface: a problem, a checker and options in; a status, a path and statistics
+// out. Every planner shares the same frame (PlanPath): start and goal are checked before any
+// search, the path found is post-processed, and every segment of the result is certified
+// collision-free on the unpadded geometry. Planners never print.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "src/collision_checker.h"
+#include "src/motion_validator.h"
+#include "src/path.h"
+
+namespace urplan {
+
+enum class PlanStatus {
+  kSolved,
+  kTimeout,
+  kMaxIterations,
+  kInvalidStart,   // outside the limits or in collision (MoveIt: START_STATE_IN_COLLISION)
+  kInvalidGoal,    // outside the limits or in collision (MoveIt: GOAL_IN_COLLISION)
+  kUncertified,    // a path was found but a segment could not be certified collision-free
+};
+const char* ToString(PlanStatus status);
+
+struct PlannerOptions {
+  std::uint64_t seed = 1;
+  double time_limit = 5.0;           // seconds, for the whole call, post-processing included
+  std::int64_t max_iterations = 1000000;
+  double step = 0.0;                 // radians; 0: the planner's default (rrt 0.05, rrt-connect 0.3)
+  double goal_tolerance = 0.05;      // radians (joint-space distance) at which RRT connects to the goal
+  double resolution = kPi / 180.0;   // edge resolution: radians of the fastest-moving joint
+  double padding = 0.001;            // metres of clearance planned around every geom
+  double goal_bias = 0.3;            // RRT: probability that the sample is the goal
+  int max_extend_steps = 10;         // RRT: steps per extension
+  int shortcut_attempts = 100;       // post-processing
+  bool smooth = true;
+};
+
+struct PlannerStats {
+  std::int64_t iterations = 0;
+  std::int64_t nodes = 0;
+  std::int64_t checks = 0;           // validity checks (configurations), certification included
+  double plan_ms = 0;                // search alone
+  double total_ms = 0;               // the whole call
+  double raw_length = 0;             // radians, joint-space
+  double length = 0;
+  int raw_waypoints = 0;
+  int waypoints = 0;
+  double min_clearance = 0;          // metres, over the certified result
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kTimeout;
+  std::string message;  // what went wrong, naming joints or geoms; empty when solved
+  Path raw_path;        // as the search found it
+  Path path;            // post-processed and certified (empty unless solved)
+  PlannerStats stats;
+};
+
+// What a search algorithm gets: the problem, the tools, and when to stop.
+struct SearchContext {
+  JointVector start, goal;
+  const PlannerOptions& options;
+  MotionValidator& motion;
+  std::mt19937_64& rng;
+  std::chrono::steady_clock::time_point deadline;
+  bool TimeUp() const { return std::chrono::steady_clock::now() > deadline; }
+};
+
+struct SearchOutcome {
+  PlanStatus status = PlanStatus::kTimeout;  // kSolved with a path, kTimeout or kMaxIterations
+  Path path;
+  std::int64_t iterations = 0;
+  std::int64_t nodes = 0;
+};
+
+class SearchAlgorithm {
+ public:
+  virtual ~SearchAlgorithm() = default;
+  virtual SearchOutcome Search(const SearchContext& context) = 0;
+};
+
+// The planners by name: "rrt", "rrt-connect".
+std::vector<std::string> PlannerNames();
+// Throws InputError for an unknown name, listing the known ones.
+std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name);
+
+// Plans from start to goal. The checker's scene gives the limits; its padding is ignored in
+// favour of options.padding.
+PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
+                    const JointVector& start, const JointVector& goal,
+                    const PlannerOptions& options);
+
+// A uniformly random configuration within the scene's joint limits.
+JointVector SampleUniform(const Scene& scene, std::mt19937_64& rng);
+
+}  // namespace urplan

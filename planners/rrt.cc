@@ -1,0 +1,62 @@
+#include "planners/rrt.h"
+
+#include <algorithm>
+
+#include "planners/tree.h"
+
+namespace urplan {
+
+SearchOutcome Rrt::Search(const SearchContext& context) {
+  const PlannerOptions& options = context.options;
+  const double step = options.step > 0 ? options.step : kDefaultStep;
+  const Scene& scene = context.motion.checker().scene();
+  Tree tree(context.start);
+  SearchOutcome out;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  // The goal itself may be within the tolerance of the start.
+  auto try_goal = [&](int node) {
+    if ((tree.q(node) - context.goal).norm() > options.goal_tolerance) return false;
+    int last = node;
+    if (tree.q(node) != context.goal) {
+      if (!context.motion.Valid(tree.q(node), context.goal)) return false;
+      last = tree.Add(context.goal, node);
+    }
+    out.path = tree.PathToRoot(last);
+    std::reverse(out.path.begin(), out.path.end());
+    out.status = PlanStatus::kSolved;
+    return true;
+  };
+
+  if (try_goal(0)) {
+    out.nodes = tree.size();
+    return out;
+  }
+  for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
+    if (context.TimeUp()) {
+      out.status = PlanStatus::kTimeout;
+      out.nodes = tree.size();
+      return out;
+    }
+    const JointVector sample =
+        unit(context.rng) < options.goal_bias ? context.goal : SampleUniform(scene, context.rng);
+    int node = tree.Nearest(sample);
+    for (int k = 0; k < options.max_extend_steps; ++k) {
+      bool reached = false;
+      const JointVector next = StepTowards(tree.q(node), sample, step, &reached);
+      if (!context.motion.Valid(tree.q(node), next)) break;
+      node = tree.Add(next, node);
+      if (try_goal(node)) {
+        ++out.iterations;
+        out.nodes = tree.size();
+        return out;
+      }
+      if (reached) break;
+    }
+  }
+  out.status = PlanStatus::kMaxIterations;
+  out.nodes = tree.size();
+  return out;
+}
+
+}  // namespace urplan

@@ -1,0 +1,16 @@
+// RRT as the report built it: 30 % goal bias, nearest node by joint-space distance, extension
+// towards the sample in fixed steps (at most 10), each step's motion checked; stop when a node
+// is within the goal tolerance, then connect to the goal exactly.
+#pragma once
+
+#include "planners/planner.h"
+
+namespace urplan {
+
+class Rrt : public SearchAlgorithm {
+ public:
+  static constexpr double kDefaultStep = 0.05;
+  SearchOutcome Search(const SearchContext& context) override;
+};
+
+}  // namespace urplan

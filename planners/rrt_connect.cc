@@ -1,0 +1,78 @@
+#include "planners/rrt_connect.h"
+
+#include <algorithm>
+
+#include "planners/tree.h"
+
+namespace urplan {
+namespace {
+
+enum class Extension { kTrapped, kAdvanced, kReached };
+
+// One step of the tree from its node nearest to `target`; `node` gets the new node.
+Extension Extend(Tree& tree, const JointVector& target, double step, MotionValidator& motion,
+                 int* node) {
+  const int near = tree.Nearest(target);
+  bool reached = false;
+  const JointVector next = StepTowards(tree.q(near), target, step, &reached);
+  if (!motion.Valid(tree.q(near), next)) return Extension::kTrapped;
+  *node = tree.Add(next, near);
+  return reached ? Extension::kReached : Extension::kAdvanced;
+}
+
+}  // namespace
+
+SearchOutcome RrtConnect::Search(const SearchContext& context) {
+  const PlannerOptions& options = context.options;
+  const double step = options.step > 0 ? options.step : kDefaultStep;
+  const Scene& scene = context.motion.checker().scene();
+  Tree from_start(context.start), from_goal(context.goal);
+  Tree* a = &from_start;
+  Tree* b = &from_goal;
+  SearchOutcome out;
+  auto nodes = [&] { return static_cast<std::int64_t>(from_start.size() + from_goal.size()); };
+
+  // A free straight line needs no tree.
+  if (context.motion.Valid(context.start, context.goal)) {
+    out.status = PlanStatus::kSolved;
+    out.path = {context.start, context.goal};
+    out.nodes = nodes();
+    return out;
+  }
+  for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
+    if (context.TimeUp()) {
+      out.status = PlanStatus::kTimeout;
+      out.nodes = nodes();
+      return out;
+    }
+    const JointVector sample = SampleUniform(scene, context.rng);
+    int added = -1;
+    if (Extend(*a, sample, step, context.motion, &added) != Extension::kTrapped) {
+      // Connect: b steps towards the new node until it reaches it or is blocked.
+      const JointVector target = a->q(added);
+      int reached_node = -1;
+      Extension e = Extension::kAdvanced;
+      while (e == Extension::kAdvanced && !context.TimeUp()) {
+        e = Extend(*b, target, step, context.motion, &reached_node);
+      }
+      if (e == Extension::kReached) {
+        Path to_a = a->PathToRoot(added), to_b = b->PathToRoot(reached_node);
+        // to_a runs from the meeting node back to a's root, to_b likewise for b.
+        std::reverse(to_a.begin(), to_a.end());
+        to_a.insert(to_a.end(), to_b.begin() + 1, to_b.end());
+        if (a != &from_start) std::reverse(to_a.begin(), to_a.end());
+        out.status = PlanStatus::kSolved;
+        out.path = std::move(to_a);
+        ++out.iterations;
+        out.nodes = nodes();
+        return out;
+      }
+    }
+    std::swap(a, b);
+  }
+  out.status = PlanStatus::kMaxIterations;
+  out.nodes = nodes();
+  return out;
+}
+
+}  // namespace urplan

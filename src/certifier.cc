@@ -1,0 +1,72 @@
+#include "src/certifier.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace urplan {
+namespace {
+
+// Pairs farther apart than this are not measured exactly; the cap is a lower bound.
+constexpr double kMeasureDistance = 0.5;
+// The walk gives up when one stretch would be shorter than this fraction of the segment.
+constexpr double kMinStretch = 1e-7;
+
+}  // namespace
+
+Certifier::Certifier(CollisionChecker& checker, double required)
+    : checker_(checker), required_(required) {
+  if (!(required_ >= 0.0)) throw InputError("required clearance must be >= 0 m");
+}
+
+SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b,
+                                      std::chrono::steady_clock::time_point deadline) {
+  const auto& pairs = checker_.scene().collision_pairs();
+  const JointVector delta = b - a, abs_delta = delta.cwiseAbs();
+  SegmentCertificate out;
+  out.min_clearance = std::numeric_limits<double>::infinity();
+  double s = 0.0;
+  while (true) {
+    const JointVector q = a + s * delta;
+    checker_.PairDistances(q, kMeasureDistance, &distances_);
+    ++out.checks;
+    // The stretch of the segment (in s) that no pair can close: (distance - required) / speed.
+    double stretch = std::numeric_limits<double>::infinity();
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const double d = distances_[p];
+      if (d < out.min_clearance) {
+        out.min_clearance = d;
+        out.min_clearance_s = s;
+        out.geom1 = pairs[p].geom1;
+        out.geom2 = pairs[p].geom2;
+      }
+      const double speed = pairs[p].motion_weight.dot(abs_delta);
+      if (d < required_) {
+        out.s = s;
+        out.failure = SegmentCertificate::Failure::kTooClose;
+        out.geom1 = pairs[p].geom1;
+        out.geom2 = pairs[p].geom2;
+        out.min_clearance = d;
+        out.min_clearance_s = s;
+        return out;
+      }
+      if (speed > 0) stretch = std::min(stretch, (d - required_) / speed);
+    }
+    if (s >= 1.0) break;
+    if (stretch < kMinStretch) {
+      out.s = s;
+      out.failure = SegmentCertificate::Failure::kStalled;
+      return out;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      out.s = s;
+      out.failure = SegmentCertificate::Failure::kTimeUp;
+      return out;
+    }
+    s = std::min(1.0, s + stretch);
+  }
+  out.s = 1.0;
+  out.certified = true;
+  return out;
+}
+
+}  // namespace urplan

@@ -1,0 +1,16 @@
+// A path: joint configurations (radians) from start to goal, joined by straight joint-space
+// segments.
+#pragma once
+
+#include <vector>
+
+#include "src/types.h"
+
+namespace urplan {
+
+using Path = std::vector<JointVector>;
+
+// Sum of the segments' Euclidean joint-space lengths (radians).
+double PathLength(const Path& path);
+
+}  // namespace urplan

@@ -1,0 +1,23 @@
+// Trajectories on disk. JSON with the field names of ROS trajectory_msgs/JointTrajectory:
+//   {"format": "urplan-trajectory", "version": 1, "joint_names": [6],
+//    "points": [{"positions": [6 rad]}, ...], "planner": {...}, "stats": {...}}
+// and CSV: the report's i x 6 matrix, one row of radians per waypoint (columns: the arm's
+// joints in order), no header.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "src/path.h"
+#include "src/scene.h"
+
+namespace urplan {
+
+// The document for a path; `planner` and `stats` are stored as given.
+nlohmann::ordered_json TrajectoryJson(const Scene& scene, const Path& path,
+                                      const nlohmann::ordered_json& planner,
+                                      const nlohmann::ordered_json& stats);
+
+std::string PathCsv(const Scene& scene, const Path& path);
+
+}  // namespace urplan
