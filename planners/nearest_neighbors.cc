@@ -17,8 +17,9 @@ struct NearestNeighbors::Index {
       return false;
     }
   };
-  using Tree = nanoflann::KDTreeSingleIndexDynamicAdaptor<
-      nanoflann::L2_Simple_Adaptor<double, Points>, Points, kArmJoints>;
+  using Tree =
+      nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, Points>,
+                                                 Points, kArmJoints>;
 
   explicit Index(const std::vector<JointVector>* points)
       : dataset{points}, tree(kArmJoints, dataset, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {}

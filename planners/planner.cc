@@ -50,12 +50,18 @@ std::string ProblemWithEndpoint(const std::string& what, const JointVector& q,
 
 const char* ToString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kMaxIterations: return "max_iterations";
-    case PlanStatus::kInvalidStart: return "invalid_start";
-    case PlanStatus::kInvalidGoal: return "invalid_goal";
-    case PlanStatus::kUncertified: return "uncertified";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kMaxIterations:
+      return "max_iterations";
+    case PlanStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlanStatus::kUncertified:
+      return "uncertified";
   }
   return "unknown";
 }
@@ -123,8 +129,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
                                 ? "no path found within the time limit"
                                 : "no path found within the iteration limit";
     return finish(outcome.status, why + " (" + std::to_string(outcome.iterations) +
-                                      " iterations, " + std::to_string(outcome.nodes) +
-                                      " nodes)");
+                                      " iterations, " + std::to_string(outcome.nodes) + " nodes)");
   }
 
   Path path = options.smooth

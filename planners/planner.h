@@ -21,37 +21,37 @@ enum class PlanStatus {
   kSolved,
   kTimeout,
   kMaxIterations,
-  kInvalidStart,   // outside the limits or in collision (MoveIt: START_STATE_IN_COLLISION)
-  kInvalidGoal,    // outside the limits or in collision (MoveIt: GOAL_IN_COLLISION)
-  kUncertified,    // a path was found but a segment could not be certified collision-free
+  kInvalidStart,  // outside the limits or in collision (MoveIt: START_STATE_IN_COLLISION)
+  kInvalidGoal,   // outside the limits or in collision (MoveIt: GOAL_IN_COLLISION)
+  kUncertified,   // a path was found but a segment could not be certified collision-free
 };
 const char* ToString(PlanStatus status);
 
 struct PlannerOptions {
   std::uint64_t seed = 1;
-  double time_limit = 5.0;           // seconds, for the whole call, post-processing included
+  double time_limit = 5.0;  // seconds, for the whole call, post-processing included
   std::int64_t max_iterations = 1000000;
-  double step = 0.0;                 // radians; 0: the planner's default (rrt 0.05, rrt-connect 0.3)
-  double goal_tolerance = 0.05;      // radians (joint-space distance) at which RRT connects to the goal
-  double resolution = kPi / 180.0;   // edge resolution: radians of the fastest-moving joint
-  double padding = 0.001;            // metres of clearance planned around every geom
-  double goal_bias = 0.3;            // RRT: probability that the sample is the goal
-  int max_extend_steps = 10;         // RRT: steps per extension
-  int shortcut_attempts = 100;       // post-processing
+  double step = 0.0;             // radians; 0: the planner's default (rrt 0.05, rrt-connect 0.3)
+  double goal_tolerance = 0.05;  // radians (joint-space distance) at which RRT connects to the goal
+  double resolution = kPi / 180.0;  // edge resolution: radians of the fastest-moving joint
+  double padding = 0.001;           // metres of clearance planned around every geom
+  double goal_bias = 0.3;           // RRT: probability that the sample is the goal
+  int max_extend_steps = 10;        // RRT: steps per extension
+  int shortcut_attempts = 100;      // post-processing
   bool smooth = true;
 };
 
 struct PlannerStats {
   std::int64_t iterations = 0;
   std::int64_t nodes = 0;
-  std::int64_t checks = 0;           // validity checks (configurations), certification included
-  double plan_ms = 0;                // search alone
-  double total_ms = 0;               // the whole call
-  double raw_length = 0;             // radians, joint-space
+  std::int64_t checks = 0;  // validity checks (configurations), certification included
+  double plan_ms = 0;       // search alone
+  double total_ms = 0;      // the whole call
+  double raw_length = 0;    // radians, joint-space
   double length = 0;
   int raw_waypoints = 0;
   int waypoints = 0;
-  double min_clearance = 0;          // metres, over the certified result
+  double min_clearance = 0;  // metres, over the certified result
 };
 
 struct PlanResult {

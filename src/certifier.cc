@@ -7,9 +7,11 @@ namespace urplan {
 namespace {
 
 // Pairs farther apart than this are not measured exactly; the cap is a lower bound.
-constexpr double kMeasureDistance = 0.5;
+constexpr double kMeasureDistance = 0.2;
 // The walk gives up when one stretch would be shorter than this fraction of the segment.
 constexpr double kMinStretch = 1e-7;
+// Then it looks this far ahead (a fraction of the segment) for the contact it creeps towards.
+constexpr double kProbeAhead = 1e-4;
 
 }  // namespace
 
@@ -53,8 +55,22 @@ SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b
     }
     if (s >= 1.0) break;
     if (stretch < kMinStretch) {
+      // The walk creeps towards a contact without reaching it: look just ahead for it.
+      const double ahead = std::min(1.0, s + kProbeAhead);
+      checker_.PairDistances(a + ahead * delta, kMeasureDistance, &distances_);
+      ++out.checks;
       out.s = s;
       out.failure = SegmentCertificate::Failure::kStalled;
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        if (distances_[p] < required_ && distances_[p] < out.min_clearance) {
+          out.failure = SegmentCertificate::Failure::kTooClose;
+          out.s = ahead;
+          out.min_clearance = distances_[p];
+          out.min_clearance_s = ahead;
+          out.geom1 = pairs[p].geom1;
+          out.geom2 = pairs[p].geom2;
+        }
+      }
       return out;
     }
     if (std::chrono::steady_clock::now() > deadline) {

@@ -17,11 +17,11 @@ struct SegmentCertificate {
   // Why not: a configuration closer than required (or in collision) at parameter s, or the
   // walk stalled (clearance too close to the requirement to advance), or time ran out.
   enum class Failure { kNone, kTooClose, kStalled, kTimeUp } failure = Failure::kNone;
-  double s = 0.0;                  // where the walk stopped (1 when certified)
-  double min_clearance = 0.0;      // smallest pair distance seen at the visited configurations
-  double min_clearance_s = 0.0;    // where
-  int geom1 = -1, geom2 = -1;      // the closest pair there
-  std::int64_t checks = 0;         // configurations queried
+  double s = 0.0;                // where the walk stopped (1 when certified)
+  double min_clearance = 0.0;    // smallest pair distance seen at the visited configurations
+  double min_clearance_s = 0.0;  // where
+  int geom1 = -1, geom2 = -1;    // the closest pair there
+  std::int64_t checks = 0;       // configurations queried
 };
 
 class Certifier {

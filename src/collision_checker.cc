@@ -10,7 +10,9 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOp
   if (!(options_.padding >= 0.0) || !std::isfinite(options_.padding)) {
     throw InputError("collision padding must be a finite distance >= 0 m");
   }
-  data_ = mj_makeData(scene_->model());
+  data_ = mj_makeData(scene_->query_model());
+  // The bodies the arm does not move keep these poses for good.
+  mj_kinematics(scene_->query_model(), data_);
 }
 
 CollisionChecker::~CollisionChecker() { mj_deleteData(data_); }
@@ -18,11 +20,16 @@ CollisionChecker::~CollisionChecker() { mj_deleteData(data_); }
 void CollisionChecker::SetConfiguration(const JointVector& q) {
   ++checks_;
   scene_->SetArmQpos(q, data_->qpos);
-  mj_kinematics(scene_->model(), data_);
+  const ArmKinematics& arm = scene_->arm_kinematics();
+  if (arm.supported()) {
+    arm.Update(scene_->query_model(), data_);
+  } else {
+    mj_kinematics(scene_->query_model(), data_);
+  }
 }
 
 bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
-  const mjModel* m = scene_->model();
+  const mjModel* m = scene_->query_model();
   if (pair.rbound > 0) {
     const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
     const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;

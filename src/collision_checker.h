@@ -2,6 +2,7 @@
 // which geoms touch. Backed by MuJoCo: mj_kinematics places the geoms, MuJoCo's own narrow-phase
 // functions (mjCOLLISIONFUNC) measure each pair of Scene::collision_pairs(). Distances come from
 // contacts found within a margin. One mjData per checker: use one checker per thread.
+// Geom poses come from ArmKinematics (the arm's bodies only), which tests hold to mj_kinematics.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -62,7 +63,7 @@ class CollisionChecker {
   const mjData* data() const { return data_; }
 
  private:
-  // Places the geoms for q (qpos, then mj_kinematics only).
+  // Places the geoms for q: qpos, then the arm's bodies only (or mj_kinematics).
   void SetConfiguration(const JointVector& q);
   // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
   bool Closest(const GeomPair& pair, double margin, Contact* out);

@@ -14,14 +14,14 @@ Eigen::Vector4d Pose::quat() const {
 }
 
 Kinematics::Kinematics(std::shared_ptr<const Scene> scene) : scene_(std::move(scene)) {
-  data_ = mj_makeData(scene_->model());
+  data_ = mj_makeData(scene_->query_model());
 }
 
 Kinematics::~Kinematics() { mj_deleteData(data_); }
 
 Pose Kinematics::SitePose(const JointVector& q, int site) {
   scene_->SetArmQpos(q, data_->qpos);
-  mj_kinematics(scene_->model(), data_);
+  mj_kinematics(scene_->query_model(), data_);
   Pose pose;
   for (int r = 0; r < 3; ++r) {
     pose.pos[r] = data_->site_xpos[3 * site + r];

@@ -14,6 +14,8 @@ namespace urplan {
 namespace {
 
 constexpr double kUnlimitedRange = 2.0 * kPi;
+// mjtNums of mjData stack for queries (512 kB); mj_kinematics and the narrow phase use little.
+constexpr int kQueryStack = 1 << 16;
 
 std::string Join(const std::vector<std::string>& items) {
   std::string out;
@@ -56,6 +58,7 @@ std::string JointName(const mjModel* m, int j) {
 }  // namespace
 
 Scene::~Scene() {
+  if (query_model_) mj_deleteModel(query_model_);
   if (model_) mj_deleteModel(model_);
 }
 
@@ -74,6 +77,8 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   }
   std::shared_ptr<Scene> scene(new Scene());
   scene->model_ = model;
+  scene->query_model_ = mj_copyModel(nullptr, model);
+  scene->query_model_->nstack = std::min(model->nstack, kQueryStack);
   scene->path_ = path;
   try {
     scene->FindArm(options);
@@ -85,6 +90,8 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   scene->tcp_site_ = mj_name2id(model, mjOBJ_SITE, tcp);
   scene->ClassifyGeoms();
   scene->ComputeMotionWeights();
+  scene->arm_kinematics_ =
+      std::make_unique<ArmKinematics>(scene->query_model_, model->jnt_bodyid[scene->joint_ids_[0]]);
   scene->BuildPairs();
   return scene;
 }
@@ -185,10 +192,12 @@ void Scene::ClassifyGeoms() {
 void Scene::ComputeMotionWeights() {
   // Distances between consecutive joint anchors, and from each geom to the anchor of the last arm
   // joint that moves it, are the same in every configuration; chaining them bounds the reach.
-  const mjModel* m = model_;
-  mjData* d = mj_makeData(m);
+  const mjModel* m = query_model_;
+  mjData* d = mj_makeData(query_model_);
   mj_kinematics(m, d);
-  auto anchor = [&](int i) { return Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint_ids_[i]); };
+  auto anchor = [&](int i) {
+    return Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint_ids_[i]);
+  };
   geom_reach_.assign(m->ngeom, JointVector::Zero());
   for (int g = 0; g < m->ngeom; ++g) {
     if (geom_roles_[g] != GeomRole::kArm) continue;
@@ -237,6 +246,11 @@ void Scene::BuildPairs() {
     pair.rbound = (r1 > 0 && r2 > 0) ? r1 + r2 : 0.0;
     pair.self =
         geom_roles_[g1] != GeomRole::kEnvironment && geom_roles_[g2] != GeomRole::kEnvironment;
+    for (int i = 0; i < kArmJoints; ++i) {
+      const double reach1 = geom_reach_[g1][i], reach2 = geom_reach_[g2][i];
+      // A joint that moves both geoms moves them together; only the others change the distance.
+      pair.motion_weight[i] = (reach1 > 0) == (reach2 > 0) ? 0.0 : reach1 + reach2;
+    }
     pairs_.push_back(pair);
   };
 

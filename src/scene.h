@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "src/arm_kinematics.h"
 #include "src/types.h"
 
 namespace urplan {
@@ -57,7 +58,11 @@ class Scene {
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
+  // The model as loaded (for simulation and rendering).
   const mjModel* model() const { return model_; }
+  // The same model with a small mjData stack, for kinematics and collision queries, which need
+  // none: an mjData of the loaded model can be tens of MB, all written when it is made.
+  const mjModel* query_model() const { return query_model_; }
   const std::string& path() const { return path_; }
 
   const std::array<int, kArmJoints>& joint_ids() const { return joint_ids_; }
@@ -75,6 +80,9 @@ class Scene {
 
   // Writes q into qpos (other joints keep their values).
   void SetArmQpos(const JointVector& q, mjtNum* qpos) const;
+
+  // Kinematics of the arm's moving bodies only (see ArmKinematics::supported()).
+  const ArmKinematics& arm_kinematics() const { return *arm_kinematics_; }
 
   // The TCP site's id; throws InputError listing the model's sites when there is none.
   int tcp_site() const;
@@ -106,6 +114,7 @@ class Scene {
   std::string SiteList() const;
 
   mjModel* model_ = nullptr;
+  mjModel* query_model_ = nullptr;
   std::string path_;
   std::array<int, kArmJoints> joint_ids_{};
   std::array<int, kArmJoints> qpos_addresses_{};
@@ -117,6 +126,7 @@ class Scene {
   std::vector<GeomRole> geom_roles_;
   std::vector<GeomPair> pairs_;
   std::vector<JointVector> geom_reach_;
+  std::unique_ptr<ArmKinematics> arm_kinematics_;
 };
 
 }  // namespace urplan

@@ -88,8 +88,8 @@ Path RemoveCollinear(const Path& path, double tolerance) {
     const JointVector in = path[i] - out.back(), onward = path[i + 1] - path[i];
     const double n_in = in.norm(), n_on = onward.norm();
     // A repeated waypoint, or one where the direction does not turn, is not a stop.
-    if (n_in <= tolerance) continue;
-    if (n_on > tolerance && (in / n_in - onward / n_on).norm() <= tolerance) continue;
+    if (n_in <= tolerance || n_on <= tolerance) continue;  // a repeat: judged at its twin
+    if ((in / n_in - onward / n_on).norm() <= tolerance) continue;
     out.push_back(path[i]);
   }
   out.push_back(path.back());

@@ -2,7 +2,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "tests/test_util.h"
 
@@ -210,6 +214,74 @@ std::vector<BadInput> BadInputs() {
 
 INSTANTIATE_TEST_SUITE_P(All, CliBadInput, ::testing::ValuesIn(BadInputs()),
                          [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(CliPlan, WritesTrajectoryAndCsvAndIsDeterministic) {
+  testing::TempDir dir;
+  const std::string a = (dir.path() / "a.json").string(), b = (dir.path() / "b.json").string();
+  const std::string csv = (dir.path() / "a.csv").string();
+  const std::string problem = SourcePath("mjcf/problems/seed.json");
+  auto r = RunCli({"plan", "--problem", problem, "--seed", "4", "--out", a, "--csv", csv});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("rrt-connect solved"));
+  r = RunCli({"plan", "--problem", problem, "--seed", "4", "--out", b});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream fa(a), fb(b), fc(csv);
+  std::stringstream sa, sb, sc;
+  sa << fa.rdbuf();
+  sb << fb.rdbuf();
+  sc << fc.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+  const auto doc = nlohmann::json::parse(sa.str());
+  EXPECT_EQ(doc["format"], "urplan-trajectory");
+  EXPECT_EQ(doc["version"], 1);
+  EXPECT_EQ(doc["joint_names"][2], "elbow_joint");
+  EXPECT_EQ(doc["planner"]["name"], "rrt-connect");
+  EXPECT_EQ(doc["planner"]["seed"], 4);
+  EXPECT_EQ(doc["stats"]["status"], "solved");
+  const auto& points = doc["points"];
+  ASSERT_GE(points.size(), 2u);
+  EXPECT_EQ(points[0]["positions"].size(), 6u);
+  // The CSV has one row of six numbers per waypoint.
+  int rows = 0;
+  std::string line;
+  while (std::getline(sc, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 5);
+  }
+  EXPECT_EQ(rows, static_cast<int>(points.size()));
+}
+
+TEST(CliPlan, FailuresWriteNothing) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "t.json").string();
+  const std::string wall = SourcePath("tests/data/wall.json");
+  auto r = RunCli({"plan", "--problem", wall, "--time-limit", "0.2", "--out", out});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("no path found within the time limit"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  r = RunCli({"plan", "--scene", kSeedScene, "--deg", "--start", "-212.5,-80,75,-85,-90,0",
+              "--goal", "0,-90,0,-90,0,0", "--out", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("start is in collision: obs_post"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  r = RunCli({"plan", "--problem", SourcePath("mjcf/problems/seed.json"), "--planner", "prm",
+              "--out", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown planner 'prm'; planners are: rrt, rrt-connect"));
+  r = RunCli({"plan", "--problem", SourcePath("mjcf/problems/seed.json"), "--out",
+              "/nonexistent/dir/t.json"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot write '/nonexistent/dir/t.json'"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            0);
+}
 
 }  // namespace
 }  // namespace urplan

@@ -65,7 +65,8 @@ nlohmann::ordered_json BenchOne(const std::string& planner, const Problem& probl
           {"median_length", Quantile(length, 0.5)},
           {"median_raw_waypoints", Quantile(raw_waypoints, 0.5)},
           {"median_waypoints", Quantile(waypoints, 0.5)},
-          {"max_waypoints", waypoints.empty() ? 0.0 : *std::max_element(waypoints.begin(), waypoints.end())},
+          {"max_waypoints",
+           waypoints.empty() ? 0.0 : *std::max_element(waypoints.begin(), waypoints.end())},
           {"time_limit_s", options.time_limit}};
 }
 
@@ -123,7 +124,8 @@ void RegisterBenchPlan(CLI::App& bench, Commands& commands) {
   app->footer(
       "Examples:\n"
       "  urplan bench plan\n"
-      "  urplan bench plan --problem mjcf/problems/seed.json --planners rrt-connect --runs 50 --json");
+      "  urplan bench plan --problem mjcf/problems/seed.json --planners rrt-connect --runs 50 "
+      "--json");
   commands.push_back({app, [options] { return RunBenchPlan(*options); }});
 }
 

@@ -109,7 +109,8 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
   auto options = std::make_shared<PlanOptions>();
   CLI::App* app = root.add_subcommand(
       "plan", "Plan a collision-free path; exit 0 solved, 1 no path found, 2 bad input");
-  auto* problem = app->add_option("--problem", options->problem, "Problem JSON (scene, start, goal)");
+  auto* problem =
+      app->add_option("--problem", options->problem, "Problem JSON (scene, start, goal)");
   auto* scene = app->add_option("--scene", options->scene, "MJCF scene file");
   auto* start = app->add_option("--start", options->start, "Start: six joint values (see --deg)");
   auto* goal = app->add_option("--goal", options->goal, "Goal: six joint values (see --deg)");
@@ -132,7 +133,8 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       ->capture_default_str();
   app->add_option("--step", po.step, "Extension step [rad] (default: rrt 0.05, rrt-connect 0.3)")
       ->check(CLI::NonNegativeNumber);
-  app->add_option("--goal-tolerance", po.goal_tolerance, "RRT: distance [rad] to connect to the goal")
+  app->add_option("--goal-tolerance", po.goal_tolerance,
+                  "RRT: distance [rad] to connect to the goal")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app->add_option("--resolution-deg", options->resolution_deg,

@@ -1,0 +1,48 @@
+// Forward kinematics of the arm's moving bodies only, for collision queries. mj_kinematics
+// recomputes every body, geom and site of the model; the environment and the robot's base never
+// move, so a checker computes them once and then updates only the bodies the arm carries (hinge
+// and slide joints, composed with rotation matrices). Agrees with mj_kinematics to ~1e-15.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace urplan {
+
+class ArmKinematics {
+ public:
+  // `arm_root`: the body carrying the arm's first joint. Supported when every joint in its
+  // subtree is a hinge or a slide and no body there is a mocap body.
+  ArmKinematics(const mjModel* m, int arm_root);
+
+  bool supported() const { return supported_; }
+  // Updates xpos/xmat of the arm's bodies and geom_xpos/geom_xmat of their geoms from d->qpos.
+  // The rest of d must hold mj_kinematics results (for any configuration).
+  void Update(const mjModel* m, mjData* d) const;
+
+ private:
+  struct Joint {
+    bool hinge = true;
+    int qpos = 0;
+    double qpos0 = 0;
+    Eigen::Vector3d axis, pos;
+  };
+  struct Geom {
+    int id = 0;
+    Eigen::Vector3d pos;
+    Eigen::Matrix3d rot;
+  };
+  struct Body {
+    int id = 0, parent = 0;
+    Eigen::Vector3d pos;
+    Eigen::Matrix3d rot;
+    std::vector<Joint> joints;
+    std::vector<Geom> geoms;
+  };
+  bool supported_ = true;
+  std::vector<Body> bodies_;  // in MuJoCo's order: parents before children
+};
+
+}  // namespace urplan
