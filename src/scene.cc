@@ -78,7 +78,10 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   std::shared_ptr<Scene> scene(new Scene());
   scene->model_ = model;
   scene->query_model_ = mj_copyModel(nullptr, model);
+  // Queries use neither MuJoCo's contact list nor its constraint arrays (njmax^2 doubles).
   scene->query_model_->nstack = std::min(model->nstack, kQueryStack);
+  scene->query_model_->nconmax = 1;
+  scene->query_model_->njmax = 1;
   scene->path_ = path;
   try {
     scene->FindArm(options);

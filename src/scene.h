@@ -60,8 +60,9 @@ class Scene {
 
   // The model as loaded (for simulation and rendering).
   const mjModel* model() const { return model_; }
-  // The same model with a small mjData stack, for kinematics and collision queries, which need
-  // none: an mjData of the loaded model can be tens of MB, all written when it is made.
+  // The same model with a small mjData (small stack, no contact or constraint buffers), for
+  // kinematics and collision queries, which use none of them: an mjData of the loaded model is
+  // megabytes, all written when it is made.
   const mjModel* query_model() const { return query_model_; }
   const std::string& path() const { return path_; }
 

@@ -4,7 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <set>
+#include <thread>
 
 #include "src/problem.h"
 #include "tests/test_util.h"
@@ -45,14 +47,33 @@ bool PathIsFree(const Scene& scene, const Path& path, double resolution, std::st
 
 class PlannerOnSeed : public ::testing::TestWithParam<std::string> {};
 
+// Plans seeds 1..n on two threads (one checker each: the scene is shared read-only).
+std::vector<PlanResult> PlanSeeds(const std::string& planner, const Loaded& problem, int n,
+                                  double time_limit) {
+  std::vector<PlanResult> results(n);
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i = next++; i < n; i = next++) {
+      PlannerOptions options;
+      options.seed = static_cast<std::uint64_t>(i + 1);
+      options.time_limit = time_limit;
+      results[i] =
+          PlanPath(planner, problem.scene, problem.problem.start, problem.problem.goal, options);
+    }
+  };
+  std::thread other(work);
+  work();
+  other.join();
+  return results;
+}
+
 TEST_P(PlannerOnSeed, SolvesTwentySeedsWithFreePostProcessedPaths) {
   const Loaded seed = LoadSeed();
-  for (std::uint64_t s = 1; s <= 20; ++s) {
-    PlannerOptions options;
-    options.seed = s;
-    options.time_limit = 60;  // the report's RRT needs up to ~20 s on some seeds
-    const PlanResult r =
-        PlanPath(GetParam(), seed.scene, seed.problem.start, seed.problem.goal, options);
+  // The report's RRT needs up to ~20 s on some seeds of this problem.
+  const auto results = PlanSeeds(GetParam(), seed, 20, 60.0);
+  for (int i = 0; i < 20; ++i) {
+    const PlanResult& r = results[i];
+    const int s = i + 1;
     ASSERT_EQ(r.status, PlanStatus::kSolved) << "seed " << s << ": " << r.message;
     ASSERT_GE(r.path.size(), 2u);
     EXPECT_EQ(r.path.front(), seed.problem.start);
@@ -147,15 +168,12 @@ TEST(Planner, UnknownPlannerIsBadInput) {
 }
 
 TEST(Planner, RrtConnectMeetsTheSeedTargets) {
-  // Post-processed paths on the seed problem have at most 6 waypoints.
+  // Post-processed paths on the seed problem have at most 6 waypoints, over 50 seeds.
   const Loaded seed = LoadSeed();
-  for (std::uint64_t s = 1; s <= 20; ++s) {
-    PlannerOptions options;
-    options.seed = s;
-    const PlanResult r =
-        PlanPath("rrt-connect", seed.scene, seed.problem.start, seed.problem.goal, options);
-    ASSERT_EQ(r.status, PlanStatus::kSolved);
-    EXPECT_LE(r.stats.waypoints, 6) << "seed " << s;
+  const auto results = PlanSeeds("rrt-connect", seed, 50, 5.0);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    ASSERT_EQ(results[i].status, PlanStatus::kSolved);
+    EXPECT_LE(results[i].stats.waypoints, 6) << "seed " << i + 1;
   }
 }
 

@@ -97,7 +97,9 @@ TEST_F(SeedSmoothing, CertifierAgreesWithDenseSampling) {
     } else {
       ++refused;
     }
-    if (!dense_free) EXPECT_FALSE(c.certified) << "trial " << t;
+    if (!dense_free) {
+      EXPECT_FALSE(c.certified) << "trial " << t;
+    }
   }
   EXPECT_GT(certified, 20);
   EXPECT_GT(refused, 20);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets urplan up on a Debian machine and runs the main job on the seed workspace:
-# install the Debian packages, build, then check the seed problem's start and goal and print
-# their TCP poses. Safe to run again: each step is a no-op when already done.
+# install the Debian packages, build, check the seed problem's start and goal (with their TCP
+# poses), then plan a certified collision-free path and write it to out/.
+# Safe to run again: each step is a no-op when already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,3 +15,8 @@ echo "== urplan check --problem $problem" >&2
 build/urplan check --problem "$problem"
 echo "== urplan fk --problem $problem" >&2
 build/urplan fk --problem "$problem"
+mkdir -p out
+echo "== urplan plan --problem $problem --out out/seed_trajectory.json --csv out/seed_path.csv" >&2
+build/urplan plan --problem "$problem" --out out/seed_trajectory.json --csv out/seed_path.csv
+echo "== out/seed_path.csv (waypoints, radians)" >&2
+cat out/seed_path.csv
