@@ -71,9 +71,7 @@ std::vector<std::string> PlannerNames() { return {"rrt", "rrt-connect"}; }
 std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
   if (name == "rrt") return std::make_unique<Rrt>();
   if (name == "rrt-connect") return std::make_unique<RrtConnect>();
-  std::string known;
-  for (const auto& n : PlannerNames()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown planner '" + name + "'; planners are: " + known);
+  throw InputError("unknown planner '" + name + "'; planners are: " + JoinNames(PlannerNames()));
 }
 
 JointVector SampleUniform(const Scene& scene, std::mt19937_64& rng) {

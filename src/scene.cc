@@ -17,12 +17,6 @@ constexpr double kUnlimitedRange = 2.0 * kPi;
 // mjtNums of mjData stack for queries (512 kB); mj_kinematics and the narrow phase use little.
 constexpr int kQueryStack = 1 << 16;
 
-std::string Join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
-  return out.empty() ? "(none)" : out;
-}
-
 std::string FormatNumber(double value) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", value);
@@ -119,7 +113,7 @@ void Scene::FindArm(const SceneOptions& options) {
     for (const auto& name : options.joint_names) {
       const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
       if (j < 0) {
-        throw InputError("no joint named '" + name + "'; hinge joints are: " + Join(hinge_names));
+        throw InputError("no joint named '" + name + "'; hinge joints are: " + JoinNames(hinge_names));
       }
       if (m->jnt_type[j] != mjJNT_HINGE) throw InputError("joint '" + name + "' is not a hinge");
       if (!chain.empty()) {
@@ -155,7 +149,7 @@ void Scene::FindArm(const SceneOptions& options) {
       throw InputError("cannot find the arm: " +
                        std::string(candidates.empty() ? "no" : std::to_string(candidates.size())) +
                        " unbranched chain(s) of 6 hinge joints among the model's " +
-                       std::to_string(hinges.size()) + " hinges (" + Join(hinge_names) +
+                       std::to_string(hinges.size()) + " hinges (" + JoinNames(hinge_names) +
                        "); name the arm's joints explicitly, base to tip");
     }
     chain = candidates[0];
@@ -312,7 +306,7 @@ std::string Scene::SiteList() const {
     const char* name = mj_id2name(model_, mjOBJ_SITE, s);
     if (name) names.push_back(name);
   }
-  return Join(names);
+  return JoinNames(names);
 }
 
 int Scene::tcp_site() const {

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace urplan {
 
@@ -23,5 +24,12 @@ class InputError : public std::runtime_error {
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }
 inline constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
+
+// "a, b, c" for messages; "(none)" when there is nothing to list.
+inline std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& name : names) out += (out.empty() ? "" : ", ") + name;
+  return out.empty() ? "(none)" : out;
+}
 
 }  // namespace urplan

@@ -121,9 +121,8 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
   app->add_flag("--deg", options->degrees, "--start and --goal are in degrees");
   options->scene_flags.Add(app);
   PlannerOptions& po = options->planner_options;
-  std::string names;
-  for (const auto& n : PlannerNames()) names += (names.empty() ? "" : ", ") + n;
-  app->add_option("--planner", options->planner, "Planner: " + names)->capture_default_str();
+  app->add_option("--planner", options->planner, "Planner: " + JoinNames(PlannerNames()))
+      ->capture_default_str();
   app->add_option("--seed", po.seed, "Seed of the planner's random choices")->capture_default_str();
   app->add_option("--time-limit", po.time_limit, "Seconds for the whole call")
       ->check(CLI::Range(0.001, 86400.0))

@@ -20,15 +20,15 @@ int main(int argc, char** argv) {
   RegisterBench(app, commands);
 
   if (argc > 1 && argv[1][0] != '-') {
-    std::string names;
+    std::vector<std::string> names;
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-      names += (names.empty() ? "" : ", ") + sub->get_name();
+      names.push_back(sub->get_name());
       known = known || sub->check_name(argv[1]);
     }
     if (!known) {
-      std::cerr << "urplan: unknown command '" << argv[1] << "'; commands are: " << names
-                << ". Run 'urplan --help'.\n";
+      std::cerr << "urplan: unknown command '" << argv[1]
+                << "'; commands are: " << urplan::JoinNames(names) << ". Run 'urplan --help'.\n";
       return kExitBadInput;
     }
   }
