@@ -36,6 +36,6 @@
     <geom name="obs_bar_right" class="obstacle" fromto="-0.75 -0.55 1.1 0.75 -0.55 1.1" size="0.05"/>
     <geom name="obs_bar_back" class="obstacle" fromto="-0.75 -0.55 1.1 -0.75 0.55 1.1" size="0.05"/>
     <!-- the obstacle in the middle of the way (real radius 0.05) -->
-    <geom name="obs_post" class="obstacle" fromto="0.45 0 0.0 0.45 0 0.55" size="0.07"/>
+    <geom name="obs_post" class="obstacle" fromto="0.45 0 0.0 0.45 0 0.46" size="0.07"/>
   </worldbody>
 </mujoco>
