@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "planners/potential_field.h"
 #include "planners/rrt.h"
 #include "planners/rrt_connect.h"
 #include "src/certifier.h"
@@ -66,11 +67,12 @@ const char* ToString(PlanStatus status) {
   return "unknown";
 }
 
-std::vector<std::string> PlannerNames() { return {"rrt", "rrt-connect"}; }
+std::vector<std::string> PlannerNames() { return {"rrt", "rrt-connect", "pf"}; }
 
 std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
   if (name == "rrt") return std::make_unique<Rrt>();
   if (name == "rrt-connect") return std::make_unique<RrtConnect>();
+  if (name == "pf") return std::make_unique<PotentialField>();
   throw InputError("unknown planner '" + name + "'; planners are: " + JoinNames(PlannerNames()));
 }
 
@@ -121,13 +123,16 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   result.stats.plan_ms = MillisecondsSince(t0);
   result.stats.iterations = outcome.iterations;
   result.stats.nodes = outcome.nodes;
+  result.stats.escapes = outcome.escapes;
   result.raw_path = outcome.path;
   if (outcome.status != PlanStatus::kSolved) {
     const std::string why = outcome.status == PlanStatus::kTimeout
                                 ? "no path found within the time limit"
                                 : "no path found within the iteration limit";
-    return finish(outcome.status, why + " (" + std::to_string(outcome.iterations) +
-                                      " iterations, " + std::to_string(outcome.nodes) + " nodes)");
+    std::string message = why + " (" + std::to_string(outcome.iterations) + " iterations, " +
+                          std::to_string(outcome.nodes) + " nodes)";
+    if (!outcome.message.empty()) message += "; " + outcome.message;
+    return finish(outcome.status, message);
   }
 
   Path path = options.smooth

@@ -39,6 +39,20 @@ struct PlannerOptions {
   int max_extend_steps = 10;        // RRT: steps per extension
   int shortcut_attempts = 100;      // post-processing
   bool smooth = true;
+  // Potential field (--planner pf).
+  struct PotentialField {
+    double zeta = 1.0;      // attractive gain
+    double eta = 1e-5;      // repulsive gain
+    double rho0 = 0.10;     // influence distance of obstacles [m]
+    double d_star = 0.20;   // attraction: parabolic within, conic beyond [m]
+    double step = 0.03;     // largest joint-space step [rad]
+    int window = 40;        // steps without a drop in potential that mean a local minimum
+    int walk_length = 25;   // random steps of an escape (longer when one does not help)
+    double arrival = 0.03;  // workspace error [m] below which attraction moves to joint space
+    double connect_radius =
+        1.0;                     // joint-space distance [rad] from which the goal is tried directly
+    double joint_weight = 0.05;  // share of joint-space attraction before arrival
+  } pf;
 };
 
 struct PlannerStats {
@@ -52,6 +66,7 @@ struct PlannerStats {
   int raw_waypoints = 0;
   int waypoints = 0;
   double min_clearance = 0;  // metres, over the certified result
+  std::int64_t escapes = 0;  // potential field: random walks out of local minima
 };
 
 struct PlanResult {
@@ -77,6 +92,8 @@ struct SearchOutcome {
   Path path;
   std::int64_t iterations = 0;
   std::int64_t nodes = 0;
+  std::int64_t escapes = 0;  // potential field: random walks out of local minima
+  std::string message;       // where a failed search got stuck, when it can say
 };
 
 class SearchAlgorithm {
@@ -85,7 +102,7 @@ class SearchAlgorithm {
   virtual SearchOutcome Search(const SearchContext& context) = 0;
 };
 
-// The planners by name: "rrt", "rrt-connect".
+// The planners by name: "rrt", "rrt-connect", "pf".
 std::vector<std::string> PlannerNames();
 // Throws InputError for an unknown name, listing the known ones.
 std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name);

@@ -103,12 +103,12 @@ void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
   }
 }
 
-std::vector<Contact> CollisionChecker::Contacts(const JointVector& q) {
+std::vector<Contact> CollisionChecker::Within(const JointVector& q, double distance) {
   SetConfiguration(q);
   std::vector<Contact> out;
   Contact contact;
   for (const GeomPair& pair : scene_->collision_pairs()) {
-    if (Closest(pair, options_.padding, &contact)) out.push_back(contact);
+    if (Closest(pair, distance, &contact)) out.push_back(contact);
   }
   return out;
 }

@@ -53,7 +53,9 @@ class CollisionChecker {
   // max_distance (a capped value is a lower bound).
   void PairDistances(const JointVector& q, double max_distance, std::vector<double>* out);
   // Every pair closer than the padding (deepest contact per pair), in pair order.
-  std::vector<Contact> Contacts(const JointVector& q);
+  std::vector<Contact> Contacts(const JointVector& q) { return Within(q, options_.padding); }
+  // Every pair closer than `distance` (nearest contact per pair), in pair order.
+  std::vector<Contact> Within(const JointVector& q, double distance);
 
   // How many configurations this checker has been asked about.
   std::int64_t checks() const { return checks_; }

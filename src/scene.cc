@@ -113,7 +113,8 @@ void Scene::FindArm(const SceneOptions& options) {
     for (const auto& name : options.joint_names) {
       const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
       if (j < 0) {
-        throw InputError("no joint named '" + name + "'; hinge joints are: " + JoinNames(hinge_names));
+        throw InputError("no joint named '" + name +
+                         "'; hinge joints are: " + JoinNames(hinge_names));
       }
       if (m->jnt_type[j] != mjJNT_HINGE) throw InputError("joint '" + name + "' is not a hinge");
       if (!chain.empty()) {

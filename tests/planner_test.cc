@@ -110,7 +110,11 @@ TEST_P(PlannerOnSeed, SameSeedSamePathDifferentSeedsDifferentPaths) {
     for (const auto& q : a.raw_path) flat.insert(flat.end(), q.data(), q.data() + kArmJoints);
     raw_paths.insert(flat);
   }
-  EXPECT_GE(raw_paths.size(), 4u);
+  // The potential field is a descent: its seed matters only once it walks out of a minimum,
+  // which it does not need to on the seed problem.
+  if (GetParam() != "pf") {
+    EXPECT_GE(raw_paths.size(), 4u);
+  }
 }
 
 TEST_P(PlannerOnSeed, StartInCollisionIsReportedBeforePlanning) {
@@ -156,10 +160,11 @@ TEST_P(PlannerOnSeed, IterationLimitIsItsOwnStatus) {
   EXPECT_EQ(r.stats.iterations, 50);
 }
 
-INSTANTIATE_TEST_SUITE_P(Planners, PlannerOnSeed, ::testing::Values("rrt", "rrt-connect"),
+INSTANTIATE_TEST_SUITE_P(Planners, PlannerOnSeed, ::testing::Values("rrt", "rrt-connect", "pf"),
                          [](const auto& info) {
-                           return info.param == "rrt" ? std::string("Rrt")
-                                                      : std::string("RrtConnect");
+                           if (info.param == "rrt") return std::string("Rrt");
+                           if (info.param == "pf") return std::string("PotentialField");
+                           return std::string("RrtConnect");
                          });
 
 TEST(Planner, UnknownPlannerIsBadInput) {

@@ -31,6 +31,7 @@ nlohmann::ordered_json BenchOne(const std::string& planner, const Problem& probl
                                 const std::shared_ptr<const Scene>& scene,
                                 const BenchPlanOptions& options) {
   std::vector<double> plan_ms, total_ms, checks, length, waypoints, raw_length, raw_waypoints;
+  std::vector<double> iterations, escapes;
   std::vector<double> all_ms;  // every run, solved or not
   int solved = 0;
   for (int run = 0; run < options.runs; ++run) {
@@ -51,23 +52,29 @@ nlohmann::ordered_json BenchOne(const std::string& planner, const Problem& probl
     waypoints.push_back(r.stats.waypoints);
     raw_length.push_back(r.stats.raw_length);
     raw_waypoints.push_back(r.stats.raw_waypoints);
+    iterations.push_back(static_cast<double>(r.stats.iterations));
+    escapes.push_back(static_cast<double>(r.stats.escapes));
   }
-  return {{"planner", planner},
-          {"problem", problem.path},
-          {"runs", options.runs},
-          {"success_rate", static_cast<double>(solved) / options.runs},
-          {"median_plan_ms", Quantile(plan_ms, 0.5)},
-          {"median_ms", Quantile(total_ms, 0.5)},
-          {"p90_ms", Quantile(total_ms, 0.9)},
-          {"p90_all_runs_ms", Quantile(all_ms, 0.9)},
-          {"median_checks", Quantile(checks, 0.5)},
-          {"median_raw_length", Quantile(raw_length, 0.5)},
-          {"median_length", Quantile(length, 0.5)},
-          {"median_raw_waypoints", Quantile(raw_waypoints, 0.5)},
-          {"median_waypoints", Quantile(waypoints, 0.5)},
-          {"max_waypoints",
-           waypoints.empty() ? 0.0 : *std::max_element(waypoints.begin(), waypoints.end())},
-          {"time_limit_s", options.time_limit}};
+  return {
+      {"planner", planner},
+      {"problem", problem.path},
+      {"runs", options.runs},
+      {"success_rate", static_cast<double>(solved) / options.runs},
+      {"median_plan_ms", Quantile(plan_ms, 0.5)},
+      {"median_ms", Quantile(total_ms, 0.5)},
+      {"p90_ms", Quantile(total_ms, 0.9)},
+      {"p90_all_runs_ms", Quantile(all_ms, 0.9)},
+      {"median_checks", Quantile(checks, 0.5)},
+      {"median_raw_length", Quantile(raw_length, 0.5)},
+      {"median_length", Quantile(length, 0.5)},
+      {"median_raw_waypoints", Quantile(raw_waypoints, 0.5)},
+      {"median_waypoints", Quantile(waypoints, 0.5)},
+      {"max_waypoints",
+       waypoints.empty() ? 0.0 : *std::max_element(waypoints.begin(), waypoints.end())},
+      {"median_iterations", Quantile(iterations, 0.5)},
+      {"median_escapes", Quantile(escapes, 0.5)},
+      {"max_escapes", escapes.empty() ? 0.0 : *std::max_element(escapes.begin(), escapes.end())},
+      {"time_limit_s", options.time_limit}};
 }
 
 int RunBenchPlan(BenchPlanOptions options) {

@@ -32,7 +32,16 @@ nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions
           {"padding", o.padding},
           {"goal_bias", o.goal_bias},
           {"shortcut_attempts", o.shortcut_attempts},
-          {"smooth", o.smooth}};
+          {"smooth", o.smooth},
+          {"pf",
+           {{"zeta", o.pf.zeta},
+            {"eta", o.pf.eta},
+            {"rho0", o.pf.rho0},
+            {"d_star", o.pf.d_star},
+            {"step", o.pf.step},
+            {"window", o.pf.window},
+            {"walk_length", o.pf.walk_length},
+            {"joint_weight", o.pf.joint_weight}}}};
 }
 
 // Figures that depend on the seed alone (no wall times), so that the same seed gives the same file.
@@ -41,6 +50,7 @@ nlohmann::ordered_json StatsJson(const PlanResult& r) {
   return {{"status", ToString(r.status)},
           {"iterations", s.iterations},
           {"nodes", s.nodes},
+          {"escapes", s.escapes},
           {"checks", s.checks},
           {"raw_waypoints", s.raw_waypoints},
           {"waypoints", s.waypoints},
@@ -75,10 +85,11 @@ int RunPlan(PlanOptions options) {
   const PlannerStats& s = result.stats;
   std::fprintf(stderr,
                "urplan plan: %s %s in %.1f ms (search %.1f ms), %lld checks, %lld nodes, "
-               "waypoints %d -> %d, length %.3f -> %.3f rad",
+               "%lld escapes, waypoints %d -> %d, length %.3f -> %.3f rad",
                options.planner.c_str(), ToString(result.status), s.total_ms, s.plan_ms,
-               static_cast<long long>(s.checks), static_cast<long long>(s.nodes), s.raw_waypoints,
-               s.waypoints, s.raw_length, s.length);
+               static_cast<long long>(s.checks), static_cast<long long>(s.nodes),
+               static_cast<long long>(s.escapes), s.raw_waypoints, s.waypoints, s.raw_length,
+               s.length);
   if (result.status == PlanStatus::kSolved) {
     std::fprintf(stderr, ", min clearance %.2f mm\n", s.min_clearance * 1000);
   } else {
@@ -147,12 +158,39 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_flag("--no-smooth", options->no_smooth, "Keep the path as the search found it");
+  auto& pf = po.pf;
+  app->add_option("--pf-zeta", pf.zeta, "pf: attractive gain")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--pf-eta", pf.eta, "pf: repulsive gain")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--pf-rho0", pf.rho0, "pf: influence distance of obstacles [m]")
+      ->check(CLI::Range(1e-4, 2.0))
+      ->capture_default_str();
+  app->add_option("--pf-dstar", pf.d_star, "pf: parabolic-to-conic switch distance [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--pf-step", pf.step, "pf: largest step [rad]")
+      ->check(CLI::Range(1e-5, 1.0))
+      ->capture_default_str();
+  app->add_option("--pf-window", pf.window, "pf: steps without progress that mean a local minimum")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app->add_option("--pf-walk", pf.walk_length, "pf: random steps of an escape")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app->add_option("--pf-joint-weight", pf.joint_weight,
+                  "pf: share of joint-space attraction before arrival")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app->add_option("--out", options->out, "Trajectory JSON to write")->required();
   app->add_option("--csv", options->csv, "Also write the path as an i x 6 CSV matrix [rad]");
   app->footer(
       "Examples:\n"
       "  urplan plan --problem mjcf/problems/seed.json --out seed.json --csv seed.csv\n"
       "  urplan plan --problem mjcf/problems/seed.json --planner rrt --seed 7 --out rrt.json\n"
+      "  urplan plan --problem mjcf/problems/shelf.json --planner pf --out pf.json\n"
       "  urplan plan --scene mjcf/scenes/seed_workspace.xml --deg \\\n"
       "      --start -150,-80,75,-85,-90,0 --goal -275,-80,75,-85,-90,0 --out t.json");
   commands.push_back({app, [options] { return RunPlan(*options); }});
