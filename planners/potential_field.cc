@@ -98,7 +98,11 @@ class Field {
   }
 
   const Scene& scene() const { return scene_; }
-  const mjData* data() const { return data_; }
+  // The field's data with the kinematics of q.
+  const mjData* Place(const JointVector& q) {
+    PrepareJacobians(scene_, q, data_);
+    return data_;
+  }
 
  private:
   // Forces eta (1/rho - 1/rho0) / rho^2 along the separating normal, at the nearest points of the
@@ -168,8 +172,7 @@ std::string Describe(Field& field, const JointVector& q, double potential, std::
   }
   where += "] deg";
   if (scene.has_tcp_site()) {
-    PrepareJacobians(scene, q, const_cast<mjData*>(field.data()));
-    const mjtNum* p = field.data()->site_xpos + 3 * scene.tcp_site();
+    const mjtNum* p = field.Place(q)->site_xpos + 3 * scene.tcp_site();
     std::snprintf(buf, sizeof buf, ", TCP at (%.3f, %.3f, %.3f) m", p[0], p[1], p[2]);
     where += buf;
   }
@@ -227,7 +230,7 @@ SearchOutcome PotentialField::Search(const SearchContext& context) {
       last_drop = out.iterations;
       if (potential < minimum_left) stuck_in_a_row = 0;
     }
-    bool moved = false;
+    bool moved = false;  // a blocked step counts against the window like a step without progress
     const double norm = tau.norm();
     if (norm > 1e-12) {
       double step = std::min(p.step, joint_space ? to_goal : p.step);
@@ -240,8 +243,7 @@ SearchOutcome PotentialField::Search(const SearchContext& context) {
         }
       }
     }
-    if (moved && out.iterations - last_drop <= p.window) continue;
-    if (!moved && out.iterations - last_drop <= p.window) continue;
+    if (out.iterations - last_drop <= p.window) continue;  // moved or not: still in the window
     // A local minimum: the potential has not dropped for a window of steps. Random walk: steps
     // in a random direction, kept while free (a fresh one when blocked); walks grow longer
     // while they keep falling back into the same minimum.
