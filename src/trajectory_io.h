@@ -13,10 +13,12 @@
 
 namespace urplan {
 
-// The document for a path; `planner` and `stats` are stored as given.
+// The document for a path; `planner` and `stats` are stored as given. `time_from_start` (one
+// per waypoint, seconds) is written when given.
 nlohmann::ordered_json TrajectoryJson(const Scene& scene, const Path& path,
                                       const nlohmann::ordered_json& planner,
-                                      const nlohmann::ordered_json& stats);
+                                      const nlohmann::ordered_json& stats,
+                                      const std::vector<double>* time_from_start = nullptr);
 
 std::string PathCsv(const Scene& scene, const Path& path);
 

@@ -266,6 +266,14 @@ TEST(CliPlan, WritesTrajectoryAndCsvAndIsDeterministic) {
   const auto& points = doc["points"];
   ASSERT_GE(points.size(), 2u);
   EXPECT_EQ(points[0]["positions"].size(), 6u);
+  // Timed with the movej model: starts at 0, rises, ends at the reported duration.
+  EXPECT_EQ(points[0]["time_from_start"].get<double>(), 0.0);
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    EXPECT_GT(points[i]["time_from_start"].get<double>(),
+              points[i - 1]["time_from_start"].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(points.back()["time_from_start"].get<double>(),
+                   doc["timing"]["duration_s"].get<double>());
   // The CSV has one row of six numbers per waypoint.
   int rows = 0;
   std::string line;

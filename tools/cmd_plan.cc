@@ -5,6 +5,7 @@
 #include "planners/planner.h"
 #include "src/atomic_file.h"
 #include "src/joint_input.h"
+#include "src/timing.h"
 #include "src/trajectory_io.h"
 #include "tools/cli.h"
 
@@ -100,8 +101,18 @@ int RunPlan(PlanOptions options) {
   }
   if (result.status != PlanStatus::kSolved) return kExitNo;
 
-  nlohmann::ordered_json doc =
-      TrajectoryJson(*scene, result.path, PlannerJson(options.planner, po), StatsJson(result));
+  // Timed as the controller will run it with the report's movej parameters (a = v = 1, r = 0).
+  const MoveParameters move;
+  const Timing timing = TimePath(result.path, move);
+  nlohmann::ordered_json doc = TrajectoryJson(*scene, result.path, PlannerJson(options.planner, po),
+                                              StatsJson(result), &timing.time_from_start);
+  doc["timing"] = {{"model", "movej"},
+                   {"a", move.a},
+                   {"v", move.v},
+                   {"r", move.r},
+                   {"duration_s", timing.duration},
+                   {"peak_speed", JointsJson(timing.peak_speed)},
+                   {"peak_accel", JointsJson(timing.peak_accel)}};
   problem_json["scene"] = scene->path();
   problem_json["start"] = JointsJson(start);
   problem_json["goal"] = JointsJson(goal);
