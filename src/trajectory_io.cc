@@ -1,6 +1,9 @@
 #include "src/trajectory_io.h"
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 namespace urplan {
 
@@ -36,6 +39,58 @@ std::string PathCsv(const Scene& scene, const Path& path) {
     }
     out += "\n";
   }
+  return out;
+}
+
+Path LoadTrajectory(const std::string& file, const Scene& scene) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open the trajectory file");
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object() || doc.value("format", "") != "urplan-trajectory") {
+    throw InputError(file +
+                     ": not a urplan trajectory (field 'format' must be \"urplan-trajectory\")");
+  }
+  if (doc.value("version", 0) != 1) throw InputError(file + ": unsupported trajectory version");
+  if (doc.contains("joint_names")) {
+    std::vector<std::string> names;
+    for (const auto& n : doc["joint_names"])
+      names.push_back(n.is_string() ? n.get<std::string>() : "?");
+    const auto& arm = scene.joint_names();
+    if (names != std::vector<std::string>(arm.begin(), arm.end())) {
+      throw InputError(file + ": joint_names (" + JoinNames(names) +
+                       ") are not the scene's arm joints (" +
+                       JoinNames(std::vector<std::string>(arm.begin(), arm.end())) + ")");
+    }
+  }
+  if (!doc.contains("points") || !doc["points"].is_array()) {
+    throw InputError(file + ": field 'points' is missing or not an array");
+  }
+  Path out;
+  for (std::size_t i = 0; i < doc["points"].size(); ++i) {
+    const auto& p = doc["points"][i];
+    const std::string where = file + ": points[" + std::to_string(i) + "].positions";
+    if (!p.is_object() || !p.contains("positions") || !p["positions"].is_array() ||
+        p["positions"].size() != kArmJoints) {
+      throw InputError(where + " must be an array of 6 numbers");
+    }
+    JointVector q;
+    for (int j = 0; j < kArmJoints; ++j) {
+      const auto& v = p["positions"][j];
+      if (!v.is_number() || !std::isfinite(v.get<double>())) {
+        throw InputError(where + "[" + std::to_string(j) + "] is not a finite number");
+      }
+      q[j] = v.get<double>();
+    }
+    out.push_back(q);
+  }
+  if (out.empty()) throw InputError(file + ": the trajectory has no points");
   return out;
 }
 

@@ -22,4 +22,9 @@ nlohmann::ordered_json TrajectoryJson(const Scene& scene, const Path& path,
 
 std::string PathCsv(const Scene& scene, const Path& path);
 
+// Reads a trajectory file's waypoints for this scene. Throws InputError naming the file and
+// field: not JSON, another format or version, joint names that are not the scene's arm joints
+// (a trajectory for another robot), a point without six finite positions.
+Path LoadTrajectory(const std::string& path, const Scene& scene);
+
 }  // namespace urplan

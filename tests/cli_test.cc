@@ -312,3 +312,56 @@ TEST(CliPlan, FailuresWriteNothing) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(CliVerify, PlannedPathVerifiesAndTheStraightLineDoesNot) {
+  testing::TempDir dir;
+  const std::string t = (dir.path() / "t.json").string();
+  const std::string problem = SourcePath("mjcf/problems/seed.json");
+  ASSERT_EQ(RunCli({"plan", "--problem", problem, "--out", t}).exit_code, 0);
+  auto r = RunCli({"verify", "--scene", kSeedScene, t, "--problem", problem});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["verified"].get<bool>());
+  EXPECT_GT(doc["min_clearance"].get<double>(), 0.0);
+  EXPECT_EQ(doc["min_clearance_at"]["geoms"].size(), 2u);
+  EXPECT_GT(doc["checks"].get<int>(), 0);
+  EXPECT_GT(doc["duration_s"].get<double>(), 0.0);
+  // start -> goal directly: both ends are valid, the middle is not.
+  const std::string straight = dir.Write(
+      "straight.json",
+      R"({"format": "urplan-trajectory", "version": 1, "points": [)"
+      R"({"positions": [-2.6179938779914944, -1.3962634015954636, 1.3089969389957472, -1.4835298641951802, -1.5707963267948966, 0]},)"
+      R"({"positions": [-4.7996554429844061, -1.3962634015954636, 1.3089969389957472, -1.4835298641951802, -1.5707963267948966, 0]}]})");
+  r = RunCli({"verify", "--scene", kSeedScene, straight});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("segment 0"));
+  EXPECT_THAT(r.err, HasSubstr("obs_post"));
+}
+
+TEST(CliVerify, BadTrajectories) {
+  testing::TempDir dir;
+  const std::string other = dir.Write(
+      "other.json",
+      R"({"format": "urplan-trajectory", "version": 1, "joint_names": ["a","b","c","d","e","f"], "points": []})");
+  auto r = RunCli({"verify", "--scene", kSeedScene, other});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("are not the scene's arm joints"));
+  const std::string five = dir.Write(
+      "five.json",
+      R"({"format": "urplan-trajectory", "version": 1, "points": [{"positions": [0,0,0,0,0]}]})");
+  r = RunCli({"verify", "--scene", kSeedScene, five});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("points[0].positions must be an array of 6 numbers"));
+  r = RunCli({"verify", "--scene", kSeedScene, dir.Write("x.json", "not json")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("not valid JSON"));
+  r = RunCli({"verify", "--scene", kSeedScene, dir.Write("p.script", "def p():\nend\n")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("not implemented yet"));
+}
+
+}  // namespace
+}  // namespace urplan

@@ -26,6 +26,7 @@ void RegisterFk(CLI::App& root, Commands& commands);
 void RegisterCheck(CLI::App& root, Commands& commands);
 void RegisterBench(CLI::App& root, Commands& commands);
 void RegisterPlan(CLI::App& root, Commands& commands);
+void RegisterVerify(CLI::App& root, Commands& commands);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   RegisterFk(app, commands);
   RegisterCheck(app, commands);
   RegisterPlan(app, commands);
+  RegisterVerify(app, commands);
   RegisterBench(app, commands);
 
   if (argc > 1 && argv[1][0] != '-') {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets urplan up on a Debian machine and runs the main job on the seed workspace:
 # install the Debian packages, build, check the seed problem's start and goal (with their TCP
-# poses), then plan a certified collision-free path and write it to out/.
+# poses), plan a certified collision-free path into out/, and verify it as the controller will
+# run it.
 # Safe to run again: each step is a no-op when already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,5 +19,7 @@ build/urplan fk --problem "$problem"
 mkdir -p out
 echo "== urplan plan --problem $problem --out out/seed_trajectory.json --csv out/seed_path.csv" >&2
 build/urplan plan --problem "$problem" --out out/seed_trajectory.json --csv out/seed_path.csv
+echo "== urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json" >&2
+build/urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --problem "$problem"
 echo "== out/seed_path.csv (waypoints, radians)" >&2
 cat out/seed_path.csv

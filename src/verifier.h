@@ -1,0 +1,46 @@
+// Verification of a path as the controller will run it: every segment certified collision-free
+// with the required clearance (src/certifier: no sampling), joint limits, start and goal, and the
+// joints' peak speeds and accelerations under the movej timing model.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "src/path.h"
+#include "src/scene.h"
+#include "src/timing.h"
+
+namespace urplan {
+
+struct VerifyOptions {
+  double clearance = 0.0;          // metres every configuration must keep
+  MoveParameters move;             // how the path will be run
+  double max_speed = kPi;          // rad/s, every UR5 joint
+  double max_accel = 15.0;         // rad/s^2, the limit we check against (an option)
+  std::optional<JointVector> start, goal;  // must match when given (1e-9 rad)
+};
+
+struct Violation {
+  std::string kind;     // "collision", "clearance", "limits", "speed", "acceleration", "start", ...
+  std::string message;  // names the segment, joint or geoms
+  int segment = -1;
+};
+
+struct VerifyReport {
+  bool verified = false;
+  double min_clearance = 0.0;
+  int min_clearance_segment = -1;
+  double min_clearance_s = 0.0;
+  int geom1 = -1, geom2 = -1;
+  int segments = 0;
+  std::int64_t checks = 0;
+  double duration = 0.0;
+  std::vector<Violation> violations;
+};
+
+VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
+                    const VerifyOptions& options);
+
+}  // namespace urplan

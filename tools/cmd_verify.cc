@@ -1,0 +1,90 @@
+// urplan verify: certifies a trajectory as the controller will run it (see src/verifier.h).
+#include <iostream>
+
+#include "src/problem.h"
+#include "src/trajectory_io.h"
+#include "src/verifier.h"
+#include "tools/cli.h"
+
+namespace urplan::cli {
+namespace {
+
+struct VerifyCliOptions {
+  std::string scene, trajectory, problem;
+  SceneFlags scene_flags;
+  VerifyOptions verify;
+};
+
+int RunVerify(VerifyCliOptions options) {
+  if (options.trajectory.size() >= 7 &&
+      options.trajectory.compare(options.trajectory.size() - 7, 7, ".script") == 0) {
+    throw InputError(options.trajectory +
+                     ": verifying URScript files is not implemented yet; give the trajectory JSON");
+  }
+  const auto scene = Scene::Load(options.scene, options.scene_flags.options());
+  const Path path = LoadTrajectory(options.trajectory, *scene);
+  if (!options.problem.empty()) {
+    const Problem p = LoadProblem(options.problem);
+    options.verify.start = p.start;
+    options.verify.goal = p.goal;
+  }
+  const VerifyReport r = Verify(scene, path, options.verify);
+  nlohmann::ordered_json violations = nlohmann::ordered_json::array();
+  for (const Violation& v : r.violations) {
+    violations.push_back({{"kind", v.kind}, {"message", v.message}, {"segment", v.segment}});
+    std::cerr << "urplan verify: " << v.message << "\n";
+  }
+  nlohmann::ordered_json geoms = nlohmann::ordered_json::array();
+  if (r.geom1 >= 0) geoms = {scene->GeomName(r.geom1), scene->GeomName(r.geom2)};
+  PrintJson({{"verified", r.verified},
+             {"min_clearance", r.min_clearance_segment >= 0 ? r.min_clearance : 0.0},
+             {"min_clearance_at",
+              {{"segment", r.min_clearance_segment}, {"s", r.min_clearance_s}, {"geoms", geoms}}},
+             {"segments", r.segments},
+             {"checks", r.checks},
+             {"duration_s", r.duration},
+             {"clearance_required", options.verify.clearance},
+             {"violations", violations}});
+  return r.verified ? kExitOk : kExitNo;
+}
+
+}  // namespace
+
+void RegisterVerify(CLI::App& root, Commands& commands) {
+  auto options = std::make_shared<VerifyCliOptions>();
+  CLI::App* app = root.add_subcommand(
+      "verify",
+      "Certify a trajectory: every segment collision-free (not sampled), limits, speeds; exit 0/1");
+  app->add_option("trajectory", options->trajectory, "Trajectory JSON (from urplan plan)")
+      ->required();
+  app->add_option("--scene", options->scene, "MJCF scene file")->required();
+  options->scene_flags.Add(app);
+  app->add_option("--problem", options->problem, "Problem JSON whose start and goal must match");
+  VerifyOptions& v = options->verify;
+  app->add_option("--clearance", v.clearance, "Clearance [m] every configuration must keep")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--a", v.move.a, "movej acceleration [rad/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--v", v.move.v, "movej speed [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--t", v.move.t, "movej duration [s] (0: from a and v)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--max-speed", v.max_speed, "Joint speed limit [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--max-accel", v.max_accel, "Joint acceleration limit [rad/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->footer(
+      "Examples:\n"
+      "  urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json\n"
+      "  urplan verify --scene mjcf/scenes/seed_workspace.xml t.json --clearance 0.001 \\\n"
+      "      --problem mjcf/problems/seed.json");
+  commands.push_back({app, [options] { return RunVerify(*options); }});
+}
+
+}  // namespace urplan::cli
