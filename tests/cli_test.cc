@@ -365,3 +365,19 @@ TEST(CliVerify, BadTrajectories) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(CliBench, VerifyPrintsFigures) {
+  const auto r = RunCli({"bench", "verify", "--problem", SourcePath("mjcf/problems/seed.json"),
+                         "--runs", "3", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["paths"], 3);
+  EXPECT_EQ(doc["verified"], 3);
+  EXPECT_GT(doc["median_checks"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace urplan

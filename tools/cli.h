@@ -29,6 +29,7 @@ void RegisterPlan(CLI::App& root, Commands& commands);
 void RegisterVerify(CLI::App& root, Commands& commands);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
+void RegisterBenchVerify(CLI::App& bench, Commands& commands);
 
 // Exit statuses (DESIGN.md): done/yes, a negative answer, bad input, internal error.
 inline constexpr int kExitOk = 0;

@@ -148,6 +148,7 @@ void RegisterBench(CLI::App& root, Commands& commands) {
   app->footer("Example:\n  urplan bench checker --scene mjcf/scenes/seed_workspace.xml --json");
   commands.push_back({app, [options] { return RunBenchChecker(*options); }});
   RegisterBenchPlan(*bench, commands);
+  RegisterBenchVerify(*bench, commands);
 }
 
 }  // namespace urplan::cli
