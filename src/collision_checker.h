@@ -61,7 +61,8 @@ class CollisionChecker {
   std::int64_t checks() const { return checks_; }
   const Scene& scene() const { return *scene_; }
   const CheckerOptions& options() const { return options_; }
-  // The checker's mjData, holding the kinematics of the last configuration checked.
+  // The checker's mjData: xpos, xmat, geom_xpos and geom_xmat of the last configuration checked
+  // (other fields, xquat among them, are not kept up to date).
   const mjData* data() const { return data_; }
 
  private:
