@@ -12,29 +12,60 @@
 #include "src/types.h"
 
 namespace urplan {
+namespace {
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
+[[noreturn]] void Fail(const std::string& path, int error) {
+  throw InputError("cannot write '" + path + "': " + std::strerror(error));
+}
+
+// Writes `content` to a new temporary file beside `path` and returns the temporary's name.
+std::string WriteTemporary(const std::string& path, const std::string& content) {
   const std::filesystem::path target(path);
   std::string temp =
       (target.parent_path() / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   const int fd = mkstemp(temp.data());
-  if (fd < 0) throw InputError("cannot write '" + path + "': " + std::strerror(errno));
+  if (fd < 0) Fail(path, errno);
   std::size_t written = 0;
-  while (written < content.size()) {
+  int error = 0;
+  while (written < content.size() && error == 0) {
     const ssize_t n = write(fd, content.data() + written, content.size() - written);
     if (n < 0) {
-      const int error = errno;
-      close(fd);
-      unlink(temp.c_str());
-      throw InputError("cannot write '" + path + "': " + std::strerror(error));
+      error = errno;
+    } else {
+      written += static_cast<std::size_t>(n);
     }
-    written += static_cast<std::size_t>(n);
   }
-  fchmod(fd, 0644);
-  if (fsync(fd) != 0 || close(fd) != 0 || std::rename(temp.c_str(), path.c_str()) != 0) {
-    const int error = errno;
+  // Readable by all like a file made with the usual umask, instead of mkstemp's 0600.
+  if (error == 0 && fchmod(fd, 0644) != 0) error = errno;
+  if (error == 0 && fsync(fd) != 0) error = errno;
+  if (close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
     unlink(temp.c_str());
-    throw InputError("cannot write '" + path + "': " + std::strerror(error));
+    Fail(path, error);
+  }
+  return temp;
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  WriteFilesAtomically({{path, content}});
+}
+
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> temps;
+  try {
+    for (const auto& [path, content] : files) temps.push_back(WriteTemporary(path, content));
+  } catch (...) {
+    for (const auto& temp : temps) unlink(temp.c_str());
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (std::rename(temps[i].c_str(), files[i].first.c_str()) != 0) {
+      const int error = errno;
+      for (std::size_t k = i; k < temps.size(); ++k) unlink(temps[k].c_str());
+      Fail(files[i].first, error);
+    }
   }
 }
 

@@ -3,10 +3,16 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace urplan {
 
 // Throws InputError naming the path when it cannot be written; leaves no partial file.
 void WriteFileAtomically(const std::string& path, const std::string& content);
+
+// Several files that belong together: all are written to temporaries first, and only when every
+// one succeeded are they renamed into place.
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace urplan

@@ -6,8 +6,9 @@
 namespace urplan {
 namespace {
 
-// Pairs farther apart than this are not measured exactly; the cap is a lower bound.
-constexpr double kMeasureDistance = 0.2;
+// Pairs farther apart than this beyond the required clearance are not measured exactly; the cap
+// is a lower bound.
+constexpr double kMeasureBeyond = 0.2;
 // The walk gives up when one stretch would be shorter than this fraction of the segment.
 constexpr double kMinStretch = 1e-7;
 // Then it looks this far ahead (a fraction of the segment) for the contact it creeps towards.
@@ -29,7 +30,7 @@ SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b
   double s = 0.0;
   while (true) {
     const JointVector q = a + s * delta;
-    checker_.PairDistances(q, kMeasureDistance, &distances_);
+    checker_.PairDistances(q, required_ + kMeasureBeyond, &distances_);
     ++out.checks;
     // The stretch of the segment (in s) that no pair can close: (distance - required) / speed.
     double stretch = std::numeric_limits<double>::infinity();
@@ -57,7 +58,7 @@ SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b
     if (stretch < kMinStretch) {
       // The walk creeps towards a contact without reaching it: look just ahead for it.
       const double ahead = std::min(1.0, s + kProbeAhead);
-      checker_.PairDistances(a + ahead * delta, kMeasureDistance, &distances_);
+      checker_.PairDistances(a + ahead * delta, required_ + kMeasureBeyond, &distances_);
       ++out.checks;
       out.s = s;
       out.failure = SegmentCertificate::Failure::kStalled;

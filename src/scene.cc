@@ -218,15 +218,22 @@ void Scene::BuildPairs() {
   const mjModel* m = model_;
   std::set<std::pair<int, int>> excluded_bodies;
   for (int i = 0; i < m->nexclude; ++i) {
-    // MuJoCo 2.2 stores ((body1 + 1) << 16) + body2 + 1.
+    // MuJoCo 2.2 stores ((body1 + 1) << 16) + body2 + 1 (other versions differ).
+    static_assert(mjVERSION_HEADER >= 220 && mjVERSION_HEADER < 230,
+                  "exclude_signature is decoded as MuJoCo 2.2 writes it");
     const int sig = m->exclude_signature[i];
     const int b1 = (sig >> 16) - 1, b2 = (sig & 0xFFFF) - 1;
     excluded_bodies.insert({std::min(b1, b2), std::max(b1, b2)});
   }
   auto weld = [m](int body) { return m->body_weldid[body]; };
   // Bodies that are parent and child (as rigid groups) are adjacent: their geoms meet at a joint.
+  // The world's group (the fixed base and all welded to it) is adjacent only to the moving
+  // bodies it carries directly, through the body that carries them: a guard welded elsewhere on
+  // the base still meets the shoulder.
   auto adjacent = [&](int b1, int b2) {
     const int w1 = weld(b1), w2 = weld(b2);
+    if (w1 == 0) return m->body_parentid[w2] == b1;
+    if (w2 == 0) return m->body_parentid[w1] == b2;
     return weld(m->body_parentid[w1]) == w2 || weld(m->body_parentid[w2]) == w1;
   };
 

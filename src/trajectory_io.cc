@@ -53,12 +53,18 @@ Path LoadTrajectory(const std::string& file, const Scene& scene) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(file + ": not valid JSON: " + e.what());
   }
-  if (!doc.is_object() || doc.value("format", "") != "urplan-trajectory") {
+  if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string() ||
+      doc["format"].get<std::string>() != "urplan-trajectory") {
     throw InputError(file +
                      ": not a urplan trajectory (field 'format' must be \"urplan-trajectory\")");
   }
-  if (doc.value("version", 0) != 1) throw InputError(file + ": unsupported trajectory version");
+  if (!doc.contains("version") || !doc["version"].is_number_integer() ||
+      doc["version"].get<int>() != 1) {
+    throw InputError(file + ": field 'version' must be 1");
+  }
   if (doc.contains("joint_names")) {
+    if (!doc["joint_names"].is_array())
+      throw InputError(file + ": field 'joint_names' must be an array");
     std::vector<std::string> names;
     for (const auto& n : doc["joint_names"])
       names.push_back(n.is_string() ? n.get<std::string>() : "?");

@@ -1,5 +1,6 @@
 #include "src/verifier.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 
@@ -45,8 +46,11 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
   report.min_clearance = std::numeric_limits<double>::infinity();
   bool limits_ok = true;  // a segment with an end outside the limits is not walked
   for (const Violation& v : report.violations) limits_ok = limits_ok && v.kind != "limits";
-  for (int s = 0; s < report.segments && limits_ok; ++s) {
-    const SegmentCertificate c = certifier.Certify(path[s], path[s + 1]);
+  // A single waypoint is a segment of no length: its configuration is still checked.
+  const int walks = std::max(report.segments, 1);
+  for (int s = 0; s < walks && limits_ok; ++s) {
+    const SegmentCertificate c =
+        certifier.Certify(path[s], path[std::min<std::size_t>(s + 1, path.size() - 1)]);
     if (c.min_clearance < report.min_clearance) {
       report.min_clearance = c.min_clearance;
       report.min_clearance_segment = s;

@@ -15,10 +15,10 @@
 namespace urplan {
 
 struct VerifyOptions {
-  double clearance = 0.0;          // metres every configuration must keep
-  MoveParameters move;             // how the path will be run
-  double max_speed = kPi;          // rad/s, every UR5 joint
-  double max_accel = 15.0;         // rad/s^2, the limit we check against (an option)
+  double clearance = 0.0;                  // metres every configuration must keep
+  MoveParameters move;                     // how the path will be run
+  double max_speed = kPi;                  // rad/s, every UR5 joint
+  double max_accel = 15.0;                 // rad/s^2, the limit we check against (an option)
   std::optional<JointVector> start, goal;  // must match when given (1e-9 rad)
 };
 

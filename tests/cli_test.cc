@@ -381,3 +381,29 @@ TEST(CliBench, VerifyPrintsFigures) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(CliPlan, JsonAndCsvAreWrittenTogetherOrNotAtAll) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "t.json").string();
+  const auto r = RunCli({"plan", "--problem", SourcePath("mjcf/problems/seed.json"), "--out", out,
+                         "--csv", "/nonexistent/dir/t.csv"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cannot write '/nonexistent/dir/t.csv'"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            0);
+}
+
+TEST(CliVerify, WrongFieldTypesAreBadInput) {
+  testing::TempDir dir;
+  const auto r = RunCli({"verify", "--scene", kSeedScene, dir.Write("t.json", R"({"format": 5})")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("not a urplan trajectory"));
+}
+
+}  // namespace
+}  // namespace urplan

@@ -5,6 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -221,6 +224,51 @@ TEST(Scene, LimitViolationsNameJointAndRange) {
   EXPECT_TRUE(scene->WithinLimits(q));
   q[0] = 2 * kPi + 1e-9;
   EXPECT_FALSE(scene->WithinLimits(q));
+}
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(Scene, AGuardWeldedToTheBaseIsCheckedAgainstTheShoulder) {
+  // The base and all welded to it form the world's rigid group; only the body that carries the
+  // shoulder counts as its parent.
+  auto read = [](const std::string& relative) {
+    std::ifstream in(testing::SourcePath(relative));
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  std::string arm = read("mjcf/ur5/ur5_arm.xml");
+  const std::string anchor = "<body name=\"shoulder_link\">";
+  ASSERT_NE(arm.find(anchor), std::string::npos);
+  arm.insert(arm.find(anchor),
+             "<body name=\"guard\"><geom name=\"guard_col\" type=\"capsule\" "
+             "fromto=\"0.2 -0.2 0.1 0.2 0.2 0.1\" size=\"0.02\"/></body>\n");
+  testing::TempDir dir;
+  dir.Write("ur5_common.xml", read("mjcf/ur5/ur5_common.xml"));
+  dir.Write("ur5_arm.xml", arm);
+  const auto scene = Scene::Load(dir.Write("scene.xml", R"(<mujoco>
+  <include file="ur5_common.xml"/>
+  <worldbody><body name="ur5_mount"><include file="ur5_arm.xml"/></body></worldbody>
+</mujoco>)"));
+  const mjModel* m = scene->model();
+  const int guard = mj_name2id(m, mjOBJ_GEOM, "guard_col");
+  const int shoulder = mj_name2id(m, mjOBJ_GEOM, "shoulder_col");
+  const int base = mj_name2id(m, mjOBJ_GEOM, "base_col");
+  EXPECT_EQ(scene->geom_role(guard), GeomRole::kBase);
+  bool guard_pair = false, base_pair = false;
+  for (const GeomPair& p : scene->collision_pairs()) {
+    auto is = [&](int a, int b) {
+      return (p.geom1 == a && p.geom2 == b) || (p.geom1 == b && p.geom2 == a);
+    };
+    guard_pair = guard_pair || is(guard, shoulder);
+    base_pair = base_pair || is(base, shoulder);
+  }
+  EXPECT_TRUE(guard_pair);  // checked
+  EXPECT_FALSE(base_pair);  // parent and child: never
 }
 
 }  // namespace

@@ -110,3 +110,29 @@ TEST_F(SeedVerify, BoundIsSoundOnRandomSegments) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(Verify, ASingleWaypointIsStillChecked) {
+  const auto scene = Scene::Load(testing::SourcePath("mjcf/scenes/seed_workspace.xml"));
+  const JointVector buried = (JointVector() << 0, 45, -90, 0, 0, 0).finished() * (kPi / 180);
+  const VerifyReport r = Verify(scene, {buried}, VerifyOptions{});
+  EXPECT_FALSE(r.verified);
+  ASSERT_FALSE(r.violations.empty());
+  EXPECT_EQ(r.violations[0].kind, "collision");
+  EXPECT_GT(r.checks, 0);
+}
+
+TEST(Verify, LargeRequiredClearanceIsMeasured) {
+  // A clearance above the certifier's measuring distance is still judged on real distances.
+  const auto scene = Scene::Load(testing::SourcePath("mjcf/ur5.xml"));
+  VerifyOptions options;
+  options.clearance = 0.25;
+  const JointVector q = JointVector::Zero();  // the arm stretched out: far from its own base
+  EXPECT_EQ(Verify(scene, {q}, options).verified,
+            CollisionChecker(scene).Clearance(q, 10.0) >= 0.25);
+}
+
+}  // namespace
+}  // namespace urplan

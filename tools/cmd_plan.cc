@@ -120,8 +120,9 @@ int RunPlan(PlanOptions options) {
   nlohmann::ordered_json raw = nlohmann::ordered_json::array();
   for (const JointVector& q : result.raw_path) raw.push_back(JointsJson(q));
   doc["raw_path"] = raw;
-  WriteFileAtomically(options.out, doc.dump(2) + "\n");
-  if (!options.csv.empty()) WriteFileAtomically(options.csv, PathCsv(*scene, result.path));
+  std::vector<std::pair<std::string, std::string>> files = {{options.out, doc.dump(2) + "\n"}};
+  if (!options.csv.empty()) files.push_back({options.csv, PathCsv(*scene, result.path)});
+  WriteFilesAtomically(files);
   return kExitOk;
 }
 
