@@ -280,18 +280,12 @@ TEST(MujocoAgreement, SeedWorkspace) {
 TEST(ContactBuffer, AModelWithNoContactBufferStillCollides) {
   // nconmax="0" makes mj_collision find nothing; the checker sizes its own buffer.
   testing::TempDir dir;
-  auto read = [](const std::string& relative) {
-    std::ifstream in(SourcePath(relative));
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
-  std::string common = read("mjcf/ur5/ur5_common.xml");
+  std::string common = testing::ReadSource("mjcf/ur5/ur5_common.xml");
   const auto at = common.find("<compiler");
   ASSERT_NE(at, std::string::npos);
   common.insert(at, "<size nconmax=\"0\"/>\n");
   dir.Write("ur5_common.xml", common);
-  dir.Write("ur5_arm.xml", read("mjcf/ur5/ur5_arm.xml"));
+  dir.Write("ur5_arm.xml", testing::ReadSource("mjcf/ur5/ur5_arm.xml"));
   const std::string path = dir.Write("scene.xml", R"(<mujoco>
   <include file="ur5_common.xml"/>
   <worldbody>

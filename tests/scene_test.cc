@@ -235,20 +235,14 @@ namespace {
 TEST(Scene, AGuardWeldedToTheBaseIsCheckedAgainstTheShoulder) {
   // The base and all welded to it form the world's rigid group; only the body that carries the
   // shoulder counts as its parent.
-  auto read = [](const std::string& relative) {
-    std::ifstream in(testing::SourcePath(relative));
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
-  std::string arm = read("mjcf/ur5/ur5_arm.xml");
+  std::string arm = testing::ReadSource("mjcf/ur5/ur5_arm.xml");
   const std::string anchor = "<body name=\"shoulder_link\">";
   ASSERT_NE(arm.find(anchor), std::string::npos);
   arm.insert(arm.find(anchor),
              "<body name=\"guard\"><geom name=\"guard_col\" type=\"capsule\" "
              "fromto=\"0.2 -0.2 0.1 0.2 0.2 0.1\" size=\"0.02\"/></body>\n");
   testing::TempDir dir;
-  dir.Write("ur5_common.xml", read("mjcf/ur5/ur5_common.xml"));
+  dir.Write("ur5_common.xml", testing::ReadSource("mjcf/ur5/ur5_common.xml"));
   dir.Write("ur5_arm.xml", arm);
   const auto scene = Scene::Load(dir.Write("scene.xml", R"(<mujoco>
   <include file="ur5_common.xml"/>

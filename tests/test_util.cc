@@ -14,6 +14,13 @@ std::string SourcePath(const std::string& relative) {
   return (std::filesystem::path(URPLAN_SOURCE_DIR) / relative).string();
 }
 
+std::string ReadSource(const std::string& relative) {
+  std::ifstream in(SourcePath(relative), std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 std::string SharedModel(const std::string& relative) {
   const auto path =
       std::filesystem::path(URPLAN_SOURCE_DIR) / ".." / "shared" / "models" / relative;

@@ -13,6 +13,9 @@ namespace urplan::testing {
 // A path inside the source tree.
 std::string SourcePath(const std::string& relative);
 
+// The text of a file inside the source tree.
+std::string ReadSource(const std::string& relative);
+
 // A path inside ../shared/models; empty when the folder is absent (a user's clone has none).
 std::string SharedModel(const std::string& relative);
 
