@@ -37,6 +37,8 @@ if(NOT NANOFLANN_INCLUDE_DIR)
   message(FATAL_ERROR "nanoflann not found: install Debian's libnanoflann-dev (tools/install_deps.sh)")
 endif()
 find_package(Threads REQUIRED)
+# SHA-256 for the export header and the verification stamp (libssl-dev's libcrypto).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # EGL for headless rendering (used by playback); found now so that a missing package shows early.
 find_package(OpenGL COMPONENTS EGL OpenGL)
@@ -56,7 +58,7 @@ add_library(urplan_core STATIC ${URPLAN_SOURCES})
 target_include_directories(urplan_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(urplan_core SYSTEM PRIVATE "${NANOFLANN_INCLUDE_DIR}")
 target_link_libraries(urplan_core PUBLIC urplan_mujoco Eigen3::Eigen nlohmann_json::nlohmann_json
-                                         Threads::Threads)
+                                         Threads::Threads OpenSSL::Crypto)
 
 # --- the command line ----------------------------------------------------------------------------
 file(GLOB URPLAN_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cc)

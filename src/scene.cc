@@ -196,20 +196,30 @@ void Scene::ComputeMotionWeights() {
   auto anchor = [&](int i) {
     return Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint_ids_[i]);
   };
+  // The reach of a point of `body` at distance `extent` around `centre` (world, at qpos0).
+  auto reach_of = [&](int body, const Eigen::Vector3d& centre, double extent) {
+    JointVector out = JointVector::Zero();
+    int last = -1;  // the deepest arm joint above the body
+    for (int i = 0; i < kArmJoints; ++i) {
+      if (IsInSubtree(m, body, m->jnt_bodyid[joint_ids_[i]])) last = i;
+    }
+    if (last < 0) return out;
+    double reach = (centre - anchor(last)).norm() + extent;
+    for (int i = last; i >= 0; --i) {
+      out[i] = reach;
+      if (i > 0) reach += (anchor(i) - anchor(i - 1)).norm();
+    }
+    return out;
+  };
   geom_reach_.assign(m->ngeom, JointVector::Zero());
   for (int g = 0; g < m->ngeom; ++g) {
     if (geom_roles_[g] != GeomRole::kArm) continue;
-    int last = -1;  // the deepest arm joint above the geom
-    for (int i = 0; i < kArmJoints; ++i) {
-      if (IsInSubtree(m, m->geom_bodyid[g], m->jnt_bodyid[joint_ids_[i]])) last = i;
-    }
-    if (last < 0) continue;
-    const Eigen::Vector3d centre(d->geom_xpos + 3 * g);
-    double reach = (centre - anchor(last)).norm() + m->geom_rbound[g];
-    for (int i = last; i >= 0; --i) {
-      geom_reach_[g][i] = reach;
-      if (i > 0) reach += (anchor(i) - anchor(i - 1)).norm();
-    }
+    geom_reach_[g] =
+        reach_of(m->geom_bodyid[g], Eigen::Vector3d(d->geom_xpos + 3 * g), m->geom_rbound[g]);
+  }
+  site_reach_.assign(m->nsite, JointVector::Zero());
+  for (int s = 0; s < m->nsite; ++s) {
+    site_reach_[s] = reach_of(m->site_bodyid[s], Eigen::Vector3d(d->site_xpos + 3 * s), 0.0);
   }
   mj_deleteData(d);
 }

@@ -100,6 +100,8 @@ class Scene {
   // For each geom and arm joint i: an upper bound on the distance of any point of the geom from
   // joint i's axis, in any configuration (0 when joint i does not move the geom).
   const JointVector& geom_reach(int geom) const { return geom_reach_[geom]; }
+  // The same bound for a site's point (e.g. the TCP): how far it can move per radian of joint i.
+  const JointVector& site_reach(int site) const { return site_reach_[site]; }
 
   // The geom pairs a validity check must look at: arm vs environment, and arm vs robot (arm or
   // base) for bodies that are not parent and child, honouring contype/conaffinity, <exclude> and
@@ -127,6 +129,7 @@ class Scene {
   std::vector<GeomRole> geom_roles_;
   std::vector<GeomPair> pairs_;
   std::vector<JointVector> geom_reach_;
+  std::vector<JointVector> site_reach_;
   std::unique_ptr<ArmKinematics> arm_kinematics_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace urplan {
 
@@ -59,11 +60,18 @@ double MoveFraction(const MoveProfile& m, double tau) {
 }
 
 Timing TimePath(const Path& path, const MoveParameters& p) {
+  return TimePath(path, std::vector<MoveParameters>(path.empty() ? 0 : path.size() - 1, p));
+}
+
+Timing TimePath(const Path& path, const std::vector<MoveParameters>& moves) {
   Timing timing;
   if (path.empty()) return timing;
+  if (moves.size() + 1 != path.size()) {
+    throw std::invalid_argument("TimePath needs one move per segment");
+  }
   timing.time_from_start.push_back(0.0);
   for (std::size_t i = 1; i < path.size(); ++i) {
-    const MoveProfile m = ProfileMove(path[i - 1], path[i], p);
+    const MoveProfile m = ProfileMove(path[i - 1], path[i], moves[i - 1]);
     timing.duration += m.duration;
     timing.time_from_start.push_back(timing.duration);
     timing.peak_speed = timing.peak_speed.cwiseMax(m.peak_speed);

@@ -44,5 +44,7 @@ struct Timing {
 
 // Times a path as consecutive movej moves with the same parameters.
 Timing TimePath(const Path& path, const MoveParameters& p);
+// The same with each segment's own parameters (moves[i] for path[i] -> path[i + 1]).
+Timing TimePath(const Path& path, const std::vector<MoveParameters>& moves);
 
 }  // namespace urplan

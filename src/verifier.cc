@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 
+#include "src/blend.h"
 #include "src/certifier.h"
 #include "src/collision_checker.h"
+#include "src/kinematics.h"
 
 namespace urplan {
 namespace {
@@ -14,6 +18,71 @@ std::string Format(const char* format, double a, double b = 0, double c = 0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, format, a, b, c);
   return buf;
+}
+
+void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
+                   const VerifyOptions& options, CollisionChecker& checker, VerifyReport* report) {
+  auto radius = [&](std::size_t i) {
+    if (!options.blends.empty()) return options.blends[i];
+    return (i > 0 && i + 1 < path.size()) ? options.move.r : 0.0;
+  };
+  auto add = [&](std::string kind, std::string message, int segment) {
+    report->violations.push_back({std::move(kind), std::move(message), segment});
+  };
+  std::unique_ptr<Kinematics> kinematics;
+  std::unique_ptr<BlendCertifier> certifier;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double r = radius(i);
+    if (!(r > 0)) continue;
+    const std::string at = "waypoint " + std::to_string(i) + Format(" (r = %.4g m): ", r);
+    if (i == 0 || i + 1 == path.size()) {
+      add("blend", at + "a blend at the first or last waypoint cannot be certified; use r = 0",
+          static_cast<int>(i));
+      continue;
+    }
+    if (!scene->has_tcp_site()) {
+      add("blend", at + "blends need the TCP site (--tcp) to know where the blend starts",
+          static_cast<int>(i));
+      continue;
+    }
+    if (!certifier) {
+      kinematics = std::make_unique<Kinematics>(scene);
+      certifier = std::make_unique<BlendCertifier>(checker, *kinematics, options.clearance);
+    }
+    const BlendCertificate c = certifier->Certify(path[i - 1], path[i], path[i + 1], r);
+    if (c.min_clearance < report->min_clearance) {
+      report->min_clearance = c.min_clearance;
+      report->min_clearance_segment = static_cast<int>(i);
+      report->min_clearance_s = 0.0;
+      report->geom1 = c.geom1;
+      report->geom2 = c.geom2;
+    }
+    if (c.certified) {
+      ++report->blends;
+      continue;
+    }
+    const std::string pair =
+        c.geom1 >= 0 ? scene->GeomName(c.geom1) + " vs " + scene->GeomName(c.geom2) : "?";
+    std::string why;
+    switch (c.failure) {
+      case BlendCertificate::Failure::kTooLarge:
+        why =
+            "the blend sphere reaches the middle of a neighbouring segment (blends would "
+            "overlap)";
+        break;
+      case BlendCertificate::Failure::kTooClose:
+        why = c.min_clearance < 0 ? "the blend cuts into an obstacle: " + pair +
+                                        Format(" in contact (%.3f mm deep)", -c.min_clearance * 1e3)
+                                  : "the blend comes closer than required: " + pair +
+                                        Format(" %.3f mm apart, %.3f mm required",
+                                               c.min_clearance * 1e3, options.clearance * 1e3);
+        break;
+      default:
+        why = "the blend region cannot be certified against " + pair;
+    }
+    add("blend", at + why + "; export with r = 0 (stop at every waypoint) or a smaller r",
+        static_cast<int>(i));
+  }
 }
 
 }  // namespace
@@ -32,8 +101,21 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
   if (options.start && (path.front() - *options.start).cwiseAbs().maxCoeff() > 1e-9) {
     add("start", "the first waypoint is not the problem's start");
   }
-  if (options.goal && (path.back() - *options.goal).cwiseAbs().maxCoeff() > 1e-9) {
+  auto is_goal = [&](const JointVector& q) {
+    return (q - *options.goal).cwiseAbs().maxCoeff() <= 1e-9;
+  };
+  if (options.goal && !options.goal_anywhere && !is_goal(path.back())) {
     add("goal", "the last waypoint is not the problem's goal");
+  }
+  if (options.goal && options.goal_anywhere && std::none_of(path.begin(), path.end(), is_goal)) {
+    add("goal", "no waypoint is the problem's goal");
+  }
+  if (!options.segment_moves.empty() &&
+      options.segment_moves.size() != static_cast<std::size_t>(report.segments)) {
+    throw std::invalid_argument("VerifyOptions::segment_moves needs one move per segment");
+  }
+  if (!options.blends.empty() && options.blends.size() != path.size()) {
+    throw std::invalid_argument("VerifyOptions::blends needs one radius per waypoint");
   }
   for (std::size_t i = 0; i < path.size(); ++i) {
     for (const auto& v : scene->LimitViolations(path[i])) {
@@ -73,10 +155,12 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
       }
     }
   }
+  if (limits_ok) CertifyBlends(scene, path, options, checker, &report);
   report.checks = checker.checks();
 
-  const Timing timing = TimePath(path, options.move);
-  report.duration = timing.duration;
+  const Timing timing = options.segment_moves.empty() ? TimePath(path, options.move)
+                                                      : TimePath(path, options.segment_moves);
+  report.duration = timing.duration + options.hold_s;
   for (int i = 0; i < kArmJoints; ++i) {
     if (timing.peak_speed[i] > options.max_speed * (1 + 1e-12)) {
       add("speed",

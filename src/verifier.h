@@ -20,6 +20,14 @@ struct VerifyOptions {
   double max_speed = kPi;                  // rad/s, every UR5 joint
   double max_accel = 15.0;                 // rad/s^2, the limit we check against (an option)
   std::optional<JointVector> start, goal;  // must match when given (1e-9 rad)
+  bool goal_anywhere = false;              // the goal may be any waypoint (a program that returns)
+  // One movej per segment (a program's own parameters); when empty, `move` runs every segment.
+  std::vector<MoveParameters> segment_moves;
+  // The blend radius at each waypoint (metres); when empty, move.r at every interior waypoint.
+  // Every corner with a blend is certified (src/blend.h); a blend at the first or last waypoint
+  // cannot be and is a violation.
+  std::vector<double> blends;
+  double hold_s = 0.0;  // time spent holding still (sleep), added to the duration
 };
 
 struct Violation {
@@ -35,6 +43,7 @@ struct VerifyReport {
   double min_clearance_s = 0.0;
   int geom1 = -1, geom2 = -1;
   int segments = 0;
+  int blends = 0;  // blended corners certified
   std::int64_t checks = 0;
   double duration = 0.0;
   std::vector<Violation> violations;

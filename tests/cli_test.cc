@@ -360,7 +360,12 @@ TEST(CliVerify, BadTrajectories) {
   EXPECT_THAT(r.err, HasSubstr("not valid JSON"));
   r = RunCli({"verify", "--scene", kSeedScene, dir.Write("p.script", "def p():\nend\n")});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("not implemented yet"));
+  EXPECT_THAT(r.err, HasSubstr("p.script: the program has no movej"));
+  r = RunCli({"verify", "--scene", kSeedScene,
+              dir.Write("q.script",
+                        "def q():\n  movej([0,0,0,0,0,0])\n  set_digital_out(1, True)\nend\n")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("q.script:3: unknown command 'set_digital_out'"));
 }
 
 }  // namespace

@@ -27,6 +27,8 @@ void RegisterCheck(CLI::App& root, Commands& commands);
 void RegisterBench(CLI::App& root, Commands& commands);
 void RegisterPlan(CLI::App& root, Commands& commands);
 void RegisterVerify(CLI::App& root, Commands& commands);
+void RegisterExport(CLI::App& root, Commands& commands);
+void RegisterSend(CLI::App& root, Commands& commands);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);

@@ -1,8 +1,14 @@
 // urplan verify: certifies a trajectory as the controller will run it (see src/verifier.h).
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "src/problem.h"
+#include "src/script_stamp.h"
+#include "src/sha256.h"
 #include "src/trajectory_io.h"
+#include "src/urscript.h"
 #include "src/verifier.h"
 #include "tools/cli.h"
 
@@ -15,18 +21,48 @@ struct VerifyCliOptions {
   VerifyOptions verify;
 };
 
+bool IsScript(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".script" || ext == ".urscript";
+}
+
 int RunVerify(VerifyCliOptions options) {
-  if (options.trajectory.size() >= 7 &&
-      options.trajectory.compare(options.trajectory.size() - 7, 7, ".script") == 0) {
-    throw InputError(options.trajectory +
-                     ": verifying URScript files is not implemented yet; give the trajectory JSON");
-  }
   const auto scene = Scene::Load(options.scene, options.scene_flags.options());
-  const Path path = LoadTrajectory(options.trajectory, *scene);
   if (!options.problem.empty()) {
     const Problem p = LoadProblem(options.problem);
     options.verify.start = p.start;
     options.verify.goal = p.goal;
+  }
+  Path path;
+  nlohmann::ordered_json program_json;
+  if (IsScript(options.trajectory)) {
+    // The motion the program encodes, with its own movej parameters, blends and sleeps.
+    std::ifstream in(options.trajectory, std::ios::binary);
+    if (!in) throw InputError(options.trajectory + ": cannot be read");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const UrProgram program = ParseUrScript(text.str(), options.trajectory);
+    const ScriptMotion motion = MotionOf(program, options.trajectory);
+    path = motion.path;
+    options.verify.segment_moves = motion.moves;
+    options.verify.blends = motion.blend;
+    options.verify.hold_s = motion.sleep_s;
+    options.verify.goal_anywhere = true;
+    const StampCheck stamp = CheckStamp(text.str());
+    program_json = {{"name", program.name},
+                    {"movej", motion.path.size()},
+                    {"sleep_s", motion.sleep_s},
+                    {"stamp", StampStatusName(stamp.status)}};
+    if (!stamp.scene_sha256.empty()) {
+      const bool same = stamp.scene_sha256 == Sha256OfFile(options.scene);
+      program_json["scene_sha256_matches"] = same;
+      if (!same) {
+        std::cerr << "urplan verify: note: the program's header names another scene (SHA-256 "
+                  << stamp.scene_sha256 << "); verifying it in " << options.scene << "\n";
+      }
+    }
+  } else {
+    path = LoadTrajectory(options.trajectory, *scene);
   }
   const VerifyReport r = Verify(scene, path, options.verify);
   nlohmann::ordered_json violations = nlohmann::ordered_json::array();
@@ -36,15 +72,19 @@ int RunVerify(VerifyCliOptions options) {
   }
   nlohmann::ordered_json geoms = nlohmann::ordered_json::array();
   if (r.geom1 >= 0) geoms = {scene->GeomName(r.geom1), scene->GeomName(r.geom2)};
-  PrintJson({{"verified", r.verified},
-             {"min_clearance", r.min_clearance_segment >= 0 ? r.min_clearance : 0.0},
-             {"min_clearance_at",
-              {{"segment", r.min_clearance_segment}, {"s", r.min_clearance_s}, {"geoms", geoms}}},
-             {"segments", r.segments},
-             {"checks", r.checks},
-             {"duration_s", r.duration},
-             {"clearance_required", options.verify.clearance},
-             {"violations", violations}});
+  nlohmann::ordered_json doc = {
+      {"verified", r.verified},
+      {"min_clearance", r.min_clearance_segment >= 0 ? r.min_clearance : 0.0},
+      {"min_clearance_at",
+       {{"segment", r.min_clearance_segment}, {"s", r.min_clearance_s}, {"geoms", geoms}}},
+      {"segments", r.segments},
+      {"checks", r.checks},
+      {"blends", r.blends},
+      {"duration_s", r.duration},
+      {"clearance_required", options.verify.clearance},
+      {"violations", violations}};
+  if (!program_json.is_null()) doc["program"] = program_json;
+  PrintJson(doc);
   return r.verified ? kExitOk : kExitNo;
 }
 
@@ -55,7 +95,8 @@ void RegisterVerify(CLI::App& root, Commands& commands) {
   CLI::App* app = root.add_subcommand(
       "verify",
       "Certify a trajectory: every segment collision-free (not sampled), limits, speeds; exit 0/1");
-  app->add_option("trajectory", options->trajectory, "Trajectory JSON (from urplan plan)")
+  app->add_option("trajectory", options->trajectory,
+                  "Trajectory JSON (from urplan plan) or URScript program (.script)")
       ->required();
   app->add_option("--scene", options->scene, "MJCF scene file")->required();
   options->scene_flags.Add(app);
@@ -73,6 +114,9 @@ void RegisterVerify(CLI::App& root, Commands& commands) {
   app->add_option("--t", v.move.t, "movej duration [s] (0: from a and v)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app->add_option("--r", v.move.r, "movej blend radius [m] (a trajectory JSON's corners)")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
   app->add_option("--max-speed", v.max_speed, "Joint speed limit [rad/s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -83,7 +127,9 @@ void RegisterVerify(CLI::App& root, Commands& commands) {
       "Examples:\n"
       "  urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json\n"
       "  urplan verify --scene mjcf/scenes/seed_workspace.xml t.json --clearance 0.001 \\\n"
-      "      --problem mjcf/problems/seed.json");
+      "      --problem mjcf/problems/seed.json\n"
+      "  urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed.script\n"
+      "A program is verified with its own movej parameters (--a --v --t --r are ignored).");
   commands.push_back({app, [options] { return RunVerify(*options); }});
 }
 

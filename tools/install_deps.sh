@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev   # JSON in and out
   libcli11-dev         # command-line parsing
   libnanoflann-dev     # k-d tree for nearest neighbours in the planners
+  libssl-dev           # SHA-256 (libcrypto) for the export header and verification stamp
   libegl-dev libegl-mesa0 libgl-dev  # headless rendering (EGL, Mesa's surfaceless platform)
   libgtest-dev libgmock-dev          # tests
 )

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   RegisterCheck(app, commands);
   RegisterPlan(app, commands);
   RegisterVerify(app, commands);
+  RegisterExport(app, commands);
+  RegisterSend(app, commands);
   RegisterBench(app, commands);
 
   if (argc > 1 && argv[1][0] != '-') {

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sets urplan up on a Debian machine and runs the main job on the seed workspace:
 # install the Debian packages, build, check the seed problem's start and goal (with their TCP
-# poses), plan a certified collision-free path into out/, and verify it as the controller will
-# run it.
+# poses), plan a certified collision-free path into out/, verify it as the controller will run
+# it, export it as a verified URScript program (out/seed.script) and verify that program.
 # Safe to run again: each step is a no-op when already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,5 +21,12 @@ echo "== urplan plan --problem $problem --out out/seed_trajectory.json --csv out
 build/urplan plan --problem "$problem" --out out/seed_trajectory.json --csv out/seed_path.csv
 echo "== urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json" >&2
 build/urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --problem "$problem"
+echo "== urplan export --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --out out/seed.script" >&2
+build/urplan export --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json \
+    --problem "$problem" --out out/seed.script
+echo "== urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed.script" >&2
+build/urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed.script --problem "$problem" >/dev/null
 echo "== out/seed_path.csv (waypoints, radians)" >&2
 cat out/seed_path.csv
+echo "== out/seed.script (send it with: build/urplan send out/seed.script --host ROBOT_IP)" >&2
+cat out/seed.script
