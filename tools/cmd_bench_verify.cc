@@ -14,6 +14,7 @@ namespace {
 struct BenchVerifyOptions {
   std::string problem = "mjcf/problems/seed.json";
   int runs = 50;
+  double r = 0.0;  // blend radius: > 0 also certifies the blended corners
   bool json = false;
 };
 
@@ -34,7 +35,9 @@ int RunBenchVerify(const BenchVerifyOptions& options) {
     const PlanResult plan = PlanPath("rrt-connect", scene, problem.start, problem.goal, po);
     if (plan.status != PlanStatus::kSolved) continue;
     const auto t0 = std::chrono::steady_clock::now();
-    const VerifyReport r = Verify(scene, plan.path, VerifyOptions{});
+    VerifyOptions vo;
+    vo.move.r = options.r;
+    const VerifyReport r = Verify(scene, plan.path, vo);
     const double elapsed =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ms.push_back(elapsed);
@@ -43,13 +46,15 @@ int RunBenchVerify(const BenchVerifyOptions& options) {
     verified += r.verified;
   }
   const nlohmann::ordered_json out = {
-      {"problem", options.problem}, {"paths", ms.size()}, {"verified", verified},
+      {"problem", options.problem}, {"r", options.r}, {"paths", ms.size()}, {"verified", verified},
       {"median_ms", Median(ms)},    {"max_ms", worst},    {"median_checks", Median(checks)}};
   if (options.json) {
     PrintJson(out);
   } else {
-    std::printf("%s: %zu paths, %d verified, verification median %.2f ms (max %.2f), %.0f checks\n",
-                options.problem.c_str(), ms.size(), verified, Median(ms), worst, Median(checks));
+    std::printf(
+        "%s (r = %g m): %zu paths, %d verified, verification median %.2f ms (max %.2f), %.0f "
+        "checks\n",
+        options.problem.c_str(), options.r, ms.size(), verified, Median(ms), worst, Median(checks));
   }
   return kExitOk;
 }
@@ -64,8 +69,13 @@ void RegisterBenchVerify(CLI::App& bench, Commands& commands) {
   app->add_option("--runs", options->runs, "Paths (seeds 1..N)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  app->add_option("--r", options->r, "Blend radius [m]: also certify the blended corners")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
   app->add_flag("--json", options->json, "Print the figures as JSON");
-  app->footer("Example:\n  urplan bench verify --problem mjcf/problems/seed.json --runs 50");
+  app->footer(
+      "Examples:\n  urplan bench verify --problem mjcf/problems/seed.json --runs 50\n"
+      "  urplan bench verify --problem mjcf/problems/shelf.json --r 0.02");
   commands.push_back({app, [options] { return RunBenchVerify(*options); }});
 }
 
