@@ -40,12 +40,20 @@ find_package(Threads REQUIRED)
 # SHA-256 for the export header and the verification stamp (libssl-dev's libcrypto).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
-# EGL for headless rendering (used by playback); found now so that a missing package shows early.
-find_package(OpenGL COMPONENTS EGL OpenGL)
-if(OpenGL_EGL_FOUND)
-  message(STATUS "EGL: ${OPENGL_egl_LIBRARY}")
+# Headless rendering (urplan play): EGL + desktop OpenGL (Mesa's surfaceless platform on a CPU),
+# libpng for frames. Optional: -DURPLAN_RENDER=OFF builds everything else.
+option(URPLAN_RENDER "Build playback with EGL rendering (urplan play)" ON)
+if(URPLAN_RENDER)
+  find_package(OpenGL COMPONENTS EGL OpenGL)
+  find_package(PNG)
+  if(NOT OpenGL_EGL_FOUND OR NOT OpenGL_OpenGL_FOUND OR NOT PNG_FOUND)
+    message(FATAL_ERROR "Rendering needs EGL, OpenGL and libpng: install libegl-dev libgl-dev "
+                        "libegl-mesa0 libpng-dev (tools/install_deps.sh), or configure with "
+                        "-DURPLAN_RENDER=OFF to build without urplan play")
+  endif()
+  message(STATUS "Rendering: EGL ${OPENGL_egl_LIBRARY}, PNG ${PNG_LIBRARIES}")
 else()
-  message(WARNING "EGL not found: rendering will be unavailable (install libegl-dev libegl-mesa0)")
+  message(STATUS "Rendering: off (URPLAN_RENDER=OFF): urplan play is not built")
 endif()
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -53,17 +61,35 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 # --- the library ---------------------------------------------------------------------------------
+set(URPLAN_RENDER_SOURCES src/egl_context.cc src/renderer.cc src/png_io.cc src/frame_sink.cc
+                          src/playback.cc)
+list(TRANSFORM URPLAN_RENDER_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 file(GLOB URPLAN_SOURCES CONFIGURE_DEPENDS src/*.cc planners/*.cc)
+list(REMOVE_ITEM URPLAN_SOURCES ${URPLAN_RENDER_SOURCES})
 add_library(urplan_core STATIC ${URPLAN_SOURCES})
 target_include_directories(urplan_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(urplan_core SYSTEM PRIVATE "${NANOFLANN_INCLUDE_DIR}")
 target_link_libraries(urplan_core PUBLIC urplan_mujoco Eigen3::Eigen nlohmann_json::nlohmann_json
                                          Threads::Threads OpenSSL::Crypto)
 
+if(URPLAN_RENDER)
+  add_library(urplan_render STATIC ${URPLAN_RENDER_SOURCES})
+  target_link_libraries(urplan_render PUBLIC urplan_core OpenGL::EGL OpenGL::OpenGL PNG::PNG)
+  target_compile_definitions(urplan_render PUBLIC URPLAN_HAVE_RENDER=1)
+endif()
+
 # --- the command line ----------------------------------------------------------------------------
 file(GLOB URPLAN_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cc)
+set(URPLAN_RENDER_TOOLS tools/cmd_play.cc tools/cmd_bench_play.cc)
+list(TRANSFORM URPLAN_RENDER_TOOLS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+if(NOT URPLAN_RENDER)
+  list(REMOVE_ITEM URPLAN_TOOL_SOURCES ${URPLAN_RENDER_TOOLS})
+endif()
 add_executable(urplan ${URPLAN_TOOL_SOURCES})
 target_link_libraries(urplan PRIVATE urplan_core CLI11::CLI11)
+if(URPLAN_RENDER)
+  target_link_libraries(urplan PRIVATE urplan_render)
+endif()
 
 # --- tests ---------------------------------------------------------------------------------------
 if(URPLAN_BUILD_TESTS)
@@ -71,8 +97,16 @@ if(URPLAN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB URPLAN_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cc)
+  set(URPLAN_RENDER_TESTS tests/render_test.cc tests/play_test.cc)
+  list(TRANSFORM URPLAN_RENDER_TESTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+  if(NOT URPLAN_RENDER)
+    list(REMOVE_ITEM URPLAN_TEST_SOURCES ${URPLAN_RENDER_TESTS})
+  endif()
   add_executable(urplan_tests ${URPLAN_TEST_SOURCES})
   target_link_libraries(urplan_tests PRIVATE urplan_core GTest::gmock GTest::gtest GTest::gtest_main)
+  if(URPLAN_RENDER)
+    target_link_libraries(urplan_tests PRIVATE urplan_render)
+  endif()
   target_compile_definitions(urplan_tests PRIVATE
     URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     URPLAN_BINARY="$<TARGET_FILE:urplan>")

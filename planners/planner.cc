@@ -125,6 +125,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   result.stats.nodes = outcome.nodes;
   result.stats.escapes = outcome.escapes;
   result.raw_path = outcome.path;
+  result.trees = std::move(outcome.trees);
   if (outcome.status != PlanStatus::kSolved) {
     const std::string why = outcome.status == PlanStatus::kTimeout
                                 ? "no path found within the time limit"

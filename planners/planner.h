@@ -39,6 +39,7 @@ struct PlannerOptions {
   int max_extend_steps = 10;        // RRT: steps per extension
   int shortcut_attempts = 100;      // post-processing
   bool smooth = true;
+  bool keep_trees = false;  // return the search trees (for pictures of the search)
   // Potential field (--planner pf).
   struct PotentialField {
     double zeta = 1.0;      // attractive gain
@@ -69,11 +70,18 @@ struct PlannerStats {
   std::int64_t escapes = 0;  // potential field: random walks out of local minima
 };
 
+// A search tree as the planner grew it: nodes and each node's parent (-1 for the root).
+struct SearchTree {
+  Path nodes;
+  std::vector<int> parents;
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::kTimeout;
-  std::string message;  // what went wrong, naming joints or geoms; empty when solved
-  Path raw_path;        // as the search found it
-  Path path;            // post-processed and certified (empty unless solved)
+  std::string message;            // what went wrong, naming joints or geoms; empty when solved
+  Path raw_path;                  // as the search found it
+  Path path;                      // post-processed and certified (empty unless solved)
+  std::vector<SearchTree> trees;  // the search trees, when options.keep_trees
   PlannerStats stats;
 };
 
@@ -92,8 +100,9 @@ struct SearchOutcome {
   Path path;
   std::int64_t iterations = 0;
   std::int64_t nodes = 0;
-  std::int64_t escapes = 0;  // potential field: random walks out of local minima
-  std::string message;       // where a failed search got stuck, when it can say
+  std::int64_t escapes = 0;       // potential field: random walks out of local minima
+  std::string message;            // where a failed search got stuck, when it can say
+  std::vector<SearchTree> trees;  // when PlannerOptions::keep_trees (RRT: one, RRT-Connect: two)
 };
 
 class SearchAlgorithm {

@@ -13,6 +13,10 @@ SearchOutcome Rrt::Search(const SearchContext& context) {
   Tree tree(context.start);
   SearchOutcome out;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto done = [&] {
+    if (options.keep_trees) out.trees = {tree.Export()};
+    return out;
+  };
 
   // The goal itself may be within the tolerance of the start.
   auto try_goal = [&](int node) {
@@ -30,13 +34,13 @@ SearchOutcome Rrt::Search(const SearchContext& context) {
 
   if (try_goal(0)) {
     out.nodes = tree.size();
-    return out;
+    return done();
   }
   for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
     if (context.TimeUp()) {
       out.status = PlanStatus::kTimeout;
       out.nodes = tree.size();
-      return out;
+      return done();
     }
     const JointVector sample =
         unit(context.rng) < options.goal_bias ? context.goal : SampleUniform(scene, context.rng);
@@ -49,14 +53,14 @@ SearchOutcome Rrt::Search(const SearchContext& context) {
       if (try_goal(node)) {
         ++out.iterations;
         out.nodes = tree.size();
-        return out;
+        return done();
       }
       if (reached) break;
     }
   }
   out.status = PlanStatus::kMaxIterations;
   out.nodes = tree.size();
-  return out;
+  return done();
 }
 
 }  // namespace urplan

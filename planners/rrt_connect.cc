@@ -31,19 +31,23 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
   Tree* b = &from_goal;
   SearchOutcome out;
   auto nodes = [&] { return static_cast<std::int64_t>(from_start.size() + from_goal.size()); };
+  auto done = [&] {
+    if (options.keep_trees) out.trees = {from_start.Export(), from_goal.Export()};
+    return out;
+  };
 
   // A free straight line needs no tree.
   if (context.motion.Valid(context.start, context.goal)) {
     out.status = PlanStatus::kSolved;
     out.path = {context.start, context.goal};
     out.nodes = nodes();
-    return out;
+    return done();
   }
   for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
     if (context.TimeUp()) {
       out.status = PlanStatus::kTimeout;
       out.nodes = nodes();
-      return out;
+      return done();
     }
     const JointVector sample = SampleUniform(scene, context.rng);
     int added = -1;
@@ -65,14 +69,14 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
         out.path = std::move(to_a);
         ++out.iterations;
         out.nodes = nodes();
-        return out;
+        return done();
       }
     }
     std::swap(a, b);
   }
   out.status = PlanStatus::kMaxIterations;
   out.nodes = nodes();
-  return out;
+  return done();
 }
 
 }  // namespace urplan

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "planners/nearest_neighbors.h"
+#include "planners/planner.h"
 #include "src/path.h"
 
 namespace urplan {
@@ -19,6 +20,12 @@ class Tree {
   int Nearest(const JointVector& q) const { return index_.Nearest(q); }
   const JointVector& q(int node) const { return index_.point(node); }
   int size() const { return index_.size(); }
+
+  SearchTree Export() const {
+    SearchTree out{Path(), parents_};
+    for (int i = 0; i < size(); ++i) out.nodes.push_back(q(i));
+    return out;
+  }
 
   // The nodes from `node` back to the root.
   Path PathToRoot(int node) const {

@@ -19,7 +19,7 @@ namespace {
 }
 
 // Writes `content` to a new temporary file beside `path` and returns the temporary's name.
-std::string WriteTemporary(const std::string& path, const std::string& content) {
+std::string WriteTemporary(const std::string& path, const std::string& content, bool sync) {
   const std::filesystem::path target(path);
   std::string temp =
       (target.parent_path() / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
@@ -37,7 +37,7 @@ std::string WriteTemporary(const std::string& path, const std::string& content) 
   }
   // Readable by all like a file made with the usual umask, instead of mkstemp's 0600.
   if (error == 0 && fchmod(fd, 0644) != 0) error = errno;
-  if (error == 0 && fsync(fd) != 0) error = errno;
+  if (error == 0 && sync && fsync(fd) != 0) error = errno;
   if (close(fd) != 0 && error == 0) error = errno;
   if (error != 0) {
     unlink(temp.c_str());
@@ -52,10 +52,19 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   WriteFilesAtomically({{path, content}});
 }
 
+void WriteFrameAtomically(const std::string& path, const std::string& content) {
+  const std::string temp = WriteTemporary(path, content, false);
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    unlink(temp.c_str());
+    Fail(path, error);
+  }
+}
+
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
   std::vector<std::string> temps;
   try {
-    for (const auto& [path, content] : files) temps.push_back(WriteTemporary(path, content));
+    for (const auto& [path, content] : files) temps.push_back(WriteTemporary(path, content, true));
   } catch (...) {
     for (const auto& temp : temps) unlink(temp.c_str());
     throw;

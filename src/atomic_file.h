@@ -11,6 +11,10 @@ namespace urplan {
 // Throws InputError naming the path when it cannot be written; leaves no partial file.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
+// The same without waiting for the disk (no fsync): for the many frames of a playback, where
+// a crash may lose frames but never leaves a partial one.
+void WriteFrameAtomically(const std::string& path, const std::string& content);
+
 // Several files that belong together: all are written to temporaries first, and only when every
 // one succeeded are they renamed into place.
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);

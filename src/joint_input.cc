@@ -22,7 +22,7 @@ JointVector ToJointVector(const std::vector<double>& values, bool degrees,
   return q;
 }
 
-JointVector ParseJointList(const std::string& text, bool degrees, const std::string& what) {
+std::vector<double> ParseNumbers(const std::string& text, const std::string& what) {
   std::vector<double> values;
   std::size_t start = 0;
   while (true) {
@@ -33,7 +33,7 @@ JointVector ParseJointList(const std::string& text, bool degrees, const std::str
     const auto last = item.find_last_not_of(" \t");
     item = first == std::string::npos ? "" : item.substr(first, last - first + 1);
     const std::string where = what + ": value " + std::to_string(values.size() + 1);
-    if (item.empty()) throw InputError(where + " is empty; expected six comma-separated numbers");
+    if (item.empty()) throw InputError(where + " is empty; expected comma-separated numbers");
     errno = 0;
     char* end = nullptr;
     const double value = std::strtod(item.c_str(), &end);
@@ -44,7 +44,24 @@ JointVector ParseJointList(const std::string& text, bool degrees, const std::str
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  return ToJointVector(values, degrees, what);
+  return values;
+}
+
+Eigen::Vector3d ParsePoint(const std::string& text, const std::string& what) {
+  const std::vector<double> v = ParseNumbers(text, what);
+  if (v.size() != 3) {
+    throw InputError(what + " has " + std::to_string(v.size()) + " values; expected X,Y,Z");
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(v[i])) {
+      throw InputError(what + ": value " + std::to_string(i + 1) + " is not a finite number");
+    }
+  }
+  return {v[0], v[1], v[2]};
+}
+
+JointVector ParseJointList(const std::string& text, bool degrees, const std::string& what) {
+  return ToJointVector(ParseNumbers(text, what), degrees, what);
 }
 
 }  // namespace urplan

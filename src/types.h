@@ -20,6 +20,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Rendering cannot start or go on (no EGL display, no ffmpeg, a size the GL cannot make); the
+// message says what to install or change. The CLI treats it as bad input (status 2).
+class RenderError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // The radian/degree conversions, for the edges of the program only.
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }

@@ -318,19 +318,27 @@ UrProgram LoadUrScript(const std::string& path) {
 
 ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
   ScriptMotion motion;
+  double pending_hold = 0.0;  // sleep since the last target
   for (const ScriptStep& s : program.steps) {
     if (s.kind == ScriptStep::Kind::kSleep) {
       motion.sleep_s += s.seconds;
+      pending_hold += s.seconds;
       if (!motion.blend.empty()) motion.blend.back() = 0.0;
     } else if (s.kind == ScriptStep::Kind::kMovej) {
       if (!motion.path.empty()) motion.moves.push_back(s.move);
       motion.path.push_back(s.q);
       motion.lines.push_back(s.line);
       motion.blend.push_back(s.move.r);
+      motion.hold.push_back(0.0);
+      if (motion.path.size() > 1) {
+        motion.hold[motion.path.size() - 2] += pending_hold;
+        pending_hold = 0.0;
+      }
     }
   }
   if (motion.path.empty()) throw InputError(source + ": the program has no movej");
   motion.blend.back() = 0.0;  // the program ends there
+  motion.hold.back() += pending_hold;
   return motion;
 }
 

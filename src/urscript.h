@@ -55,8 +55,9 @@ struct ScriptMotion {
   // targets followed by a sleep. (A blend at the first target, which the arm reaches from
   // wherever it is, cannot be certified: the verifier says so.)
   std::vector<double> blend;
-  std::vector<int> lines;  // the line of each target's movej
-  double sleep_s = 0.0;    // total time spent in sleep
+  std::vector<int> lines;    // the line of each target's movej
+  std::vector<double> hold;  // hold[i]: seconds of sleep at path[i] (before the first movej: at 0)
+  double sleep_s = 0.0;      // total time spent in sleep
 };
 
 // Throws InputError (naming the source) for a program without a movej.

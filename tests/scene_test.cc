@@ -63,12 +63,18 @@ TEST(Scene, ClassifiesArmBaseAndEnvironmentGeoms) {
       EXPECT_EQ(m->geom_type[g], mjGEOM_CAPSULE) << name;
     } else if (name == "base_col") {
       EXPECT_EQ(scene->geom_role(g), GeomRole::kBase);
+    } else if (name == "floor") {
+      // For pictures: environment, and never collides.
+      EXPECT_EQ(scene->geom_role(g), GeomRole::kEnvironment);
+      EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0);
     } else {
       EXPECT_EQ(scene->geom_role(g), GeomRole::kArm) << name;
     }
   }
   EXPECT_EQ(obstacles, 9);
   for (const GeomPair& pair : scene->collision_pairs()) {
+    EXPECT_NE(scene->GeomName(pair.geom1), "floor");
+    EXPECT_NE(scene->GeomName(pair.geom2), "floor");
     // No pair that no arm motion changes: base vs environment, environment vs environment.
     EXPECT_TRUE(scene->geom_role(pair.geom1) == GeomRole::kArm ||
                 scene->geom_role(pair.geom2) == GeomRole::kArm);

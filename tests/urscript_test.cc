@@ -178,6 +178,7 @@ TEST(UrScript, MotionOfAProgram) {
   EXPECT_EQ(m.blend, (std::vector<double>{0, 0.05, 0, 0.05, 0}));  // sleeps and the end stop
   EXPECT_EQ(m.lines, (std::vector<int>{2, 3, 4, 7, 8}));
   EXPECT_EQ(m.sleep_s, 3.5);
+  EXPECT_EQ(m.hold, (std::vector<double>{0, 0, 2.0, 0, 1.5}));
   EXPECT_THROW(MotionOf(ParseUrScript("def p():\n  sleep(1)\nend\n", "e"), "e"), InputError);
 }
 

@@ -29,9 +29,11 @@ void RegisterPlan(CLI::App& root, Commands& commands);
 void RegisterVerify(CLI::App& root, Commands& commands);
 void RegisterExport(CLI::App& root, Commands& commands);
 void RegisterSend(CLI::App& root, Commands& commands);
+void RegisterPlay(CLI::App& root, Commands& commands);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);
+void RegisterBenchPlay(CLI::App& bench, Commands& commands);
 
 // Exit statuses (DESIGN.md): done/yes, a negative answer, bad input, internal error.
 inline constexpr int kExitOk = 0;

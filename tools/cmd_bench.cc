@@ -149,6 +149,9 @@ void RegisterBench(CLI::App& root, Commands& commands) {
   commands.push_back({app, [options] { return RunBenchChecker(*options); }});
   RegisterBenchPlan(*bench, commands);
   RegisterBenchVerify(*bench, commands);
+#ifdef URPLAN_HAVE_RENDER
+  RegisterBenchPlay(*bench, commands);
+#endif
 }
 
 }  // namespace urplan::cli

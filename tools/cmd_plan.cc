@@ -20,6 +20,7 @@ struct PlanOptions {
   PlannerOptions planner_options;
   double resolution_deg = 1.0;
   bool no_smooth = false;
+  bool save_trees = false;
 };
 
 nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& o) {
@@ -81,6 +82,7 @@ int RunPlan(PlanOptions options) {
   PlannerOptions& po = options.planner_options;
   po.resolution = DegToRad(options.resolution_deg);
   po.smooth = !options.no_smooth;
+  po.keep_trees = options.save_trees;
 
   const PlanResult result = PlanPath(options.planner, scene, start, goal, po);
   const PlannerStats& s = result.stats;
@@ -120,6 +122,15 @@ int RunPlan(PlanOptions options) {
   nlohmann::ordered_json raw = nlohmann::ordered_json::array();
   for (const JointVector& q : result.raw_path) raw.push_back(JointsJson(q));
   doc["raw_path"] = raw;
+  if (options.save_trees) {
+    nlohmann::ordered_json trees = nlohmann::ordered_json::array();
+    for (const SearchTree& t : result.trees) {
+      nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+      for (const JointVector& q : t.nodes) nodes.push_back(JointsJson(q));
+      trees.push_back({{"nodes", nodes}, {"parents", t.parents}});
+    }
+    doc["trees"] = trees;
+  }
   std::vector<std::pair<std::string, std::string>> files = {{options.out, doc.dump(2) + "\n"}};
   if (!options.csv.empty()) files.push_back({options.csv, PathCsv(*scene, result.path)});
   WriteFilesAtomically(files);
@@ -198,6 +209,9 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       ->capture_default_str();
   app->add_option("--out", options->out, "Trajectory JSON to write")->required();
   app->add_option("--csv", options->csv, "Also write the path as an i x 6 CSV matrix [rad]");
+  app->add_flag("--save-tree", options->save_trees,
+                "Store the search trees in the trajectory (\"trees\": nodes and parents), for "
+                "urplan play --tree");
   app->footer(
       "Examples:\n"
       "  urplan plan --problem mjcf/problems/seed.json --out seed.json --csv seed.csv\n"

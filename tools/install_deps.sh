@@ -12,6 +12,8 @@ packages=(
   libnanoflann-dev     # k-d tree for nearest neighbours in the planners
   libssl-dev           # SHA-256 (libcrypto) for the export header and verification stamp
   libegl-dev libegl-mesa0 libgl-dev  # headless rendering (EGL, Mesa's surfaceless platform)
+  libpng-dev           # PNG frames and pictures
+  ffmpeg               # MP4 video of a playback
   libgtest-dev libgmock-dev          # tests
 )
 

@@ -1,5 +1,6 @@
 // urplan: plan, verify, export and play back UR5 motions among capsule obstacles, in MuJoCo.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -7,6 +8,8 @@
 
 int main(int argc, char** argv) {
   using namespace urplan::cli;
+  // A video encoder that exits early must give an error, not kill urplan with SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{
       "urplan: collision-free motion planning for a UR5 (or any 6-joint arm MJCF) in MuJoCo.\n"
       "Angles are radians unless --deg is given; results are JSON on stdout, messages on stderr.\n"
@@ -20,6 +23,9 @@ int main(int argc, char** argv) {
   RegisterVerify(app, commands);
   RegisterExport(app, commands);
   RegisterSend(app, commands);
+#ifdef URPLAN_HAVE_RENDER
+  RegisterPlay(app, commands);
+#endif
   RegisterBench(app, commands);
 
   if (argc > 1 && argv[1][0] != '-') {

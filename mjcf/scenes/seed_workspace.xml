@@ -15,9 +15,20 @@
     <global offwidth="1920" offheight="1080"/>
   </visual>
 
+  <!-- For pictures only: a sky and a floor below the table (contype 0: never collides). -->
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.6 0.7 0.85" rgb2="0.15 0.17 0.22"
+             width="256" height="256"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.32 0.34 0.37" rgb2="0.27 0.29 0.32"
+             width="512" height="512" mark="edge" markrgb="0.42 0.44 0.47"/>
+    <material name="floor" texture="grid" texrepeat="6 6" reflectance="0.05"/>
+  </asset>
+
   <worldbody>
     <light name="sun" pos="0 0 3" dir="0 0 -1" directional="true"/>
-    <camera name="overview" mode="targetbody" target="ur5_mount" pos="2.2 -1.9 1.6"/>
+    <camera name="overview" mode="targetbody" target="ur5_mount" pos="0.25 -1.95 1.55"/>
+    <geom name="floor" type="plane" pos="0 0 -1" size="3 3 0.1" material="floor" contype="0"
+          conaffinity="0"/>
 
     <!-- yaw 22.5 deg = 0.39269908169872414 rad about z -->
     <body name="ur5_mount" euler="0 0 0.39269908169872414">
