@@ -83,6 +83,6 @@ PlaybackReport Play(const std::shared_ptr<const Scene>& scene, const Timeline& t
 
 // The TCP's path along the timeline (n points), for the trace overlay; empty without a TCP site.
 std::vector<Eigen::Vector3d> TcpTrace(const std::shared_ptr<const Scene>& scene,
-                                      const Timeline& timeline, int n = 400);
+                                      const Timeline& timeline, int n = 200);
 
 }  // namespace urplan

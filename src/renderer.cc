@@ -138,8 +138,14 @@ void Renderer::Draw(const Overlay& overlay) {
     }
     scn_.ngeom = kept;
   }
+  // The trace: thin capsules in high quality; lines (a few triangles each) otherwise, since a
+  // CPU renderer spends most of a frame on hundreds of capsules.
   for (std::size_t i = 1; i < overlay.trace.size(); ++i) {
-    AddGeom(mjGEOM_CAPSULE, overlay.trace[i - 1], overlay.trace[i], 0.004, kTrace);
+    if (options_.high_quality) {
+      AddGeom(mjGEOM_CAPSULE, overlay.trace[i - 1], overlay.trace[i], 0.004, kTrace);
+    } else {
+      AddGeom(mjGEOM_LINE, overlay.trace[i - 1], overlay.trace[i], 3.0, kTrace);
+    }
   }
   for (const auto& [a, b] : overlay.lines) AddGeom(mjGEOM_LINE, a, b, 1.5, kLine);
 

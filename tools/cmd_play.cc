@@ -76,6 +76,10 @@ Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side)
 // The search trees stored by urplan plan --save-tree, as TCP line segments.
 std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> TreeLines(
     const std::string& file, const std::shared_ptr<const Scene>& scene) {
+  if (IsScript(file)) {
+    throw InputError("--tree draws the trees of a trajectory JSON planned with --save-tree; " +
+                     file + " is a program");
+  }
   const auto doc = ReadJson(file);
   if (!doc.contains("trees") || !doc["trees"].is_array()) {
     throw InputError(file + " has no search trees: plan with --save-tree (rrt, rrt-connect)");

@@ -2,7 +2,9 @@
 # Sets urplan up on a Debian machine and runs the main job on the seed workspace:
 # install the Debian packages, build, check the seed problem's start and goal (with their TCP
 # poses), plan a certified collision-free path into out/, verify it as the controller will run
-# it, export it as a verified URScript program (out/seed.script) and verify that program.
+# it, export it as a verified URScript program (out/seed.script) and verify that program, then
+# render it headless: PNG frames (out/frames/), an overview picture (out/seed.png) and, with
+# ffmpeg, a video of the program (out/seed.mp4).
 # Safe to run again: each step is a no-op when already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,6 +28,17 @@ build/urplan export --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.j
     --problem "$problem" --out out/seed.script
 echo "== urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed.script" >&2
 build/urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed.script --problem "$problem" >/dev/null
+echo "== urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --frames out/frames" >&2
+rm -rf out/frames
+build/urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --frames out/frames
+echo "== urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --image out/seed.png" >&2
+build/urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json \
+    --image out/seed.png --width 1280 --height 720 --quiet >/dev/null
+if command -v ffmpeg >/dev/null; then
+  echo "== urplan play --scene mjcf/scenes/seed_workspace.xml out/seed.script --video out/seed.mp4" >&2
+  build/urplan play --scene mjcf/scenes/seed_workspace.xml out/seed.script --video out/seed.mp4 \
+      --quiet >/dev/null
+fi
 echo "== out/seed_path.csv (waypoints, radians)" >&2
 cat out/seed_path.csv
 echo "== out/seed.script (send it with: build/urplan send out/seed.script --host ROBOT_IP)" >&2
