@@ -39,6 +39,12 @@ endif()
 find_package(Threads REQUIRED)
 # SHA-256 for the export header and the verification stamp (libssl-dev's libcrypto).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# Reading MJCF for scene editing: tinyxml2, the library MuJoCo itself parses MJCF with.
+find_path(TINYXML2_INCLUDE_DIR tinyxml2.h)
+find_library(TINYXML2_LIBRARY NAMES tinyxml2)
+if(NOT TINYXML2_INCLUDE_DIR OR NOT TINYXML2_LIBRARY)
+  message(FATAL_ERROR "tinyxml2 not found: install Debian's libtinyxml2-dev (tools/install_deps.sh)")
+endif()
 
 # Headless rendering (urplan play): EGL + desktop OpenGL (Mesa's surfaceless platform on a CPU),
 # libpng for frames. Optional: -DURPLAN_RENDER=OFF builds everything else.
@@ -70,7 +76,8 @@ add_library(urplan_core STATIC ${URPLAN_SOURCES})
 target_include_directories(urplan_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(urplan_core SYSTEM PRIVATE "${NANOFLANN_INCLUDE_DIR}")
 target_link_libraries(urplan_core PUBLIC urplan_mujoco Eigen3::Eigen nlohmann_json::nlohmann_json
-                                         Threads::Threads OpenSSL::Crypto)
+                                         Threads::Threads OpenSSL::Crypto "${TINYXML2_LIBRARY}")
+target_include_directories(urplan_core SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 
 if(URPLAN_RENDER)
   add_library(urplan_render STATIC ${URPLAN_RENDER_SOURCES})

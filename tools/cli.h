@@ -30,6 +30,7 @@ void RegisterVerify(CLI::App& root, Commands& commands);
 void RegisterExport(CLI::App& root, Commands& commands);
 void RegisterSend(CLI::App& root, Commands& commands);
 void RegisterPlay(CLI::App& root, Commands& commands);
+void RegisterScene(CLI::App& root, Commands& commands);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   RegisterVerify(app, commands);
   RegisterExport(app, commands);
   RegisterSend(app, commands);
+  RegisterScene(app, commands);
 #ifdef URPLAN_HAVE_RENDER
   RegisterPlay(app, commands);
 #endif
@@ -56,7 +57,10 @@ int main(int argc, char** argv) {
 
   for (const Command& command : commands) {
     if (!command.app->parsed()) continue;
-    const std::string name = command.app->get_name();
+    std::string name = command.app->get_name();
+    for (const CLI::App* p = command.app->get_parent(); p && p->get_parent(); p = p->get_parent()) {
+      name = p->get_name() + " " + name;
+    }
     try {
       return command.run();
     } catch (const urplan::InputError& e) {
