@@ -139,7 +139,9 @@ TEST_F(SceneEdit, InflateIsRecordedAndNotAppliedTwice) {
   const SceneFile once(scene_);
   EXPECT_EQ(*once.inflation(), 0.01);
   for (const Capsule& c : once.obstacles()) {
-    if (c.name == "obs_post") EXPECT_EQ(c.radius, 0.08);
+    if (c.name == "obs_post") {
+      EXPECT_EQ(c.radius, 0.08);
+    }
   }
   const std::string before = Read(scene_);
   r = RunCli({"scene", "inflate", scene_, "--margin", "0.01"});
