@@ -1,7 +1,9 @@
 #include "planners/planner.h"
 
+#include <algorithm>
 #include <cstdio>
 
+#include "planners/ompl_planner.h"
 #include "planners/potential_field.h"
 #include "planners/rrt.h"
 #include "planners/rrt_connect.h"
@@ -67,12 +69,21 @@ const char* ToString(PlanStatus status) {
   return "unknown";
 }
 
-std::vector<std::string> PlannerNames() { return {"rrt", "rrt-connect", "pf"}; }
+std::vector<std::string> PlannerNames() {
+  std::vector<std::string> names = {"rrt", "rrt-connect", "pf"};
+  for (const std::string& n : OmplPlannerNames()) names.push_back(n);
+  return names;
+}
 
 std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
   if (name == "rrt") return std::make_unique<Rrt>();
   if (name == "rrt-connect") return std::make_unique<RrtConnect>();
   if (name == "pf") return std::make_unique<PotentialField>();
+  if (auto ompl = MakeOmplSearch(name)) return ompl;
+  if (name.rfind("ompl:", 0) == 0 && !HaveOmpl()) {
+    throw InputError("planner '" + name + "': this urplan was built without OMPL (install "
+                     "libompl-dev and rebuild); planners are: " + JoinNames(PlannerNames()));
+  }
   throw InputError("unknown planner '" + name + "'; planners are: " + JoinNames(PlannerNames()));
 }
 
@@ -119,8 +130,11 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
 
   std::mt19937_64 rng(options.seed);
   SearchContext context{start, goal, options, motion, rng, deadline};
+  const auto search_start = Clock::now();
   SearchOutcome outcome = algorithm->Search(context);
-  result.stats.plan_ms = MillisecondsSince(t0);
+  // The search alone: without the post-processing an algorithm does inside Search (OMPL's).
+  result.stats.plan_ms =
+      MillisecondsSince(search_start) - std::max(outcome.post_processing_ms, 0.0);
   result.stats.iterations = outcome.iterations;
   result.stats.nodes = outcome.nodes;
   result.stats.escapes = outcome.escapes;
@@ -136,9 +150,11 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
     return finish(outcome.status, message);
   }
 
-  Path path = options.smooth
-                  ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
-                  : RemoveCollinear(outcome.path);
+  Path path = algorithm->post_processes()
+                  ? (options.smooth ? outcome.post_processed_path : outcome.path)
+                  : options.smooth
+                      ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
+                      : RemoveCollinear(outcome.path);
 
   // Certify every segment on the true (unpadded) geometry: samples alone prove nothing between
   // them.

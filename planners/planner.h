@@ -103,12 +103,18 @@ struct SearchOutcome {
   std::int64_t escapes = 0;       // potential field: random walks out of local minima
   std::string message;            // where a failed search got stuck, when it can say
   std::vector<SearchTree> trees;  // when PlannerOptions::keep_trees (RRT: one, RRT-Connect: two)
+  // For algorithms with their own post-processing (OMPL's simplifySolution): its result, and
+  // the time of the post-processing (negative when there is none).
+  Path post_processed_path;
+  double post_processing_ms = -1.0;
 };
 
 class SearchAlgorithm {
  public:
   virtual ~SearchAlgorithm() = default;
   virtual SearchOutcome Search(const SearchContext& context) = 0;
+  // Whether Search post-processes its path itself (SearchOutcome::post_processed_path).
+  virtual bool post_processes() const { return false; }
 };
 
 // The planners by name: "rrt", "rrt-connect", "pf".

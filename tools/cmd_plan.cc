@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "planners/ompl_planner.h"
 #include "planners/planner.h"
 #include "src/atomic_file.h"
 #include "src/joint_input.h"
@@ -84,6 +85,7 @@ int RunPlan(PlanOptions options) {
   po.smooth = !options.no_smooth;
   po.keep_trees = options.save_trees;
 
+  if (options.planner.rfind("ompl:", 0) == 0) SeedOmpl(po.seed);  // before OMPL's first use
   const PlanResult result = PlanPath(options.planner, scene, start, goal, po);
   const PlannerStats& s = result.stats;
   std::fprintf(stderr,

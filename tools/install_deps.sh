@@ -12,6 +12,8 @@ packages=(
   libnanoflann-dev     # k-d tree for nearest neighbours in the planners
   libssl-dev           # SHA-256 (libcrypto) for the export header and verification stamp
   libtinyxml2-dev      # reading MJCF for scene editing (the XML library MuJoCo uses)
+  libompl-dev          # OMPL planners side by side in the benchmark (optional in the build)
+  gnuplot-nox          # benchmark plots (PNG)
   libegl-dev libegl-mesa0 libgl-dev  # headless rendering (EGL, Mesa's surfaceless platform)
   libpng-dev           # PNG frames and pictures
   ffmpeg               # MP4 video of a playback

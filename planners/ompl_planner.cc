@@ -1,0 +1,168 @@
+#include "planners/ompl_planner.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <mutex>
+
+namespace urplan {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+JointVector ToJoints(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  JointVector q;
+  for (int i = 0; i < kArmJoints; ++i) q[i] = v->values[i];
+  return q;
+}
+
+// Edges are checked by our MotionValidator: the same resolution as our planners.
+class EdgeValidator : public ob::MotionValidator {
+ public:
+  EdgeValidator(const ob::SpaceInformationPtr& si, urplan::MotionValidator& motion)
+      : ob::MotionValidator(si), motion_(motion) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool ok = motion_.Valid(ToJoints(a), ToJoints(b));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    // Used by a few planners only: bisect for the last valid state on the edge.
+    if (checkMotion(a, b)) return true;
+    const JointVector qa = ToJoints(a), qb = ToJoints(b);
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 20; ++i) {
+      const double mid = (lo + hi) / 2;
+      std::lock_guard<std::mutex> lock(mutex_);
+      (motion_.Valid(qa, qa + mid * (qb - qa)) ? lo : hi) = mid;
+    }
+    last_valid.second = lo;
+    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, lo, last_valid.first);
+    return false;
+  }
+
+ private:
+  urplan::MotionValidator& motion_;
+  mutable std::mutex mutex_;  // one MotionValidator (one mjData) behind it
+};
+
+class OmplSearch : public SearchAlgorithm {
+ public:
+  explicit OmplSearch(std::string name) : name_(std::move(name)) {}
+  bool post_processes() const override { return true; }
+
+  SearchOutcome Search(const SearchContext& context) override {
+    static std::once_flag quiet;
+    std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
+    const Scene& scene = context.motion.checker().scene();
+    auto space = std::make_shared<ob::RealVectorStateSpace>(kArmJoints);
+    ob::RealVectorBounds bounds(kArmJoints);
+    for (int i = 0; i < kArmJoints; ++i) {
+      bounds.setLow(i, scene.lower()[i]);
+      bounds.setHigh(i, scene.upper()[i]);
+    }
+    space->setBounds(bounds);
+    og::SimpleSetup setup(space);
+    const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
+    MotionValidator& motion = context.motion;
+    std::mutex mutex;
+    setup.setStateValidityChecker([&](const ob::State* s) {
+      std::lock_guard<std::mutex> lock(mutex);
+      return motion.checker().IsValid(ToJoints(s));
+    });
+    si->setMotionValidator(std::make_shared<EdgeValidator>(si, motion));
+    ob::ScopedState<> start(space), goal(space);
+    for (int i = 0; i < kArmJoints; ++i) {
+      start[i] = context.start[i];
+      goal[i] = context.goal[i];
+    }
+    setup.setStartAndGoalStates(start, goal);
+    const double step = context.options.step > 0 ? context.options.step : 0.3;
+    if (name_ == "ompl:RRTConnect") {
+      auto p = std::make_shared<og::RRTConnect>(si);
+      p->setRange(step);
+      setup.setPlanner(p);
+    } else if (name_ == "ompl:RRT") {
+      auto p = std::make_shared<og::RRT>(si);
+      p->setGoalBias(context.options.goal_bias);
+      setup.setPlanner(p);
+    } else if (name_ == "ompl:RRTstar") {
+      setup.setPlanner(std::make_shared<og::RRTstar>(si));
+    } else {
+      setup.setPlanner(std::make_shared<og::BITstar>(si));
+    }
+    setup.setup();
+    SearchOutcome out;
+    // Optimising planners (RRT*, BIT*) search until told to stop: stop them at 80 % of the time
+    // left, so that simplification and certification fit in the time limit.
+    const double seconds =
+        0.8 *
+        std::chrono::duration<double>(context.deadline - std::chrono::steady_clock::now()).count();
+    // The deadline, and the (global, shared) time check: OMPL's own is a wall-clock duration.
+    const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+        ob::timedPlannerTerminationCondition(std::max(seconds, 0.0)),
+        ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
+    const ob::PlannerStatus status = setup.solve(ptc);
+    const auto t0 = std::chrono::steady_clock::now();
+    ob::PlannerData data(si);
+    setup.getPlannerData(data);
+    out.nodes = data.numVertices();
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      out.status = PlanStatus::kTimeout;
+      out.message = std::string("OMPL: ") + status.asString();
+      return out;
+    }
+    auto to_path = [&](const og::PathGeometric& p) {
+      Path path;
+      for (std::size_t i = 0; i < p.getStateCount(); ++i) path.push_back(ToJoints(p.getState(i)));
+      // OMPL's own interpolation is not exact at the ends: use the problem's start and goal.
+      if (!path.empty()) {
+        path.front() = context.start;
+        path.back() = context.goal;
+      }
+      return path;
+    };
+    out.path = to_path(setup.getSolutionPath());
+    setup.simplifySolution(ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
+    out.post_processed_path = to_path(setup.getSolutionPath());
+    out.post_processing_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.status = PlanStatus::kSolved;
+    return out;
+  }
+
+ private:
+  std::string name_;
+};
+
+}  // namespace
+
+bool HaveOmpl() { return true; }
+
+std::vector<std::string> OmplPlannerNames() {
+  return {"ompl:RRTConnect", "ompl:RRT", "ompl:RRTstar", "ompl:BITstar"};
+}
+
+std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name) {
+  for (const std::string& n : OmplPlannerNames()) {
+    if (n == name) return std::make_unique<OmplSearch>(name);
+  }
+  return nullptr;
+}
+
+void SeedOmpl(std::uint64_t seed) { ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed)); }
+
+}  // namespace urplan

@@ -1,0 +1,28 @@
+// OMPL's planners (Debian libompl-dev) behind our planner interface, for side-by-side
+// comparison: the same CollisionChecker for states and our MotionValidator (the same edge
+// resolution, the same padding) for edges, so that the comparison measures planning, not
+// checking. OMPL's own simplifySolution post-processes; PlanPath certifies the result as it does
+// for every planner. Names: "ompl:RRTConnect", "ompl:RRT", "ompl:RRTstar", "ompl:BITstar".
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planners/planner.h"
+
+namespace urplan {
+
+// The OMPL planners this build has (empty without OMPL).
+std::vector<std::string> OmplPlannerNames();
+bool HaveOmpl();
+
+// nullptr when `name` is not an OMPL planner of this build.
+std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name);
+
+// OMPL's random generator is process-global and takes a seed only before its first use: call
+// this once, before any OMPL planning, for a reproducible OMPL run in this process.
+void SeedOmpl(std::uint64_t seed);
+
+}  // namespace urplan
