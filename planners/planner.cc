@@ -81,8 +81,10 @@ std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
   if (name == "pf") return std::make_unique<PotentialField>();
   if (auto ompl = MakeOmplSearch(name)) return ompl;
   if (name.rfind("ompl:", 0) == 0 && !HaveOmpl()) {
-    throw InputError("planner '" + name + "': this urplan was built without OMPL (install "
-                     "libompl-dev and rebuild); planners are: " + JoinNames(PlannerNames()));
+    throw InputError("planner '" + name +
+                     "': this urplan was built without OMPL (install "
+                     "libompl-dev and rebuild); planners are: " +
+                     JoinNames(PlannerNames()));
   }
   throw InputError("unknown planner '" + name + "'; planners are: " + JoinNames(PlannerNames()));
 }
@@ -150,11 +152,10 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
     return finish(outcome.status, message);
   }
 
-  Path path = algorithm->post_processes()
-                  ? (options.smooth ? outcome.post_processed_path : outcome.path)
-                  : options.smooth
-                      ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
-                      : RemoveCollinear(outcome.path);
+  Path path =
+      algorithm->post_processes() ? (options.smooth ? outcome.post_processed_path : outcome.path)
+      : options.smooth ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
+                       : RemoveCollinear(outcome.path);
 
   // Certify every segment on the true (unpadded) geometry: samples alone prove nothing between
   // them.

@@ -35,6 +35,8 @@ void RegisterScene(CLI::App& root, Commands& commands);
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);
 void RegisterBenchPlay(CLI::App& bench, Commands& commands);
+void RegisterBenchGenerate(CLI::App& bench, Commands& commands);
+void RegisterBenchSuite(CLI::App& bench, Commands& commands);
 
 // Exit statuses (DESIGN.md): done/yes, a negative answer, bad input, internal error.
 inline constexpr int kExitOk = 0;

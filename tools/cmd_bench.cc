@@ -130,7 +130,7 @@ int RunBenchChecker(const BenchCheckerOptions& options) {
 
 void RegisterBench(CLI::App& root, Commands& commands) {
   CLI::App* bench = root.add_subcommand("bench", "Benchmarks that print figures");
-  bench->require_subcommand(1);
+  bench->require_subcommand(0, 1);
   auto options = std::make_shared<BenchCheckerOptions>();
   CLI::App* app = bench->add_subcommand(
       "checker", "Validity checks per second: CollisionChecker vs bare mj_kinematics+mj_collision");
@@ -149,9 +149,11 @@ void RegisterBench(CLI::App& root, Commands& commands) {
   commands.push_back({app, [options] { return RunBenchChecker(*options); }});
   RegisterBenchPlan(*bench, commands);
   RegisterBenchVerify(*bench, commands);
+  RegisterBenchGenerate(*bench, commands);
 #ifdef URPLAN_HAVE_RENDER
   RegisterBenchPlay(*bench, commands);
 #endif
+  RegisterBenchSuite(*bench, commands);  // last: it runs when no subcommand was given
 }
 
 }  // namespace urplan::cli
