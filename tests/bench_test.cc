@@ -1,0 +1,207 @@
+// urplan bench: the suite runner's outputs (results.json, report, OMPL logs read back with the
+// format's rules), thread-count independence, and the problem generator.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "src/collision_checker.h"
+#include "src/problem.h"
+#include "tests/test_util.h"
+
+namespace urplan {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunCli;
+using testing::SourcePath;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Reads an OMPL benchmark log by the rules of its format (as ompl_benchmark_statistics.py
+// does); fails the test on any deviation. Returns planner name -> number of runs.
+std::map<std::string, int> ParseOmplLog(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  auto next = [&] {
+    EXPECT_TRUE(static_cast<bool>(std::getline(in, line))) << "log ends early";
+    return line;
+  };
+  auto number_before = [&](const std::string& l, const std::string& suffix) {
+    EXPECT_THAT(l, ::testing::EndsWith(suffix)) << l;
+    return std::stod(l.substr(0, l.size() - suffix.size()));
+  };
+  EXPECT_EQ(next().rfind("OMPL version", 0), 0u);
+  EXPECT_EQ(next().rfind("Experiment ", 0), 0u);
+  const int experiment_properties =
+      static_cast<int>(number_before(next(), " experiment properties"));
+  for (int i = 0; i < experiment_properties; ++i) EXPECT_THAT(next(), HasSubstr(" = "));
+  EXPECT_EQ(next().rfind("Running on ", 0), 0u);
+  EXPECT_EQ(next().rfind("Starting at ", 0), 0u);
+  for (int block = 0; block < 2; ++block) {  // setup and CPU info
+    EXPECT_EQ(next(), "<<<|");
+    while (next() != "|>>>") {
+    }
+  }
+  number_before(next(), " is the random seed");
+  EXPECT_GT(number_before(next(), " seconds per run"), 0);
+  number_before(next(), " MB per run");
+  const int runs_per_planner = static_cast<int>(number_before(next(), " runs per planner"));
+  number_before(next(), " seconds spent to collect the data");
+  const int enums = static_cast<int>(number_before(next(), " enum type"));
+  for (int i = 0; i < enums; ++i) EXPECT_THAT(next(), HasSubstr("|"));
+  const int planners = static_cast<int>(number_before(next(), " planners"));
+  std::map<std::string, int> out;
+  for (int p = 0; p < planners; ++p) {
+    const std::string name = next();
+    const int common = static_cast<int>(number_before(next(), " common properties"));
+    for (int i = 0; i < common; ++i) EXPECT_THAT(next(), HasSubstr(" = "));
+    const int properties = static_cast<int>(number_before(next(), " properties for each run"));
+    for (int i = 0; i < properties; ++i) {
+      const std::string prop = next();
+      const std::string type = prop.substr(prop.rfind(' ') + 1);
+      EXPECT_TRUE(type == "REAL" || type == "INTEGER" || type == "BOOLEAN" || type == "ENUM")
+          << prop;
+    }
+    const int runs = static_cast<int>(number_before(next(), " runs"));
+    EXPECT_EQ(runs, runs_per_planner);
+    for (int r = 0; r < runs; ++r) {
+      const std::string values = next();
+      EXPECT_EQ(static_cast<int>(std::count(values.begin(), values.end(), ';')), properties)
+          << values;
+    }
+    EXPECT_EQ(next(), ".");
+    out[name] = runs;
+  }
+  return out;
+}
+
+TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "bench").string();
+  const auto r =
+      RunCli({"bench", "--problem", SourcePath("mjcf/problems/seed.json"), "--problem",
+              SourcePath("mjcf/problems/seed_moved.json"), "--planners", "rrt-connect,pf", "--runs",
+              "3", "--time-limit", "2", "--out", out, "--no-plots"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("12/12 runs"));
+  std::ifstream in(out + "/results.json");
+  const auto doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["results"].size(), 4u);
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const auto& rec : doc["results"]) {
+    seen.insert({rec["planner"], std::filesystem::path(rec["problem"].get<std::string>()).stem()});
+    EXPECT_EQ(rec["runs"].get<int>(), 3);
+    EXPECT_EQ(rec["runs_detail"].size(), 3u);
+    EXPECT_EQ(rec["success_rate"].get<double>(), 1.0);
+    EXPECT_EQ(rec["verified_rate"].get<double>(), 1.0);
+  }
+  EXPECT_EQ(seen.size(), 4u);
+  const std::string report = Read(out + "/report.md");
+  EXPECT_THAT(report, HasSubstr("## seed_moved"));
+  EXPECT_THAT(report, HasSubstr("## Comparison"));
+  const auto planners = ParseOmplLog(Read(out + "/ompl/seed.log"));
+  EXPECT_EQ(planners.size(), 2u);
+  EXPECT_EQ(planners.at("rrt-connect"), 3);
+}
+
+TEST(Bench, TwoThreadsGiveTheSamePerSeedResultsAsOne) {
+  testing::TempDir dir;
+  auto run = [&](const std::string& threads) {
+    const std::string out = (dir.path() / ("t" + threads)).string();
+    const auto r = RunCli({"bench", "--problem", SourcePath("mjcf/problems/seed.json"), "--problem",
+                           SourcePath("mjcf/problems/shelf.json"), "--problem",
+                           SourcePath("mjcf/problems/cluttered.json"), "--planners",
+                           "rrt-connect,pf", "--runs", "4", "--time-limit", "5", "--threads",
+                           threads, "--out", out, "--no-plots"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(out + "/results.json");
+    auto doc = nlohmann::json::parse(in);
+    // Everything but wall times.
+    nlohmann::json kept = nlohmann::json::array();
+    for (auto& rec : doc["results"]) {
+      for (auto& d : rec["runs_detail"]) {
+        d.erase("plan_ms");
+        d.erase("total_ms");
+        kept.push_back({rec["planner"], rec["problem"], d});
+      }
+    }
+    return kept;
+  };
+  const auto one = run("1"), two = run("2");
+  ASSERT_EQ(one.size(), 24u);
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    // A timeout depends on the clock, not on the seed.
+    if (one[i][2]["status"] == "timeout" || two[i][2]["status"] == "timeout") continue;
+    EXPECT_EQ(one[i], two[i]) << i;
+  }
+}
+
+TEST(Bench, GeneratedProblemsHaveValidStartAndGoal) {
+  testing::TempDir dir;
+  for (const std::string seed : {"11", "12"}) {
+    const auto r = RunCli(
+        {"bench", "generate", "--seed", seed, "--obstacles", "20", "--out", dir.path().string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Problem p = LoadProblem((dir.path() / ("random_" + seed + ".json")).string());
+    const auto scene = Scene::Load(p.scene_path);
+    CollisionChecker checker(scene);
+    EXPECT_TRUE(checker.IsValid(p.start));
+    EXPECT_TRUE(checker.IsValid(p.goal));
+    EXPECT_GE(checker.Clearance(p.start), 0.01);
+    int capsules = 0;
+    for (int g = 0; g < scene->model()->ngeom; ++g) {
+      capsules += scene->geom_role(g) == GeomRole::kEnvironment &&
+                  scene->model()->geom_type[g] == mjGEOM_CAPSULE;
+    }
+    EXPECT_EQ(capsules, 21);  // the table and 20
+  }
+  // The same seed gives the same files.
+  const std::string again = (dir.path() / "again").string();
+  ASSERT_EQ(
+      RunCli({"bench", "generate", "--seed", "11", "--obstacles", "20", "--out", again}).exit_code,
+      0);
+  EXPECT_EQ(Read(again + "/random_11.json"), Read((dir.path() / "random_11.json").string()));
+}
+
+TEST(Bench, SuiteHasEightProblemsWithValidEnds) {
+  int problems = 0;
+  std::set<std::string> scenes;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(SourcePath("mjcf/problems"))) {
+    if (e.path().extension() != ".json") continue;
+    ++problems;
+    const Problem p = LoadProblem(e.path().string());
+    scenes.insert(p.scene_path);
+    const auto scene = Scene::Load(p.scene_path);
+    CollisionChecker checker(scene);
+    EXPECT_TRUE(checker.IsValid(p.start)) << e.path();
+    EXPECT_TRUE(checker.IsValid(p.goal)) << e.path();
+  }
+  EXPECT_GE(problems, 8);
+  EXPECT_GE(scenes.size(), 4u);
+}
+
+TEST(Bench, BadInput) {
+  testing::TempDir dir;
+  auto r = RunCli({"bench", "--suite", SourcePath("mjcf/problems")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("needs --out DIR"));
+  r = RunCli({"bench", "--planners", "nope", "--problem", SourcePath("mjcf/problems/seed.json"),
+              "--out", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown planner 'nope'"));
+  r = RunCli({"bench", "--suite", dir.path().string(), "--out", dir.path().string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("holds no problem"));
+}
+
+}  // namespace
+}  // namespace urplan
