@@ -37,6 +37,10 @@ int NearestNeighbors::Add(const JointVector& q) {
   return static_cast<int>(i);
 }
 
+void NearestNeighbors::Remove(int index) {
+  index_->tree.removePoint(static_cast<std::size_t>(index));
+}
+
 int NearestNeighbors::Nearest(const JointVector& q) const {
   std::size_t index = 0;
   double distance = 0;

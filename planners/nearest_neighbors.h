@@ -18,7 +18,9 @@ class NearestNeighbors {
 
   // Adds a configuration; its index is the number of points added before it.
   int Add(const JointVector& q);
-  // The index of the point nearest to q (the set must not be empty).
+  // Takes a point out of the search (its index stays taken).
+  void Remove(int index);
+  // The index of the point nearest to q among those not removed (there must be one).
   int Nearest(const JointVector& q) const;
   const JointVector& point(int index) const { return points_[index]; }
   int size() const { return static_cast<int>(points_.size()); }

@@ -9,15 +9,34 @@ namespace {
 
 enum class Extension { kTrapped, kAdvanced, kReached };
 
-// One step of the tree from its node nearest to `target`; `node` gets the new node.
+// One step of the tree from its node nearest to `target`; `node` gets the new node. Lazy: only
+// the new configuration is checked here; the edge to it is checked when a path uses it.
 Extension Extend(Tree& tree, const JointVector& target, double step, MotionValidator& motion,
                  int* node) {
   const int near = tree.Nearest(target);
   bool reached = false;
   const JointVector next = StepTowards(tree.q(near), target, step, &reached);
-  if (!motion.Valid(tree.q(near), next)) return Extension::kTrapped;
+  if (!motion.checker().IsValid(next)) return Extension::kTrapped;
   *node = tree.Add(next, near);
   return reached ? Extension::kReached : Extension::kAdvanced;
+}
+
+// Checks the unchecked edges from `node` back to the root; an invalid one is cut off with all
+// that grew from it. Returns whether the whole branch is valid.
+bool CheckBranch(Tree& tree, int node, MotionValidator& motion) {
+  std::vector<int> branch;
+  for (int n = node; tree.parent(n) >= 0; n = tree.parent(n)) branch.push_back(n);
+  // From the root outwards: a cut near the root removes the most invalid growth at once.
+  for (auto it = branch.rbegin(); it != branch.rend(); ++it) {
+    const int n = *it;
+    if (tree.edge_checked(n)) continue;
+    if (!motion.Valid(tree.q(tree.parent(n)), tree.q(n))) {
+      tree.RemoveSubtree(n);
+      return false;
+    }
+    tree.set_edge_checked(n);
+  }
+  return true;
 }
 
 }  // namespace
@@ -59,7 +78,9 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
       while (e == Extension::kAdvanced && !context.TimeUp()) {
         e = Extend(*b, target, step, context.motion, &reached_node);
       }
-      if (e == Extension::kReached) {
+      // The trees meet: the path counts once every edge on it is checked.
+      if (e == Extension::kReached && CheckBranch(*a, added, context.motion) &&
+          CheckBranch(*b, reached_node, context.motion)) {
         Path to_a = a->PathToRoot(added), to_b = b->PathToRoot(reached_node);
         // to_a runs from the meeting node back to a's root, to_b likewise for b.
         std::reverse(to_a.begin(), to_a.end());

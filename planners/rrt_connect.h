@@ -1,5 +1,8 @@
 // RRT-Connect (Kuffner & LaValle 2000): trees from start and goal; each iteration extends one
 // towards a uniform sample, then greedily connects the other to the new node, then swaps them.
+// Edges are checked lazily (Bohlin & Kavraki's lazy evaluation): growing a tree checks only the
+// new configurations; when the trees meet, the edges of that path are checked at the full edge
+// resolution, and an invalid one is cut off with the branch beyond it, and the search goes on.
 #pragma once
 
 #include "planners/planner.h"

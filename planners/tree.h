@@ -15,7 +15,27 @@ class Tree {
 
   int Add(const JointVector& q, int parent) {
     parents_.push_back(parent);
+    children_.emplace_back();
+    checked_.push_back(false);
+    removed_.push_back(false);
+    if (parent >= 0) children_[parent].push_back(static_cast<int>(parents_.size()) - 1);
     return index_.Add(q);
+  }
+  int parent(int node) const { return parents_[node]; }
+  // Lazy edge checking: whether the edge from the node's parent has been checked.
+  bool edge_checked(int node) const { return checked_[node]; }
+  void set_edge_checked(int node) { checked_[node] = true; }
+  // Removes a node and everything grown from it (not the root).
+  void RemoveSubtree(int node) {
+    std::vector<int> stack = {node};
+    while (!stack.empty()) {
+      const int n = stack.back();
+      stack.pop_back();
+      if (removed_[n]) continue;
+      removed_[n] = true;
+      index_.Remove(n);
+      for (const int c : children_[n]) stack.push_back(c);
+    }
   }
   int Nearest(const JointVector& q) const { return index_.Nearest(q); }
   const JointVector& q(int node) const { return index_.point(node); }
@@ -37,6 +57,8 @@ class Tree {
  private:
   NearestNeighbors index_;
   std::vector<int> parents_;
+  std::vector<std::vector<int>> children_;
+  std::vector<bool> checked_, removed_;
 };
 
 // One step of at most `step` (Euclidean) from `from` towards `to`; `reached` says whether it got

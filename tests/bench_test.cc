@@ -148,8 +148,8 @@ TEST(Bench, TwoThreadsGiveTheSamePerSeedResultsAsOne) {
 TEST(Bench, GeneratedProblemsHaveValidStartAndGoal) {
   testing::TempDir dir;
   for (const std::string seed : {"11", "12"}) {
-    const auto r = RunCli(
-        {"bench", "generate", "--seed", seed, "--obstacles", "20", "--out", dir.path().string()});
+    const auto r = RunCli({"bench", "generate", "--seed", seed, "--obstacles", "20", "--robot",
+                           SourcePath("mjcf/ur5.xml"), "--out", dir.path().string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Problem p = LoadProblem((dir.path() / ("random_" + seed + ".json")).string());
     const auto scene = Scene::Load(p.scene_path);
@@ -166,9 +166,10 @@ TEST(Bench, GeneratedProblemsHaveValidStartAndGoal) {
   }
   // The same seed gives the same files.
   const std::string again = (dir.path() / "again").string();
-  ASSERT_EQ(
-      RunCli({"bench", "generate", "--seed", "11", "--obstacles", "20", "--out", again}).exit_code,
-      0);
+  ASSERT_EQ(RunCli({"bench", "generate", "--seed", "11", "--obstacles", "20", "--robot",
+                    SourcePath("mjcf/ur5.xml"), "--out", again})
+                .exit_code,
+            0);
   EXPECT_EQ(Read(again + "/random_11.json"), Read((dir.path() / "random_11.json").string()));
 }
 

@@ -54,6 +54,11 @@ int RunGenerate(const GenerateOptions& o) {
   std::string scene_path = o.scene;
   std::string scene_text;
   if (scene_path.empty()) {
+    if (!fs::exists(o.robot)) {
+      throw InputError("--robot " + o.robot +
+                       " does not exist (the default is relative to the urplan folder: run from "
+                       "there or give --robot)");
+    }
     if (o.obstacles < 0 || o.obstacles > 1000) throw InputError("--obstacles must be 0..1000");
     // The table of the seed workspace, then K capsules in the arm's reach, clear of its base.
     std::vector<Capsule> capsules = {{"obs_table", {-0.6, 0, -0.49}, {0.6, 0, -0.49}, 0.5}};
