@@ -71,9 +71,9 @@ Path Shortcut(const Path& path, MotionValidator& motion, std::mt19937_64& rng, i
     next.insert(next.end(), out.begin() + j + 1, out.end());
     const double next_length = PathLength(next);
     if (next_length > length - min_gain) continue;  // not worth a check
-    // Only the new segment a->b is checked: out[i]->a and b->out[j+1] are parts of segments
-    // already checked at the same resolution (and the result is certified in the end).
+    // The three segments the shortcut creates are all checked: out[i]->a, a->b, b->out[j+1].
     if (!motion.Valid(a, b)) continue;
+    if (!motion.Valid(out[i], a) || !motion.Valid(b, out[j + 1])) continue;
     out = std::move(next);
     length = next_length;
     idle = 0;
