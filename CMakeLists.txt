@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(URPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer for the whole build (cmake -DURPLAN_SANITIZE=ON).
+option(URPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(URPLAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # --- MuJoCo 2.2.2 -------------------------------------------------------------------------------
 # Debian's mujocoConfig.cmake points at /usr/include/libqhull_r/, which is not installed, so the
