@@ -19,13 +19,6 @@ using ::testing::HasSubstr;
 using testing::RunCli;
 using testing::SourcePath;
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Reads an OMPL benchmark log by the rules of its format (as ompl_benchmark_statistics.py
 // does); fails the test on any deviation. Returns planner name -> number of runs.
 std::map<std::string, int> ParseOmplLog(const std::string& text) {
@@ -105,10 +98,10 @@ TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
     EXPECT_EQ(rec["verified_rate"].get<double>(), 1.0);
   }
   EXPECT_EQ(seen.size(), 4u);
-  const std::string report = Read(out + "/report.md");
+  const std::string report = testing::ReadFile(out + "/report.md");
   EXPECT_THAT(report, HasSubstr("## seed_moved"));
   EXPECT_THAT(report, HasSubstr("## Comparison"));
-  const auto planners = ParseOmplLog(Read(out + "/ompl/seed.log"));
+  const auto planners = ParseOmplLog(testing::ReadFile(out + "/ompl/seed.log"));
   EXPECT_EQ(planners.size(), 2u);
   EXPECT_EQ(planners.at("rrt-connect"), 3);
 }
@@ -170,7 +163,8 @@ TEST(Bench, GeneratedProblemsHaveValidStartAndGoal) {
                     SourcePath("mjcf/ur5.xml"), "--out", again})
                 .exit_code,
             0);
-  EXPECT_EQ(Read(again + "/random_11.json"), Read((dir.path() / "random_11.json").string()));
+  EXPECT_EQ(testing::ReadFile(again + "/random_11.json"),
+            testing::ReadFile((dir.path() / "random_11.json").string()));
 }
 
 TEST(Bench, SuiteHasEightProblemsWithValidEnds) {

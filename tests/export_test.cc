@@ -27,13 +27,6 @@ using testing::SourcePath;
 const std::string kSeedScene = SourcePath("mjcf/scenes/seed_workspace.xml");
 const std::string kSeedProblem = SourcePath("mjcf/problems/seed.json");
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class Export : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -54,7 +47,7 @@ TEST_F(Export, WritesTheVerifiedProgramThatReadsBackAsTheTrajectory) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_TRUE(doc["verified"].get<bool>());
-  const std::string text = Read(out);
+  const std::string text = testing::ReadFile(out);
   EXPECT_EQ(text.rfind("def urplan_program():\n", 0), 0u);
   EXPECT_THAT(text, HasSubstr("# scene: seed_workspace.xml\n"));
   EXPECT_THAT(text, HasSubstr("# scene_sha256: " + doc["scene_sha256"].get<std::string>()));
@@ -109,7 +102,7 @@ TEST_F(Export, OptionsOneWayBareSleepAndParameters) {
 
   r = RunCli({"export", "--scene", kSeedScene, trajectory_, "--out", bare, "--bare"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string text = Read(bare);
+  const std::string text = testing::ReadFile(bare);
   EXPECT_EQ(text.rfind("movej([", 0), 0u) << "the report's format starts with a movej";
   EXPECT_EQ(text.find('#'), std::string::npos);
   EXPECT_EQ(text.find("def "), std::string::npos);
@@ -204,7 +197,7 @@ class Listener {
 TEST_F(Export, SendDeliversTheExactBytesAndRefusesAnEditedProgram) {
   const std::string out = Out("p.script");
   ASSERT_EQ(RunCli({"export", "--scene", kSeedScene, trajectory_, "--out", out}).exit_code, 0);
-  const std::string text = Read(out);
+  const std::string text = testing::ReadFile(out);
   {
     Listener controller;
     auto received = controller.Receive();

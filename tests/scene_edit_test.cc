@@ -20,13 +20,6 @@ using ::testing::HasSubstr;
 using testing::RunCli;
 using testing::SourcePath;
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class SceneEdit : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -143,22 +136,22 @@ TEST_F(SceneEdit, InflateIsRecordedAndNotAppliedTwice) {
       EXPECT_EQ(c.radius, 0.08);
     }
   }
-  const std::string before = Read(scene_);
+  const std::string before = testing::ReadFile(scene_);
   r = RunCli({"scene", "inflate", scene_, "--margin", "0.01"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("already inflated by 0.01 m"));
-  EXPECT_EQ(Read(scene_), before) << "a refused edit changed the file";
+  EXPECT_EQ(testing::ReadFile(scene_), before) << "a refused edit changed the file";
   r = RunCli({"scene", "inflate", scene_, "--margin", "0.01", "--again"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(*SceneFile(scene_).inflation(), 0.02);
 }
 
 TEST_F(SceneEdit, EverythingElseSurvivesAnEdit) {
-  const std::string before = Read(scene_);
+  const std::string before = testing::ReadFile(scene_);
   auto r = RunCli({"scene", "add-capsule", scene_, "--from", "1,1,0", "--to", "1,1,1", "--radius",
                    "0.05", "--name", "extra"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::string after = Read(scene_);
+  std::string after = testing::ReadFile(scene_);
   const std::string line =
       "    <geom name=\"extra\" class=\"obstacle\" type=\"capsule\" fromto=\"1 1 0 1 1 1\" "
       "size=\"0.05\"/>\n";
@@ -167,18 +160,18 @@ TEST_F(SceneEdit, EverythingElseSurvivesAnEdit) {
   EXPECT_EQ(after, before) << "the edit touched more than its line";
   EXPECT_THAT(before, HasSubstr("<!-- the obstacle in the middle of the way"));
   // --out leaves the input as it is; --dry-run writes nothing.
-  const std::string now = Read(scene_);
+  const std::string now = testing::ReadFile(scene_);
   r = RunCli({"scene", "remove", scene_, "extra", "--out", Path("other.xml")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Read(scene_), now);
-  EXPECT_EQ(Read(Path("other.xml")), before);
+  EXPECT_EQ(testing::ReadFile(scene_), now);
+  EXPECT_EQ(testing::ReadFile(Path("other.xml")), before);
   r = RunCli({"scene", "remove", scene_, "extra", "--dry-run"});
   EXPECT_EQ(r.out, before);
-  EXPECT_EQ(Read(scene_), now);
+  EXPECT_EQ(testing::ReadFile(scene_), now);
 }
 
 TEST_F(SceneEdit, BadInputIsRefusedAndTheFileIsUntouched) {
-  const std::string before = Read(scene_);
+  const std::string before = testing::ReadFile(scene_);
   const std::string not_mjcf = dir_.Write("x.xml", "<robot><link/></robot>\n");
   const std::string broken = dir_.Write("b.xml", "<mujoco><worldbody></mujoco>\n");
   const std::string bad_csv = dir_.Write("bad.csv", "0,0,0,1,1,1,0.1\n0,0,zero,1,1,1,0.1\n");
@@ -212,7 +205,7 @@ TEST_F(SceneEdit, BadInputIsRefusedAndTheFileIsUntouched) {
     EXPECT_EQ(r.exit_code, 2) << args[1] << " " << message << "\n" << r.err;
     EXPECT_THAT(r.err, HasSubstr(message));
   }
-  EXPECT_EQ(Read(scene_), before);
+  EXPECT_EQ(testing::ReadFile(scene_), before);
   // An edit that MuJoCo refuses: removing a geom a <pair> names. MuJoCo's message is quoted.
   std::string with_pair = before;
   with_pair.insert(
@@ -223,7 +216,7 @@ TEST_F(SceneEdit, BadInputIsRefusedAndTheFileIsUntouched) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("does not compile, MuJoCo says:"));
   EXPECT_THAT(r.err, HasSubstr("obs_post"));
-  EXPECT_EQ(Read(paired), with_pair);
+  EXPECT_EQ(testing::ReadFile(paired), with_pair);
   for (const auto& e : std::filesystem::directory_iterator(dir_.path())) {
     EXPECT_EQ(e.path().filename().string()[0] == '.', false) << "left behind: " << e.path();
   }

@@ -14,12 +14,14 @@ std::string SourcePath(const std::string& relative) {
   return (std::filesystem::path(URPLAN_SOURCE_DIR) / relative).string();
 }
 
-std::string ReadSource(const std::string& relative) {
-  std::ifstream in(SourcePath(relative), std::ios::binary);
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
 }
+
+std::string ReadSource(const std::string& relative) { return ReadFile(SourcePath(relative)); }
 
 std::string SharedModel(const std::string& relative) {
   const auto path =
@@ -46,16 +48,7 @@ std::string TempDir::Write(const std::string& name, const std::string& text) con
   return file.string();
 }
 
-namespace {
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 CliResult RunCli(const std::vector<std::string>& args) {
   TempDir dir;

@@ -16,6 +16,9 @@ std::string SourcePath(const std::string& relative);
 // The text of a file inside the source tree.
 std::string ReadSource(const std::string& relative);
 
+// The bytes of any file (empty when it cannot be read).
+std::string ReadFile(const std::string& path);
+
 // A path inside ../shared/models; empty when the folder is absent (a user's clone has none).
 std::string SharedModel(const std::string& relative);
 

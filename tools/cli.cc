@@ -1,5 +1,6 @@
 #include "tools/cli.h"
 
+#include <filesystem>
 #include <iostream>
 
 #include "src/joint_input.h"
@@ -91,5 +92,32 @@ nlohmann::ordered_json JointsJson(const JointVector& q) {
 }
 
 void PrintJson(const nlohmann::ordered_json& doc) { std::cout << doc.dump(2) << std::endl; }
+
+void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help) {
+  app->add_option("--clearance", v.clearance, "Clearance [m] every configuration must keep")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--a", v.move.a, "movej acceleration [rad/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--v", v.move.v, "movej speed [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--t", v.move.t, "movej duration [s] (0: from a and v)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--r", v.move.r, r_help)->check(CLI::Range(0.0, 2.0))->capture_default_str();
+  app->add_option("--max-speed", v.max_speed, "Joint speed limit [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--max-accel", v.max_accel, "Joint acceleration limit [rad/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+bool IsScriptPath(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".script" || ext == ".urscript";
+}
 
 }  // namespace urplan::cli

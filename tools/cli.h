@@ -12,6 +12,7 @@
 #include "src/kinematics.h"
 #include "src/problem.h"
 #include "src/scene.h"
+#include "src/verifier.h"
 
 namespace urplan::cli {
 
@@ -79,6 +80,13 @@ void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::st
 nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose);
 nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact);
 nlohmann::ordered_json JointsJson(const JointVector& q);
+
+// --clearance, --a, --v, --t, --r (with `r_help`), --max-speed, --max-accel: how a motion is
+// verified (urplan verify and urplan export).
+void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help);
+
+// Whether a path names a URScript program (.script, .urscript) rather than a trajectory JSON.
+bool IsScriptPath(const std::string& path);
 
 // Prints a JSON document on stdout.
 void PrintJson(const nlohmann::ordered_json& doc);

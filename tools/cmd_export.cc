@@ -180,21 +180,7 @@ void RegisterExport(CLI::App& root, Commands& commands) {
   o->scene_flags.Add(app);
   app->add_option("--problem", o->problem, "Problem JSON whose start and goal must match");
   VerifyOptions& v = o->verify;
-  app->add_option("--clearance", v.clearance, "Clearance [m] every configuration must keep")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app->add_option("--a", v.move.a, "movej acceleration [rad/s^2]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--v", v.move.v, "movej speed [rad/s]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--t", v.move.t, "movej duration [s] (0: from a and v)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app->add_option("--r", v.move.r, "blend radius [m] at intermediate waypoints (certified)")
-      ->check(CLI::Range(0.0, 2.0))
-      ->capture_default_str();
+  AddVerifyOptions(app, v, "blend radius [m] at intermediate waypoints (certified)");
   app->add_option("--sleep", o->sleep, "seconds to hold at the goal and back at the start")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
@@ -202,12 +188,6 @@ void RegisterExport(CLI::App& root, Commands& commands) {
   app->add_flag("--bare", o->bare,
                 "The report's exact format: movej and sleep lines, no def, header or stamp");
   app->add_option("--name", o->name, "Program name (def NAME():)")->capture_default_str();
-  app->add_option("--max-speed", v.max_speed, "Joint speed limit [rad/s]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--max-accel", v.max_accel, "Joint acceleration limit [rad/s^2]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
   app->footer(
       "Examples:\n"
       "  urplan export --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json \\\n"

@@ -30,11 +30,6 @@ struct PlayOptions {
        quiet = false;
 };
 
-bool IsScript(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  return ext == ".script" || ext == ".urscript";
-}
-
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
   const auto doc = nlohmann::json::parse(in, nullptr, false);
@@ -45,7 +40,7 @@ nlohmann::json ReadJson(const std::string& path) {
 // The motion to play: a program's own, or the trajectory timed with its recorded movej
 // parameters (or the options', or the report's defaults).
 Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side) {
-  if (IsScript(o.trajectory)) {
+  if (IsScriptPath(o.trajectory)) {
     const ScriptMotion motion = MotionOf(LoadUrScript(o.trajectory), o.trajectory);
     // The goal of a program that returns is where it first holds.
     std::size_t goal = motion.path.size() - 1;
@@ -76,7 +71,7 @@ Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side)
 // The search trees stored by urplan plan --save-tree, as TCP line segments.
 std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> TreeLines(
     const std::string& file, const std::shared_ptr<const Scene>& scene) {
-  if (IsScript(file)) {
+  if (IsScriptPath(file)) {
     throw InputError("--tree draws the trees of a trajectory JSON planned with --save-tree; " +
                      file + " is a program");
   }

@@ -21,11 +21,6 @@ struct VerifyCliOptions {
   VerifyOptions verify;
 };
 
-bool IsScript(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  return ext == ".script" || ext == ".urscript";
-}
-
 int RunVerify(VerifyCliOptions options) {
   const auto scene = Scene::Load(options.scene, options.scene_flags.options());
   if (!options.problem.empty()) {
@@ -35,7 +30,7 @@ int RunVerify(VerifyCliOptions options) {
   }
   Path path;
   nlohmann::ordered_json program_json;
-  if (IsScript(options.trajectory)) {
+  if (IsScriptPath(options.trajectory)) {
     // The motion the program encodes, with its own movej parameters, blends and sleeps.
     std::ifstream in(options.trajectory, std::ios::binary);
     if (!in) throw InputError(options.trajectory + ": cannot be read");
@@ -102,27 +97,7 @@ void RegisterVerify(CLI::App& root, Commands& commands) {
   options->scene_flags.Add(app);
   app->add_option("--problem", options->problem, "Problem JSON whose start and goal must match");
   VerifyOptions& v = options->verify;
-  app->add_option("--clearance", v.clearance, "Clearance [m] every configuration must keep")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app->add_option("--a", v.move.a, "movej acceleration [rad/s^2]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--v", v.move.v, "movej speed [rad/s]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--t", v.move.t, "movej duration [s] (0: from a and v)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app->add_option("--r", v.move.r, "movej blend radius [m] (a trajectory JSON's corners)")
-      ->check(CLI::Range(0.0, 2.0))
-      ->capture_default_str();
-  app->add_option("--max-speed", v.max_speed, "Joint speed limit [rad/s]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--max-accel", v.max_accel, "Joint acceleration limit [rad/s^2]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  AddVerifyOptions(app, v, "movej blend radius [m] (a trajectory JSON's corners)");
   app->footer(
       "Examples:\n"
       "  urplan verify --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json\n"
