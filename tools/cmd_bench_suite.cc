@@ -426,6 +426,12 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
       ->capture_default_str();
   bench.add_option("--out", o->out, "Folder for results.json, report.md, plots/, ompl/*.log");
   bench.add_flag("--no-plots", o->no_plots, "Skip the gnuplot PNGs");
+  bench.footer(
+      "Examples:\n"
+      "  urplan bench --suite mjcf/problems --runs 20 --threads 2 --out bench/\n"
+      "  urplan bench --problem mjcf/problems/seed.json --planners rrt-connect,ompl:RRTConnect "
+      "--runs 50 --out seed_bench/\n"
+      "  urplan bench checker --scene mjcf/scenes/seed_workspace.xml");
   commands.push_back({&bench, [o, &bench] {
                         if (o->out.empty()) {
                           throw InputError("urplan bench needs --out DIR (or a subcommand: " +
