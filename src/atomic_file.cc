@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "src/types.h"
 
@@ -47,6 +49,14 @@ std::string WriteTemporary(const std::string& path, const std::string& content, 
 }
 
 }  // namespace
+
+std::string ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot be read");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
   WriteFilesAtomically({{path, content}});

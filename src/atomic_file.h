@@ -1,5 +1,5 @@
-// Writing output files whole or not at all: into a temporary file beside the target, then
-// renamed over it.
+// Files read whole, and output files written whole or not at all: into a temporary file beside
+// the target, then renamed over it.
 #pragma once
 
 #include <string>
@@ -7,6 +7,9 @@
 #include <vector>
 
 namespace urplan {
+
+// A file's bytes; throws InputError "PATH: cannot be read" when it cannot be opened.
+std::string ReadFileBytes(const std::string& path);
 
 // Throws InputError naming the path when it cannot be written; leaves no partial file.
 void WriteFileAtomically(const std::string& path, const std::string& content);

@@ -18,24 +18,26 @@ void Timeline::Add(const JointVector& from, const JointVector& to, const MovePro
 }
 
 Timeline Timeline::OfPath(const Path& path, const MoveParameters& move) {
-  Timeline t;
-  t.waypoints_ = path;
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const MoveProfile m = ProfileMove(path[i - 1], path[i], move);
-    t.Add(path[i - 1], path[i], m, m.duration);
-  }
-  return t;
+  const std::size_t moves = path.empty() ? 0 : path.size() - 1;
+  return Build(path, std::vector<MoveParameters>(moves, move),
+               std::vector<double>(path.size(), 0.0));
 }
 
 Timeline Timeline::OfProgram(const ScriptMotion& motion) {
+  return Build(motion.path, motion.moves, motion.hold);
+}
+
+Timeline Timeline::Build(const Path& path, const std::vector<MoveParameters>& moves,
+                         const std::vector<double>& holds) {
   Timeline t;
-  t.waypoints_ = motion.path;
-  for (std::size_t i = 0; i < motion.path.size(); ++i) {
+  t.waypoints_ = path;
+  const Timing timing = TimePath(path, moves);
+  for (std::size_t i = 0; i < path.size(); ++i) {
     if (i > 0) {
-      const MoveProfile m = ProfileMove(motion.path[i - 1], motion.path[i], motion.moves[i - 1]);
-      t.Add(motion.path[i - 1], motion.path[i], m, m.duration);
+      const MoveProfile& m = timing.moves[i - 1];
+      t.Add(path[i - 1], path[i], m, m.duration);
     }
-    t.Add(motion.path[i], motion.path[i], MoveProfile{}, motion.hold[i]);
+    t.Add(path[i], path[i], MoveProfile{}, holds[i]);
   }
   return t;
 }

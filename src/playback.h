@@ -35,6 +35,9 @@ class Timeline {
     MoveProfile profile;  // a hold has none (from == to)
     double start = 0.0, length = 0.0;
   };
+  // Moves with these parameters (moves[i] for path[i] -> path[i + 1]), holds[i] at path[i].
+  static Timeline Build(const Path& path, const std::vector<MoveParameters>& moves,
+                        const std::vector<double>& holds);
   void Add(const JointVector& from, const JointVector& to, const MoveProfile& profile,
            double length);
   std::vector<Piece> pieces_;

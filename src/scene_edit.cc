@@ -9,11 +9,11 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
+#include "src/atomic_file.h"
 #include "src/scene.h"
 #include "src/types.h"
 
@@ -21,14 +21,6 @@ namespace urplan {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The shortest text that reads back as the same double.
 std::string Number(double x) {
@@ -44,7 +36,8 @@ std::string Numbers(std::initializer_list<double> values) {
   return out;
 }
 
-std::vector<double> ParseNumbers(const std::string& text) {
+// The space-separated numbers of an MJCF attribute (empty when one is not a number).
+std::vector<double> ParseAttributeNumbers(const std::string& text) {
   std::vector<double> out;
   std::istringstream in(text);
   std::string item;
@@ -170,7 +163,8 @@ void CompileAt(const std::string& text, const std::string& out) {
   mj_deleteModel(m);
 }
 
-SceneFile::SceneFile(const std::string& path) : path_(path), text_(ReadMjcf(ReadText(path), path)) {
+SceneFile::SceneFile(const std::string& path)
+    : path_(path), text_(ReadMjcf(ReadFileBytes(path), path)) {
   const ModelPtr m = Compile(path, path);
   for (int g = 0; g < m->ngeom; ++g) {
     if (const char* n = mj_id2name(m.get(), mjOBJ_GEOM, g)) geom_names_.push_back(n);
@@ -210,7 +204,8 @@ SceneFile::SceneFile(const std::string& path) : path_(path), text_(ReadMjcf(Read
     c.name = n ? n->value : "";
     c.radius = m->geom_size[3 * g];
     const XmlText::Attribute* fromto = tag.Find("fromto");
-    const std::vector<double> v = fromto ? ParseNumbers(fromto->value) : std::vector<double>{};
+    const std::vector<double> v =
+        fromto ? ParseAttributeNumbers(fromto->value) : std::vector<double>{};
     if (v.size() == 6) {
       c.from = {v[0], v[1], v[2]};
       c.to = {v[3], v[4], v[5]};
@@ -382,7 +377,7 @@ void SceneFile::Inflate(double margin, bool again) {
                        " m");
     }
     std::vector<double> size;
-    if (const XmlText::Attribute* a = tag.Find("size")) size = ParseNumbers(a->value);
+    if (const XmlText::Attribute* a = tag.Find("size")) size = ParseAttributeNumbers(a->value);
     std::string value = Number(r);
     for (std::size_t i = 1; i < size.size(); ++i) value += " " + Number(size[i]);
     text_.SetAttribute(tag, "size", value);
@@ -398,9 +393,7 @@ void SceneFile::Inflate(double margin, bool again) {
 }
 
 std::string SceneFile::Result(const std::string& out) const {
-  XmlText text = text_;
-  const std::string edited = text.Edited();
-  XmlText moved(edited, path_);
+  XmlText moved(text_.Edited(), path_);
   RewritePaths(moved, FolderOf(path_), FolderOf(out));
   const std::string result = moved.Edited();
   CompileAt(result, out);
@@ -410,7 +403,7 @@ std::string SceneFile::Result(const std::string& out) const {
 std::string NewScene(const std::string& robot, const std::string& out,
                      const std::vector<Capsule>& obstacles, double yaw,
                      const Eigen::Vector3d& pos) {
-  XmlText original = ReadMjcf(ReadText(robot), robot);
+  XmlText original = ReadMjcf(ReadFileBytes(robot), robot);
   RewritePaths(original, FolderOf(robot), FolderOf(out));
   const XmlText text(original.Edited(), robot);
   const std::string& t = text.text();
@@ -642,7 +635,7 @@ std::vector<Capsule> ReadJson(const std::string& text, const std::string& path) 
 }  // namespace
 
 std::vector<Capsule> ReadObstacles(const std::string& path) {
-  const std::string text = ReadText(path);
+  const std::string text = ReadFileBytes(path);
   const std::string ext = fs::path(path).extension().string();
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   const bool json = ext == ".json" || (ext != ".csv" && first != std::string::npos &&

@@ -2,9 +2,7 @@
 
 #include <openssl/evp.h>
 
-#include <fstream>
-#include <sstream>
-
+#include "src/atomic_file.h"
 #include "src/types.h"
 
 namespace urplan {
@@ -24,12 +22,6 @@ std::string Sha256Hex(std::string_view bytes) {
   return hex;
 }
 
-std::string Sha256OfFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return Sha256Hex(bytes.str());
-}
+std::string Sha256OfFile(const std::string& path) { return Sha256Hex(ReadFileBytes(path)); }
 
 }  // namespace urplan

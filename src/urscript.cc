@@ -2,10 +2,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
+#include "src/atomic_file.h"
 #include "src/types.h"
 
 namespace urplan {
@@ -308,13 +307,7 @@ UrProgram ParseUrScript(std::string_view text, const std::string& source) {
   return program;
 }
 
-UrProgram LoadUrScript(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseUrScript(text.str(), path);
-}
+UrProgram LoadUrScript(const std::string& path) { return ParseUrScript(ReadFileBytes(path), path); }
 
 ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
   ScriptMotion motion;

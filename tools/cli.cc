@@ -115,6 +115,14 @@ void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help
       ->capture_default_str();
 }
 
+VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base) {
+  base.segment_moves = motion.moves;
+  base.blends = motion.blend;
+  base.hold_s = motion.sleep_s;
+  base.goal_anywhere = true;
+  return base;
+}
+
 bool IsScriptPath(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return ext == ".script" || ext == ".urscript";

@@ -12,6 +12,7 @@
 #include "src/kinematics.h"
 #include "src/problem.h"
 #include "src/scene.h"
+#include "src/urscript.h"
 #include "src/verifier.h"
 
 namespace urplan::cli {
@@ -84,6 +85,10 @@ nlohmann::ordered_json JointsJson(const JointVector& q);
 // --clearance, --a, --v, --t, --r (with `r_help`), --max-speed, --max-accel: how a motion is
 // verified (urplan verify and urplan export).
 void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help);
+
+// `base` for the motion a program encodes: its own movej parameters, blends and sleeps, and the
+// goal anywhere along it (a program returns to its start).
+VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base);
 
 // Whether a path names a URScript program (.script, .urscript) rather than a trajectory JSON.
 bool IsScriptPath(const std::string& path);

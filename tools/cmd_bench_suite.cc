@@ -232,11 +232,7 @@ void Plots(const std::string& out, const std::vector<RunRecord>& records,
            const std::vector<std::string>& planners) {
   const fs::path dir = fs::path(out) / "plots";
   fs::create_directories(dir);
-  // Data: one block per planner (gnuplot's index), rows per problem.
-  std::ostringstream summary;
-  summary << "# problem";
-  for (const auto& planner : planners) summary << " \"" << planner << "\"";
-  summary << "\n";
+  // Data: a column per planner, a row per problem; and every run's time.
   std::map<std::string, std::map<std::string, nlohmann::ordered_json>> by;
   for (const auto& r : results)
     by[r["problem"].get<std::string>()][r["planner"].get<std::string>()] = r;
@@ -432,12 +428,11 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
       "  urplan bench --problem mjcf/problems/seed.json --planners rrt-connect,ompl:RRTConnect "
       "--runs 50 --out seed_bench/\n"
       "  urplan bench checker --scene mjcf/scenes/seed_workspace.xml");
-  commands.push_back({&bench, [o, &bench] {
+  commands.push_back({&bench, [o] {
                         if (o->out.empty()) {
                           throw InputError("urplan bench needs --out DIR (or a subcommand: " +
                                            std::string("checker, plan, verify, play, generate)"));
                         }
-                        (void)bench;
                         return RunSuite(*o);
                       }});
 }

@@ -46,8 +46,9 @@ int RunBenchVerify(const BenchVerifyOptions& options) {
     verified += r.verified;
   }
   const nlohmann::ordered_json out = {
-      {"problem", options.problem}, {"r", options.r}, {"paths", ms.size()}, {"verified", verified},
-      {"median_ms", Median(ms)},    {"max_ms", worst},    {"median_checks", Median(checks)}};
+      {"problem", options.problem},     {"r", options.r},          {"paths", ms.size()},
+      {"verified", verified},           {"median_ms", Median(ms)}, {"max_ms", worst},
+      {"median_checks", Median(checks)}};
   if (options.json) {
     PrintJson(out);
   } else {

@@ -66,15 +66,6 @@ UrProgram Program(const Path& path, const ExportOptions& o) {
   return program;
 }
 
-VerifyOptions MotionOptions(const ScriptMotion& motion, const VerifyOptions& base) {
-  VerifyOptions v = base;
-  v.segment_moves = motion.moves;
-  v.blends = motion.blend;
-  v.hold_s = motion.sleep_s;
-  v.goal_anywhere = true;
-  return v;
-}
-
 std::string Fixed(double x, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, x);
@@ -134,7 +125,7 @@ int RunExport(ExportOptions o) {
   }
   UrProgram program = Program(path, o);
   const ScriptMotion motion = MotionOf(program, o.trajectory);
-  const VerifyReport report = Verify(scene, motion.path, MotionOptions(motion, o.verify));
+  const VerifyReport report = Verify(scene, motion.path, ProgramVerifyOptions(motion, o.verify));
   if (!report.verified) {
     for (const Violation& v : report.violations)
       std::cerr << "urplan export: " << v.message << "\n";

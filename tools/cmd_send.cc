@@ -8,10 +8,9 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
+#include "src/atomic_file.h"
 #include "src/script_stamp.h"
 #include "src/sha256.h"
 #include "src/urscript.h"
@@ -110,11 +109,7 @@ void SendAll(const SendOptions& o, const std::string& bytes) {
 }
 
 int RunSend(const SendOptions& o) {
-  std::ifstream in(o.program, std::ios::binary);
-  if (!in) throw InputError(o.program + ": cannot be read");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = ReadFileBytes(o.program);
   const UrProgram program = ParseUrScript(text, o.program);  // the subset urplan verifies
   if (program.name.empty()) {
     throw InputError(o.program +

@@ -1,9 +1,8 @@
 // urplan verify: certifies a trajectory as the controller will run it (see src/verifier.h).
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
+#include "src/atomic_file.h"
 #include "src/problem.h"
 #include "src/script_stamp.h"
 #include "src/sha256.h"
@@ -32,18 +31,12 @@ int RunVerify(VerifyCliOptions options) {
   nlohmann::ordered_json program_json;
   if (IsScriptPath(options.trajectory)) {
     // The motion the program encodes, with its own movej parameters, blends and sleeps.
-    std::ifstream in(options.trajectory, std::ios::binary);
-    if (!in) throw InputError(options.trajectory + ": cannot be read");
-    std::ostringstream text;
-    text << in.rdbuf();
-    const UrProgram program = ParseUrScript(text.str(), options.trajectory);
+    const std::string text = ReadFileBytes(options.trajectory);
+    const UrProgram program = ParseUrScript(text, options.trajectory);
     const ScriptMotion motion = MotionOf(program, options.trajectory);
     path = motion.path;
-    options.verify.segment_moves = motion.moves;
-    options.verify.blends = motion.blend;
-    options.verify.hold_s = motion.sleep_s;
-    options.verify.goal_anywhere = true;
-    const StampCheck stamp = CheckStamp(text.str());
+    options.verify = ProgramVerifyOptions(motion, options.verify);
+    const StampCheck stamp = CheckStamp(text);
     program_json = {{"name", program.name},
                     {"movej", motion.path.size()},
                     {"sleep_s", motion.sleep_s},
