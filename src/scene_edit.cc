@@ -138,16 +138,17 @@ void CheckCapsule(const Capsule& c, const std::string& what) {
   }
 }
 
-}  // namespace
-
-void CompileAt(const std::string& text, const std::string& out) {
+// Writes `text` to a new temporary MJCF file beside `out` (so that relative includes resolve as
+// they will for `out`) and returns its name; the caller removes it.
+std::string TemporaryBeside(const std::string& out, const std::string& tag,
+                            const std::string& text) {
   const fs::path folder = FolderOf(out);
   if (!fs::is_directory(folder)) {
     throw InputError("cannot write '" + out + "': the folder " + folder.string() +
                      " does not exist");
   }
   std::string temp =
-      (folder / ("." + fs::path(out).filename().string() + ".check.XXXXXX.xml")).string();
+      (folder / ("." + fs::path(out).filename().string() + "." + tag + ".XXXXXX.xml")).string();
   const int fd = mkstemps(temp.data(), 4);
   if (fd < 0) throw InputError("cannot write in " + folder.string() + ": " + std::strerror(errno));
   const bool ok = write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
@@ -156,6 +157,13 @@ void CompileAt(const std::string& text, const std::string& out) {
     unlink(temp.c_str());
     throw InputError("cannot write in " + folder.string());
   }
+  return temp;
+}
+
+}  // namespace
+
+void CompileAt(const std::string& text, const std::string& out) {
+  const std::string temp = TemporaryBeside(out, "check", text);
   char error[1024] = "";
   mjModel* m = mj_loadXML(temp.c_str(), nullptr, error, sizeof error);
   unlink(temp.c_str());
@@ -466,14 +474,8 @@ std::string NewScene(const std::string& robot, const std::string& out,
   CompileAt(s, out);
   if (obstacles.empty()) return s;
   // Obstacles go in through the editor, with its names and checks.
-  std::string temp =
-      (FolderOf(out) / ("." + fs::path(out).filename().string() + ".new.XXXXXX.xml")).string();
-  const int fd = mkstemps(temp.data(), 4);
-  if (fd < 0) throw InputError("cannot write in " + FolderOf(out).string());
-  const bool ok = write(fd, s.data(), s.size()) == static_cast<ssize_t>(s.size());
-  close(fd);
+  const std::string temp = TemporaryBeside(out, "new", s);
   try {
-    if (!ok) throw InputError("cannot write in " + FolderOf(out).string());
     SceneFile scene(temp);
     scene.Import(obstacles, false);
     s = scene.Result(out);
