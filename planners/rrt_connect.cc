@@ -30,7 +30,7 @@ bool CheckBranch(Tree& tree, int node, MotionValidator& motion) {
   for (auto it = branch.rbegin(); it != branch.rend(); ++it) {
     const int n = *it;
     if (tree.edge_checked(n)) continue;
-    if (!motion.Valid(tree.q(tree.parent(n)), tree.q(n))) {
+    if (!motion.ValidBetweenValid(tree.q(tree.parent(n)), tree.q(n))) {
       tree.RemoveSubtree(n);
       return false;
     }

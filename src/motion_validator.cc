@@ -18,7 +18,15 @@ MotionValidator::MotionValidator(CollisionChecker& checker, double resolution)
 
 bool MotionValidator::Valid(const JointVector& a, const JointVector& b) {
   ++motions_;
-  if (!checker_.IsValid(b)) return false;
+  return checker_.IsValid(b) && ValidInterior(a, b);
+}
+
+bool MotionValidator::ValidBetweenValid(const JointVector& a, const JointVector& b) {
+  ++motions_;
+  return ValidInterior(a, b);
+}
+
+bool MotionValidator::ValidInterior(const JointVector& a, const JointVector& b) {
   const int n = SegmentPieces(a, b, resolution_);
   if (n == 1) return true;
   const JointVector delta = (b - a) / n;

@@ -16,6 +16,9 @@ class MotionValidator {
   // The motion from a (assumed valid) to b. Samples are checked end first, then by bisection,
   // so that a blocked segment is usually rejected after few checks.
   bool Valid(const JointVector& a, const JointVector& b);
+  // The same when b is known to be valid too (a tree node, a path waypoint): b is not checked
+  // again.
+  bool ValidBetweenValid(const JointVector& a, const JointVector& b);
 
   CollisionChecker& checker() { return checker_; }
   double resolution() const { return resolution_; }
@@ -26,6 +29,8 @@ class MotionValidator {
   double resolution_;
   std::int64_t motions_ = 0;
   std::vector<std::pair<int, int>> intervals_;
+
+  bool ValidInterior(const JointVector& a, const JointVector& b);
 };
 
 // The number of equal pieces a segment needs for samples `resolution` apart on every joint.

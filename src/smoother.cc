@@ -16,7 +16,7 @@ Path RemoveVisibleWaypoints(const Path& path, MotionValidator& motion, Deadline 
     changed = false;
     for (std::size_t i = 1; i + 1 < out.size();) {
       if (TimeUp(deadline)) return out;
-      if (motion.Valid(out[i - 1], out[i + 1])) {
+      if (motion.ValidBetweenValid(out[i - 1], out[i + 1])) {
         out.erase(out.begin() + static_cast<long>(i));
         changed = true;
       } else {
@@ -35,7 +35,7 @@ Path PruneToFarthestVisible(const Path& path, MotionValidator& motion, Deadline 
     std::size_t to = from + 1;  // a path's own segment is already valid
     for (std::size_t j = path.size() - 1; j > from + 1; --j) {
       if (TimeUp(deadline)) return path;
-      if (motion.Valid(path[from], path[j])) {
+      if (motion.ValidBetweenValid(path[from], path[j])) {
         to = j;
         break;
       }
@@ -73,7 +73,7 @@ Path Shortcut(const Path& path, MotionValidator& motion, std::mt19937_64& rng, i
     if (next_length > length - min_gain) continue;  // not worth a check
     // The three segments the shortcut creates are all checked: out[i]->a, a->b, b->out[j+1].
     if (!motion.Valid(a, b)) continue;
-    if (!motion.Valid(out[i], a) || !motion.Valid(b, out[j + 1])) continue;
+    if (!motion.Valid(out[i], a) || !motion.ValidBetweenValid(b, out[j + 1])) continue;
     out = std::move(next);
     length = next_length;
     idle = 0;
