@@ -5,12 +5,14 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "src/interrupt.h"
 #include "src/types.h"
 
 namespace urplan {
@@ -50,12 +52,33 @@ std::string WriteTemporary(const std::string& path, const std::string& content, 
 
 }  // namespace
 
-std::string ReadFileBytes(const std::string& path) {
+std::string ReadFileBytes(const std::string& path, std::size_t max_bytes) {
+  struct stat info;
+  if (stat(path.c_str(), &info) != 0) {
+    throw InputError(path + ": cannot be read: " + std::strerror(errno));
+  }
+  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a folder, not a file");
+  if (!S_ISREG(info.st_mode)) throw InputError(path + ": is not a regular file");
+  if (static_cast<std::uint64_t>(info.st_size) > max_bytes) {
+    throw InputError(path + ": " + std::to_string(info.st_size >> 20) +
+                     " MiB, more than the " + std::to_string(max_bytes >> 20) +
+                     " MiB urplan reads from one input file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot be read");
   std::ostringstream bytes;
   bytes << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot be read");
   return bytes.str();
+}
+
+void CreateFolder(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec || !std::filesystem::is_directory(path)) {
+    throw InputError("cannot create the folder '" + path + "': " +
+                     (ec ? ec.message() : "a file of that name is in the way"));
+  }
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
@@ -63,6 +86,8 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
 }
 
 void WriteFrameAtomically(const std::string& path, const std::string& content) {
+  // SIGINT/SIGTERM wait until the temporary is renamed or removed.
+  const BlockInterrupts blocked;
   const std::string temp = WriteTemporary(path, content, false);
   if (std::rename(temp.c_str(), path.c_str()) != 0) {
     const int error = errno;
@@ -72,6 +97,9 @@ void WriteFrameAtomically(const std::string& path, const std::string& content) {
 }
 
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  // SIGINT/SIGTERM wait until every temporary is renamed or removed: an interrupted urplan
+  // leaves all the files or none, and no temporaries.
+  const BlockInterrupts blocked;
   std::vector<std::string> temps;
   try {
     for (const auto& [path, content] : files) temps.push_back(WriteTemporary(path, content, true));

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -23,27 +24,46 @@ namespace {
 
 constexpr std::size_t kQueueDepth = 3;  // frames waiting for the encoder
 
+std::string FrameName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.png", index);
+  return name;
+}
+
 }  // namespace
 
 PngFolderSink::PngFolderSink(const std::string& folder) : folder_(folder) {
   std::error_code ec;
+  created_folder_ = !std::filesystem::exists(folder_, ec);
   std::filesystem::create_directories(folder_, ec);
   if (ec || !std::filesystem::is_directory(folder_)) {
     throw InputError("cannot create the frame folder '" + folder_ + "': " + ec.message());
   }
-  worker_ = std::thread([this] { Work(); });
+  worker_ = std::thread([this] {
+    const BlockInterrupts blocked;  // signals go to the rendering thread, which stops cleanly
+    Work();
+  });
 }
 
 PngFolderSink::~PngFolderSink() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     done_ = true;
+    if (!finished_) queue_.clear();
   }
   changed_.notify_all();
   if (worker_.joinable()) worker_.join();
+  if (finished_) return;
+  // Unfinished (an error or a signal): no frames of a partial playback are left.
+  for (int i = 0; i < written_; ++i) {
+    std::remove((std::filesystem::path(folder_) / FrameName(i)).string().c_str());
+  }
+  std::error_code ec;
+  if (created_folder_) std::filesystem::remove(folder_, ec);  // only when empty
 }
 
 void PngFolderSink::Write(const Image& frame) {
+  ThrowIfInterrupted();
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return queue_.size() < kQueueDepth || error_; });
   if (error_) std::rethrow_exception(error_);
@@ -63,9 +83,10 @@ void PngFolderSink::Work() {
     }
     changed_.notify_all();
     try {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", job.first);
-      WriteFrameAtomically((std::filesystem::path(folder_) / name).string(), EncodePng(job.second));
+      WriteFrameAtomically((std::filesystem::path(folder_) / FrameName(job.first)).string(),
+                           EncodePng(job.second));
+      std::lock_guard<std::mutex> lock(mutex_);
+      written_ = std::max(written_, job.first + 1);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
       error_ = std::current_exception();
@@ -84,6 +105,8 @@ void PngFolderSink::Finish() {
   changed_.notify_all();
   if (worker_.joinable()) worker_.join();
   if (error_) std::rethrow_exception(error_);
+  ThrowIfInterrupted();
+  finished_ = true;
 }
 
 bool FfmpegAvailable() {
@@ -110,6 +133,7 @@ VideoSink::VideoSink(const std::string& path, int width, int height, double fps)
   }
   const std::filesystem::path target(path);
   temp_ = (target.parent_path() / ("." + target.filename().string() + ".partial.mp4")).string();
+  registration_ = std::make_unique<TemporaryRegistration>(temp_);
   int fds[2];
   if (pipe(fds) != 0) throw RenderError(std::string("pipe: ") + std::strerror(errno));
   char size[32], rate[32];
@@ -142,22 +166,30 @@ VideoSink::VideoSink(const std::string& path, int width, int height, double fps)
 }
 
 VideoSink::~VideoSink() {
-  if (pipe_ >= 0) close(pipe_);
+  // Unfinished: the encoder is stopped before it sees the end of its input (which would make it
+  // finish the file), and the file is discarded.
   if (pid_ > 0) {
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
+    kill(pid_, SIGKILL);
+    while (waitpid(pid_, nullptr, 0) < 0 && errno == EINTR) {
+    }
   }
+  if (pipe_ >= 0) close(pipe_);
   if (!temp_.empty()) std::remove(temp_.c_str());  // unfinished: leave nothing behind
 }
 
 void VideoSink::Write(const Image& frame) {
+  ThrowIfInterrupted();
   if (frame.width != width_ || frame.height != height_) {
     throw std::invalid_argument("VideoSink: frames must all have the video's size");
   }
   std::size_t sent = 0;
   while (sent < frame.rgb.size()) {
     const ssize_t n = write(pipe_, frame.rgb.data() + sent, frame.rgb.size() - sent);
-    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EINTR) {
+      ThrowIfInterrupted();
+      continue;
+    }
+    ThrowIfInterrupted();  // ffmpeg got the terminal's SIGINT too
     if (n < 0)
       throw RenderError(std::string("ffmpeg stopped reading frames: ") + std::strerror(errno));
     sent += static_cast<std::size_t>(n);
@@ -168,8 +200,10 @@ void VideoSink::Finish() {
   close(pipe_);
   pipe_ = -1;
   int status = 0;
-  waitpid(pid_, &status, 0);
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
   pid_ = -1;
+  ThrowIfInterrupted();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw RenderError("ffmpeg failed writing '" + path_ + "' (exit status " +
                       std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
@@ -178,6 +212,7 @@ void VideoSink::Finish() {
     throw InputError("cannot write '" + path_ + "': " + std::strerror(errno));
   }
   temp_.clear();
+  registration_.reset();
 }
 
 }  // namespace urplan

@@ -8,10 +8,12 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 
+#include "src/interrupt.h"
 #include "src/png_io.h"
 
 namespace urplan {
@@ -26,7 +28,8 @@ class FrameSink {
 
 class PngFolderSink : public FrameSink {
  public:
-  // Frames go to folder/frame_00000.png, ...; the folder is created when missing.
+  // Frames go to folder/frame_00000.png, ...; the folder is created when missing. Unless
+  // Finish succeeds, the destructor removes the frames written (and the folder if it made it).
   explicit PngFolderSink(const std::string& folder);
   ~PngFolderSink() override;
   void Write(const Image& frame) override;
@@ -37,7 +40,8 @@ class PngFolderSink : public FrameSink {
   void Work();
 
   std::string folder_;
-  int next_ = 0;
+  bool created_folder_ = false, finished_ = false;
+  int next_ = 0, written_ = 0;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::pair<int, Image>> queue_;
@@ -60,6 +64,7 @@ class VideoSink : public FrameSink {
 
  private:
   std::string path_, temp_;
+  std::unique_ptr<TemporaryRegistration> registration_;  // the handler deletes temp_
   int width_, height_;
   pid_t pid_ = -1;
   int pipe_ = -1;

@@ -1,10 +1,9 @@
 #include "src/problem.h"
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "src/atomic_file.h"
 #include "src/joint_input.h"
 
 namespace urplan {
@@ -35,15 +34,16 @@ JointVector ReadConfiguration(const json& doc, const std::string& name, const st
 
 }  // namespace
 
-Problem LoadProblem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the problem file");
-  std::stringstream text;
-  text << in.rdbuf();
+Problem LoadProblem(const std::string& path) { return ParseProblem(ReadFileBytes(path), path); }
+
+Problem ParseProblem(const std::string& text, const std::string& path) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(path + ": the file is empty");
+  }
   json doc;
   try {
-    doc = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
     throw InputError(path + ": not valid JSON: " + e.what());
   }
   if (!doc.is_object()) throw InputError(path + ": expected a JSON object");

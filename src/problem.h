@@ -21,5 +21,7 @@ struct Problem {
 
 // Reads and checks a problem file. Throws InputError naming the file and field.
 Problem LoadProblem(const std::string& path);
+// The same from the file's text; `path` names it in messages and anchors a relative scene path.
+Problem ParseProblem(const std::string& text, const std::string& path);
 
 }  // namespace urplan

@@ -312,6 +312,10 @@ std::string SceneFile::CapsuleLine(const Capsule& c) const {
 }
 
 void SceneFile::AddCapsule(Capsule c) {
+  if (added_names_.size() + (replaced_ ? 0 : obstacles_.size()) >= kMaxObstacles) {
+    throw InputError(path_ + ": more than " + std::to_string(kMaxObstacles) +
+                     " obstacles, the most urplan takes in one scene");
+  }
   if (c.name.empty()) c.name = FreeName();
   RequireNewName(c.name);
   CheckCapsule(c, "obstacle '" + c.name + "'");
@@ -344,6 +348,7 @@ void SceneFile::Import(const std::vector<Capsule>& capsules, bool replace) {
                         geom_names_.end());
     }
     for (const std::size_t t : obstacle_tags_) text_.RemoveElement(text_.tags()[t]);
+    replaced_ = true;
   }
   for (const Capsule& c : capsules) AddCapsule(c);
 }
@@ -637,14 +642,23 @@ std::vector<Capsule> ReadJson(const std::string& text, const std::string& path) 
 }  // namespace
 
 std::vector<Capsule> ReadObstacles(const std::string& path) {
-  const std::string text = ReadFileBytes(path);
+  return ParseObstacles(ReadFileBytes(path), path);
+}
+
+std::vector<Capsule> ParseObstacles(const std::string& text, const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   const bool json = ext == ".json" || (ext != ".csv" && first != std::string::npos &&
                                        (text[first] == '[' || text[first] == '{'));
   if (text.find('\0') != std::string::npos)
     throw InputError(path + ": a binary file, not CSV or JSON");
-  return json ? ReadJson(text, path) : ReadCsv(text, path);
+  std::vector<Capsule> obstacles = json ? ReadJson(text, path) : ReadCsv(text, path);
+  if (obstacles.size() > kMaxObstacles) {
+    throw InputError(path + ": " + std::to_string(obstacles.size()) +
+                     " obstacles, more than the " + std::to_string(kMaxObstacles) +
+                     " urplan takes in one scene");
+  }
+  return obstacles;
 }
 
 std::string ObstaclesCsv(const std::vector<Capsule>& obstacles) {

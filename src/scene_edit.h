@@ -77,6 +77,7 @@ class SceneFile {
   std::optional<std::size_t> inflation_tag_;
   bool obstacle_class_ = false;  // the file defines <default class="obstacle">
   std::vector<std::string> added_names_;
+  bool replaced_ = false;  // Import(..., replace) removed the file's obstacles
 };
 
 // A new scene: the robot file's model (its top-level sections copied, paths rewritten for
@@ -92,6 +93,12 @@ void CompileAt(const std::string& text, const std::string& out);
 // {"name", "from", "to", "radius"} objects, or {"obstacles": [...]}). Errors name the line and
 // column (CSV) or the index (JSON).
 std::vector<Capsule> ReadObstacles(const std::string& path);
+// The same from the file's text; `path` names it and its extension picks CSV or JSON.
+std::vector<Capsule> ParseObstacles(const std::string& text, const std::string& path);
+
+// The most obstacles a scene may hold (import, add-capsule).
+constexpr std::size_t kMaxObstacles = 20000;
+
 std::string ObstaclesCsv(const std::vector<Capsule>& obstacles);
 
 }  // namespace urplan

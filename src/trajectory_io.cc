@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+
+#include "src/atomic_file.h"
 
 namespace urplan {
 
@@ -43,14 +43,17 @@ std::string PathCsv(const Scene& scene, const Path& path) {
 }
 
 Path LoadTrajectory(const std::string& file, const Scene& scene) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open the trajectory file");
-  std::stringstream text;
-  text << in.rdbuf();
+  return ParseTrajectory(ReadFileBytes(file), file, scene);
+}
+
+Path ParseTrajectory(const std::string& text, const std::string& file, const Scene& scene) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(file + ": the file is empty");
+  }
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(file + ": not valid JSON: " + e.what());
   }
   if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string() ||
@@ -78,7 +81,13 @@ Path LoadTrajectory(const std::string& file, const Scene& scene) {
   if (!doc.contains("points") || !doc["points"].is_array()) {
     throw InputError(file + ": field 'points' is missing or not an array");
   }
+  if (doc["points"].size() > kMaxTrajectoryPoints) {
+    throw InputError(file + ": " + std::to_string(doc["points"].size()) +
+                     " points, more than the " + std::to_string(kMaxTrajectoryPoints) +
+                     " urplan takes in one trajectory");
+  }
   Path out;
+  out.reserve(doc["points"].size());
   for (std::size_t i = 0; i < doc["points"].size(); ++i) {
     const auto& p = doc["points"][i];
     const std::string where = file + ": points[" + std::to_string(i) + "].positions";

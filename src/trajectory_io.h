@@ -26,5 +26,10 @@ std::string PathCsv(const Scene& scene, const Path& path);
 // field: not JSON, another format or version, joint names that are not the scene's arm joints
 // (a trajectory for another robot), a point without six finite positions.
 Path LoadTrajectory(const std::string& path, const Scene& scene);
+// The same from the file's text (`path` names it in messages).
+Path ParseTrajectory(const std::string& text, const std::string& path, const Scene& scene);
+
+// The most waypoints a trajectory may have.
+constexpr std::size_t kMaxTrajectoryPoints = 1000000;
 
 }  // namespace urplan

@@ -196,7 +196,7 @@ std::vector<BadInput> BadInputs() {
       {"problem_missing",
        {"check", "--problem", "/nonexistent/p.json"},
        2,
-       "/nonexistent/p.json: cannot open"},
+       "/nonexistent/p.json: cannot be read"},
       {"problem_bad_json", {"check", "--problem", bad_json}, 2, "not valid JSON"},
       {"problem_five", {"check", "--problem", five}, 2, "field 'start_deg' has 5 values"},
       {"problem_both", {"check", "--problem", both}, 2, "give exactly one of 'start_deg'"},

@@ -1,5 +1,6 @@
 #include "tests/test_util.h"
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -50,11 +51,10 @@ std::string TempDir::Write(const std::string& name, const std::string& text) con
 
 namespace {}  // namespace
 
-CliResult RunCli(const std::vector<std::string>& args) {
-  TempDir dir;
-  const auto out_path = dir.path() / "stdout", err_path = dir.path() / "stderr";
-  const pid_t pid = fork();
-  if (pid == 0) {
+CliProcess::CliProcess(const std::vector<std::string>& args) {
+  const auto out_path = dir_.path() / "stdout", err_path = dir_.path() / "stderr";
+  pid_ = fork();
+  if (pid_ == 0) {
     FILE* out = std::freopen(out_path.c_str(), "w", stdout);
     FILE* err = std::freopen(err_path.c_str(), "w", stderr);
     if (!out || !err) _exit(127);
@@ -67,13 +67,30 @@ CliResult RunCli(const std::vector<std::string>& args) {
     execv(binary.c_str(), argv.data());
     _exit(127);
   }
+}
+
+CliProcess::~CliProcess() {
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    Wait();
+  }
+}
+
+void CliProcess::Signal(int signal) { kill(pid_, signal); }
+
+CliResult CliProcess::Wait() {
   int status = 0;
-  waitpid(pid, &status, 0);
+  waitpid(pid_, &status, 0);
+  pid_ = -1;
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = ReadFile(out_path);
-  result.err = ReadFile(err_path);
+  result.out = ReadFile(dir_.path() / "stdout");
+  result.err = ReadFile(dir_.path() / "stderr");
   return result;
 }
+
+std::string CliProcess::Stderr() const { return ReadFile(dir_.path() / "stderr"); }
+
+CliResult RunCli(const std::vector<std::string>& args) { return CliProcess(args).Wait(); }
 
 }  // namespace urplan::testing

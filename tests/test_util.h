@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -43,6 +45,20 @@ struct CliResult {
 
 // Runs the urplan binary with these arguments (no shell expansion).
 CliResult RunCli(const std::vector<std::string>& args);
+
+// The same in the background: start, signal, wait.
+class CliProcess {
+ public:
+  explicit CliProcess(const std::vector<std::string>& args);
+  ~CliProcess();  // kills a process not waited for
+  void Signal(int signal);
+  CliResult Wait();
+  std::string Stderr() const;  // so far
+
+ private:
+  TempDir dir_;
+  pid_t pid_ = -1;
+};
 
 }  // namespace urplan::testing
 

@@ -49,7 +49,7 @@ Box ParseBox(const std::string& text, const std::string& what) {
 int RunGenerate(const GenerateOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  fs::create_directories(o.out);
+  CreateFolder(o.out);
   const std::string name = "random_" + std::to_string(o.seed);
   std::string scene_path = o.scene;
   std::string scene_text;

@@ -231,7 +231,7 @@ void Plots(const std::string& out, const std::vector<RunRecord>& records,
            const nlohmann::ordered_json& results, const std::vector<std::string>& problems,
            const std::vector<std::string>& planners) {
   const fs::path dir = fs::path(out) / "plots";
-  fs::create_directories(dir);
+  CreateFolder(dir.string());
   // Data: a column per planner, a row per problem; and every run's time.
   std::map<std::string, std::map<std::string, nlohmann::ordered_json>> by;
   for (const auto& r : results)
@@ -311,7 +311,6 @@ int RunSuite(const SuiteOptions& o) {
     for (const auto& n : OmplPlannerNames()) planners.push_back(n);
   }
   for (const auto& p : planners) MakeSearchAlgorithm(p);  // unknown names fail before any work
-  fs::create_directories(o.out);
   SeedOmpl(1);  // OMPL's generator is process-global: OMPL runs are not reproducible per seed
   std::vector<Problem> problems;
   std::vector<std::shared_ptr<const Scene>> scenes;
@@ -319,6 +318,7 @@ int RunSuite(const SuiteOptions& o) {
     problems.push_back(LoadProblem(p));
     scenes.push_back(Scene::Load(problems.back().scene_path, problems.back().scene_options));
   }
+  CreateFolder(o.out);  // before the runs: a bad --out fails at once
   std::vector<BenchJob> jobs;
   for (std::size_t i = 0; i < problems.size(); ++i) {
     for (const auto& planner : planners) {
@@ -386,7 +386,7 @@ int RunSuite(const SuiteOptions& o) {
   WriteFileAtomically((fs::path(o.out) / "results.json").string(), doc.dump(2) + "\n");
   WriteFileAtomically((fs::path(o.out) / "report.md").string(),
                       Report(results, problem_paths, planners, o));
-  fs::create_directories(fs::path(o.out) / "ompl");
+  CreateFolder((fs::path(o.out) / "ompl").string());
   for (const auto& p : problem_paths) {
     WriteFileAtomically((fs::path(o.out) / "ompl" / (ShortName(p) + ".log")).string(),
                         OmplLog(p, planners, records, o, seconds, started));

@@ -8,6 +8,7 @@
 
 #include "src/atomic_file.h"
 #include "src/frame_sink.h"
+#include "src/interrupt.h"
 #include "src/joint_input.h"
 #include "src/kinematics.h"
 #include "src/playback.h"
@@ -175,6 +176,8 @@ int RunPlay(PlayOptions o) {
            {"duration_s", timeline.duration()},
            {"wall_s", wall}};
   } else {
+    // A signal stops the playback at the next frame; the sink then removes what it wrote.
+    const CooperativeInterrupts cooperative;
     std::unique_ptr<FrameSink> sink;
     if (!o.frames.empty()) {
       sink = std::make_unique<PngFolderSink>(o.frames);

@@ -2,14 +2,18 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
+#include "src/interrupt.h"
 #include "tools/cli.h"
 
 int main(int argc, char** argv) {
   using namespace urplan::cli;
   // A video encoder that exits early must give an error, not kill urplan with SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
+  // SIGINT/SIGTERM/SIGHUP remove the temporaries of atomic writes: no partial output files.
+  urplan::InstallInterruptHandlers();
   CLI::App app{
       "urplan: collision-free motion planning for a UR5 (or any 6-joint arm MJCF) in MuJoCo.\n"
       "Angles are radians unless --deg is given; results are JSON on stdout, messages on stderr.\n"
@@ -29,17 +33,30 @@ int main(int argc, char** argv) {
 #endif
   RegisterBench(app, commands);
 
-  if (argc > 1 && argv[1][0] != '-') {
-    std::vector<std::string> names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-      names.push_back(sub->get_name());
-      known = known || sub->check_name(argv[1]);
-    }
-    if (!known) {
-      std::cerr << "urplan: unknown command '" << argv[1]
-                << "'; commands are: " << urplan::JoinNames(names) << ". Run 'urplan --help'.\n";
-      return kExitBadInput;
+  // A word where a command is expected must name one, at every level ("urplan scene paint").
+  {
+    const CLI::App* level = &app;
+    std::string path = "urplan";
+    for (int i = 1; i < argc && argv[i][0] != '-'; ++i) {
+      const auto subs = level->get_subcommands([](const CLI::App*) { return true; });
+      if (subs.empty()) break;
+      const CLI::App* next = nullptr;
+      std::vector<std::string> names;
+      for (const CLI::App* sub : subs) {
+        names.push_back(sub->get_name());
+        if (sub->check_name(argv[i])) next = sub;
+      }
+      if (!next) {
+        const auto positionals =
+            level->get_options([](const CLI::Option* o) { return o->get_positional(); });
+        if (!positionals.empty()) break;  // the word is an argument
+        std::cerr << path << ": unknown command '" << argv[i]
+                  << "'; commands are: " << urplan::JoinNames(names) << ". Run '" << path
+                  << " --help'.\n";
+        return kExitBadInput;
+      }
+      level = next;
+      path += " " + next->get_name();
     }
   }
   try {
@@ -63,8 +80,18 @@ int main(int argc, char** argv) {
     }
     try {
       return command.run();
+    } catch (const urplan::Interrupted& e) {
+      std::cerr << "urplan " << name << ": " << e.what() << "; no output was left\n";
+      std::signal(e.signal(), SIG_DFL);
+      std::raise(e.signal());
+      return 128 + e.signal();
     } catch (const urplan::InputError& e) {
       std::cerr << "urplan " << name << ": " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // A path the user gave that the system refuses.
+      std::cerr << "urplan " << name << ": " << e.code().message() << ": '" << e.path1().string()
+                << "'\n";
       return kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "urplan " << name << ": internal error: " << e.what() << "\n";
