@@ -22,6 +22,17 @@ bool IsDefaultGrey(const float* rgba) {
 Renderer::Renderer(std::shared_ptr<const Scene> scene, const RenderOptions& options,
                    EglContext& context)
     : scene_(std::move(scene)), options_(options) {
+  mjv_defaultScene(&scn_);
+  mjr_defaultContext(&con_);
+  try {
+    Build(context);
+  } catch (...) {
+    Release();  // a constructor that throws runs no destructor
+    throw;
+  }
+}
+
+void Renderer::Build(EglContext& context) {
   if (options_.width <= 0 || options_.height <= 0 || options_.width > 8192 ||
       options_.height > 8192) {
     throw RenderError("image size " + std::to_string(options_.width) + "x" +
@@ -39,11 +50,9 @@ Renderer::Renderer(std::shared_ptr<const Scene> scene, const RenderOptions& opti
   if (!options_.high_quality) vis.quality.offsamples = 0;
   data_ = mj_makeData(model_);
   ghost_ = mj_makeData(model_);
-  mjv_defaultScene(&scn_);
   mjv_defaultCamera(&cam_);
   mjv_defaultOption(&opt_);
   mjv_defaultPerturb(&pert_);
-  mjr_defaultContext(&con_);
   mjv_makeScene(model_, &scn_, model_->ngeom * 10 + kGeomBudget);
   mjr_makeContext(model_, &con_, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
@@ -88,12 +97,16 @@ Renderer::Renderer(std::shared_ptr<const Scene> scene, const RenderOptions& opti
   flipped_.resize(image_.rgb.size());
 }
 
-Renderer::~Renderer() {
+Renderer::~Renderer() { Release(); }
+
+void Renderer::Release() {
   mjr_freeContext(&con_);
   mjv_freeScene(&scn_);
   mj_deleteData(ghost_);
   mj_deleteData(data_);
   mj_deleteModel(model_);
+  ghost_ = data_ = nullptr;
+  model_ = nullptr;
 }
 
 void Renderer::AddGeom(int type, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,

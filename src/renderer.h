@@ -68,6 +68,9 @@ class Renderer {
 
   std::shared_ptr<const Scene> scene_;
   RenderOptions options_;
+  void Build(EglContext& context);
+  void Release();
+
   mjModel* model_ = nullptr;  // a copy, with the offscreen buffer sized for the request
   mjData* data_ = nullptr;
   mjData* ghost_ = nullptr;

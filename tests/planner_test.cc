@@ -193,3 +193,29 @@ TEST(Planner, StartEqualToGoalIsATrivialPath) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// The report's RRT a quarter of the way along the seed problem (milliseconds; under the
+// sanitizers, where the 20-seed test is left out): tree growth, goal bias, post-processing.
+TEST(Planner, ReportRrtSolvesAShortProblem) {
+  const Loaded seed = LoadSeed();
+  const JointVector goal =
+      seed.problem.start + 0.25 * (seed.problem.goal - seed.problem.start);
+  PlannerOptions options;
+  options.time_limit = 120;
+  for (std::uint64_t s = 1; s <= 3; ++s) {
+    options.seed = s;
+    const PlanResult r = PlanPath("rrt", seed.scene, seed.problem.start, goal, options);
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    EXPECT_EQ(r.path.front(), seed.problem.start);
+    EXPECT_EQ(r.path.back(), goal);
+    std::string where;
+    EXPECT_TRUE(PathIsFree(*seed.scene, r.path, DegToRad(0.1), &where)) << where;
+    EXPECT_GT(r.stats.iterations, 0);
+  }
+}
+
+}  // namespace
+}  // namespace urplan

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs urplan's build and run-time dependencies from Debian's packages.
 # Idempotent: does nothing (and needs no root) when everything is present.
+#   tools/install_deps.sh         what urplan needs to build, run and test
+#   tools/install_deps.sh --dev   also clang's sanitizers and libFuzzer (tools/sanitize.sh,
+#                                 tools/fuzz.sh) and GNU time (tools/bench_limits.sh)
 set -euo pipefail
 
 packages=(
@@ -19,6 +22,15 @@ packages=(
   ffmpeg               # MP4 video of a playback
   libgtest-dev libgmock-dev          # tests
 )
+if [ "${1:-}" = "--dev" ]; then
+  packages+=(
+    clang libclang-rt-14-dev  # ASan, UBSan, TSan and libFuzzer runtimes
+    time bc                   # peak memory in tools/bench_limits.sh
+  )
+elif [ -n "${1:-}" ]; then
+  echo "usage: tools/install_deps.sh [--dev]" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do

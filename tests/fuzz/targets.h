@@ -1,0 +1,127 @@
+// The fuzz targets' bodies, shared by the libFuzzer programs (tests/fuzz/fuzz_*.cc, built with
+// -DURPLAN_FUZZ=ON and clang) and by the test that replays the inputs the fuzzers found
+// (tests/fuzz_regression_test.cc). Bad input must end in InputError and nothing else (no crash,
+// no sanitizer report, no other exception); a broken promise traps.
+#pragma once
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "src/problem.h"
+#include "src/scene.h"
+#include "src/scene_edit.h"
+#include "src/script_stamp.h"
+#include "src/trajectory_io.h"
+#include "src/types.h"
+#include "src/urscript.h"
+
+namespace urplan::fuzz {
+
+inline std::string Text(const std::uint8_t* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+// Problem JSON (ParseProblem).
+inline int FuzzProblem(const std::uint8_t* data, std::size_t size) {
+  try {
+    ParseProblem(Text(data, size), "fuzz/problem.json");
+  } catch (const InputError&) {
+  }
+  return 0;
+}
+
+// Trajectory JSON (ParseTrajectory) for the seed scene.
+inline int FuzzTrajectory(const std::uint8_t* data, std::size_t size) {
+  static const auto scene =
+      Scene::Load(std::string(URPLAN_SOURCE_DIR) + "/mjcf/scenes/seed_workspace.xml");
+  try {
+    const Path path = ParseTrajectory(Text(data, size), "fuzz/trajectory.json", *scene);
+    if (path.empty()) __builtin_trap();  // the reader promises at least one point
+  } catch (const InputError&) {
+  }
+  return 0;
+}
+
+// The URScript reader, the motion of what it reads and the stamp check; then the writer: a
+// program that reads must write out text that reads back as the same motion.
+inline int FuzzUrScript(const std::uint8_t* data, std::size_t size) {
+  const std::string text = Text(data, size);
+  CheckStamp(text);
+  try {
+    const UrProgram program = ParseUrScript(text, "fuzz.script");
+    const ScriptMotion motion = MotionOf(program, "fuzz.script");
+    if (program.name.empty()) return 0;  // a bare program: the writer makes def programs
+    const UrProgram again = ParseUrScript(WriteUrScript(program), "rewritten.script");
+    const ScriptMotion motion_again = MotionOf(again, "rewritten.script");
+    if (motion_again.path != motion.path || motion_again.blend != motion.blend) __builtin_trap();
+  } catch (const InputError&) {
+  }
+  return 0;
+}
+
+// Obstacle lists (CSV and JSON, as `urplan scene import` reads them); the CSV urplan writes of
+// what it read must read back as the same capsules.
+inline int FuzzObstacles(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  // The first byte picks the file name: .csv, .json, or no extension (the format is sniffed).
+  static const char* const kNames[] = {"fuzz.csv", "fuzz.json", "fuzz.txt"};
+  try {
+    const auto obstacles = ParseObstacles(Text(data + 1, size - 1), kNames[data[0] % 3]);
+    const auto again = ParseObstacles(ObstaclesCsv(obstacles), "again.csv");
+    if (again.size() != obstacles.size()) __builtin_trap();
+    for (std::size_t i = 0; i < again.size(); ++i) {
+      const double scale = 1 + obstacles[i].from.norm() + obstacles[i].to.norm();
+      if ((again[i].from - obstacles[i].from).norm() > 1e-9 * scale ||
+          (again[i].to - obstacles[i].to).norm() > 1e-9 * scale ||
+          again[i].radius != obstacles[i].radius) {
+        __builtin_trap();
+      }
+    }
+  } catch (const InputError&) {
+  }
+  return 0;
+}
+
+// A copy of the project's models in a fresh folder, so that fuzzed scenes' includes resolve.
+inline std::filesystem::path SceneWorkspace() {
+  namespace fs = std::filesystem;
+  static const fs::path dir = [] {
+    const fs::path d =
+        fs::temp_directory_path() / ("urplan_fuzz_scene_" + std::to_string(getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    fs::copy(fs::path(URPLAN_SOURCE_DIR) / "mjcf", d / "mjcf", fs::copy_options::recursive);
+    return d;
+  }();
+  return dir;
+}
+
+// The scene editor on fuzzed MJCF text: read as `urplan scene list` reads it, then given a
+// capsule as `urplan scene add-capsule` does, which MuJoCo compiles.
+inline int FuzzSceneEditor(const std::uint8_t* data, std::size_t size) {
+  const auto scenes = SceneWorkspace() / "mjcf" / "scenes";
+  const auto path = scenes / "fuzz.xml";
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  try {
+    SceneFile file(path.string());
+    for (const Capsule& c : file.obstacles()) {
+      if (!(c.radius > 0)) __builtin_trap();  // listed obstacles are real capsules
+    }
+    Capsule c;
+    c.from = {0.6, 0.6, 0.1};
+    c.to = {0.6, 0.6, 0.4};
+    c.radius = 0.05;
+    file.AddCapsule(c);
+    file.Result((scenes / "out.xml").string());
+  } catch (const InputError&) {
+  }
+  return 0;
+}
+
+}  // namespace urplan::fuzz

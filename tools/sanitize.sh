@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The test suite under the sanitizers.
+#   tools/sanitize.sh        build-asan (clang, AddressSanitizer + UndefinedBehaviorSanitizer,
+#                            with the fuzz targets) and the test suite in it
+#   tools/sanitize.sh tsan   build-tsan (ThreadSanitizer) and the threaded tests: the bench
+#                            suite with --threads 2 and the checker tests
+# Any sanitizer report fails the run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode="${1:-asan}"
+jobs="$(nproc)"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+case "$mode" in
+  asan)
+    build=build-asan
+    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON > /dev/null
+    cmake --build "$build" -j"$jobs" > "$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+    export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
+    export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
+    # All but the report's RRT over many seeds (PlannerOnSeed.*/Rrt: up to 20 s a seed in the
+    # plain build, past its time limits at ASan's speed); Planner.ReportRrtSolvesAShortProblem
+    # runs RRT there instead.
+    ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 -E 'PlannerOnSeed\..*/Rrt$'
+
+    ;;
+  tsan)
+    build=build-tsan
+    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_TSAN=ON -DURPLAN_RENDER=OFF > /dev/null
+    cmake --build "$build" -j"$jobs" > "$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+    ctest --test-dir "$build" -j1 --output-on-failure --timeout 900 -R 'Bench|Checker|Collision|Interrupt'
+    ;;
+  *)
+    echo "usage: tools/sanitize.sh [asan|tsan]" >&2
+    exit 2
+    ;;
+esac
