@@ -275,7 +275,10 @@ void InterruptPlayback(int signal, const std::vector<std::string>& output_args,
   EXPECT_TRUE(Leftovers(out_folder).empty()) << ::testing::PrintToString(Leftovers(out_folder));
 }
 
+bool HavePlayback() { return RunCli({"play", "--help"}).exit_code == 0; }
+
 TEST(Interrupt, PlaybackFramesRemovedOnSigint) {
+  if (!HavePlayback()) GTEST_SKIP() << "built without playback (URPLAN_RENDER=OFF)";
   testing::TempDir dir;
   const fs::path frames = dir.path() / "frames";
   InterruptPlayback(SIGINT, {"--frames", frames.string()}, dir.path(), [&] {
@@ -285,7 +288,7 @@ TEST(Interrupt, PlaybackFramesRemovedOnSigint) {
 }
 
 TEST(Interrupt, PlaybackVideoRemovedOnSigterm) {
-  if (RunCli({"play", "--help"}).exit_code != 0) GTEST_SKIP() << "built without playback";
+  if (!HavePlayback()) GTEST_SKIP() << "built without playback (URPLAN_RENDER=OFF)";
   if (std::system("command -v ffmpeg > /dev/null") != 0) GTEST_SKIP() << "ffmpeg not installed";
   testing::TempDir dir;
   InterruptPlayback(SIGTERM, {"--video", (dir.path() / "v.mp4").string()}, dir.path(), [&] {

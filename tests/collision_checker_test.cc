@@ -5,10 +5,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "src/problem.h"
 #include "tests/test_util.h"
@@ -300,6 +302,36 @@ TEST(ContactBuffer, AModelWithNoContactBufferStillCollides) {
   EXPECT_FALSE(checker.IsValid(q));
   EXPECT_THAT(PairNames(*scene, checker.Contacts(q)),
               ::testing::Contains(std::make_pair(std::string("forearm_col"), std::string("wall"))));
+}
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// The scene is shared read-only; each thread owns its checker (the benchmark's and the planner
+// tests' arrangement). Two threads give the answers one gives (run under ThreadSanitizer by
+// tools/sanitize.sh tsan).
+TEST(CheckerThreads, TwoCheckersOnOneSceneAgreeWithOne) {
+  const auto scene = Scene::Load(SourcePath("mjcf/scenes/seed_workspace.xml"));
+  std::mt19937_64 rng(5);
+  std::vector<JointVector> qs(4000);
+  for (JointVector& q : qs) q = RandomConfiguration(*scene, rng);
+  auto answers = [&](std::size_t begin, std::size_t step, std::vector<double>* out) {
+    CollisionChecker checker(scene);
+    for (std::size_t i = begin; i < qs.size(); i += step) {
+      (*out)[i] = checker.IsValid(qs[i]) ? checker.Clearance(qs[i], 0.05) : -1.0;
+    }
+  };
+  std::vector<double> one(qs.size()), two(qs.size());
+  answers(0, 1, &one);
+  std::thread other(answers, 1, 2, &two);
+  answers(0, 2, &two);
+  other.join();
+  EXPECT_EQ(one, two);
+  EXPECT_GT(std::count(one.begin(), one.end(), -1.0), 100);  // both kinds are in the sample
+  EXPECT_LT(std::count(one.begin(), one.end(), -1.0), 3900);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ build=build-asan
 if [ ! -x "$build/fuzz_problem" ] || [ -n "${URPLAN_REBUILD:-}" ]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON > /dev/null
 fi
-cmake --build "$build" -j"$(nproc)" > "$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+cmake --build "$build" -j"$(nproc)" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
 
 # The seed corpora.
 corpus="$build/fuzz-corpus"

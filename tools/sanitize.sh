@@ -14,7 +14,7 @@ case "$mode" in
   asan)
     build=build-asan
     [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON > /dev/null
-    cmake --build "$build" -j"$jobs" > "$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+    cmake --build "$build" -j"$jobs" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
     export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
     export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
     # All but the report's RRT over many seeds (PlannerOnSeed.*/Rrt: up to 20 s a seed in the
@@ -26,9 +26,9 @@ case "$mode" in
   tsan)
     build=build-tsan
     [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_TSAN=ON -DURPLAN_RENDER=OFF > /dev/null
-    cmake --build "$build" -j"$jobs" > "$build.log" 2>&1 || { tail -30 "$build.log"; exit 1; }
+    cmake --build "$build" -j"$jobs" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
-    ctest --test-dir "$build" -j1 --output-on-failure --timeout 900 -R 'Bench|Checker|Collision|Interrupt'
+    ctest --test-dir "$build" -j1 --output-on-failure --timeout 900 -R 'Bench|CheckerThreads|PlannerOnSeed.SolvesTwentySeeds.*/RrtConnect|Interrupt'
     ;;
   *)
     echo "usage: tools/sanitize.sh [asan|tsan]" >&2
