@@ -71,6 +71,10 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   }
   std::shared_ptr<Scene> scene(new Scene());
   scene->model_ = model;
+  if (model->ngeom > kMaxGeoms) {
+    throw InputError(path + ": " + std::to_string(model->ngeom) + " geoms, more than the " +
+                     std::to_string(kMaxGeoms) + " urplan takes in one model");
+  }
   scene->query_model_ = mj_copyModel(nullptr, model);
   // Queries use neither MuJoCo's contact list nor its constraint arrays (njmax^2 doubles).
   scene->query_model_->nstack = std::min(model->nstack, kQueryStack);

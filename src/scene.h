@@ -48,6 +48,9 @@ struct LimitViolation {
   double value = 0.0;
 };
 
+// The most geoms a model may have (every check considers each arm geom against all of them).
+inline constexpr int kMaxGeoms = 50000;
+
 class Scene {
  public:
   // Loads and compiles an MJCF file (includes resolve relative to it). Throws InputError naming
