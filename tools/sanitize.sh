@@ -3,7 +3,8 @@
 #   tools/sanitize.sh        build-asan (clang, AddressSanitizer + UndefinedBehaviorSanitizer,
 #                            with the fuzz targets) and the test suite in it
 #   tools/sanitize.sh tsan   build-tsan (ThreadSanitizer) and the threaded tests: the bench
-#                            suite with --threads 2 and the checker tests
+#                            suite with --threads 2, two checkers on one scene, the planner
+#                            seeds on two threads, playback (the PNG encoder thread)
 # Any sanitizer report fails the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,10 +26,10 @@ case "$mode" in
     ;;
   tsan)
     build=build-tsan
-    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_TSAN=ON -DURPLAN_RENDER=OFF > /dev/null
+    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_TSAN=ON > /dev/null
     cmake --build "$build" -j"$jobs" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
-    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
-    ctest --test-dir "$build" -j1 --output-on-failure --timeout 900 -R 'Bench|CheckerThreads|PlannerOnSeed.SolvesTwentySeeds.*/RrtConnect|Interrupt'
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tools/tsan.supp"
+    ctest --test-dir "$build" -j1 --output-on-failure --timeout 900 -R 'Bench|CheckerThreads|PlannerOnSeed.SolvesTwentySeeds.*/RrtConnect|Interrupt|Play\.|Render\.'
     ;;
   *)
     echo "usage: tools/sanitize.sh [asan|tsan]" >&2
