@@ -60,9 +60,8 @@ std::string ReadFileBytes(const std::string& path, std::size_t max_bytes) {
   if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a folder, not a file");
   if (!S_ISREG(info.st_mode)) throw InputError(path + ": is not a regular file");
   if (static_cast<std::uint64_t>(info.st_size) > max_bytes) {
-    throw InputError(path + ": " + std::to_string(info.st_size >> 20) +
-                     " MiB, more than the " + std::to_string(max_bytes >> 20) +
-                     " MiB urplan reads from one input file");
+    throw InputError(path + ": " + std::to_string(info.st_size >> 20) + " MiB, more than the " +
+                     std::to_string(max_bytes >> 20) + " MiB urplan reads from one input file");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot be read");
@@ -76,8 +75,8 @@ void CreateFolder(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);
   if (ec || !std::filesystem::is_directory(path)) {
-    throw InputError("cannot create the folder '" + path + "': " +
-                     (ec ? ec.message() : "a file of that name is in the way"));
+    throw InputError("cannot create the folder '" + path +
+                     "': " + (ec ? ec.message() : "a file of that name is in the way"));
   }
 }
 

@@ -63,11 +63,10 @@ void InstallInterruptHandlers() {
 int PendingInterrupt() { return g_pending.load(); }
 
 Interrupted::Interrupted(int signal)
-    : std::runtime_error(std::string("interrupted by ") +
-                         (signal == SIGINT    ? "SIGINT"
-                          : signal == SIGTERM ? "SIGTERM"
-                          : signal == SIGHUP  ? "SIGHUP"
-                                              : "a signal")),
+    : std::runtime_error(std::string("interrupted by ") + (signal == SIGINT    ? "SIGINT"
+                                                           : signal == SIGTERM ? "SIGTERM"
+                                                           : signal == SIGHUP  ? "SIGHUP"
+                                                                               : "a signal")),
       signal_(signal) {}
 
 void ThrowIfInterrupted() {

@@ -654,9 +654,8 @@ std::vector<Capsule> ParseObstacles(const std::string& text, const std::string& 
     throw InputError(path + ": a binary file, not CSV or JSON");
   std::vector<Capsule> obstacles = json ? ReadJson(text, path) : ReadCsv(text, path);
   if (obstacles.size() > kMaxObstacles) {
-    throw InputError(path + ": " + std::to_string(obstacles.size()) +
-                     " obstacles, more than the " + std::to_string(kMaxObstacles) +
-                     " urplan takes in one scene");
+    throw InputError(path + ": " + std::to_string(obstacles.size()) + " obstacles, more than the " +
+                     std::to_string(kMaxObstacles) + " urplan takes in one scene");
   }
   return obstacles;
 }

@@ -201,8 +201,7 @@ namespace {
 // sanitizers, where the 20-seed test is left out): tree growth, goal bias, post-processing.
 TEST(Planner, ReportRrtSolvesAShortProblem) {
   const Loaded seed = LoadSeed();
-  const JointVector goal =
-      seed.problem.start + 0.25 * (seed.problem.goal - seed.problem.start);
+  const JointVector goal = seed.problem.start + 0.25 * (seed.problem.goal - seed.problem.start);
   PlannerOptions options;
   options.time_limit = 120;
   for (std::uint64_t s = 1; s <= 3; ++s) {
