@@ -63,6 +63,10 @@ XmlText ReadMjcf(const std::string& text, const std::string& path) {
     throw InputError(path + ": not an MJCF file (root element <" +
                      std::string(root ? root->Name() : "none") + ">, expected <mujoco>)");
   }
+  if (const tinyxml2::XMLElement* next = root->NextSiblingElement()) {
+    throw InputError(path + ": line " + std::to_string(next->GetLineNum()) + ": <" +
+                     next->Name() + "> after </mujoco>; an MJCF file has one top-level element");
+  }
   XmlText scanned(text, path);
   std::vector<std::string> names;
   std::vector<const tinyxml2::XMLElement*> stack = {root};
@@ -74,9 +78,15 @@ XmlText ReadMjcf(const std::string& text, const std::string& path) {
     for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) children.push_back(c);
     stack.insert(stack.end(), children.rbegin(), children.rend());
   }
-  bool same = names.size() == scanned.tags().size();
-  for (std::size_t i = 0; same && i < names.size(); ++i) same = names[i] == scanned.tags()[i].name;
-  if (!same) throw std::logic_error(path + ": the text scan and tinyxml2 disagree on elements");
+  std::size_t i = 0;
+  while (i < names.size() && i < scanned.tags().size() && names[i] == scanned.tags()[i].name) ++i;
+  if (i != names.size() || i != scanned.tags().size()) {
+    // Markup urplan's text scan reads differently from tinyxml2: editing it as text is unsafe.
+    throw InputError(path + ": urplan cannot edit this file as text: element " +
+                     std::to_string(i + 1) + " (<" + (i < names.size() ? names[i] : "none") +
+                     ">) reads differently to its text scan and to tinyxml2; simplify the markup "
+                     "there (comments, CDATA or declarations inside elements)");
+  }
   return scanned;
 }
 
