@@ -163,6 +163,9 @@ if(URPLAN_BUILD_TESTS)
     URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     URPLAN_BINARY="$<TARGET_FILE:urplan>")
   add_dependencies(urplan_tests urplan)
+  if(URPLAN_SANITIZE OR URPLAN_TSAN)
+    target_compile_definitions(urplan_tests PRIVATE URPLAN_SANITIZED=1)
+  endif()
   gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -70,7 +70,7 @@ std::vector<PlanResult> PlanSeeds(const std::string& planner, const Loaded& prob
 TEST_P(PlannerOnSeed, SolvesTwentySeedsWithFreePostProcessedPaths) {
   const Loaded seed = LoadSeed();
   // The report's RRT needs up to ~20 s on some seeds of this problem.
-  const auto results = PlanSeeds(GetParam(), seed, 20, 60.0);
+  const auto results = PlanSeeds(GetParam(), seed, 20, 60.0 * testing::kTimeScale);
   for (int i = 0; i < 20; ++i) {
     const PlanResult& r = results[i];
     const int s = i + 1;
@@ -94,7 +94,7 @@ TEST_P(PlannerOnSeed, SolvesTwentySeedsWithFreePostProcessedPaths) {
 TEST_P(PlannerOnSeed, SameSeedSamePathDifferentSeedsDifferentPaths) {
   const Loaded seed = LoadSeed();
   PlannerOptions options;
-  options.time_limit = 30;
+  options.time_limit = 30 * testing::kTimeScale;
   std::set<std::vector<double>> raw_paths;
   for (std::uint64_t s = 1; s <= 5; ++s) {
     options.seed = s;

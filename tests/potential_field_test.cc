@@ -71,7 +71,7 @@ TEST(PotentialField, ConvergesWithoutObstaclesFromTwentyRandomStarts) {
     ++tried;
     PlannerOptions options;
     options.seed = static_cast<std::uint64_t>(tried);
-    options.time_limit = 10;
+    options.time_limit = 10 * testing::kTimeScale;
     const PlanResult r = PlanPath("pf", scene, start, goal, options);
     EXPECT_EQ(r.status, PlanStatus::kSolved) << "start " << tried << ": " << r.message;
     if (r.status == PlanStatus::kSolved) {
@@ -88,7 +88,7 @@ TEST(PotentialField, EscapesADesignedLocalMinimum) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     PlannerOptions options;
     options.seed = seed;
-    options.time_limit = 10;
+    options.time_limit = 10 * testing::kTimeScale;
     const PlanResult r = PlanPath("pf", scene, problem.start, problem.goal, options);
     ASSERT_EQ(r.status, PlanStatus::kSolved) << "seed " << seed << ": " << r.message;
     EXPECT_GT(r.stats.min_clearance, 0.0);

@@ -11,6 +11,13 @@
 
 namespace urplan::testing {
 
+// Wall-time limits in tests are multiplied by this: sanitizer builds run several times slower.
+#ifdef URPLAN_SANITIZED
+inline constexpr double kTimeScale = 6.0;
+#else
+inline constexpr double kTimeScale = 1.0;
+#endif
+
 // A path inside the source tree.
 std::string SourcePath(const std::string& relative);
 

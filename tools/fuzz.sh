@@ -14,7 +14,8 @@ targets=("$@")
 build=build-asan
 
 if [ ! -x "$build/fuzz_problem" ] || [ -n "${URPLAN_REBUILD:-}" ]; then
-  CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON > /dev/null
+  CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" > /dev/null
 fi
 cmake --build "$build" -j"$(nproc)" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
 
