@@ -25,7 +25,7 @@ case "$mode" in
     # A failing test runs once more (LeakSanitizer's stop-the-world can fail under load; a real
     # report repeats).
     ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 --repeat until-pass:2 \
-      -E 'PlannerOnSeed\..*/Rrt( |$)'
+      -E 'PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)'
     ;;
   tsan)
     build=build-tsan
