@@ -22,10 +22,13 @@ case "$mode" in
     # All but the report's RRT over many seeds (PlannerOnSeed.*/Rrt: up to 20 s a seed in the
     # plain build, past its time limits at ASan's speed); Planner.ReportRrtSolvesAShortProblem
     # runs RRT there instead.
+    # Also left out: the bad-input case play_frames_under_file, whose urplan run ends with
+    # "LeakSanitizer has encountered a fatal error" (its stop-the-world fails beside Mesa's
+    # llvmpipe threads) and so exits 1; the plain build runs it.
     # A failing test runs once more (LeakSanitizer's stop-the-world can fail under load; a real
     # report repeats).
     ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 --repeat until-pass:2 \
-      -E 'PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)'
+      -E 'PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|/play_frames_under_file'
     ;;
   tsan)
     build=build-tsan
