@@ -28,15 +28,8 @@ void CollisionChecker::SetConfiguration(const JointVector& q) {
   }
 }
 
-bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
+bool CollisionChecker::MujocoContact(const GeomPair& pair, double margin, Contact* out) {
   const mjModel* m = scene_->query_model();
-  if (pair.rbound > 0) {
-    const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
-    const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;
-    const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
-    const double reach = pair.rbound + margin;
-    if (dx * dx + dy * dy + dz * dz > reach * reach) return false;
-  }
   // MuJoCo's functions look for contacts closer than a non-negative margin; the filter below
   // applies the margin asked for, which may be negative once a penetration has been found.
   const int n =
@@ -54,6 +47,46 @@ bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out
     for (int k = 0; k < 3; ++k) {
       out->pos[k] = c.pos[k];
       out->normal[k] = c.frame[k];
+    }
+  }
+  return true;
+}
+
+PlacedShape CollisionChecker::Placed(int geom) const {
+  PlacedShape s;
+  s.shape = &scene_->geom_shape(geom);
+  s.pos = Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * geom);
+  s.rot =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->geom_xmat + 9 * geom);
+  return s;
+}
+
+bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
+  if (pair.rbound > 0) {
+    const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
+    const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;
+    const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
+    const double reach = pair.rbound + margin;
+    if (dx * dx + dy * dy + dz * dz > reach * reach) return false;
+  }
+  // Contact itself (margin 0, or a depth below an earlier one): MuJoCo's narrow phase decides.
+  if (margin <= 0.0) return MujocoContact(pair, margin, out);
+  // A distance: urplan's sound lower bound (src/geom_distance.h), not MuJoCo's contact at a
+  // margin. Within kJudgeBand of contact MuJoCo decides as well, and its depth is kept.
+  const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), margin);
+  Contact contact;
+  if (d.lower < kJudgeBand && MujocoContact(pair, 0.0, &contact) && contact.dist < d.lower) {
+    if (out) *out = contact;
+    return true;
+  }
+  if (d.lower >= margin) return false;
+  if (out) {
+    out->geom1 = pair.geom1;
+    out->geom2 = pair.geom2;
+    out->dist = d.lower;
+    for (int k = 0; k < 3; ++k) {
+      out->pos[k] = 0.5 * (d.p1[k] + d.p2[k]);
+      out->normal[k] = d.normal[k];
     }
   }
   return true;

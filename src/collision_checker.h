@@ -1,7 +1,8 @@
 // CollisionChecker: is a configuration valid, how far is the arm from touching anything, and
-// which geoms touch. Backed by MuJoCo: mj_kinematics places the geoms, MuJoCo's own narrow-phase
-// functions (mjCOLLISIONFUNC) measure each pair of Scene::collision_pairs(). Distances come from
-// contacts found within a margin. One mjData per checker: use one checker per thread.
+// which geoms touch. Backed by MuJoCo: mj_kinematics places the geoms and MuJoCo's own
+// narrow-phase functions (mjCOLLISIONFUNC, margin 0) decide contact for each pair of
+// Scene::collision_pairs(). Distances are urplan's sound lower bounds (src/geom_distance.h), with
+// MuJoCo's depth for pairs in contact. One mjData per checker: use one checker per thread.
 // Geom poses come from ArmKinematics (the arm's bodies only), which tests hold to mj_kinematics.
 #pragma once
 
@@ -19,7 +20,8 @@
 namespace urplan {
 
 struct CheckerOptions {
-  // A configuration is valid when every checked pair is at least this far apart (metres, >= 0).
+  // A configuration is valid when every checked pair is at least this far apart (metres, >= 0):
+  // 0 is MuJoCo's contact test, more is measured by the sound distance bound.
   double padding = 0.0;
 };
 
@@ -36,6 +38,8 @@ class CollisionChecker {
  public:
   // Distance beyond which Clearance stops looking; a clearance this large is a lower bound.
   static constexpr double kDefaultMaxDistance = 1.0;
+  // A pair whose distance bound is below this (metres) is also asked of MuJoCo at margin 0.
+  static constexpr double kJudgeBand = 1e-3;
 
   explicit CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOptions options = {});
   ~CollisionChecker();
@@ -44,9 +48,9 @@ class CollisionChecker {
 
   // Joint limits, then contacts: true when within limits and no pair is closer than the padding.
   bool IsValid(const JointVector& q);
-  // The smallest signed distance over all checked pairs, capped at max_distance; exact for
-  // primitive geoms. When `nearest` is given it receives the closest pair (geom ids -1 if none
-  // is within max_distance).
+  // The smallest signed distance over all checked pairs, capped at max_distance: never above
+  // the true distance, and within 2e-5 m + 1e-4 of it (exact for sphere/capsule pairs). When
+  // `nearest` is given it receives the closest pair (geom ids -1 if none is within max_distance).
   double Clearance(const JointVector& q, double max_distance = kDefaultMaxDistance,
                    Contact* nearest = nullptr);
   // The distance of every pair of Scene::collision_pairs() (same order), each capped at
@@ -68,8 +72,12 @@ class CollisionChecker {
  private:
   // Places the geoms for q: qpos, then the arm's bodies only (or mj_kinematics).
   void SetConfiguration(const JointVector& q);
-  // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
+  // The pair's nearest approach when it is closer than `margin`: for margin <= 0 MuJoCo's
+  // contact, otherwise the sound distance bound (and MuJoCo's depth when in contact).
   bool Closest(const GeomPair& pair, double margin, Contact* out);
+  // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
+  bool MujocoContact(const GeomPair& pair, double margin, Contact* out);
+  PlacedShape Placed(int geom) const;
 
   std::shared_ptr<const Scene> scene_;
   CheckerOptions options_;

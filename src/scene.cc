@@ -251,12 +251,24 @@ void Scene::BuildPairs() {
     return weld(m->body_parentid[w1]) == w2 || weld(m->body_parentid[w2]) == w1;
   };
 
+  geom_shapes_.clear();
+  for (int g = 0; g < m->ngeom; ++g) geom_shapes_.push_back(ShapeOf(m, g));
   std::set<std::pair<int, int>> added;
   auto add = [&](int g1, int g2) {
     if (m->geom_type[g1] > m->geom_type[g2]) std::swap(g1, g2);
     if (!added.insert({std::min(g1, g2), std::max(g1, g2)}).second) return;
     mjfCollision collide = mjCOLLISIONFUNC[m->geom_type[g1]][m->geom_type[g2]];
     if (!collide) return;  // MuJoCo has no test for these two types (e.g. plane-plane)
+    for (int g : {g1, g2}) {
+      if (geom_shapes_[g].core == CoreKind::kNone) {
+        const int other = g == g1 ? g2 : g1;
+        throw InputError(path_ + ": geom '" + GeomName(g) + "' (" + GeomTypeName(m->geom_type[g]) +
+                         ") can touch the arm's geom '" + GeomName(other) +
+                         "', and urplan has no sound distance for that type; supported: "
+                         "plane, sphere, capsule, ellipsoid, cylinder, box, mesh (set its "
+                         "contype/conaffinity to 0 or exclude the bodies)");
+      }
+    }
     GeomPair pair;
     pair.geom1 = g1;
     pair.geom2 = g2;

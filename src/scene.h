@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "src/arm_kinematics.h"
+#include "src/geom_distance.h"
 #include "src/types.h"
 
 namespace urplan {
@@ -96,6 +97,8 @@ class Scene {
   int FindSite(const std::string& name) const;
 
   GeomRole geom_role(int geom) const { return geom_roles_[geom]; }
+  // The shape urplan measures distances to (src/geom_distance.h), for every geom.
+  const GeomShape& geom_shape(int geom) const { return geom_shapes_[geom]; }
   // The geom's name, or "<body>/geom<k>" (k-th geom of its body) when it has none.
   std::string GeomName(int geom) const;
   std::string BodyName(int body) const;
@@ -130,6 +133,7 @@ class Scene {
   int tcp_site_ = -1;
   std::string tcp_site_name_;
   std::vector<GeomRole> geom_roles_;
+  std::vector<GeomShape> geom_shapes_;
   std::vector<GeomPair> pairs_;
   std::vector<JointVector> geom_reach_;
   std::vector<JointVector> site_reach_;
