@@ -1,0 +1,228 @@
+// urplan's distance bounds (src/geom_distance.h) against an independent reference
+// (tests/distance_reference.h: alternating exact projections) on random pairs of every pair of
+// geom types MuJoCo collides: never above the true distance, and tight. Also the cases that broke
+// MuJoCo's narrow phase at a margin: exactly parallel capsules, capsule beside a box face.
+#include "src/geom_distance.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <random>
+#include <sstream>
+
+#include "src/mujoco_handlers.h"
+#include "tests/distance_reference.h"
+#include "tests/test_util.h"
+
+namespace urplan {
+namespace {
+
+using Eigen::Vector3d;
+using testing::ReferenceDistance;
+using testing::ReferenceShape;
+
+// Random pairs per pair of types (URPLAN_DISTANCE_PAIRS overrides; sanitizer builds take fewer).
+int PairsPerCombination() {
+  if (const char* env = std::getenv("URPLAN_DISTANCE_PAIRS")) return std::atoi(env);
+#ifdef URPLAN_SANITIZED
+  return 2000;
+#else
+  return 100000;
+#endif
+}
+
+// A model with several geoms of every type, meshes given as random convex point clouds.
+class Shapes {
+ public:
+  explicit Shapes(std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> size(0.02, 0.25), unit(-1.0, 1.0);
+    std::ostringstream xml;
+    xml << "<mujoco><asset>";
+    for (int k = 0; k < 3; ++k) {
+      xml << "<mesh name=\"m" << k << "\" vertex=\"";
+      const Vector3d scale(size(rng), size(rng), size(rng));
+      for (int v = 0; v < 8 + 4 * k; ++v) {
+        const Vector3d p = Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+        xml << " " << scale.x() * p.x() << " " << scale.y() * p.y() << " " << scale.z() * p.z();
+      }
+      xml << "\"/>";
+    }
+    xml << "</asset><worldbody><geom type=\"plane\" size=\"1 1 0.1\"/>";
+    for (int k = 0; k < 3; ++k) {
+      xml << "<geom type=\"sphere\" size=\"" << size(rng) << "\"/>";
+      xml << "<geom type=\"capsule\" size=\"" << size(rng) << " " << size(rng) << "\"/>";
+      xml << "<geom type=\"ellipsoid\" size=\"" << size(rng) << " " << size(rng) << " " << size(rng)
+          << "\"/>";
+      xml << "<geom type=\"cylinder\" size=\"" << size(rng) << " " << size(rng) << "\"/>";
+      xml << "<geom type=\"box\" size=\"" << size(rng) << " " << size(rng) << " " << size(rng)
+          << "\"/>";
+      xml << "<geom type=\"mesh\" mesh=\"m" << k << "\"/>";
+    }
+    xml << "</worldbody></mujoco>";
+    InstallMujocoHandlers();
+    const std::string path = dir_.Write("shapes.xml", xml.str());
+    char error[512] = "";
+    mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+    if (!m) throw std::runtime_error(error);
+    for (int g = 0; g < m->ngeom; ++g) {
+      by_type_[m->geom_type[g]].push_back(ShapeOf(m, g));
+    }
+    mj_deleteModel(m);
+  }
+  const std::vector<GeomShape>& of(int type) const { return by_type_.at(type); }
+
+ private:
+  testing::TempDir dir_;
+  std::map<int, std::vector<GeomShape>> by_type_;
+};
+
+Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+PlacedShape Place(const GeomShape& shape, const Vector3d& pos, const Eigen::Matrix3d& rot) {
+  PlacedShape p;
+  p.shape = &shape;
+  p.pos = pos;
+  p.rot = rot;
+  return p;
+}
+
+struct Tally {
+  int pairs = 0, separated = 0;
+  double worst_excess = -1e9;  // max(lower - reference): must stay <= 0
+  double worst_gap = 0;        // max(reference - lower) among separated pairs
+};
+
+// lower <= reference (+1e-9: the reference's own rounding), and within 1 mm or 2 % of it. The
+// tightness is of the distance (a negative bound, a depth, counts as 0): alternating projections
+// creep towards 0 for shapes that barely overlap, so the reference may say 1e-5 there.
+void Check(const PlacedShape& a, const PlacedShape& b, Tally* t) {
+  const double lower = ShapeDistance(a, b, 10.0).lower;
+  const double reference = ReferenceDistance(ReferenceShape(a), ReferenceShape(b));
+  ++t->pairs;
+  t->worst_excess = std::max(t->worst_excess, lower - reference);
+  ASSERT_LE(lower, reference + 1e-9) << "the bound is above the distance";
+  if (reference > 1e-6) {
+    ++t->separated;
+    const double gap = reference - std::max(lower, 0.0);
+    t->worst_gap = std::max(t->worst_gap, gap);
+    ASSERT_LE(gap, std::max(1e-3, 0.02 * reference)) << "the bound is loose";
+  }
+}
+
+const int kConvexTypes[] = {mjGEOM_SPHERE,   mjGEOM_CAPSULE, mjGEOM_ELLIPSOID,
+                            mjGEOM_CYLINDER, mjGEOM_BOX,     mjGEOM_MESH};
+
+class GeomDistance : public ::testing::TestWithParam<int> {};
+
+// Every convex type against every other (and itself), in random poses at random distances,
+// many of them touching or overlapping; and each against a plane.
+TEST_P(GeomDistance, SoundAndTightAgainstEveryType) {
+  const int t1 = GetParam();
+  const Shapes shapes(100 + t1);
+  std::mt19937_64 rng(t1);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), reach(0.0, 0.7);
+  const int n = PairsPerCombination();
+  for (int t2 : kConvexTypes) {
+    if (t2 < t1) continue;
+    Tally tally;
+    for (int i = 0; i < n && !HasFatalFailure(); ++i) {
+      const GeomShape& s1 = shapes.of(t1)[i % 3];
+      const GeomShape& s2 = shapes.of(t2)[(i / 3) % 3];
+      const Vector3d offset = Vector3d(unit(rng), unit(rng), unit(rng)).normalized() * reach(rng);
+      Check(Place(s1, Vector3d::Zero(), RandomRotation(rng)),
+            Place(s2, offset, RandomRotation(rng)), &tally);
+    }
+    if (HasFatalFailure()) {
+      ADD_FAILURE() << GeomTypeName(t1) << " vs " << GeomTypeName(t2);
+      return;
+    }
+    std::printf(
+        "%-9s vs %-9s: %d pairs (%d apart), worst lower - reference %.3g m, worst gap %.3g m\n",
+        GeomTypeName(t1).c_str(), GeomTypeName(t2).c_str(), tally.pairs, tally.separated,
+        tally.worst_excess, tally.worst_gap);
+    EXPECT_GT(tally.separated, n / 10);
+  }
+  // Against a plane (a half-space), shapes above, across and below it.
+  Tally tally;
+  const GeomShape& plane = shapes.of(mjGEOM_PLANE)[0];
+  for (int i = 0; i < n && !HasFatalFailure(); ++i) {
+    const Vector3d offset(unit(rng), unit(rng), 0.3 * unit(rng) + 0.1);
+    Check(Place(plane, Vector3d::Zero(), RandomRotation(rng)),
+          Place(shapes.of(t1)[i % 3], RandomRotation(rng) * offset, RandomRotation(rng)), &tally);
+  }
+  std::printf(
+      "plane     vs %-9s: %d pairs (%d apart), worst lower - reference %.3g m, worst gap %.3g m\n",
+      GeomTypeName(t1).c_str(), tally.pairs, tally.separated, tally.worst_excess, tally.worst_gap);
+}
+
+INSTANTIATE_TEST_SUITE_P(Types, GeomDistance, ::testing::ValuesIn(kConvexTypes),
+                         [](const auto& info) { return GeomTypeName(info.param); });
+
+// The case MuJoCo 2.2.2's capsule-capsule routine gets wrong at a margin: exactly parallel axes,
+// the shorter capsule second (PITFALLS.md). Exact distances, overlapping or apart.
+TEST(GeomDistanceCases, ParallelCapsulesAreExact) {
+  GeomShape post, link;
+  post.core = link.core = CoreKind::kSegment;
+  post.radius = 0.05;
+  post.half = Vector3d(0, 0, 0.5);
+  link.radius = 0.04;
+  link.half = Vector3d(0, 0, 0.05);
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  for (double gap : {-0.098, -0.03, 0.0, 0.001, 0.05, 0.19}) {
+    for (double z : {-0.6, -0.2, 0.0, 0.3, 0.5}) {
+      const Vector3d at(0.09 + gap, 0, z);
+      const double lower =
+          ShapeDistance(Place(post, Vector3d::Zero(), identity), Place(link, at, identity), 1.0)
+              .lower;
+      // Nearest points: the link's axis beside the post's, or its end beyond the post's end.
+      const double beyond = std::max(0.0, std::abs(z) - 0.55);
+      const double exact = std::hypot(0.09 + gap, beyond) - 0.09;
+      EXPECT_NEAR(lower, exact, 1e-8) << "gap " << gap << " z " << z;
+    }
+  }
+}
+
+// A capsule lying parallel to a box face (MuJoCo's capsule-box has its own face cases).
+TEST(GeomDistanceCases, CapsuleParallelToBoxFace) {
+  GeomShape box, capsule;
+  box.core = CoreKind::kBox;
+  box.half = Vector3d(0.3, 0.2, 0.1);
+  capsule.core = CoreKind::kSegment;
+  capsule.radius = 0.02;
+  capsule.half = Vector3d(0, 0, 0.1);
+  Eigen::Matrix3d lying;  // the capsule's axis along world x
+  lying << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+  for (double h : {0.001, 0.01, 0.1}) {
+    const double lower = ShapeDistance(Place(box, Vector3d::Zero(), Eigen::Matrix3d::Identity()),
+                                       Place(capsule, Vector3d(0.05, 0.0, 0.12 + h), lying), 1.0)
+                             .lower;
+    EXPECT_NEAR(lower, h, kDistanceTolerance + kDistanceRelTolerance * h);
+    EXPECT_LE(lower, h);
+  }
+}
+
+// The cap only stops refinement: a bound beyond it is still a bound, and below it is refined.
+TEST(GeomDistanceCases, CapStopsRefinementOnly) {
+  GeomShape box;
+  box.core = CoreKind::kBox;
+  box.half = Vector3d(0.1, 0.1, 0.1);
+  const Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  const double far =
+      ShapeDistance(Place(box, Vector3d::Zero(), r), Place(box, Vector3d(1.2, 0.3, 0), r), 0.1)
+          .lower;
+  EXPECT_GE(far, 0.1);
+  EXPECT_LE(far, std::hypot(1.0, 0.1) + 1e-12);
+  const double near =
+      ShapeDistance(Place(box, Vector3d::Zero(), r), Place(box, Vector3d(0.25, 0.05, 0), r), 0.1)
+          .lower;
+  EXPECT_NEAR(near, 0.05, 1e-6);
+}
+
+}  // namespace
+}  // namespace urplan
