@@ -102,6 +102,8 @@ TEST(Cli, BenchCheckerPrintsFigures) {
   EXPECT_GT(doc["floor_checks_per_s"].get<double>(), 0.0);
   EXPECT_GT(doc["ratio"].get<double>(), 0.0);
   EXPECT_GT(doc["valid_fraction"].get<double>(), 0.0);
+  EXPECT_GT(doc["distances_per_s"].get<double>(), 0.0);
+  EXPECT_GT(doc["margin_floor_per_s"].get<double>(), 0.0);
 }
 
 struct BadInput {

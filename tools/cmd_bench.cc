@@ -1,6 +1,8 @@
 // urplan bench: benchmarks that print figures. `bench checker` measures validity checks per
 // second of CollisionChecker::IsValid against the floor of bare mj_kinematics + mj_collision on
-// the same random configurations.
+// the same random configurations, and the certifier's distance queries (every pair's sound
+// distance bound up to 0.2 m) against MuJoCo's narrow phase at that margin.
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -39,8 +41,15 @@ double PassesPerSecond(double seconds, Pass pass) {
 struct Rates {
   double ours = 0.0;   // CollisionChecker::IsValid, checks per second
   double floor = 0.0;  // mj_kinematics + mj_collision, checks per second
+  // Distances of every pair up to kDistanceCap, as the certifier asks for them: urplan's sound
+  // bounds, and MuJoCo's narrow phase at that margin (what urplan used before: not a distance
+  // for most pair types, PITFALLS.md), configurations per second.
+  double distances = 0.0;
+  double margin_floor = 0.0;
   bool buffer_full = false;
 };
+
+constexpr double kDistanceCap = 0.2;
 
 // Measures both on the same configurations, alternating, best of three rounds each.
 Rates Measure(const std::shared_ptr<const Scene>& scene, const std::vector<JointVector>& configs,
@@ -62,10 +71,30 @@ Rates Measure(const std::shared_ptr<const Scene>& scene, const std::vector<Joint
       rates.buffer_full = rates.buffer_full || d->ncon >= m->nconmax;
     }
   };
+  std::vector<double> distances;
+  auto measure = [&] {
+    for (const auto& q : configs) {
+      checker.PairDistances(q, kDistanceCap, &distances);
+      sink += distances.empty() ? 0 : distances[0] > 0;
+    }
+  };
+  std::array<mjContact, mjMAXCONPAIR> contacts;
+  auto margin_floor = [&] {
+    for (const auto& q : configs) {
+      scene->SetArmQpos(q, d->qpos);
+      mj_kinematics(m, d);
+      for (const GeomPair& pair : scene->collision_pairs()) {
+        sink += pair.collide(m, d, contacts.data(), pair.geom1, pair.geom2, kDistanceCap);
+      }
+    }
+  };
   const double n = static_cast<double>(configs.size());
   for (int round = 0; round < 3; ++round) {
-    rates.ours = std::max(rates.ours, n * PassesPerSecond(seconds / 6, ours));
-    rates.floor = std::max(rates.floor, n * PassesPerSecond(seconds / 6, floor));
+    rates.ours = std::max(rates.ours, n * PassesPerSecond(seconds / 12, ours));
+    rates.floor = std::max(rates.floor, n * PassesPerSecond(seconds / 12, floor));
+    rates.distances = std::max(rates.distances, n * PassesPerSecond(seconds / 12, measure));
+    rates.margin_floor =
+        std::max(rates.margin_floor, n * PassesPerSecond(seconds / 12, margin_floor));
   }
   mj_deleteData(d);
   if (sink < 0) std::cerr << "";
@@ -105,6 +134,11 @@ int RunBenchChecker(const BenchCheckerOptions& options) {
       {"valid_checks_per_s", valid.ours},
       {"valid_floor_checks_per_s", valid.floor},
       {"valid_ratio", ratio(valid)},
+      {"distance_cap", kDistanceCap},
+      {"distances_per_s", all.distances},
+      {"margin_floor_per_s", all.margin_floor},
+      {"valid_distances_per_s", valid.distances},
+      {"valid_margin_floor_per_s", valid.margin_floor},
   };
   if (options.json) {
     PrintJson(out);
@@ -119,10 +153,15 @@ int RunBenchChecker(const BenchCheckerOptions& options) {
               100.0 * valid_configs.size() / configs.size());
   line("CollisionChecker::IsValid", all.ours);
   line("mj_kinematics + mj_collision", all.floor);
-  std::printf("  ratio %.2f\n%zu valid configurations only:\n", ratio(all), valid_configs.size());
+  std::printf("  ratio %.2f\n", ratio(all));
+  line("PairDistances (sound, 0.2 m cap)", all.distances);
+  line("MuJoCo narrow phase, margin 0.2", all.margin_floor);
+  std::printf("%zu valid configurations only:\n", valid_configs.size());
   line("CollisionChecker::IsValid", valid.ours);
   line("mj_kinematics + mj_collision", valid.floor);
   std::printf("  ratio %.2f\n", ratio(valid));
+  line("PairDistances (sound, 0.2 m cap)", valid.distances);
+  line("MuJoCo narrow phase, margin 0.2", valid.margin_floor);
   return kExitOk;
 }
 
