@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdlib>
+#include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -66,16 +69,25 @@ class Shapes {
     char error[512] = "";
     mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
     if (!m) throw std::runtime_error(error);
+    model_.reset(m);
     for (int g = 0; g < m->ngeom; ++g) {
       by_type_[m->geom_type[g]].push_back(ShapeOf(m, g));
+      ids_[m->geom_type[g]].push_back(g);
     }
-    mj_deleteModel(m);
   }
   const std::vector<GeomShape>& of(int type) const { return by_type_.at(type); }
+  // The model's geom for of(type)[k].
+  int geom(int type, int k) const { return ids_.at(type)[k]; }
+  const mjModel* model() const { return model_.get(); }
 
  private:
+  struct Free {
+    void operator()(mjModel* m) const { mj_deleteModel(m); }
+  };
   testing::TempDir dir_;
+  std::unique_ptr<mjModel, Free> model_;
   std::map<int, std::vector<GeomShape>> by_type_;
+  std::map<int, std::vector<int>> ids_;
 };
 
 Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
@@ -159,6 +171,49 @@ TEST_P(GeomDistance, SoundAndTightAgainstEveryType) {
   std::printf(
       "plane     vs %-9s: %d pairs (%d apart), worst lower - reference %.3g m, worst gap %.3g m\n",
       GeomTypeName(t1).c_str(), tally.pairs, tally.separated, tally.worst_excess, tally.worst_gap);
+}
+
+// The shapes are MuJoCo's: wherever MuJoCo's own narrow phase (margin 0) finds contact the bound
+// is at most MuJoCo's tolerance, and wherever the bound says 1 mm apart MuJoCo finds none. Geoms
+// are posed by writing geom_xpos / geom_xmat, which is all the narrow phase reads.
+TEST_P(GeomDistance, AgreesWithMujocosContactTest) {
+  const int t1 = GetParam();
+  const Shapes shapes(200 + t1);
+  const mjModel* m = shapes.model();
+  mjData* d = mj_makeData(m);
+  std::mt19937_64 rng(50 + t1);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), reach(0.0, 0.6);
+  std::array<mjContact, mjMAXCONPAIR> contacts;
+  const int n = std::max(1000, PairsPerCombination() / 5);
+  for (int t2 : kConvexTypes) {
+    if (t2 < t1) continue;
+    int touching = 0, apart = 0;
+    for (int i = 0; i < n; ++i) {
+      const int k1 = i % 3, k2 = (i / 3) % 3;
+      const int g1 = shapes.geom(t1, k1), g2 = shapes.geom(t2, k2);
+      if (g1 == g2) continue;
+      const PlacedShape a = Place(shapes.of(t1)[k1], Vector3d::Zero(), RandomRotation(rng));
+      const PlacedShape b = Place(
+          shapes.of(t2)[k2], Vector3d(unit(rng), unit(rng), unit(rng)).normalized() * reach(rng),
+          RandomRotation(rng));
+      for (const auto& [g, s] : {std::pair{g1, &a}, std::pair{g2, &b}}) {
+        Eigen::Map<Vector3d>(d->geom_xpos + 3 * g) = s->pos;
+        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g) = s->rot;
+      }
+      const int found = mjCOLLISIONFUNC[t1][t2](m, d, contacts.data(), g1, g2, 0.0);
+      const double lower = ShapeDistance(a, b, 1.0).lower;
+      if (found > 0) {
+        ++touching;
+        ASSERT_LE(lower, 1e-4) << GeomTypeName(t1) << " vs " << GeomTypeName(t2)
+                               << ": MuJoCo finds contact, the bound says apart";
+      } else if (lower > 1e-3) {
+        ++apart;
+      }
+    }
+    EXPECT_GT(touching, n / 50) << GeomTypeName(t1) << " vs " << GeomTypeName(t2);
+    EXPECT_GT(apart, n / 10) << GeomTypeName(t1) << " vs " << GeomTypeName(t2);
+  }
+  mj_deleteData(d);
 }
 
 INSTANTIATE_TEST_SUITE_P(Types, GeomDistance, ::testing::ValuesIn(kConvexTypes),
