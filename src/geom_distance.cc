@@ -272,8 +272,22 @@ GeomShape ShapeOf(const mjModel* m, int g) {
       if (s.vertices.empty()) s.core = CoreKind::kNone;
       break;
     }
+    case mjGEOM_HFIELD: {
+      const int h = m->geom_dataid[g];
+      if (h < 0) break;
+      s.core = CoreKind::kHField;
+      const mjtNum* hs = m->hfield_size + 4 * h;
+      s.half = Vector3d(hs[0], hs[1], hs[3]);
+      s.nrow = m->hfield_nrow[h];
+      s.ncol = m->hfield_ncol[h];
+      const float* data = m->hfield_data + m->hfield_adr[h];
+      s.elevation.resize(static_cast<std::size_t>(s.nrow) * s.ncol);
+      for (std::size_t i = 0; i < s.elevation.size(); ++i) s.elevation[i] = data[i] * hs[2];
+      if (s.nrow < 2 || s.ncol < 2) s.core = CoreKind::kNone;
+      break;
+    }
     default:
-      break;  // hfield and anything newer: not bounded
+      break;  // anything newer: not bounded
   }
   return s;
 }
@@ -318,13 +332,70 @@ Vector3d CoreSupport(const PlacedShape& s, const Vector3d& d) {
       break;
     }
     case CoreKind::kPlane:
+    case CoreKind::kHField:
     case CoreKind::kNone:
       break;
   }
   return s.pos + s.rot * local;
 }
 
+namespace {
+
+// The height field `field` against the convex `other`: the least bound over the cells that the
+// other's bounding box (in the field's frame, grown by the cap and its radius) overlaps.
+DistanceResult HFieldDistance(const PlacedShape& field, const PlacedShape& other, double cap,
+                              bool field_first) {
+  const GeomShape& f = *field.shape;
+  const double grow = cap + other.shape->radius;
+  Vector3d lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    const Vector3d axis = field.rot.col(k);
+    hi[k] = axis.dot(CoreSupport(other, axis) - field.pos) + grow;
+    lo[k] = axis.dot(CoreSupport(other, -axis) - field.pos) - grow;
+  }
+  DistanceResult out;
+  out.lower = cap;  // nothing within reach: the distance is at least the cap
+  const double dx = 2 * f.half.x() / (f.ncol - 1), dy = 2 * f.half.y() / (f.nrow - 1);
+  auto cell_range = [](double from, double to, double half, double step, int n, int* first,
+                       int* last) {
+    *first = std::max(0, static_cast<int>(std::floor((from + half) / step)));
+    *last = std::min(n - 2, static_cast<int>(std::floor((to + half) / step)));
+  };
+  int c0, c1, r0, r1;
+  cell_range(lo.x(), hi.x(), f.half.x(), dx, f.ncol, &c0, &c1);
+  cell_range(lo.y(), hi.y(), f.half.y(), dy, f.nrow, &r0, &r1);
+  GeomShape cell;
+  cell.core = CoreKind::kHull;
+  cell.vertices.resize(8);
+  PlacedShape placed = field;
+  placed.shape = &cell;
+  const double lowest = lo.z() + grow;  // the other's lowest point along the field's normal
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      double top = -f.half.z();
+      for (int k = 0; k < 4; ++k) {
+        const int rr = r + k / 2, cc = c + k % 2;
+        const double z = f.elevation[static_cast<std::size_t>(rr) * f.ncol + cc];
+        top = std::max(top, z);
+        const double x = -f.half.x() + cc * dx, y = -f.half.y() + rr * dy;
+        cell.vertices[k] = Vector3d(x, y, z);
+        cell.vertices[4 + k] = Vector3d(x, y, -f.half.z());
+      }
+      // The cell lies below its highest corner: no nearer than that height difference.
+      if (lowest - other.shape->radius - top >= out.lower) continue;
+      const DistanceResult d = field_first ? ShapeDistance(placed, other, out.lower)
+                                           : ShapeDistance(other, placed, out.lower);
+      if (d.lower < out.lower) out = d;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 DistanceResult ShapeDistance(const PlacedShape& a, const PlacedShape& b, double cap) {
+  if (a.shape->core == CoreKind::kHField) return HFieldDistance(a, b, cap, true);
+  if (b.shape->core == CoreKind::kHField) return HFieldDistance(b, a, cap, false);
   DistanceResult out;
   const CoreKind ka = a.shape->core, kb = b.shape->core;
   const double radii = a.shape->radius + b.shape->radius;

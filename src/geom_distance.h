@@ -12,7 +12,8 @@
 // (point and segment pairs) and GJK (everything else) only choose n; the value returned is this
 // bound for that n, never the length of a pair of points. So the bound cannot exceed the true
 // distance whatever the search did, and it is tight when n is the true separating direction:
-// GJK stops when the bound and the best pair of points are within kDistanceTolerance.
+// GJK stops when the bound and the best pair of points are within kDistanceTolerance. Height
+// fields are not convex: see ShapeDistance.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -28,7 +29,17 @@ namespace urplan {
 inline constexpr double kDistanceTolerance = 2e-5;
 inline constexpr double kDistanceRelTolerance = 1e-4;
 
-enum class CoreKind { kPoint, kSegment, kBox, kCylinder, kEllipsoid, kHull, kPlane, kNone };
+enum class CoreKind {
+  kPoint,
+  kSegment,
+  kBox,
+  kCylinder,
+  kEllipsoid,
+  kHull,
+  kPlane,
+  kHField,  // a height field: bounded cell by cell (not a convex core)
+  kNone
+};
 
 // A geom's shape in its own frame (geom_xpos / geom_xmat place it).
 struct GeomShape {
@@ -37,6 +48,11 @@ struct GeomShape {
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box half sizes; cylinder (r, r, h);
                                                    // ellipsoid radii; segment (0, 0, h)
   std::vector<Eigen::Vector3d> vertices;           // hull: the mesh's vertices (local frame)
+  // Height field: a grid of nrow x ncol elevations (metres, row r at y = -half.y + r * dy, column
+  // c at x = -half.x + c * dx) over [-half.x, half.x] x [-half.y, half.y], solid down to
+  // -half.z (MuJoCo's hfield_size: x, y, z_top, z_bottom).
+  int nrow = 0, ncol = 0;
+  std::vector<double> elevation;
 };
 
 // The shape MuJoCo collides for geom g; core kNone for a geom urplan cannot bound (hfield).
@@ -61,7 +77,10 @@ struct DistanceResult {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
 };
 
-// The sound lower bound above. Neither shape may be kNone; two planes are not a pair.
+// The sound lower bound above. Neither shape may be kNone; two planes (or height fields, or a
+// plane and a height field) are not a pair. A height field is bounded cell by cell: each cell's
+// solid (MuJoCo's two triangular prisms) lies inside the convex hull of its four corners and their
+// four feet, and the bound is the least of the cells' within reach.
 DistanceResult ShapeDistance(const PlacedShape& a, const PlacedShape& b, double cap);
 
 // The shapes' support point (world) in direction d: the point of the core (without the radius)

@@ -262,11 +262,12 @@ void Scene::BuildPairs() {
     for (int g : {g1, g2}) {
       if (geom_shapes_[g].core == CoreKind::kNone) {
         const int other = g == g1 ? g2 : g1;
-        throw InputError(path_ + ": geom '" + GeomName(g) + "' (" + GeomTypeName(m->geom_type[g]) +
-                         ") can touch the arm's geom '" + GeomName(other) +
+        throw InputError(path_ + ": geom '" + GeomName(g) + "' (" +
+                         GeomTypeName(m->geom_type[g]) + ") can touch the arm's geom '" +
+                         GeomName(other) +
                          "', and urplan has no sound distance for that type; supported: "
-                         "plane, sphere, capsule, ellipsoid, cylinder, box, mesh (set its "
-                         "contype/conaffinity to 0 or exclude the bodies)");
+                         "plane, hfield, sphere, capsule, ellipsoid, cylinder, box, mesh (set "
+                         "its contype/conaffinity to 0 or exclude the bodies)");
       }
     }
     GeomPair pair;

@@ -219,7 +219,9 @@ TEST(Clearance, MatchesAnalyticCapsuleDistance) {
         SegmentDistance(centre - half * axis, centre + half * axis,
                         Eigen::Vector3d(0.35, -0.4, 0.1), Eigen::Vector3d(0.25, 0.5, 0.3)) -
         0.04 - 0.05;
-    EXPECT_NEAR(clearance, expected, 1e-9) << "configuration " << n;
+    // A bound: never above, and exact but for its 1e-9 m rounding slack (src/geom_distance.cc).
+    EXPECT_LE(clearance, expected + 1e-12) << "configuration " << n;
+    EXPECT_NEAR(clearance, expected, 2e-9) << "configuration " << n;
     near += clearance < 0.05;
   }
   EXPECT_GT(near, 10);  // the cases include touching and penetrating ones

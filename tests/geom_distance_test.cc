@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -171,6 +172,86 @@ TEST_P(GeomDistance, SoundAndTightAgainstEveryType) {
   std::printf(
       "plane     vs %-9s: %d pairs (%d apart), worst lower - reference %.3g m, worst gap %.3g m\n",
       GeomTypeName(t1).c_str(), tally.pairs, tally.separated, tally.worst_excess, tally.worst_gap);
+}
+
+// A height field of random elevations against every convex type, in random poses: never above
+// the distance to the field's solid for either triangulation of its cells (each cell two
+// triangular prisms down to the base), and wherever MuJoCo's own hfield routine finds contact at
+// margin 0, at most its tolerance.
+TEST(GeomDistanceHField, SoundForEitherTriangulationAndAgreesWithMujoco) {
+  testing::TempDir dir;
+  const std::string path = dir.Write("hfield.xml", R"(<mujoco>
+    <asset><hfield name="h" nrow="5" ncol="6" size="0.5 0.4 0.2 0.1"/>
+      <mesh name="m" vertex="0.1 0 0  -0.1 0.05 0  0 -0.08 0.05  0 0 -0.1  0.03 0.07 0.09"/></asset>
+    <worldbody><geom name="field" type="hfield" hfield="h"/>
+      <geom type="sphere" size="0.05"/><geom type="capsule" size="0.04 0.1"/>
+      <geom type="ellipsoid" size="0.1 0.05 0.03"/><geom type="cylinder" size="0.05 0.08"/>
+      <geom type="box" size="0.1 0.04 0.06"/><geom type="mesh" mesh="m"/></worldbody></mujoco>)");
+  InstallMujocoHandlers();
+  char error[512] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(m, nullptr) << error;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), around(-0.6, 0.6), height(-0.1, 0.45);
+  // Random elevations, written into the compiled model (MuJoCo reads them from there too).
+  for (int i = 0; i < m->nhfielddata; ++i) m->hfield_data[i] = static_cast<float>(unit(rng));
+  mjData* d = mj_makeData(m);
+  const GeomShape field = ShapeOf(m, 0);
+  ASSERT_EQ(field.core, CoreKind::kHField);
+  std::array<mjContact, mjMAXCONPAIR> contacts;
+  const double dx = 1.0 / (field.ncol - 1), dy = 0.8 / (field.nrow - 1);
+  auto corner = [&](int r, int c, bool top) {
+    const double z = top ? field.elevation[r * field.ncol + c] : -0.1;
+    return Vector3d(-0.5 + c * dx, -0.4 + r * dy, z);
+  };
+  int touching = 0, pairs = 0;
+  for (int g = 1; g < m->ngeom; ++g) {
+    const GeomShape shape = ShapeOf(m, g);
+    for (int i = 0; i < 300; ++i) {
+      const PlacedShape f = Place(field, Vector3d(0, 0, 0), RandomRotation(rng));
+      const PlacedShape o =
+          Place(shape, f.pos + f.rot * Vector3d(around(rng), around(rng), height(rng)),
+                RandomRotation(rng));
+      for (const auto& [id, s] : {std::pair{0, &f}, std::pair{g, &o}}) {
+        Eigen::Map<Vector3d>(d->geom_xpos + 3 * id) = s->pos;
+        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * id) = s->rot;
+      }
+      const double lower = ShapeDistance(f, o, 1.0).lower;
+      const double swapped = ShapeDistance(o, f, 1.0).lower;
+      EXPECT_NEAR(lower, swapped, 1e-12);
+      ++pairs;
+      if (mjCOLLISIONFUNC[mjGEOM_HFIELD][m->geom_type[g]](m, d, contacts.data(), 0, g, 0.0) > 0) {
+        ++touching;
+        ASSERT_LE(lower, 1e-4) << GeomTypeName(m->geom_type[g]) << ": MuJoCo finds contact";
+      }
+      // The reference: every cell's two prisms, for both diagonals.
+      for (int diagonal = 0; diagonal < 2; ++diagonal) {
+        double reference = std::numeric_limits<double>::infinity();
+        for (int r = 0; r + 1 < field.nrow; ++r) {
+          for (int c = 0; c + 1 < field.ncol; ++c) {
+            const int tri[2][2][3][2] = {{{{0, 0}, {0, 1}, {1, 1}}, {{0, 0}, {1, 1}, {1, 0}}},
+                                         {{{0, 0}, {0, 1}, {1, 0}}, {{0, 1}, {1, 1}, {1, 0}}}};
+            for (const auto& t : tri[diagonal]) {
+              GeomShape prism;
+              prism.core = CoreKind::kHull;
+              for (const auto& v : t) {
+                prism.vertices.push_back(corner(r + v[0], c + v[1], true));
+                prism.vertices.push_back(corner(r + v[0], c + v[1], false));
+              }
+              const PlacedShape p = Place(prism, f.pos, f.rot);
+              reference =
+                  std::min(reference, ReferenceDistance(ReferenceShape(p), ReferenceShape(o)));
+            }
+          }
+        }
+        ASSERT_LE(lower, reference + 1e-9)
+            << GeomTypeName(m->geom_type[g]) << " diagonal " << diagonal;
+      }
+    }
+  }
+  EXPECT_GT(touching, pairs / 20);
+  mj_deleteData(d);
+  mj_deleteModel(m);
 }
 
 // The shapes are MuJoCo's: wherever MuJoCo's own narrow phase (margin 0) finds contact the bound

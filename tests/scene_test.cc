@@ -162,27 +162,22 @@ TEST(Scene, LoadsASmallArmItDidNotWrite) {
   EXPECT_EQ(scene->GeomName(m->body_geomadr[mj_name2id(m, mjOBJ_BODY, "b2")]), "b2/geom0");
 }
 
-// urplan has no sound distance to a height field: a scene where one can touch the arm is refused
-// at load, naming the geom; one that cannot (contype 0) is fine.
-TEST(Scene, AHeightFieldThatCanTouchTheArmIsRefused) {
+// A height field in the environment is measured like any other obstacle (src/geom_distance).
+TEST(Scene, AHeightFieldIsAnObstacle) {
   testing::TempDir dir;
   std::string text = kSmallArm;
-  const std::string hfield =
-      R"(<asset><hfield name="terrain" nrow="4" ncol="4" size="1 1 0.1 0.1"/></asset>)";
-  text.insert(text.find("<worldbody>"), hfield);
-  std::string touching = text;
-  touching.insert(touching.find("<worldbody>") + 11,
-                  R"(<geom name="ground" type="hfield" hfield="terrain"/>)");
+  text.insert(text.find("<worldbody>"),
+              R"(<asset><hfield name="terrain" nrow="4" ncol="4" size="2 2 0.1 0.1"/></asset>)");
+  text.insert(text.find("<worldbody>") + 11,
+              R"(<geom name="ground" type="hfield" hfield="terrain" pos="0 0 -0.3"/>)");
   SceneOptions options;
   options.tcp_site = "tip";
-  const std::string error = ErrorOf(dir.Write("hfield.xml", touching), options);
-  EXPECT_THAT(error, HasSubstr("geom 'ground' (hfield)"));
-  EXPECT_THAT(error, HasSubstr("no sound distance"));
-  std::string apart = text;
-  apart.insert(
-      apart.find("<worldbody>") + 11,
-      R"(<geom name="ground" type="hfield" hfield="terrain" contype="0" conaffinity="0"/>)");
-  EXPECT_NO_THROW(Scene::Load(dir.Write("apart.xml", apart), options));
+  const auto scene = Scene::Load(dir.Write("hfield.xml", text), options);
+  const int ground = mj_name2id(scene->model(), mjOBJ_GEOM, "ground");
+  int pairs = 0;
+  for (const GeomPair& p : scene->collision_pairs()) pairs += p.geom1 == ground;
+  EXPECT_GT(pairs, 0);
+  EXPECT_EQ(scene->geom_shape(ground).core, CoreKind::kHField);
 }
 
 TEST(Scene, NamedJointsMustBeAChainBaseToTip) {
