@@ -4,6 +4,8 @@
 #include <tinyxml2.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -64,8 +66,8 @@ XmlText ReadMjcf(const std::string& text, const std::string& path) {
                      std::string(root ? root->Name() : "none") + ">, expected <mujoco>)");
   }
   if (const tinyxml2::XMLElement* next = root->NextSiblingElement()) {
-    throw InputError(path + ": line " + std::to_string(next->GetLineNum()) + ": <" +
-                     next->Name() + "> after </mujoco>; an MJCF file has one top-level element");
+    throw InputError(path + ": line " + std::to_string(next->GetLineNum()) + ": <" + next->Name() +
+                     "> after </mujoco>; an MJCF file has one top-level element");
   }
   XmlText scanned(text, path);
   std::vector<std::string> names;
@@ -134,18 +136,47 @@ fs::path FolderOf(const std::string& path) {
   return p.empty() ? fs::current_path() : p;
 }
 
-void CheckCapsule(const Capsule& c, const std::string& what) {
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(c.from[i]) || !std::isfinite(c.to[i])) {
+bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+bool HasSegment(ObstacleType t) {
+  return t == ObstacleType::kCapsule || t == ObstacleType::kCylinder;
+}
+
+// Refuses what MuJoCo would compile into something else or not at all: a size that is not a
+// positive finite number, a segment of zero length, an orientation that is no rotation.
+void CheckObstacle(const Obstacle& o, const std::string& what) {
+  const std::string type = TypeName(o.type);
+  if (HasSegment(o.type)) {
+    if (!Finite(o.from) || !Finite(o.to)) {
       throw InputError(what + ": the end points must be finite numbers");
     }
+    if ((o.from - o.to).norm() < 1e-9) {
+      throw InputError(what + ": from and to are the same point (use a sphere, not a " + type +
+                       ")");
+    }
+  } else if (!Finite(o.pos)) {
+    throw InputError(what + ": the position must be finite numbers");
   }
-  if (!(c.radius > 0) || !std::isfinite(c.radius)) {
-    throw InputError(what + ": the radius must be > 0 m (got " + Number(c.radius) + ")");
+  if (o.type == ObstacleType::kBox) {
+    for (int i = 0; i < 3; ++i) {
+      if (!(o.size[i] > 0) || !std::isfinite(o.size[i])) {
+        throw InputError(what + ": the half extents must be > 0 m (got " +
+                         Numbers({o.size[0], o.size[1], o.size[2]}) + ")");
+      }
+    }
+    if (!o.quat.allFinite() || !(o.quat.norm() > 1e-9)) {
+      throw InputError(what + ": the orientation must be a nonzero quaternion of finite numbers");
+    }
+  } else if (!(o.radius > 0) || !std::isfinite(o.radius)) {
+    throw InputError(what + ": the radius must be > 0 m (got " + Number(o.radius) + ")");
   }
-  if ((c.from - c.to).norm() < 1e-9) {
-    throw InputError(what + ": from and to are the same point (use a sphere, not a capsule)");
-  }
+}
+
+// A quaternion as written, normalised only when it is not a unit one already: a quat urplan
+// read and writes back stays the same text.
+Eigen::Vector4d UnitQuat(const Eigen::Vector4d& q) {
+  const double n = q.norm();
+  return std::abs(n - 1) < 1e-12 ? q : Eigen::Vector4d(q / n);
 }
 
 // Writes `text` to a new temporary MJCF file beside `out` (so that relative includes resolve as
@@ -171,6 +202,39 @@ std::string TemporaryBeside(const std::string& out, const std::string& tag,
 }
 
 }  // namespace
+
+const char* TypeName(ObstacleType type) {
+  switch (type) {
+    case ObstacleType::kCapsule:
+      return "capsule";
+    case ObstacleType::kBox:
+      return "box";
+    case ObstacleType::kCylinder:
+      return "cylinder";
+    case ObstacleType::kSphere:
+      return "sphere";
+  }
+  return "capsule";
+}
+
+Eigen::Vector4d QuatFromEuler(const Eigen::Vector3d& euler) {
+  // Lower-case axes rotate with the frame: each rotation multiplies on the right, as MuJoCo's
+  // compiler does for eulerseq="xyz".
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (int i = 0; i < 3; ++i) {
+    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(euler[i], Eigen::Vector3d::Unit(i)));
+  }
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+
+Eigen::Vector3d EulerFromQuat(const Eigen::Vector4d& quat) {
+  const Eigen::Matrix3d r =
+      Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).normalized().toRotationMatrix();
+  // R = Rx(a) Ry(b) Rz(c): R(0,2) = sin b, R(1,2) = -sin a cos b, R(2,2) = cos a cos b,
+  // R(0,1) = -cos b sin c, R(0,0) = cos b cos c.
+  return {std::atan2(-r(1, 2), r(2, 2)), std::asin(std::clamp(r(0, 2), -1.0, 1.0)),
+          std::atan2(-r(0, 1), r(0, 0))};
+}
 
 void CompileAt(const std::string& text, const std::string& out) {
   const std::string temp = TemporaryBeside(out, "check", text);
@@ -217,22 +281,54 @@ SceneFile::SceneFile(const std::string& path)
     } else if (n) {
       g = mj_name2id(m.get(), mjOBJ_GEOM, n->value.c_str());
     }
-    if (g < 0 || m->geom_type[g] != mjGEOM_CAPSULE) continue;
-    Capsule c;
+    if (g < 0) continue;
+    Obstacle c;
+    switch (m->geom_type[g]) {
+      case mjGEOM_CAPSULE:
+        c.type = ObstacleType::kCapsule;
+        break;
+      case mjGEOM_CYLINDER:
+        c.type = ObstacleType::kCylinder;
+        break;
+      case mjGEOM_BOX:
+        c.type = ObstacleType::kBox;
+        break;
+      case mjGEOM_SPHERE:
+        c.type = ObstacleType::kSphere;
+        break;
+      default:
+        continue;  // planes, meshes, ellipsoids, height fields: scenery, not obstacles
+    }
     c.name = n ? n->value : "";
-    c.radius = m->geom_size[3 * g];
-    const XmlText::Attribute* fromto = tag.Find("fromto");
-    const std::vector<double> v =
-        fromto ? ParseAttributeNumbers(fromto->value) : std::vector<double>{};
-    if (v.size() == 6) {
-      c.from = {v[0], v[1], v[2]};
-      c.to = {v[3], v[4], v[5]};
+    // Numbers as written where the file has them (fromto, quat), so that what urplan lists
+    // and exports is the file's text; else as MuJoCo compiled them.
+    const Eigen::Vector3d pos(m->geom_pos + 3 * g);
+    if (HasSegment(c.type)) {
+      c.radius = m->geom_size[3 * g];
+      const XmlText::Attribute* fromto = tag.Find("fromto");
+      const std::vector<double> v =
+          fromto ? ParseAttributeNumbers(fromto->value) : std::vector<double>{};
+      if (v.size() == 6) {
+        c.from = {v[0], v[1], v[2]};
+        c.to = {v[3], v[4], v[5]};
+      } else {
+        mjtNum z[3], unit[3] = {0, 0, 1};
+        mju_rotVecQuat(z, unit, m->geom_quat + 4 * g);
+        const Eigen::Vector3d axis(z[0], z[1], z[2]);
+        c.from = pos - axis * m->geom_size[3 * g + 1];
+        c.to = pos + axis * m->geom_size[3 * g + 1];
+      }
+    } else if (c.type == ObstacleType::kSphere) {
+      c.pos = pos;
+      c.radius = m->geom_size[3 * g];
     } else {
-      mjtNum z[3], unit[3] = {0, 0, 1};
-      mju_rotVecQuat(z, unit, m->geom_quat + 4 * g);
-      const Eigen::Vector3d pos(m->geom_pos + 3 * g), axis(z[0], z[1], z[2]);
-      c.from = pos - axis * m->geom_size[3 * g + 1];
-      c.to = pos + axis * m->geom_size[3 * g + 1];
+      c.pos = pos;
+      c.size = Eigen::Vector3d(m->geom_size + 3 * g);
+      c.quat = Eigen::Vector4d(m->geom_quat + 4 * g);
+      const XmlText::Attribute* quat = tag.Find("quat");
+      const std::vector<double> v =
+          quat && !tag.Find("fromto") ? ParseAttributeNumbers(quat->value) : std::vector<double>{};
+      if (v.size() == 4) c.quat = UnitQuat({v[0], v[1], v[2], v[3]});
     }
     obstacles_.push_back(c);
     obstacle_tags_.push_back(direct[k]);
@@ -287,7 +383,8 @@ const XmlText::Tag& SceneFile::ObstacleTag(const std::string& name) const {
   }
   if (std::find(geom_names_.begin(), geom_names_.end(), name) != geom_names_.end()) {
     throw InputError(path_ + ": geom '" + name +
-                     "' is not a capsule obstacle of this file's <worldbody> (obstacles: " +
+                     "' is not an obstacle (a capsule, box, cylinder or sphere geom of this "
+                     "file's <worldbody>; obstacles: " +
                      JoinNames(names) + ")");
   }
   throw InputError(path_ + ": no obstacle named '" + name + "' (obstacles: " + JoinNames(names) +
@@ -314,53 +411,120 @@ std::string SceneFile::FreeName() const {
   }
 }
 
-std::string SceneFile::CapsuleLine(const Capsule& c) const {
-  const std::string fromto = Numbers({c.from[0], c.from[1], c.from[2], c.to[0], c.to[1], c.to[2]});
-  return "<geom name=\"" + c.name + "\"" + (obstacle_class_ ? " class=\"obstacle\"" : "") +
-         " type=\"capsule\" fromto=\"" + fromto + "\" size=\"" + Number(c.radius) + "\"" +
+std::string SceneFile::ObstacleLine(const Obstacle& o) const {
+  // The type is written even with class="obstacle": the class's default type is a capsule.
+  std::string geometry;
+  if (HasSegment(o.type)) {
+    geometry = "fromto=\"" + Numbers({o.from[0], o.from[1], o.from[2], o.to[0], o.to[1], o.to[2]}) +
+               "\" size=\"" + Number(o.radius) + "\"";
+  } else if (o.type == ObstacleType::kSphere) {
+    geometry =
+        "pos=\"" + Numbers({o.pos[0], o.pos[1], o.pos[2]}) + "\" size=\"" + Number(o.radius) + "\"";
+  } else {
+    // quat, not euler: it means the same whatever the file's compiler angle and eulerseq.
+    const Eigen::Vector4d q = UnitQuat(o.quat);
+    geometry = "pos=\"" + Numbers({o.pos[0], o.pos[1], o.pos[2]}) + "\" size=\"" +
+               Numbers({o.size[0], o.size[1], o.size[2]}) + "\" quat=\"" +
+               Numbers({q[0], q[1], q[2], q[3]}) + "\"";
+  }
+  return "<geom name=\"" + o.name + "\"" + (obstacle_class_ ? " class=\"obstacle\"" : "") +
+         " type=\"" + TypeName(o.type) + "\" " + geometry +
          (obstacle_class_ ? "" : " rgba=\"0.8 0.35 0.3 0.9\"") + "/>";
 }
 
-void SceneFile::AddCapsule(Capsule c) {
+void SceneFile::Add(Obstacle c) {
   if (added_names_.size() + (replaced_ ? 0 : obstacles_.size()) >= kMaxObstacles) {
     throw InputError(path_ + ": more than " + std::to_string(kMaxObstacles) +
                      " obstacles, the most urplan takes in one scene");
   }
   if (c.name.empty()) c.name = FreeName();
   RequireNewName(c.name);
-  CheckCapsule(c, "obstacle '" + c.name + "'");
-  text_.InsertChildLine(WorldBody(), CapsuleLine(c));
+  CheckObstacle(c, "obstacle '" + c.name + "'");
+  text_.InsertChildLine(WorldBody(), ObstacleLine(c));
   added_names_.push_back(c.name);
 }
 
 void SceneFile::Remove(const std::string& name) { text_.RemoveElement(ObstacleTag(name)); }
 
-void SceneFile::Move(const std::string& name, const Eigen::Vector3d& from,
-                     const Eigen::Vector3d& to, std::optional<double> radius) {
+void SceneFile::Move(const std::string& name, const ObstacleChange& change) {
   const XmlText::Tag& tag = ObstacleTag(name);
-  double r = 0;
-  for (const Capsule& c : obstacles_) {
-    if (c.name == name) r = c.radius;
+  Obstacle moved;
+  for (const Obstacle& o : obstacles_) {
+    if (o.name == name) moved = o;
   }
-  Capsule moved{name, from, to, radius.value_or(r)};
-  CheckCapsule(moved, "obstacle '" + name + "'");
-  for (const char* a : {"pos", "quat", "euler", "axisangle", "xyaxes", "zaxis"}) {
-    text_.RemoveAttribute(tag, a);
+  // The options that apply to each type, as the command line names them.
+  const std::vector<std::pair<const char*, bool>> given = {
+      {"--from", change.from.has_value()},     {"--to", change.to.has_value()},
+      {"--radius", change.radius.has_value()}, {"--pos", change.pos.has_value()},
+      {"--size", change.size.has_value()},     {"--euler", change.euler.has_value()}};
+  std::set<std::string> allowed;
+  if (HasSegment(moved.type)) {
+    allowed = {"--from", "--to", "--radius"};
+  } else if (moved.type == ObstacleType::kSphere) {
+    allowed = {"--pos", "--radius"};
+  } else {
+    allowed = {"--pos", "--size", "--euler"};
   }
-  text_.SetAttribute(tag, "fromto", Numbers({from[0], from[1], from[2], to[0], to[1], to[2]}));
-  text_.SetAttribute(tag, "size", Number(moved.radius));
+  const std::string what = path_ + ": obstacle '" + name + "' is a " + TypeName(moved.type);
+  const std::string usage = HasSegment(moved.type)             ? "--from and --to [--radius]"
+                            : moved.type == ObstacleType::kBox ? "--pos, --size, --euler"
+                                                               : "--pos, --radius";
+  bool any = false;
+  for (const auto& [option, is_given] : given) {
+    if (is_given && !allowed.count(option)) {
+      throw InputError(what + ": " + option + " does not apply to it (move it with " + usage + ")");
+    }
+    any = any || is_given;
+  }
+  if (!any || (HasSegment(moved.type) && (!change.from || !change.to))) {
+    throw InputError(what + ": move it with " + usage);
+  }
+  if (change.from) moved.from = *change.from;
+  if (change.to) moved.to = *change.to;
+  if (change.radius) moved.radius = *change.radius;
+  if (change.pos) moved.pos = *change.pos;
+  if (change.size) moved.size = *change.size;
+  if (change.euler) {
+    if (!Finite(*change.euler)) throw InputError("--euler must be three finite numbers");
+    moved.quat = QuatFromEuler(*change.euler);
+  }
+  CheckObstacle(moved, "obstacle '" + name + "'");
+  // Written in one form per type (as add-* writes it); the attributes that placed the geom
+  // another way go.
+  const Eigen::Vector3d& p = moved.pos;
+  if (HasSegment(moved.type)) {
+    for (const char* a : {"pos", "quat", "euler", "axisangle", "xyaxes", "zaxis"}) {
+      text_.RemoveAttribute(tag, a);
+    }
+    text_.SetAttribute(tag, "fromto",
+                       Numbers({moved.from[0], moved.from[1], moved.from[2], moved.to[0],
+                                moved.to[1], moved.to[2]}));
+    text_.SetAttribute(tag, "size", Number(moved.radius));
+  } else if (moved.type == ObstacleType::kSphere) {
+    text_.RemoveAttribute(tag, "fromto");
+    text_.SetAttribute(tag, "pos", Numbers({p[0], p[1], p[2]}));
+    text_.SetAttribute(tag, "size", Number(moved.radius));
+  } else {
+    for (const char* a : {"fromto", "euler", "axisangle", "xyaxes", "zaxis"}) {
+      text_.RemoveAttribute(tag, a);
+    }
+    const Eigen::Vector4d q = UnitQuat(moved.quat);
+    text_.SetAttribute(tag, "pos", Numbers({p[0], p[1], p[2]}));
+    text_.SetAttribute(tag, "size", Numbers({moved.size[0], moved.size[1], moved.size[2]}));
+    text_.SetAttribute(tag, "quat", Numbers({q[0], q[1], q[2], q[3]}));
+  }
 }
 
-void SceneFile::Import(const std::vector<Capsule>& capsules, bool replace) {
+void SceneFile::Import(const std::vector<Obstacle>& capsules, bool replace) {
   if (replace) {
-    for (const Capsule& c : obstacles_) {
+    for (const Obstacle& c : obstacles_) {
       geom_names_.erase(std::remove(geom_names_.begin(), geom_names_.end(), c.name),
                         geom_names_.end());
     }
     for (const std::size_t t : obstacle_tags_) text_.RemoveElement(text_.tags()[t]);
     replaced_ = true;
   }
-  for (const Capsule& c : capsules) AddCapsule(c);
+  for (const Obstacle& c : capsules) Add(c);
 }
 
 void SceneFile::SetMount(double yaw, const std::optional<Eigen::Vector3d>& pos) {
@@ -390,19 +554,48 @@ void SceneFile::Inflate(double margin, bool again) {
                      " m (recorded in <custom><text name=\"" + kInflationRecord +
                      "\">); pass --again to inflate them by " + Number(margin) + " m more");
   }
-  if (obstacles_.empty()) throw InputError(path_ + " has no capsule obstacles to inflate");
-  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
-    const XmlText::Tag& tag = text_.tags()[obstacle_tags_[k]];
-    // Rounded to a picometre, so that 0.06 + 0.01 is written 0.07.
-    const double r = std::round((obstacles_[k].radius + margin) * 1e12) / 1e12;
-    if (!(r > 0)) {
-      throw InputError("obstacle '" + obstacles_[k].name + "' would get a radius of " + Number(r) +
-                       " m");
+  if (obstacles_.empty()) throw InputError(path_ + " has no obstacles to inflate");
+  // Rounded to a picometre, so that 0.06 + 0.01 is written 0.07.
+  auto grown = [&](double x, const Obstacle& o, const char* what) {
+    const double v = std::round((x + margin) * 1e12) / 1e12;
+    if (!(v > 0)) {
+      throw InputError("obstacle '" + o.name + "' (" + TypeName(o.type) + ") would get a " + what +
+                       " of " + Number(v) + " m");
     }
+    return v;
+  };
+  // Every obstacle grows to hold all points within `margin` of it. Capsules and spheres grown by
+  // the radius are exactly that set; a box grown by M on each half extent and a cylinder grown
+  // by M in radius and half-length contain it (their edges stay sharp where the offset set is
+  // round), which is the conservative side for collision checking.
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    const Obstacle& o = obstacles_[k];
+    const XmlText::Tag& tag = text_.tags()[obstacle_tags_[k]];
     std::vector<double> size;
     if (const XmlText::Attribute* a = tag.Find("size")) size = ParseAttributeNumbers(a->value);
-    std::string value = Number(r);
-    for (std::size_t i = 1; i < size.size(); ++i) value += " " + Number(size[i]);
+    std::string value;
+    if (o.type == ObstacleType::kBox) {
+      value = Numbers({grown(o.size[0], o, "half extent"), grown(o.size[1], o, "half extent"),
+                       grown(o.size[2], o, "half extent")});
+    } else {
+      value = Number(grown(o.radius, o, "radius"));
+      if (o.type == ObstacleType::kCylinder) {
+        const Eigen::Vector3d axis = (o.to - o.from).normalized();
+        const double half = (o.to - o.from).norm() / 2;
+        grown(half, o, "half-length");
+        if (tag.Find("fromto")) {
+          // The ends move out along the axis by M each.
+          const Eigen::Vector3d from = o.from - margin * axis, to = o.to + margin * axis;
+          text_.SetAttribute(tag, "fromto",
+                             Numbers({from[0], from[1], from[2], to[0], to[1], to[2]}));
+        } else {
+          value += " " + Number(grown(size.size() > 1 ? size[1] : half, o, "half-length"));
+          size.clear();
+        }
+      }
+      // The other numbers of size (a capsule's half-length) stay as written.
+      for (std::size_t i = 1; i < size.size(); ++i) value += " " + Number(size[i]);
+    }
     text_.SetAttribute(tag, "size", value);
   }
   const double total = std::round((inflation_.value_or(0.0) + margin) * 1e12) / 1e12;
@@ -424,7 +617,7 @@ std::string SceneFile::Result(const std::string& out) const {
 }
 
 std::string NewScene(const std::string& robot, const std::string& out,
-                     const std::vector<Capsule>& obstacles, double yaw,
+                     const std::vector<Obstacle>& obstacles, double yaw,
                      const Eigen::Vector3d& pos) {
   XmlText original = ReadMjcf(ReadFileBytes(robot), robot);
   RewritePaths(original, FolderOf(robot), FolderOf(out));
@@ -473,8 +666,8 @@ std::string NewScene(const std::string& robot, const std::string& out,
   std::string s;
   s += "<!-- Written by urplan scene new from " + fs::path(robot).filename().string() +
        ": the robot on the body \"" + mount +
-       "\" (urplan scene mount), and obstacles as capsules [x1 y1 z1 x2 y2 z2 r] in metres "
-       "(urplan scene add-capsule, import, list). -->\n";
+       "\" (urplan scene mount), and obstacles in metres: capsules [x1 y1 z1 x2 y2 z2 r], boxes, "
+       "cylinders, spheres (urplan scene add-capsule, add-box, import, list). -->\n";
   s += "<mujoco model=\"" + fs::path(out).stem().string() + "\">\n";
   s += sections;
   if (!visual) s += "  <visual>\n    <global offwidth=\"1920\" offheight=\"1080\"/>\n  </visual>\n";
@@ -532,8 +725,8 @@ bool ParseDouble(const std::string& s, double* v) {
 
 constexpr char kColumns[] = "x1,y1,z1,x2,y2,z2,r";
 
-std::vector<Capsule> ReadCsv(const std::string& text, const std::string& path) {
-  std::vector<Capsule> out;
+std::vector<Obstacle> ReadCsv(const std::string& text, const std::string& path) {
+  std::vector<Obstacle> out;
   std::istringstream in(text);
   std::string line;
   int number = 0, name_column = -1;
@@ -567,7 +760,7 @@ std::vector<Capsule> ReadCsv(const std::string& text, const std::string& path) {
                        std::to_string(expected) + " (" + (name_column >= 0 ? "name," : "") +
                        kColumns + ")");
     }
-    Capsule c;
+    Obstacle c;
     double v[7];
     int k = 0;
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -592,27 +785,95 @@ std::vector<Capsule> ReadCsv(const std::string& text, const std::string& path) {
   return out;
 }
 
-std::vector<Capsule> ReadJson(const std::string& text, const std::string& path) {
+// One JSON object of ReadJson: {"name", "type", ...} with its type's fields.
+Obstacle ObstacleFromJson(const nlohmann::json& o, const std::string& where) {
+  auto vec = [&](const char* field, int n) {
+    const nlohmann::json& j = o[field];
+    const std::string what = where + "." + field + " must be " + std::to_string(n) + " numbers";
+    if (!j.is_array() || static_cast<int>(j.size()) != n) throw InputError(what);
+    Eigen::Vector4d v = Eigen::Vector4d::Zero();
+    for (int i = 0; i < n; ++i) {
+      if (!j[i].is_number()) throw InputError(what);
+      v[i] = j[i].get<double>();
+    }
+    return v;
+  };
+  Obstacle c;
+  if (o.contains("type")) {
+    const std::string type = o["type"].is_string() ? o["type"].get<std::string>() : "";
+    if (type == "box") {
+      c.type = ObstacleType::kBox;
+    } else if (type == "cylinder") {
+      c.type = ObstacleType::kCylinder;
+    } else if (type == "sphere") {
+      c.type = ObstacleType::kSphere;
+    } else if (type != "capsule") {
+      throw InputError(where +
+                       ".type must be \"capsule\", \"box\", \"cylinder\" or \"sphere\" (got " +
+                       o["type"].dump() + ")");
+    }
+  }
+  // Each type's fields; another type's field is a mistake worth naming (a box given "radius").
+  const std::vector<std::string> fields =
+      HasSegment(c.type)                ? std::vector<std::string>{"from", "to", "radius"}
+      : c.type == ObstacleType::kSphere ? std::vector<std::string>{"pos", "radius"}
+                                        : std::vector<std::string>{"pos", "size"};
+  for (const char* known : {"from", "to", "radius", "pos", "size", "quat", "euler_deg"}) {
+    const bool own = std::find(fields.begin(), fields.end(), known) != fields.end() ||
+                     (c.type == ObstacleType::kBox &&
+                      (std::string(known) == "quat" || std::string(known) == "euler_deg"));
+    if (o.contains(known) && !own) {
+      throw InputError(where + ": a " + TypeName(c.type) + " has no \"" + known +
+                       "\" (its fields: " + JoinNames(fields) +
+                       (c.type == ObstacleType::kBox ? ", quat or euler_deg" : "") + ")");
+    }
+  }
+  for (const std::string& f : fields) {
+    if (!o.contains(f)) {
+      throw InputError(where + ": a " + TypeName(c.type) + " needs \"" + f +
+                       "\" (its fields: " + JoinNames(fields) + ")");
+    }
+  }
+  if (HasSegment(c.type)) {
+    c.from = vec("from", 3).head<3>();
+    c.to = vec("to", 3).head<3>();
+  } else {
+    c.pos = vec("pos", 3).head<3>();
+  }
+  if (c.type == ObstacleType::kBox) {
+    c.size = vec("size", 3).head<3>();
+    if (o.contains("quat") && o.contains("euler_deg")) {
+      throw InputError(where + ": give \"quat\" or \"euler_deg\", not both");
+    }
+    if (o.contains("quat")) c.quat = vec("quat", 4);
+    if (o.contains("euler_deg")) {
+      const Eigen::Vector4d e = vec("euler_deg", 3);
+      c.quat = QuatFromEuler({DegToRad(e[0]), DegToRad(e[1]), DegToRad(e[2])});
+    }
+  } else {
+    if (!o["radius"].is_number()) throw InputError(where + ".radius is not a number");
+    c.radius = o["radius"].get<double>();
+  }
+  if (o.contains("name")) {
+    if (!o["name"].is_string()) throw InputError(where + ".name is not a string");
+    c.name = o["name"].get<std::string>();
+  }
+  CheckObstacle(c, where);
+  return c;
+}
+
+std::vector<Obstacle> ReadJson(const std::string& text, const std::string& path) {
   auto doc = nlohmann::json::parse(text, nullptr, false);
   if (doc.is_discarded()) throw InputError(path + ": not valid JSON");
   if (doc.is_object() && doc.contains("obstacles")) doc = doc["obstacles"];
   if (!doc.is_array()) {
     throw InputError(path + ": expected an array of obstacles (or {\"obstacles\": [...]})");
   }
-  std::vector<Capsule> out;
-  auto vec3 = [&](const nlohmann::json& j, const std::string& where) {
-    if (!j.is_array() || j.size() != 3) throw InputError(where + " must be 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) {
-      if (!j[i].is_number()) throw InputError(where + " must be 3 numbers");
-      v[i] = j[i].get<double>();
-    }
-    return v;
-  };
+  std::vector<Obstacle> out;
   for (std::size_t i = 0; i < doc.size(); ++i) {
     const auto& o = doc[i];
     const std::string where = path + ": [" + std::to_string(i) + "]";
-    Capsule c;
+    Obstacle c;
     if (o.is_array()) {
       if (o.size() != 7) {
         throw InputError(where + " has " + std::to_string(o.size()) + " numbers; expected 7 (" +
@@ -628,17 +889,9 @@ std::vector<Capsule> ReadJson(const std::string& text, const std::string& path) 
       c.to = {v[3], v[4], v[5]};
       c.radius = v[6];
     } else if (o.is_object()) {
-      if (!o.contains("from") || !o.contains("to") || !o.contains("radius")) {
-        throw InputError(where + " needs \"from\", \"to\" and \"radius\"");
-      }
-      c.from = vec3(o["from"], where + ".from");
-      c.to = vec3(o["to"], where + ".to");
-      if (!o["radius"].is_number()) throw InputError(where + ".radius is not a number");
-      c.radius = o["radius"].get<double>();
-      if (o.contains("name")) {
-        if (!o["name"].is_string()) throw InputError(where + ".name is not a string");
-        c.name = o["name"].get<std::string>();
-      }
+      c = ObstacleFromJson(o, where);
+      out.push_back(c);
+      continue;
     } else {
       throw InputError(where + " is neither a 7-array nor an object");
     }
@@ -651,18 +904,18 @@ std::vector<Capsule> ReadJson(const std::string& text, const std::string& path) 
 
 }  // namespace
 
-std::vector<Capsule> ReadObstacles(const std::string& path) {
+std::vector<Obstacle> ReadObstacles(const std::string& path) {
   return ParseObstacles(ReadFileBytes(path), path);
 }
 
-std::vector<Capsule> ParseObstacles(const std::string& text, const std::string& path) {
+std::vector<Obstacle> ParseObstacles(const std::string& text, const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   const bool json = ext == ".json" || (ext != ".csv" && first != std::string::npos &&
                                        (text[first] == '[' || text[first] == '{'));
   if (text.find('\0') != std::string::npos)
     throw InputError(path + ": a binary file, not CSV or JSON");
-  std::vector<Capsule> obstacles = json ? ReadJson(text, path) : ReadCsv(text, path);
+  std::vector<Obstacle> obstacles = json ? ReadJson(text, path) : ReadCsv(text, path);
   if (obstacles.size() > kMaxObstacles) {
     throw InputError(path + ": " + std::to_string(obstacles.size()) + " obstacles, more than the " +
                      std::to_string(kMaxObstacles) + " urplan takes in one scene");
@@ -670,12 +923,27 @@ std::vector<Capsule> ParseObstacles(const std::string& text, const std::string& 
   return obstacles;
 }
 
-std::string ObstaclesCsv(const std::vector<Capsule>& obstacles) {
-  std::string out = std::string("name,") + kColumns + "\n";
-  for (const Capsule& c : obstacles) {
-    out += c.name;
+std::string NonCapsules(const std::vector<Obstacle>& obstacles) {
+  std::string out;
+  for (const Obstacle& o : obstacles) {
+    if (o.type == ObstacleType::kCapsule) continue;
+    out += (out.empty() ? "" : ", ") + (o.name.empty() ? std::string("(unnamed)") : o.name) + " (" +
+           TypeName(o.type) + ")";
+  }
+  return out;
+}
+
+std::string ObstaclesCsv(const std::vector<Obstacle>& obstacles, bool names) {
+  if (const std::string others = NonCapsules(obstacles); !others.empty()) {
+    throw InputError("the N x 7 CSV holds capsules only; not capsules: " + others);
+  }
+  std::string out = names ? std::string("name,") + kColumns + "\n" : "";
+  for (const Obstacle& c : obstacles) {
+    if (names) out += c.name;
+    bool first = !names;
     for (const double v : {c.from[0], c.from[1], c.from[2], c.to[0], c.to[1], c.to[2], c.radius}) {
-      out += "," + Number(v);
+      out += (first ? "" : ",") + Number(v);
+      first = false;
     }
     out += "\n";
   }

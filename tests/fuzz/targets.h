@@ -110,8 +110,10 @@ inline int FuzzSceneEditor(const std::uint8_t* data, std::size_t size) {
       .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     SceneFile file(path.string());
-    for (const Capsule& c : file.obstacles()) {
-      if (!(c.radius > 0)) __builtin_trap();  // listed obstacles are real capsules
+    for (const Obstacle& c : file.obstacles()) {
+      // Listed obstacles are real solids: positive sizes.
+      const bool real = c.type == ObstacleType::kBox ? (c.size.array() > 0).all() : c.radius > 0;
+      if (!real) __builtin_trap();
     }
     Capsule c;
     c.from = {0.6, 0.6, 0.1};
