@@ -26,18 +26,15 @@ Eigen::Vector3d WorldPoint(const mjData* d, const ControlPoint& p) {
 }
 
 // The link frame origins, the TCP and a point 0.1 m off the tool axis (so that the last joint's
-// rotation is pulled too); without a TCP site, two points off the last body's axes.
+// rotation is pulled too); without a TCP, two points off the last body's axes.
 std::vector<ControlPoint> MakeControlPoints(const Scene& scene) {
   const mjModel* m = scene.query_model();
   std::vector<ControlPoint> points;
   for (int j : scene.joint_ids()) points.push_back({m->jnt_bodyid[j], Eigen::Vector3d::Zero()});
-  if (scene.has_tcp_site()) {
-    const int site = scene.tcp_site();
-    const Eigen::Vector3d pos(m->site_pos + 3 * site);
-    const mjtNum* q = m->site_quat + 4 * site;
-    const Eigen::Matrix3d rot = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
-    points.push_back({m->site_bodyid[site], pos});
-    points.push_back({m->site_bodyid[site], pos + rot * Eigen::Vector3d(0.1, 0, 0)});
+  if (scene.has_tcp()) {
+    const Tcp& tcp = scene.tcp();
+    points.push_back({tcp.body, tcp.pos});
+    points.push_back({tcp.body, tcp.pos + tcp.rot * Eigen::Vector3d(0.1, 0, 0)});
   } else {
     const int last = m->jnt_bodyid[scene.joint_ids().back()];
     points.push_back({last, Eigen::Vector3d(0.1, 0, 0)});
@@ -171,8 +168,8 @@ std::string Describe(Field& field, const JointVector& q, double potential, std::
     where += buf;
   }
   where += "] deg";
-  if (scene.has_tcp_site()) {
-    const mjtNum* p = field.Place(q)->site_xpos + 3 * scene.tcp_site();
+  if (scene.has_tcp()) {
+    const Eigen::Vector3d p = scene.tcp().WorldPoint(field.Place(q));
     std::snprintf(buf, sizeof buf, ", TCP at (%.3f, %.3f, %.3f) m", p[0], p[1], p[2]);
     where += buf;
   }

@@ -18,7 +18,9 @@ BlendCertifier::BlendCertifier(CollisionChecker& checker, Kinematics& kinematics
     : checker_(checker),
       kinematics_(kinematics),
       required_(required),
-      tcp_reach_(checker.scene().site_reach(checker.scene().tcp_site())) {}
+      tcp_reach_(checker.scene().tcp_reach()) {
+  checker.scene().tcp();  // throws when there is no TCP
+}
 
 double BlendCertifier::Extent(const JointVector& corner, const JointVector& toward, double r,
                               BlendCertificate* out) {

@@ -2,17 +2,6 @@
 
 namespace urplan {
 
-Eigen::Vector4d Pose::quat() const {
-  mjtNum mat[9], q[4];
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) mat[3 * r + c] = rot(r, c);
-  }
-  mju_mat2Quat(q, mat);
-  Eigen::Vector4d out(q[0], q[1], q[2], q[3]);
-  out.normalize();
-  return out[0] < 0 ? Eigen::Vector4d(-out) : out;
-}
-
 Kinematics::Kinematics(std::shared_ptr<const Scene> scene) : scene_(std::move(scene)) {
   data_ = mj_makeData(scene_->query_model());
 }
@@ -28,6 +17,13 @@ Pose Kinematics::SitePose(const JointVector& q, int site) {
     for (int c = 0; c < 3; ++c) pose.rot(r, c) = data_->site_xmat[9 * site + 3 * r + c];
   }
   return pose;
+}
+
+Pose Kinematics::TcpPose(const JointVector& q) {
+  const Tcp& tcp = scene_->tcp();
+  scene_->SetArmQpos(q, data_->qpos);
+  mj_kinematics(scene_->query_model(), data_);
+  return tcp.WorldPose(data_);
 }
 
 }  // namespace urplan

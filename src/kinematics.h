@@ -1,4 +1,4 @@
-// Forward kinematics of the arm: the world pose of a site for a joint configuration.
+// Forward kinematics of the arm: the world pose of a site or of the TCP for a joint configuration.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -7,16 +7,10 @@
 #include <Eigen/Geometry>
 #include <memory>
 
+#include "src/pose.h"
 #include "src/scene.h"
 
 namespace urplan {
-
-struct Pose {
-  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
-  // Unit quaternion (w, x, y, z) with w >= 0.
-  Eigen::Vector4d quat() const;
-};
 
 class Kinematics {
  public:
@@ -27,7 +21,8 @@ class Kinematics {
 
   // The world pose of `site` at configuration q (runs mj_kinematics only).
   Pose SitePose(const JointVector& q, int site);
-  Pose TcpPose(const JointVector& q) { return SitePose(q, scene_->tcp_site()); }
+  // The TCP's world pose; throws InputError when the scene has no TCP (Scene::tcp()).
+  Pose TcpPose(const JointVector& q);
 
  private:
   std::shared_ptr<const Scene> scene_;

@@ -59,7 +59,7 @@ int FrameCount(double duration, double fps) {
 std::vector<Eigen::Vector3d> TcpTrace(const std::shared_ptr<const Scene>& scene,
                                       const Timeline& timeline, int n) {
   std::vector<Eigen::Vector3d> out;
-  if (!scene->has_tcp_site() || n < 2) return out;
+  if (!scene->has_tcp() || n < 2) return out;
   Kinematics kinematics(scene);
   for (int i = 0; i < n; ++i) {
     out.push_back(kinematics.TcpPose(timeline.At(timeline.duration() * i / (n - 1))).pos);

@@ -67,9 +67,14 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
       problem.scene_options.joint_names.push_back(j.get<std::string>());
     }
   }
+  // "tcp_site" keeps its name from when the TCP could only be a site; it takes what --tcp takes.
   if (doc.contains("tcp_site")) {
-    if (!doc["tcp_site"].is_string()) throw InputError(path + ": field 'tcp_site' must be a name");
-    problem.scene_options.tcp_site = doc["tcp_site"].get<std::string>();
+    if (!doc["tcp_site"].is_string()) {
+      throw InputError(path +
+                       ": field 'tcp_site' must be a site name or BODY[:X,Y,Z] (a body and an "
+                       "offset in its frame, metres)");
+    }
+    problem.scene_options.tcp = doc["tcp_site"].get<std::string>();
   }
   return problem;
 }

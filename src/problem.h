@@ -1,6 +1,7 @@
 // A planning problem as a JSON file: the scene, and start and goal configurations.
 //   {"scene": "../scenes/seed_workspace.xml", "start_deg": [6], "goal_deg": [6]}
-// ("start"/"goal" in radians instead; optional "joints": [6 names], "tcp_site": name).
+// ("start"/"goal" in radians instead; optional "joints": [6 names], "tcp_site": the TCP as --tcp
+// takes it, a site name or "BODY:X,Y,Z").
 #pragma once
 
 #include <string>

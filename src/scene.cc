@@ -86,9 +86,12 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }
-  const char* tcp = options.tcp_site.c_str();
-  scene->tcp_site_name_ = options.tcp_site;
-  scene->tcp_site_ = mj_name2id(model, mjOBJ_SITE, tcp);
+  scene->tcp_name_ = options.tcp;
+  try {
+    scene->tcp_ = ResolveTcp(model, options.tcp);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
   scene->ClassifyGeoms();
   scene->ComputeMotionWeights();
   scene->arm_kinematics_ =
@@ -221,10 +224,7 @@ void Scene::ComputeMotionWeights() {
     geom_reach_[g] =
         reach_of(m->geom_bodyid[g], Eigen::Vector3d(d->geom_xpos + 3 * g), m->geom_rbound[g]);
   }
-  site_reach_.assign(m->nsite, JointVector::Zero());
-  for (int s = 0; s < m->nsite; ++s) {
-    site_reach_[s] = reach_of(m->site_bodyid[s], Eigen::Vector3d(d->site_xpos + 3 * s), 0.0);
-  }
+  if (tcp_) tcp_reach_ = reach_of(tcp_->body, tcp_->WorldPoint(d), 0.0);
   mj_deleteData(d);
 }
 
@@ -343,11 +343,12 @@ std::string Scene::SiteList() const {
   return JoinNames(names);
 }
 
-int Scene::tcp_site() const {
-  if (tcp_site_ < 0) {
-    throw InputError(path_ + ": no site named '" + tcp_site_name_ + "'; sites are: " + SiteList());
+const Tcp& Scene::tcp() const {
+  if (!tcp_) {
+    throw InputError(path_ + ": no site or body named '" + tcp_name_ + "' for the TCP (--tcp); " +
+                     TcpCandidates(model_));
   }
-  return tcp_site_;
+  return *tcp_;
 }
 
 int Scene::FindSite(const std::string& name) const {

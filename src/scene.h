@@ -1,16 +1,19 @@
 // Scene: a compiled MuJoCo model and what urplan knows about it: which six hinge joints are the
-// arm, their limits, the TCP site, and which geoms belong to the arm, its base or the environment.
+// arm, their limits, the TCP, and which geoms belong to the arm, its base or the environment.
 #pragma once
 
 #include <mujoco/mujoco.h>
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "src/arm_kinematics.h"
 #include "src/geom_distance.h"
+#include "src/pose.h"
+#include "src/tcp.h"
 #include "src/types.h"
 
 namespace urplan {
@@ -18,8 +21,9 @@ namespace urplan {
 struct SceneOptions {
   // The arm's joints, base to tip. Empty: auto-detect the one chain of six hinges.
   std::vector<std::string> joint_names;
-  // The site that is the tool centre point.
-  std::string tcp_site = "tcp";
+  // The tool centre point: a site's name, or a body's name with an optional offset in its frame,
+  // "BODY:X,Y,Z" (metres; src/tcp.h). When a plain name matches nothing the scene has no TCP.
+  std::string tcp = "tcp";
 };
 
 // Where a geom sits relative to the arm.
@@ -89,10 +93,13 @@ class Scene {
   // Kinematics of the arm's moving bodies only (see ArmKinematics::supported()).
   const ArmKinematics& arm_kinematics() const { return *arm_kinematics_; }
 
-  // The TCP site's id; throws InputError listing the model's sites when there is none.
-  int tcp_site() const;
-  bool has_tcp_site() const { return tcp_site_ >= 0; }
-  const std::string& tcp_site_name() const { return tcp_site_name_; }
+  // The TCP; throws InputError listing the model's sites and bodies when there is none.
+  const Tcp& tcp() const;
+  bool has_tcp() const { return tcp_.has_value(); }
+  // The TCP as named (SceneOptions::tcp), for messages and JSON.
+  const std::string& tcp_name() const { return tcp_name_; }
+  // The TCP's world pose from d's xpos and xmat (mj_kinematics, or a checker's data).
+  Pose TcpPose(const mjData* d) const { return tcp().WorldPose(d); }
   // A site by name; throws InputError listing the model's sites.
   int FindSite(const std::string& name) const;
 
@@ -106,8 +113,9 @@ class Scene {
   // For each geom and arm joint i: an upper bound on the distance of any point of the geom from
   // joint i's axis, in any configuration (0 when joint i does not move the geom).
   const JointVector& geom_reach(int geom) const { return geom_reach_[geom]; }
-  // The same bound for a site's point (e.g. the TCP): how far it can move per radian of joint i.
-  const JointVector& site_reach(int site) const { return site_reach_[site]; }
+  // The same bound for the TCP's point: how far it can move per radian of joint i (zero without
+  // a TCP).
+  const JointVector& tcp_reach() const { return tcp_reach_; }
 
   // The geom pairs a validity check must look at: arm vs environment, and arm vs robot (arm or
   // base) for bodies that are not parent and child, honouring contype/conaffinity, <exclude> and
@@ -130,13 +138,13 @@ class Scene {
   std::array<std::string, kArmJoints> joint_names_;
   JointVector lower_ = JointVector::Zero();
   JointVector upper_ = JointVector::Zero();
-  int tcp_site_ = -1;
-  std::string tcp_site_name_;
+  std::optional<Tcp> tcp_;
+  std::string tcp_name_;
   std::vector<GeomRole> geom_roles_;
   std::vector<GeomShape> geom_shapes_;
   std::vector<GeomPair> pairs_;
   std::vector<JointVector> geom_reach_;
-  std::vector<JointVector> site_reach_;
+  JointVector tcp_reach_ = JointVector::Zero();
   std::unique_ptr<ArmKinematics> arm_kinematics_;
 };
 

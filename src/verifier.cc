@@ -40,8 +40,8 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
           static_cast<int>(i));
       continue;
     }
-    if (!scene->has_tcp_site()) {
-      add("blend", at + "blends need the TCP site (--tcp) to know where the blend starts",
+    if (!scene->has_tcp()) {
+      add("blend", at + "blends need the TCP (--tcp) to know where the blend starts",
           static_cast<int>(i));
       continue;
     }

@@ -30,8 +30,7 @@ TEST(Jacobian, MatchesFiniteDifferencesAtControlPoints) {
     // Body origins, the TCP and a point on each arm geom's surface region.
     std::vector<std::pair<int, Eigen::Vector3d>> points;
     for (int j : scene->joint_ids()) points.push_back({m->jnt_bodyid[j], Eigen::Vector3d::Zero()});
-    points.push_back(
-        {m->site_bodyid[scene->tcp_site()], Eigen::Vector3d(m->site_pos + 3 * scene->tcp_site())});
+    points.push_back({scene->tcp().body, scene->tcp().pos});
     for (int g = 0; g < m->ngeom; ++g) {
       if (scene->geom_role(g) == GeomRole::kArm) {
         points.push_back({m->geom_bodyid[g], Eigen::Vector3d(m->geom_pos + 3 * g) +

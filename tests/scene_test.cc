@@ -36,7 +36,7 @@ TEST(Scene, FindsTheUr5ArmJointsAndLimits) {
     EXPECT_NEAR(scene->lower()[i], -limit, 1e-12) << names[i];
     EXPECT_NEAR(scene->upper()[i], limit, 1e-12) << names[i];
   }
-  EXPECT_TRUE(scene->has_tcp_site());
+  EXPECT_TRUE(scene->has_tcp());
   EXPECT_GE(scene->FindSite("flange"), 0);
   EXPECT_EQ(scene->model()->nu, 6);  // position actuators for dynamic playback
 }
@@ -95,25 +95,27 @@ TEST(Scene, LoadsMenagerieUr5e) {
   const std::string path = testing::SharedModel("menagerie_ur5e/scene_capsules.xml");
   URPLAN_REQUIRE_SHARED(path);
   SceneOptions options;
-  options.tcp_site = "attachment_site";
+  options.tcp = "attachment_site";
   const auto scene = Scene::Load(path, options);
   EXPECT_EQ(scene->joint_names()[0], "shoulder_pan_joint");
   EXPECT_EQ(scene->joint_names()[5], "wrist_3_joint");
   EXPECT_NEAR(scene->upper()[2], 3.1415, 1e-9);
-  EXPECT_TRUE(scene->has_tcp_site());
+  EXPECT_TRUE(scene->has_tcp());
   EXPECT_FALSE(scene->collision_pairs().empty());
 }
 
-TEST(Scene, MissingTcpSiteListsTheSites) {
+TEST(Scene, MissingTcpListsTheSitesAndBodies) {
   const std::string path = testing::SharedModel("menagerie_ur5e/scene_capsules.xml");
   URPLAN_REQUIRE_SHARED(path);
   const auto scene = Scene::Load(path);  // default TCP 'tcp' is not in this model
-  EXPECT_FALSE(scene->has_tcp_site());
+  EXPECT_FALSE(scene->has_tcp());
   try {
-    scene->tcp_site();
+    scene->tcp();
     FAIL() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("no site named 'tcp'; sites are: attachment_site"));
+    EXPECT_THAT(e.what(), HasSubstr("no site or body named 'tcp' for the TCP (--tcp); sites are: "
+                                    "attachment_site; bodies are: "));
+    EXPECT_THAT(e.what(), HasSubstr("wrist_3_link"));
   }
 }
 
@@ -149,7 +151,7 @@ const char kSmallArm[] = R"(<mujoco model="small arm">
 TEST(Scene, LoadsASmallArmItDidNotWrite) {
   testing::TempDir dir;
   SceneOptions options;
-  options.tcp_site = "tip";
+  options.tcp = "tip";
   const auto scene = Scene::Load(dir.Write("arm.xml", kSmallArm), options);
   EXPECT_EQ(scene->joint_names()[0], "j1");
   EXPECT_EQ(scene->joint_names()[5], "j6");

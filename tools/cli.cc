@@ -12,13 +12,16 @@ void SceneFlags::Add(CLI::App* app) {
                   "The arm's six hinge joints, base to tip (default: auto-detect)")
       ->delimiter(',')
       ->expected(kArmJoints);
-  app->add_option("--tcp", tcp, "The tool centre point site")->capture_default_str();
+  app->add_option("--tcp", tcp,
+                  "The tool centre point: a site, or a body with an optional offset in its "
+                  "frame, BODY:X,Y,Z in metres (URDF has no sites: --tcp wrist_3_link:0,0,0.15)")
+      ->capture_default_str();
 }
 
 SceneOptions SceneFlags::options() const {
   SceneOptions options;
   options.joint_names = joints;
-  options.tcp_site = tcp;
+  options.tcp = tcp;
   return options;
 }
 
@@ -40,7 +43,7 @@ ConfigurationInput::Loaded ConfigurationInput::Load() const {
     const Problem p = LoadProblem(problem);
     SceneOptions options = p.scene_options;
     if (!scene_flags.joints.empty()) options.joint_names = scene_flags.joints;
-    if (scene_flags.tcp != "tcp") options.tcp_site = scene_flags.tcp;
+    if (scene_flags.tcp != "tcp") options.tcp = scene_flags.tcp;
     out.scene = Scene::Load(p.scene_path, options);
     out.configurations = {{"start", p.start}, {"goal", p.goal}};
     out.source = p.path;

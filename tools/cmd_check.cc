@@ -38,7 +38,7 @@ nlohmann::ordered_json CheckOne(CollisionChecker& checker, Kinematics& kinematic
   nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
   for (const Contact& c : checker.Contacts(q)) contacts.push_back(ContactJson(scene, c));
   out["contacts"] = contacts;
-  if (scene.has_tcp_site()) out["tcp"] = PoseJson(scene.tcp_site_name(), kinematics.TcpPose(q));
+  if (scene.has_tcp()) out["tcp"] = PoseJson(scene.tcp_name(), kinematics.TcpPose(q));
   return out;
 }
 

@@ -94,8 +94,8 @@ std::vector<std::string> Header(const ExportOptions& o, const Scene& scene,
           (m.r > 0 ? " (blends shorten it)" : ""),
       "start the program with the arm at the start: the first movej goes there from wherever "
       "it is",
-      "the TCP of the controller must match the model's '" + scene.tcp_site_name() +
-          "' site for the blend radius to mean what was verified",
+      "the TCP of the controller must match the model's TCP '" + scene.tcp_name() +
+          "' for the blend radius to mean what was verified",
   };
 }
 

@@ -12,8 +12,9 @@ struct FkOptions {
 int RunFk(const FkOptions& options) {
   const auto loaded = options.input.Load();
   const Scene& scene = *loaded.scene;
-  const int site = options.site.empty() ? scene.tcp_site() : scene.FindSite(options.site);
-  const std::string site_name = mj_id2name(scene.model(), mjOBJ_SITE, site);
+  // --site names another site; without it the TCP (a site, or a body and an offset).
+  const int site = options.site.empty() ? -1 : scene.FindSite(options.site);
+  const std::string site_name = site >= 0 ? options.site : scene.tcp().name;
   for (const auto& [name, q] : loaded.configurations) {
     RequireWithinLimits(
         scene, q, loaded.configurations.size() == 1 ? loaded.source : loaded.source + " " + name,
@@ -22,7 +23,8 @@ int RunFk(const FkOptions& options) {
   Kinematics kinematics(loaded.scene);
   nlohmann::ordered_json out;
   for (const auto& [name, q] : loaded.configurations) {
-    nlohmann::ordered_json pose = PoseJson(site_name, kinematics.SitePose(q, site));
+    const Pose p = site >= 0 ? kinematics.SitePose(q, site) : kinematics.TcpPose(q);
+    nlohmann::ordered_json pose = PoseJson(site_name, p);
     if (loaded.configurations.size() == 1) {
       out = pose;
     } else {
@@ -38,13 +40,15 @@ int RunFk(const FkOptions& options) {
 void RegisterFk(CLI::App& root, Commands& commands) {
   auto options = std::make_shared<FkOptions>();
   CLI::App* app = root.add_subcommand(
-      "fk", "Forward kinematics: the world pose {site, pos [m], quat [w,x,y,z]} of a site");
+      "fk",
+      "Forward kinematics: the world pose {site, pos [m], quat [w,x,y,z]} of the TCP or a site");
   options->input.Add(app);
-  app->add_option("--site", options->site, "Site to report (default: the TCP site)");
+  app->add_option("--site", options->site, "A site to report instead of the TCP (--tcp)");
   app->footer(
       "Examples:\n"
       "  urplan fk --scene mjcf/ur5.xml --q 0,-90,90,0,0,0 --deg\n"
       "  urplan fk --scene mjcf/ur5.xml --q 0,0,0,0,0,0 --site flange\n"
+      "  urplan fk --scene arm.urdf --q 0,-90,90,0,0,0 --deg --tcp wrist_3_link:0,0,0.15\n"
       "  urplan fk --problem mjcf/problems/seed.json     (start and goal)");
   commands.push_back({app, [options] { return RunFk(*options); }});
 }
