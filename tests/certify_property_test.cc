@@ -66,7 +66,7 @@ struct Hunt {
 // Parallel-link segments in scene `path`: returns the tally; every certificate checked.
 Hunt HuntParallel(const std::string& path, const std::string& tcp, std::uint64_t seed, int count) {
   SceneOptions options;
-  options.tcp_site = tcp;
+  options.tcp = tcp;
   auto scene = Scene::Load(path, options);
   CollisionChecker checker(scene), dense(scene);
   Certifier certifier(checker, 0.0);

@@ -173,7 +173,7 @@ TEST(Scene, AHeightFieldIsAnObstacle) {
   text.insert(text.find("<worldbody>") + 11,
               R"(<geom name="ground" type="hfield" hfield="terrain" pos="0 0 -0.3"/>)");
   SceneOptions options;
-  options.tcp_site = "tip";
+  options.tcp = "tip";
   const auto scene = Scene::Load(dir.Write("hfield.xml", text), options);
   const int ground = mj_name2id(scene->model(), mjOBJ_GEOM, "ground");
   int pairs = 0;

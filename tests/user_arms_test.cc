@@ -74,8 +74,8 @@ class UserArmsProblem : public ::testing::TestWithParam<UserProblem> {
     problem_ = LoadProblem(problem_path_);
     scene_ = Scene::Load(problem_.scene_path, problem_.scene_options);
     scene_args_ = {"--scene", problem_.scene_path};
-    if (!problem_.scene_options.tcp_site.empty()) {
-      scene_args_.insert(scene_args_.end(), {"--tcp", problem_.scene_options.tcp_site});
+    if (!problem_.scene_options.tcp.empty()) {
+      scene_args_.insert(scene_args_.end(), {"--tcp", problem_.scene_options.tcp});
     }
   }
   std::vector<std::string> WithScene(std::vector<std::string> args) const {
@@ -214,7 +214,7 @@ TEST(UserArmsFixtures, MeshArmCollidesThroughMeshesAmongEveryConvexType) {
   // The arm alone loads as a scene of its own, with the same chain and TCP.
   const auto arm = Scene::Load(kMeshArm);
   EXPECT_EQ(arm->joint_names(), scene->joint_names());
-  EXPECT_TRUE(arm->has_tcp_site());
+  EXPECT_TRUE(arm->has_tcp());
 }
 
 // --- clearance against an independent reference ---------------------------------------------
@@ -325,7 +325,7 @@ TEST(UserArmsClearance, MenagerieUr5eAgreesWithSurfaceSamplesAt200Configurations
   const std::string path = testing::SharedModel(testing::kUr5eScene);
   URPLAN_REQUIRE_SHARED(path);
   SceneOptions options;
-  options.tcp_site = testing::kUr5eTcp;
+  options.tcp = testing::kUr5eTcp;
   const auto scene = Scene::Load(path, options);
   CollisionChecker checker(scene);
   const mjModel* m = scene->query_model();
