@@ -25,10 +25,14 @@ case "$mode" in
     # Also left out: the bad-input case play_frames_under_file, whose urplan run ends with
     # "LeakSanitizer has encountered a fatal error" (its stop-the-world fails beside Mesa's
     # llvmpipe threads) and so exits 1; the plain build runs it.
+    # Also left out: the twenty-seed end-to-end plans on users' arms (UserArmsProblem.PlansTwenty
+    # Seeds*, UrdfPlanning.*: 80 + 40 plans, each verified and exported through the CLI, minutes at
+    # ASan's speed); the same code runs under ASan in the seed-problem planner tests, and the
+    # distance tests (GeomDistance*, CertifyProperty*) run with fewer cases.
     # A failing test runs once more (LeakSanitizer's stop-the-world can fail under load; a real
     # report repeats).
     ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 --repeat until-pass:2 \
-      -E 'PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|/play_frames_under_file'
+      -E 'PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|/play_frames_under_file|UserArmsProblem\.PlansTwentySeeds|UrdfPlanning\.'
     ;;
   tsan)
     build=build-tsan
