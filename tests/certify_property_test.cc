@@ -24,15 +24,8 @@ JointVector Deg(double a, double b, double c, double d, double e, double f) {
   return (JointVector() << a, b, c, d, e, f).finished() * (kPi / 180.0);
 }
 
-// Segments per model (URPLAN_PROPERTY_SEGMENTS overrides; sanitizer builds take fewer).
-int Segments() {
-  if (const char* env = std::getenv("URPLAN_PROPERTY_SEGMENTS")) return std::atoi(env);
-#ifdef URPLAN_SANITIZED
-  return 1000;
-#else
-  return 20000;
-#endif
-}
+// Segments per model (URPLAN_PROPERTY_SEGMENTS overrides).
+int Segments() { return testing::CaseCount("URPLAN_PROPERTY_SEGMENTS", 20000, 1000); }
 
 // The first configuration closer than MuJoCo's contact along a-b, sampled at <= 0.05 degrees.
 bool DenseFree(CollisionChecker& checker, const JointVector& a, const JointVector& b) {

@@ -26,15 +26,8 @@ using Eigen::Vector3d;
 using testing::ReferenceDistance;
 using testing::ReferenceShape;
 
-// Random pairs per pair of types (URPLAN_DISTANCE_PAIRS overrides; sanitizer builds take fewer).
-int PairsPerCombination() {
-  if (const char* env = std::getenv("URPLAN_DISTANCE_PAIRS")) return std::atoi(env);
-#ifdef URPLAN_SANITIZED
-  return 2000;
-#else
-  return 100000;
-#endif
-}
+// Random pairs per pair of types (URPLAN_DISTANCE_PAIRS overrides).
+int PairsPerCombination() { return testing::CaseCount("URPLAN_DISTANCE_PAIRS", 100000, 2000); }
 
 // A model with several geoms of every type, meshes given as random convex point clouds.
 class Shapes {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -23,6 +24,17 @@ std::string ReadFile(const std::string& path) {
 }
 
 std::string ReadSource(const std::string& relative) { return ReadFile(SourcePath(relative)); }
+
+int CaseCount(const char* env, int plain, int sanitized) {
+  if (const char* value = std::getenv(env)) return std::atoi(value);
+#ifdef URPLAN_SANITIZED
+  (void)plain;
+  return sanitized;
+#else
+  (void)sanitized;
+  return plain;
+#endif
+}
 
 std::string SharedModel(const std::string& relative) {
   const auto path =

@@ -27,6 +27,10 @@ std::string ReadSource(const std::string& relative);
 // The bytes of any file (empty when it cannot be read).
 std::string ReadFile(const std::string& path);
 
+// How many cases a randomised test runs: the environment variable `env` when set (to run more, e.g.
+// for a closing note), else `plain`, or `sanitized` in sanitizer builds (several times slower).
+int CaseCount(const char* env, int plain, int sanitized);
+
 // A path inside ../shared/models; empty when the folder is absent (a user's clone has none).
 std::string SharedModel(const std::string& relative);
 
