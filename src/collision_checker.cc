@@ -61,33 +61,63 @@ PlacedShape CollisionChecker::Placed(int geom) const {
   return s;
 }
 
-bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
-  if (pair.rbound > 0) {
-    const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
-    const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;
-    const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
-    const double reach = pair.rbound + margin;
-    if (dx * dx + dy * dy + dz * dz > reach * reach) return false;
+bool CollisionChecker::Beyond(const GeomPair& pair, double margin) const {
+  if (pair.rbound <= 0) return false;
+  const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
+  const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;
+  const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
+  const double reach = pair.rbound + margin;
+  return dx * dx + dy * dy + dz * dz > reach * reach;
+}
+
+double CollisionChecker::Bound(const GeomPair& pair, double cap) const {
+  const GeomShape& s1 = scene_->geom_shape(pair.geom1);
+  const GeomShape& s2 = scene_->geom_shape(pair.geom2);
+  if (IsSegmentLike(s1.core) && IsSegmentLike(s2.core)) {
+    return SegmentPairBound(s1, data_->geom_xpos + 3 * pair.geom1,
+                            data_->geom_xmat + 9 * pair.geom1, s2,
+                            data_->geom_xpos + 3 * pair.geom2, data_->geom_xmat + 9 * pair.geom2);
   }
+  return ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), cap).lower;
+}
+
+bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) {
+  if (Beyond(pair, margin)) return false;
+  Contact contact;
   // Contact itself (margin 0, or a depth below an earlier one): MuJoCo's narrow phase decides.
-  if (margin <= 0.0) return MujocoContact(pair, margin, out);
+  if (margin <= 0.0) {
+    if (!MujocoContact(pair, margin, &contact)) return false;
+    if (dist) *dist = contact.dist;
+    return true;
+  }
   // A distance: urplan's sound lower bound (src/geom_distance.h), not MuJoCo's contact at a
   // margin. Within kJudgeBand of contact MuJoCo decides as well, and its depth is kept.
+  double lower = Bound(pair, margin);
+  // Closer than the margin: yes whatever MuJoCo says; it is asked only for a depth wanted.
+  if (lower < margin && !dist) return true;
+  if (lower < kJudgeBand && MujocoContact(pair, 0.0, &contact))
+    lower = std::min(lower, contact.dist);
+  if (lower >= margin) return false;
+  if (dist) *dist = lower;
+  return true;
+}
+
+bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
+  if (Beyond(pair, margin)) return false;
+  if (margin <= 0.0) return MujocoContact(pair, margin, out);
   const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), margin);
   Contact contact;
   if (d.lower < kJudgeBand && MujocoContact(pair, 0.0, &contact) && contact.dist < d.lower) {
-    if (out) *out = contact;
+    *out = contact;
     return true;
   }
   if (d.lower >= margin) return false;
-  if (out) {
-    out->geom1 = pair.geom1;
-    out->geom2 = pair.geom2;
-    out->dist = d.lower;
-    for (int k = 0; k < 3; ++k) {
-      out->pos[k] = 0.5 * (d.p1[k] + d.p2[k]);
-      out->normal[k] = d.normal[k];
-    }
+  out->geom1 = pair.geom1;
+  out->geom2 = pair.geom2;
+  out->dist = d.lower;
+  for (int k = 0; k < 3; ++k) {
+    out->pos[k] = 0.5 * (d.p1[k] + d.p2[k]);
+    out->normal[k] = d.normal[k];
   }
   return true;
 }
@@ -100,9 +130,9 @@ bool CollisionChecker::IsValid(const JointVector& q) {
   SetConfiguration(q);
   const auto& pairs = scene_->collision_pairs();
   if (pairs.empty()) return true;
-  if (Closest(pairs[last_hit_], options_.padding, nullptr)) return false;
+  if (Below(pairs[last_hit_], options_.padding, nullptr)) return false;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if (i != last_hit_ && Closest(pairs[i], options_.padding, nullptr)) {
+    if (i != last_hit_ && Below(pairs[i], options_.padding, nullptr)) {
       last_hit_ = i;
       return false;
     }
@@ -130,9 +160,9 @@ void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
   SetConfiguration(q);
   const auto& pairs = scene_->collision_pairs();
   out->resize(pairs.size());
-  Contact contact;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    (*out)[i] = Closest(pairs[i], max_distance, &contact) ? contact.dist : max_distance;
+    double d = max_distance;
+    (*out)[i] = Below(pairs[i], max_distance, &d) ? d : max_distance;
   }
 }
 

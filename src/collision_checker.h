@@ -75,6 +75,12 @@ class CollisionChecker {
   // The pair's nearest approach when it is closer than `margin`: for margin <= 0 MuJoCo's
   // contact, otherwise the sound distance bound (and MuJoCo's depth when in contact).
   bool Closest(const GeomPair& pair, double margin, Contact* out);
+  // The same question, for the distance alone (`dist` may be null: yes or no only).
+  bool Below(const GeomPair& pair, double margin, double* dist);
+  // The bounding spheres are farther apart than `margin`.
+  bool Beyond(const GeomPair& pair, double margin) const;
+  // The pair's sound distance bound (refined up to `cap`).
+  double Bound(const GeomPair& pair, double cap) const;
   // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
   bool MujocoContact(const GeomPair& pair, double margin, Contact* out);
   PlacedShape Placed(int geom) const;

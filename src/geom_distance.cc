@@ -24,8 +24,6 @@ void SegmentEnds(const PlacedShape& s, Vector3d* p, Vector3d* q) {
   *q = s.pos + axis;
 }
 
-bool IsSegmentLike(CoreKind k) { return k == CoreKind::kPoint || k == CoreKind::kSegment; }
-
 // Closest points of segments [p1, q1] and [p2, q2] (points are segments of length 0).
 void ClosestSegmentPoints(const Vector3d& p1, const Vector3d& q1, const Vector3d& p2,
                           const Vector3d& q2, Vector3d* c1, Vector3d* c2) {
@@ -59,6 +57,16 @@ void ClosestSegmentPoints(const Vector3d& p1, const Vector3d& q1, const Vector3d
   *c2 = p2 + t * d2;
 }
 
+// The slab bound along the direction between the nearest points found (0 when they meet).
+double SegmentSlab(const Vector3d& p1, const Vector3d& q1, const Vector3d& p2, const Vector3d& q2,
+                   const Vector3d& c1, const Vector3d& c2) {
+  const Vector3d d = c2 - c1;
+  const double len = d.norm();
+  if (len <= 1e-12) return 0.0;  // the cores touch: 0 is a bound
+  const Vector3d n = d / len;
+  return std::max(0.0, std::min(n.dot(p2), n.dot(q2)) - std::max(n.dot(p1), n.dot(q1)));
+}
+
 struct CoreResult {
   double lower = 0.0;  // lower bound on the distance of the cores (>= 0 unless cap-limited)
   Vector3d c1 = Vector3d::Zero(), c2 = Vector3d::Zero();  // nearest core points found
@@ -70,12 +78,7 @@ CoreResult SegmentCores(const PlacedShape& a, const PlacedShape& b) {
   SegmentEnds(b, &p2, &q2);
   CoreResult out;
   ClosestSegmentPoints(p1, q1, p2, q2, &out.c1, &out.c2);
-  const Vector3d d = out.c2 - out.c1;
-  const double len = d.norm();
-  if (len <= 1e-12) return out;  // the cores touch: 0 is a bound
-  const Vector3d n = d / len;
-  const double lower = std::min(n.dot(p2), n.dot(q2)) - std::max(n.dot(p1), n.dot(q1));
-  out.lower = std::max(0.0, lower);
+  out.lower = SegmentSlab(p1, q1, p2, q2, out.c1, out.c2);
   return out;
 }
 
@@ -207,6 +210,18 @@ CoreResult GjkCores(const PlacedShape& a, const PlacedShape& b, double cap) {
 }
 
 }  // namespace
+
+double SegmentPairBound(const GeomShape& a, const double* pos_a, const double* mat_a,
+                        const GeomShape& b, const double* pos_b, const double* mat_b) {
+  // The geom's z axis is the third column of the row-major matrix.
+  const Vector3d ca(pos_a[0], pos_a[1], pos_a[2]), cb(pos_b[0], pos_b[1], pos_b[2]);
+  const Vector3d ha = a.half.z() * Vector3d(mat_a[2], mat_a[5], mat_a[8]);
+  const Vector3d hb = b.half.z() * Vector3d(mat_b[2], mat_b[5], mat_b[8]);
+  const Vector3d p1 = ca - ha, q1 = ca + ha, p2 = cb - hb, q2 = cb + hb;
+  Vector3d c1, c2;
+  ClosestSegmentPoints(p1, q1, p2, q2, &c1, &c2);
+  return SegmentSlab(p1, q1, p2, q2, c1, c2) - a.radius - b.radius - kRoundingSlack;
+}
 
 std::string GeomTypeName(int type) {
   switch (type) {

@@ -83,6 +83,12 @@ struct DistanceResult {
 // four feet, and the bound is the least of the cells' within reach.
 DistanceResult ShapeDistance(const PlacedShape& a, const PlacedShape& b, double cap);
 
+// The same bound for two point/segment cores (spheres, capsules), straight from MuJoCo's geom
+// arrays (geom_xpos: 3, geom_xmat: 9, row-major), without the nearest points: for hot loops.
+double SegmentPairBound(const GeomShape& a, const double* pos_a, const double* mat_a,
+                        const GeomShape& b, const double* pos_b, const double* mat_b);
+inline bool IsSegmentLike(CoreKind k) { return k == CoreKind::kPoint || k == CoreKind::kSegment; }
+
 // The shapes' support point (world) in direction d: the point of the core (without the radius)
 // that maximises d.x.
 Eigen::Vector3d CoreSupport(const PlacedShape& s, const Eigen::Vector3d& d);
