@@ -120,6 +120,7 @@ Vector3d ReferenceShape::ProjectCore(const Vector3d& l) const {
     }
     case CoreKind::kPlane:
       return l.z() > 0 ? Vector3d(l.x(), l.y(), 0.0) : l;
+    case CoreKind::kHField:  // not convex: the tests use its cells as hulls
     case CoreKind::kNone:
       break;
   }
