@@ -158,21 +158,47 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
                        : RemoveCollinear(outcome.path);
 
   // Certify every segment on the true (unpadded) geometry: samples alone prove nothing between
-  // them.
+  // them. A post-processed segment can dip into an obstacle between its padded samples; then the
+  // post-processing runs again (the same generator, so the same seed gives the same result), and
+  // last the search's own path is tried, before the plan is called uncertified.
   Certifier certifier(exact);
   double min_clearance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const SegmentCertificate c = certifier.Certify(path[i - 1], path[i], deadline);
-    if (!c.certified) {
-      if (c.failure == SegmentCertificate::Failure::kTimeUp) {
-        return finish(PlanStatus::kTimeout, "the time limit ran out while certifying the path");
+  SegmentCertificate failed;
+  std::size_t failed_segment = 0;
+  auto certify = [&](const Path& candidate) {
+    min_clearance = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < candidate.size(); ++i) {
+      const SegmentCertificate c = certifier.Certify(candidate[i - 1], candidate[i], deadline);
+      if (!c.certified) {
+        failed = c;
+        failed_segment = i - 1;
+        return false;
       }
-      return finish(PlanStatus::kUncertified,
-                    "segment " + std::to_string(i - 1) + " of the path could not be certified: " +
-                        scene->GeomName(c.geom1) + " vs " + scene->GeomName(c.geom2) + " at " +
-                        Millimetres(c.min_clearance) + ", s = " + std::to_string(c.s));
+      min_clearance = std::min(min_clearance, c.min_clearance);
     }
-    min_clearance = std::min(min_clearance, c.min_clearance);
+    return true;
+  };
+  constexpr int kRepairs = 3;
+  bool certified = certify(path);
+  for (int repair = 0; !certified && repair < kRepairs && options.smooth; ++repair) {
+    if (failed.failure == SegmentCertificate::Failure::kTimeUp) break;
+    Path again = repair + 1 < kRepairs
+                     ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
+                     : RemoveCollinear(outcome.path);
+    if (certify(again)) {
+      path = std::move(again);
+      certified = true;
+    }
+  }
+  if (!certified) {
+    if (failed.failure == SegmentCertificate::Failure::kTimeUp) {
+      return finish(PlanStatus::kTimeout, "the time limit ran out while certifying the path");
+    }
+    return finish(PlanStatus::kUncertified,
+                  "segment " + std::to_string(failed_segment) +
+                      " of the path could not be certified: " + scene->GeomName(failed.geom1) +
+                      " vs " + scene->GeomName(failed.geom2) + " at " +
+                      Millimetres(failed.min_clearance) + ", s = " + std::to_string(failed.s));
   }
   result.path = std::move(path);
   result.stats.min_clearance = min_clearance;
