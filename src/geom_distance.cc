@@ -14,6 +14,9 @@ using Eigen::Vector3d;
 // Subtracted from every bound: covers the rounding of the few dot products that make it.
 constexpr double kRoundingSlack = 1e-9;
 constexpr int kMaxGjkIterations = 128;
+// Below this distance of the best pair of points found, GJK refines to kNearTolerance.
+constexpr double kNearContact = 1e-3;
+constexpr double kNearTolerance = 1e-9;
 
 double Clamp01(double x) { return std::min(1.0, std::max(0.0, x)); }
 
@@ -186,7 +189,11 @@ CoreResult GjkCores(const PlacedShape& a, const PlacedShape& b, double cap) {
     const SimplexVertex next = vertex(v);
     lower = std::max(lower, v.dot(next.w) / norm);
     if (lower >= cap) break;
-    if (norm - lower <= kDistanceTolerance + kDistanceRelTolerance * norm) break;
+    // Near contact the tolerance would swallow the clearance (a certifier creeping along a
+    // 0.02 mm gap would read 0): there GJK refines until the bound is within 1e-9 m.
+    const double tolerance =
+        norm < kNearContact ? kNearTolerance : kDistanceTolerance + kDistanceRelTolerance * norm;
+    if (norm - lower <= tolerance) break;
     bool seen = false;
     for (int i = 0; i < count; ++i) {
       if ((simplex[i].w - next.w).squaredNorm() < 1e-24) seen = true;

@@ -25,7 +25,8 @@
 namespace urplan {
 
 // GJK stops when its lower bound is within this (absolute, metres) or kDistanceRelTolerance
-// (relative) of the length of its best pair of points.
+// (relative) of the length of its best pair of points; within 1 mm of contact, within 1e-9 m
+// (or at its iteration limit).
 inline constexpr double kDistanceTolerance = 2e-5;
 inline constexpr double kDistanceRelTolerance = 1e-4;
 

@@ -156,14 +156,9 @@ TEST_P(UrdfPlanning, SolvesNineteenOfTwentySeedsAndEveryPathHolds) {
   std::printf("[ urdf     ] %s: solved %d/20\n", GetParam().problem, solved);
 }
 
-// Over the shelf, the tool box's edges sweep past the shelf's edge: between the search's 1-degree
-// samples the tip moves up to 14 mm, and with the default 1 mm padding some seeds' paths pass
-// within 0.02 mm of the shelf, where MuJoCo's box-box test (margin 0) finds a contact on the way
-// back that the walk out did not meet, so `export` (which certifies the return too) refuses what
-// `verify` accepts (seed 6). 5 mm of padding keeps the paths clear of that.
 INSTANTIATE_TEST_SUITE_P(Problems, UrdfPlanning,
                          ::testing::Values(PlanningCase{"around_post.json", {}},
-                                           PlanningCase{"over_shelf.json", {"--padding", "0.005"}}),
+                                           PlanningCase{"over_shelf.json", {}}),
                          [](const auto& info) {
                            const std::string name = info.param.problem;
                            return name.substr(0, name.find('.'));
