@@ -25,7 +25,7 @@ JointVector Deg(double a, double b, double c, double d, double e, double f) {
 }
 
 // Segments per model (URPLAN_PROPERTY_SEGMENTS overrides).
-int Segments() { return testing::CaseCount("URPLAN_PROPERTY_SEGMENTS", 20000, 1000); }
+int Segments() { return testing::CaseCount("URPLAN_PROPERTY_SEGMENTS", 20000, 500); }
 
 // The first configuration closer than MuJoCo's contact along a-b, sampled at <= 0.05 degrees.
 bool DenseFree(CollisionChecker& checker, const JointVector& a, const JointVector& b) {

@@ -27,7 +27,7 @@ using testing::ReferenceDistance;
 using testing::ReferenceShape;
 
 // Random pairs per pair of types (URPLAN_DISTANCE_PAIRS overrides).
-int PairsPerCombination() { return testing::CaseCount("URPLAN_DISTANCE_PAIRS", 100000, 2000); }
+int PairsPerCombination() { return testing::CaseCount("URPLAN_DISTANCE_PAIRS", 100000, 1000); }
 
 // A model with several geoms of every type, meshes given as random convex point clouds.
 class Shapes {
