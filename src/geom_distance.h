@@ -56,7 +56,8 @@ struct GeomShape {
   std::vector<double> elevation;
 };
 
-// The shape MuJoCo collides for geom g; core kNone for a geom urplan cannot bound (hfield).
+// The shape MuJoCo collides for geom g; core kNone for a geom urplan cannot bound (a mesh
+// without vertices, a height field of fewer than 2x2 points, a type newer than MuJoCo 2.2).
 GeomShape ShapeOf(const mjModel* m, int g);
 
 // A placed shape.

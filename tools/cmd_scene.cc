@@ -167,53 +167,43 @@ void RegisterList(CLI::App& scene, Commands& commands) {
        }});
 }
 
+// add-capsule and add-cylinder: an obstacle between two points with a radius.
+void RegisterAddBetween(CLI::App& scene, Commands& commands, ObstacleType type,
+                        const std::string& command, const std::string& help,
+                        const std::string& from_help, const std::string& to_help,
+                        const std::string& example) {
+  struct Options : EditTarget {
+    std::string from, to, name;
+    double radius = 0;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* app = scene.add_subcommand(command, help);
+  o->Add(app);
+  app->add_option("--from", o->from, from_help)->required();
+  app->add_option("--to", o->to, to_help)->required();
+  app->add_option("--radius", o->radius, "Radius [m]")->required();
+  app->add_option("--name", o->name, "Geom name (default obs_N)");
+  app->footer("Example:\n  " + example);
+  commands.push_back(
+      {app, [o, type, command] {
+         SceneFile file(o->scene);
+         Obstacle c{o->name, Point(o->from, "--from"), Point(o->to, "--to"), o->radius};
+         c.type = type;
+         file.Add(c);
+         return o->Finish(file, command);
+       }});
+}
+
 void RegisterEdits(CLI::App& scene, Commands& commands) {
-  {
-    struct Options : EditTarget {
-      std::string from, to, name;
-      double radius = 0;
-    };
-    auto o = std::make_shared<Options>();
-    CLI::App* app = scene.add_subcommand("add-capsule", "Add a capsule obstacle");
-    o->Add(app);
-    app->add_option("--from", o->from, "End point X,Y,Z [m]")->required();
-    app->add_option("--to", o->to, "End point X,Y,Z [m]")->required();
-    app->add_option("--radius", o->radius, "Radius [m]")->required();
-    app->add_option("--name", o->name, "Geom name (default obs_N)");
-    app->footer(
-        "Example:\n  urplan scene add-capsule lab.xml --from 0.4,0,0 --to 0.4,0,0.5 "
-        "--radius 0.05 --name post");
-    commands.push_back(
-        {app, [o] {
-           SceneFile file(o->scene);
-           file.Add({o->name, Point(o->from, "--from"), Point(o->to, "--to"), o->radius});
-           return o->Finish(file, "add-capsule");
-         }});
-  }
-  {
-    struct Options : EditTarget {
-      std::string from, to, name;
-      double radius = 0;
-    };
-    auto o = std::make_shared<Options>();
-    CLI::App* app = scene.add_subcommand("add-cylinder", "Add a cylinder obstacle (flat ends)");
-    o->Add(app);
-    app->add_option("--from", o->from, "Centre of one end X,Y,Z [m]")->required();
-    app->add_option("--to", o->to, "Centre of the other end X,Y,Z [m]")->required();
-    app->add_option("--radius", o->radius, "Radius [m]")->required();
-    app->add_option("--name", o->name, "Geom name (default obs_N)");
-    app->footer(
-        "Example:\n  urplan scene add-cylinder lab.xml --from 0.4,0,0 --to 0.4,0,0.5 "
-        "--radius 0.05 --name drum");
-    commands.push_back(
-        {app, [o] {
-           SceneFile file(o->scene);
-           Obstacle c{o->name, Point(o->from, "--from"), Point(o->to, "--to"), o->radius};
-           c.type = ObstacleType::kCylinder;
-           file.Add(c);
-           return o->Finish(file, "add-cylinder");
-         }});
-  }
+  RegisterAddBetween(scene, commands, ObstacleType::kCapsule, "add-capsule",
+                     "Add a capsule obstacle", "End point X,Y,Z [m]", "End point X,Y,Z [m]",
+                     "urplan scene add-capsule lab.xml --from 0.4,0,0 --to 0.4,0,0.5 --radius "
+                     "0.05 --name post");
+  RegisterAddBetween(scene, commands, ObstacleType::kCylinder, "add-cylinder",
+                     "Add a cylinder obstacle (flat ends)", "Centre of one end X,Y,Z [m]",
+                     "Centre of the other end X,Y,Z [m]",
+                     "urplan scene add-cylinder lab.xml --from 0.4,0,0 --to 0.4,0,0.5 --radius "
+                     "0.05 --name drum");
   {
     struct Options : EditTarget {
       std::string pos, name;
