@@ -22,17 +22,20 @@ case "$mode" in
     # All but the report's RRT over many seeds (PlannerOnSeed.*/Rrt: up to 20 s a seed in the
     # plain build, past its time limits at ASan's speed); Planner.ReportRrtSolvesAShortProblem
     # runs RRT there instead.
-    # Also left out: the bad-input case play_frames_under_file, whose urplan run ends with
-    # "LeakSanitizer has encountered a fatal error" (its stop-the-world fails beside Mesa's
-    # llvmpipe threads) and so exits 1; the plain build runs it.
     # Also left out: the twenty-seed end-to-end plans on users' arms (UserArmsProblem.PlansTwenty
     # Seeds*, UrdfPlanning.*: 80 + 40 plans, each verified and exported through the CLI, minutes at
     # ASan's speed); the same code runs under ASan in the seed-problem planner tests, and the
     # distance tests (GeomDistance*, CertifyProperty*) run with fewer cases.
-    # A failing test runs once more (LeakSanitizer's stop-the-world can fail under load; a real
-    # report repeats).
-    ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 --repeat until-pass:2 \
-      -E 'PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|/play_frames_under_file|UserArmsProblem\.PlansTwentySeeds|UrdfPlanning\.'
+    skip='PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|UserArmsProblem\.PlansTwentySeeds|UrdfPlanning\.'
+    # Tests whose urplan runs open an EGL context run second, with ASan and UBSan but without
+    # LeakSanitizer: its leak check at exit stops the world with ptrace, and beside Mesa llvmpipe's
+    # worker threads the tracer itself crashes ("Tracer caught signal 11 ... LeakSanitizer has
+    # encountered a fatal error", exit 1), more often the more loaded the machine is (CI saw
+    # Play.VideoWhenFfmpegIsInstalled and Play.DynamicPlayback... fail twice in a row).
+    egl='Play\.|Render\.|EglContext\.|UserArmsRender\.|Interrupt\.Playback|/play_'
+    ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 -E "$skip|$egl"
+    ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" \
+      ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 -R "$egl" -E "$skip"
     ;;
   tsan)
     build=build-tsan
