@@ -102,10 +102,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 # --- the library ---------------------------------------------------------------------------------
-set(URPLAN_RENDER_SOURCES src/egl_context.cc src/renderer.cc src/png_io.cc src/frame_sink.cc
-                          src/playback.cc)
-list(TRANSFORM URPLAN_RENDER_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
-file(GLOB URPLAN_SOURCES CONFIGURE_DEPENDS src/*.cc planners/*.cc)
+# src/<concept>/*.cc and planners/*.cc; src/render/ is a library of its own (EGL, OpenGL, libpng).
+file(GLOB URPLAN_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cc)
+file(GLOB URPLAN_SOURCES CONFIGURE_DEPENDS src/*/*.cc planners/*.cc)
 list(REMOVE_ITEM URPLAN_SOURCES ${URPLAN_RENDER_SOURCES})
 if(URPLAN_HAVE_OMPL)
   list(REMOVE_ITEM URPLAN_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/planners/ompl_none.cc")
@@ -131,8 +130,8 @@ if(URPLAN_RENDER)
 endif()
 
 # --- the command line ----------------------------------------------------------------------------
-file(GLOB URPLAN_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cc)
-set(URPLAN_RENDER_TOOLS tools/cmd_play.cc tools/cmd_bench_play.cc)
+file(GLOB URPLAN_TOOL_SOURCES CONFIGURE_DEPENDS cli/*.cc)
+set(URPLAN_RENDER_TOOLS cli/cmd_play.cc cli/cmd_bench_play.cc)
 list(TRANSFORM URPLAN_RENDER_TOOLS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 if(NOT URPLAN_RENDER)
   list(REMOVE_ITEM URPLAN_TOOL_SOURCES ${URPLAN_RENDER_TOOLS})

@@ -7,8 +7,8 @@
 #include "planners/potential_field.h"
 #include "planners/rrt.h"
 #include "planners/rrt_connect.h"
-#include "src/certifier.h"
-#include "src/smoother.h"
+#include "src/certify/certifier.h"
+#include "src/motion/smoother.h"
 
 namespace urplan {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "src/collision_checker.h"
-#include "src/motion_validator.h"
-#include "src/path.h"
+#include "src/collision/collision_checker.h"
+#include "src/certify/motion_validator.h"
+#include "src/motion/path.h"
 
 namespace urplan {
 

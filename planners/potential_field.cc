@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "src/jacobian.h"
+#include "src/kinematics/jacobian.h"
 
 namespace urplan {
 namespace {

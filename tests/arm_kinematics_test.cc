@@ -1,12 +1,12 @@
 // The checker's arm-only kinematics must place every geom where mj_kinematics does.
-#include "src/arm_kinematics.h"
+#include "src/kinematics/arm_kinematics.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "planners/planner.h"
-#include "src/scene.h"
+#include "src/scene/scene.h"
 #include "tests/test_util.h"
 
 namespace urplan {

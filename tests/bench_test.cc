@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "src/collision_checker.h"
-#include "src/problem.h"
+#include "src/collision/collision_checker.h"
+#include "src/scene/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -1,15 +1,15 @@
 // Blended corners: the certified triangle is sound, the blend extent is where the TCP can be
 // within r, and corners that cut through an obstacle are refused.
-#include "src/blend.h"
+#include "src/certify/blend.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "src/certifier.h"
-#include "src/problem.h"
-#include "src/verifier.h"
+#include "src/certify/certifier.h"
+#include "src/scene/problem.h"
+#include "src/certify/verifier.h"
 #include "tests/test_util.h"
 
 namespace urplan {

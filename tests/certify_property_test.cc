@@ -9,9 +9,9 @@
 #include <cstdlib>
 #include <random>
 
-#include "src/certifier.h"
-#include "src/collision_checker.h"
-#include "src/verifier.h"
+#include "src/certify/certifier.h"
+#include "src/collision/collision_checker.h"
+#include "src/certify/verifier.h"
 #include "tests/test_util.h"
 
 namespace urplan {

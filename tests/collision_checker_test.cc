@@ -1,6 +1,6 @@
 // The validity checker: known collisions name the right geoms, the seed problem is valid, limits
 // are enforced, distances are exact, and the answers agree with MuJoCo's own mj_collision.
-#include "src/collision_checker.h"
+#include "src/collision/collision_checker.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "src/problem.h"
+#include "src/scene/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -219,7 +219,7 @@ TEST(Clearance, MatchesAnalyticCapsuleDistance) {
         SegmentDistance(centre - half * axis, centre + half * axis,
                         Eigen::Vector3d(0.35, -0.4, 0.1), Eigen::Vector3d(0.25, 0.5, 0.3)) -
         0.04 - 0.05;
-    // A bound: never above, and exact but for its 1e-9 m rounding slack (src/geom_distance.cc).
+    // A bound: never above, and exact but for its 1e-9 m rounding slack (src/collision/geom_distance.cc).
     EXPECT_LE(clearance, expected + 1e-12) << "configuration " << n;
     EXPECT_NEAR(clearance, expected, 2e-9) << "configuration " << n;
     near += clearance < 0.05;

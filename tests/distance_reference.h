@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "src/geom_distance.h"
+#include "src/collision/geom_distance.h"
 
 namespace urplan::testing {
 

@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "src/scene.h"
-#include "src/trajectory_io.h"
-#include "src/urscript.h"
+#include "src/scene/scene.h"
+#include "src/io/trajectory_io.h"
+#include "src/io/urscript.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -1,8 +1,8 @@
-// urplan's distance bounds (src/geom_distance.h) against an independent reference
+// urplan's distance bounds (src/collision/geom_distance.h) against an independent reference
 // (tests/distance_reference.h: alternating exact projections) on random pairs of every pair of
 // geom types MuJoCo collides: never above the true distance, and tight. Also the cases that broke
 // MuJoCo's narrow phase at a margin: exactly parallel capsules, capsule beside a box face.
-#include "src/geom_distance.h"
+#include "src/collision/geom_distance.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 #include <random>
 #include <sstream>
 
-#include "src/mujoco_handlers.h"
+#include "src/scene/mujoco_handlers.h"
 #include "tests/distance_reference.h"
 #include "tests/test_util.h"
 

@@ -1,5 +1,5 @@
 // The UR5 model's forward kinematics against the published DH table, computed independently here.
-#include "src/kinematics.h"
+#include "src/kinematics/kinematics.h"
 
 #include <gtest/gtest.h>
 

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "src/frame_sink.h"
-#include "src/png_io.h"
+#include "src/render/frame_sink.h"
+#include "src/render/png_io.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -6,8 +6,8 @@
 
 #include <random>
 
-#include "src/jacobian.h"
-#include "src/problem.h"
+#include "src/kinematics/jacobian.h"
+#include "src/scene/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -4,9 +4,9 @@
 
 #include <set>
 
-#include "src/atomic_file.h"
-#include "src/problem.h"
-#include "src/renderer.h"
+#include "src/io/atomic_file.h"
+#include "src/scene/problem.h"
+#include "src/render/renderer.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -1,5 +1,5 @@
 // urplan scene: editing obstacles, the mount and the margin as MJCF text, end to end.
-#include "src/scene_edit.h"
+#include "src/scene/scene_edit.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

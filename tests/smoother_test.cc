@@ -1,13 +1,13 @@
 // Post-processing and certification on the seed workspace.
-#include "src/smoother.h"
+#include "src/motion/smoother.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "planners/planner.h"
-#include "src/certifier.h"
-#include "src/problem.h"
+#include "src/certify/certifier.h"
+#include "src/scene/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

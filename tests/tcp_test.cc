@@ -8,8 +8,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "src/kinematics.h"
-#include "src/scene.h"
+#include "src/kinematics/kinematics.h"
+#include "src/scene/scene.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "src/collision_checker.h"
-#include "src/problem.h"
-#include "src/scene.h"
-#include "src/trajectory_io.h"
+#include "src/collision/collision_checker.h"
+#include "src/scene/problem.h"
+#include "src/scene/scene.h"
+#include "src/io/trajectory_io.h"
 #include "tests/test_util.h"
 
 namespace urplan {

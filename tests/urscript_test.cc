@@ -1,13 +1,13 @@
 // URScript: writing, reading back (the subset and its neighbours), line-numbered errors, the
 // motion a program encodes, and the verification stamp.
-#include "src/urscript.h"
+#include "src/io/urscript.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "src/script_stamp.h"
+#include "src/io/script_stamp.h"
 #include "src/types.h"
 
 namespace urplan {

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "src/png_io.h"
+#include "src/render/png_io.h"
 #include "tests/test_util.h"
 #include "tests/user_arm_problems.h"
 

@@ -19,11 +19,11 @@
 #include <string>
 #include <vector>
 
-#include "src/collision_checker.h"
-#include "src/motion_validator.h"
-#include "src/problem.h"
-#include "src/scene.h"
-#include "src/trajectory_io.h"
+#include "src/collision/collision_checker.h"
+#include "src/certify/motion_validator.h"
+#include "src/scene/problem.h"
+#include "src/scene/scene.h"
+#include "src/io/trajectory_io.h"
 #include "tests/test_util.h"
 #include "tests/user_arm_problems.h"
 

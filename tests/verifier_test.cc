@@ -1,13 +1,13 @@
 // The verifier: whole segments, not samples; sound bounds; limits, speeds, start and goal.
-#include "src/verifier.h"
+#include "src/certify/verifier.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "planners/planner.h"
-#include "src/collision_checker.h"
-#include "src/problem.h"
+#include "src/collision/collision_checker.h"
+#include "src/scene/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

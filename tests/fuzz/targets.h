@@ -12,13 +12,13 @@
 #include <fstream>
 #include <string>
 
-#include "src/problem.h"
-#include "src/scene.h"
-#include "src/scene_edit.h"
-#include "src/script_stamp.h"
-#include "src/trajectory_io.h"
+#include "src/scene/problem.h"
+#include "src/scene/scene.h"
+#include "src/scene/scene_edit.h"
+#include "src/io/script_stamp.h"
+#include "src/io/trajectory_io.h"
 #include "src/types.h"
-#include "src/urscript.h"
+#include "src/io/urscript.h"
 
 namespace urplan::fuzz {
 

@@ -1,0 +1,134 @@
+#include "cli/cli.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "src/io/joint_input.h"
+
+namespace urplan::cli {
+
+void SceneFlags::Add(CLI::App* app) {
+  app->add_option("--joints", joints,
+                  "The arm's six hinge joints, base to tip (default: auto-detect)")
+      ->delimiter(',')
+      ->expected(kArmJoints);
+  app->add_option("--tcp", tcp,
+                  "The tool centre point: a site, or a body with an optional offset in its "
+                  "frame, BODY:X,Y,Z in metres (URDF has no sites: --tcp wrist_3_link:0,0,0.15)")
+      ->capture_default_str();
+}
+
+SceneOptions SceneFlags::options() const {
+  SceneOptions options;
+  options.joint_names = joints;
+  options.tcp = tcp;
+  return options;
+}
+
+void ConfigurationInput::Add(CLI::App* app) {
+  auto* scene_opt = app->add_option("--scene", scene, "MJCF scene file");
+  auto* q_opt = app->add_option("--q", q, "Six comma-separated joint values (radians; see --deg)");
+  app->add_flag("--deg", degrees, "--q is in degrees");
+  auto* problem_opt =
+      app->add_option("--problem", problem, "Problem JSON: use its scene, start and goal");
+  scene_opt->needs(q_opt);
+  q_opt->needs(scene_opt);
+  problem_opt->excludes(scene_opt)->excludes(q_opt);
+  scene_flags.Add(app);
+}
+
+ConfigurationInput::Loaded ConfigurationInput::Load() const {
+  Loaded out;
+  if (!problem.empty()) {
+    const Problem p = LoadProblem(problem);
+    SceneOptions options = p.scene_options;
+    if (!scene_flags.joints.empty()) options.joint_names = scene_flags.joints;
+    if (scene_flags.tcp != "tcp") options.tcp = scene_flags.tcp;
+    out.scene = Scene::Load(p.scene_path, options);
+    out.configurations = {{"start", p.start}, {"goal", p.goal}};
+    out.source = p.path;
+    out.degrees = p.degrees;
+  } else if (!scene.empty()) {
+    // Parse --q before loading the scene so that a typo is reported without MuJoCo's work.
+    const JointVector value = ParseJointList(q, degrees, "--q");
+    out.scene = Scene::Load(scene, scene_flags.options());
+    out.configurations = {{"q", value}};
+    out.source = "--q";
+    out.degrees = degrees;
+  } else {
+    throw InputError("give --scene S.xml --q Q, or --problem P.json");
+  }
+  return out;
+}
+
+void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what,
+                         bool degrees) {
+  const auto violations = scene.LimitViolations(q);
+  if (violations.empty()) return;
+  std::string message = what + ": ";
+  for (std::size_t i = 0; i < violations.size(); ++i) {
+    message += (i ? "; " : "") + scene.DescribeViolation(violations[i], degrees);
+  }
+  throw InputError(message);
+}
+
+nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose) {
+  const Eigen::Vector4d quat = pose.quat();
+  return {{"site", site},
+          {"pos", {pose.pos[0], pose.pos[1], pose.pos[2]}},
+          {"quat", {quat[0], quat[1], quat[2], quat[3]}}};
+}
+
+nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact) {
+  const mjModel* m = scene.model();
+  return {{"geom1", scene.GeomName(contact.geom1)},
+          {"geom2", scene.GeomName(contact.geom2)},
+          {"body1", scene.BodyName(m->geom_bodyid[contact.geom1])},
+          {"body2", scene.BodyName(m->geom_bodyid[contact.geom2])},
+          {"dist", contact.dist}};
+}
+
+nlohmann::ordered_json JointsJson(const JointVector& q) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (int i = 0; i < kArmJoints; ++i) out.push_back(q[i]);
+  return out;
+}
+
+void PrintJson(const nlohmann::ordered_json& doc) { std::cout << doc.dump(2) << std::endl; }
+
+void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help) {
+  app->add_option("--clearance", v.clearance, "Clearance [m] every configuration must keep")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--a", v.move.a, "movej acceleration [rad/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--v", v.move.v, "movej speed [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--t", v.move.t, "movej duration [s] (0: from a and v)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--r", v.move.r, r_help)->check(CLI::Range(0.0, 2.0))->capture_default_str();
+  app->add_option("--max-speed", v.max_speed, "Joint speed limit [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--max-accel", v.max_accel, "Joint acceleration limit [rad/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base) {
+  base.segment_moves = motion.moves;
+  base.blends = motion.blend;
+  base.hold_s = motion.sleep_s;
+  base.goal_anywhere = true;
+  return base;
+}
+
+bool IsScriptPath(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".script" || ext == ".urscript";
+}
+
+}  // namespace urplan::cli

@@ -1,0 +1,99 @@
+// Shared pieces of the urplan command line: subcommand registration, scene options, JSON output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "src/collision/collision_checker.h"
+#include "src/kinematics/kinematics.h"
+#include "src/scene/problem.h"
+#include "src/scene/scene.h"
+#include "src/io/urscript.h"
+#include "src/certify/verifier.h"
+
+namespace urplan::cli {
+
+// A subcommand and what runs it; the function returns the exit status.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+using Commands = std::vector<Command>;
+
+void RegisterFk(CLI::App& root, Commands& commands);
+void RegisterCheck(CLI::App& root, Commands& commands);
+void RegisterBench(CLI::App& root, Commands& commands);
+void RegisterPlan(CLI::App& root, Commands& commands);
+void RegisterVerify(CLI::App& root, Commands& commands);
+void RegisterExport(CLI::App& root, Commands& commands);
+void RegisterSend(CLI::App& root, Commands& commands);
+void RegisterPlay(CLI::App& root, Commands& commands);
+void RegisterScene(CLI::App& root, Commands& commands);
+// Adds `bench plan` under the bench command.
+void RegisterBenchPlan(CLI::App& bench, Commands& commands);
+void RegisterBenchVerify(CLI::App& bench, Commands& commands);
+void RegisterBenchPlay(CLI::App& bench, Commands& commands);
+void RegisterBenchGenerate(CLI::App& bench, Commands& commands);
+void RegisterBenchSuite(CLI::App& bench, Commands& commands);
+
+// Exit statuses (DESIGN.md): done/yes, a negative answer, bad input, internal error.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitNo = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 3;
+
+// --joints and --tcp, which every command that loads a scene accepts.
+struct SceneFlags {
+  std::vector<std::string> joints;
+  std::string tcp = "tcp";
+  void Add(CLI::App* app);
+  SceneOptions options() const;
+};
+
+// The scene, a configuration (or a problem's start and goal) as the user gave them.
+struct ConfigurationInput {
+  std::string scene;
+  std::string q;
+  std::string problem;
+  bool degrees = false;
+  SceneFlags scene_flags;
+  // Adds --scene, --q, --deg, --problem, --joints, --tcp.
+  void Add(CLI::App* app);
+  struct Loaded {
+    std::shared_ptr<const Scene> scene;
+    // The named configurations: ("q") or ("start", "goal"), in radians.
+    std::vector<std::pair<std::string, JointVector>> configurations;
+    std::string source;    // "--q" or the problem file, for messages
+    bool degrees = false;  // whether the user gave degrees, for messages
+  };
+  // Loads the scene and the configurations; limits are the caller's to check.
+  Loaded Load() const;
+};
+
+// Throws InputError naming the joints outside their limits.
+void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what,
+                         bool degrees);
+
+nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose);
+nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact);
+nlohmann::ordered_json JointsJson(const JointVector& q);
+
+// --clearance, --a, --v, --t, --r (with `r_help`), --max-speed, --max-accel: how a motion is
+// verified (urplan verify and urplan export).
+void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help);
+
+// `base` for the motion a program encodes: its own movej parameters, blends and sleeps, and the
+// goal anywhere along it (a program returns to its start).
+VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base);
+
+// Whether a path names a URScript program (.script, .urscript) rather than a trajectory JSON.
+bool IsScriptPath(const std::string& path);
+
+// Prints a JSON document on stdout.
+void PrintJson(const nlohmann::ordered_json& doc);
+
+}  // namespace urplan::cli

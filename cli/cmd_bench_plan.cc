@@ -1,0 +1,88 @@
+// urplan bench plan: each planner on each problem over many seeds: success rate, planning time
+// (median, 90th percentile), checks, path length and waypoints before and after post-processing.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "planners/planner.h"
+#include "cli/bench_runs.h"
+#include "cli/cli.h"
+
+namespace urplan::cli {
+namespace {
+
+struct BenchPlanOptions {
+  std::vector<std::string> problems;
+  std::vector<std::string> planners;
+  int runs = 50;
+  double time_limit = 5.0;
+  bool json = false;
+};
+
+int RunBenchPlan(BenchPlanOptions options) {
+  if (options.problems.empty()) {
+    options.problems = {"mjcf/problems/seed.json", "mjcf/problems/shelf.json",
+                        "mjcf/problems/cluttered.json"};
+  }
+  if (options.planners.empty()) options.planners = {"rrt", "rrt-connect", "pf"};
+  for (const auto& p : options.planners) MakeSearchAlgorithm(p);  // unknown names fail first
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  if (!options.json) {
+    std::printf("%-12s %-28s %5s %7s %9s %9s %9s %8s %13s %9s\n", "planner", "problem", "runs",
+                "success", "plan_ms", "median_ms", "p90_ms", "checks", "length", "waypoints");
+  }
+  for (const auto& path : options.problems) {
+    const Problem problem = LoadProblem(path);
+    const auto scene = Scene::Load(problem.scene_path, problem.scene_options);
+    for (const auto& planner : options.planners) {
+      std::vector<BenchJob> jobs;
+      for (int run = 0; run < options.runs; ++run) {
+        jobs.push_back({planner, path, &problem, scene, static_cast<std::uint64_t>(run + 1)});
+      }
+      const std::vector<RunRecord> records = RunJobs(jobs, options.time_limit, 1, false, nullptr);
+      std::vector<const RunRecord*> runs;
+      for (const RunRecord& r : records) runs.push_back(&r);
+      const auto r = Aggregate(runs, options.time_limit);
+      results.push_back(r);
+      if (!options.json) {
+        std::printf("%-12s %-28s %5d %6.0f%% %9.2f %9.2f %9.2f %8.0f %6.2f->%-6.2f %4.0f->%-4.0f\n",
+                    planner.c_str(), path.c_str(), options.runs,
+                    100 * r["success_rate"].get<double>(), r["median_plan_ms"].get<double>(),
+                    r["median_ms"].get<double>(), r["p90_ms"].get<double>(),
+                    r["median_checks"].get<double>(), r["median_raw_length"].get<double>(),
+                    r["median_length"].get<double>(), r["median_raw_waypoints"].get<double>(),
+                    r["median_waypoints"].get<double>());
+        std::fflush(stdout);
+      }
+    }
+  }
+  if (options.json) PrintJson({{"results", results}});
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterBenchPlan(CLI::App& bench, Commands& commands) {
+  auto options = std::make_shared<BenchPlanOptions>();
+  CLI::App* app = bench.add_subcommand(
+      "plan", "Planners over many seeds: success rate, times, checks, length, waypoints");
+  app->add_option("--problem", options->problems,
+                  "Problem JSON (repeatable; default: seed, shelf, cluttered)");
+  app->add_option("--planners", options->planners, "Comma-separated planners (default: all)")
+      ->delimiter(',');
+  app->add_option("--runs", options->runs, "Seeds 1..N per planner and problem")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app->add_option("--time-limit", options->time_limit, "Seconds per run")
+      ->check(CLI::Range(0.001, 3600.0))
+      ->capture_default_str();
+  app->add_flag("--json", options->json, "Print the figures as JSON");
+  app->footer(
+      "Examples:\n"
+      "  urplan bench plan\n"
+      "  urplan bench plan --problem mjcf/problems/seed.json --planners rrt-connect --runs 50 "
+      "--json");
+  commands.push_back({app, [options] { return RunBenchPlan(*options); }});
+}
+
+}  // namespace urplan::cli

@@ -1,0 +1,227 @@
+// urplan plan: a collision-free path from start to goal, written as trajectory JSON (and CSV).
+#include <cstdio>
+#include <iostream>
+
+#include "planners/ompl_planner.h"
+#include "planners/planner.h"
+#include "src/io/atomic_file.h"
+#include "src/io/joint_input.h"
+#include "src/motion/timing.h"
+#include "src/io/trajectory_io.h"
+#include "cli/cli.h"
+
+namespace urplan::cli {
+namespace {
+
+struct PlanOptions {
+  std::string problem, scene, start, goal, out, csv;
+  bool degrees = false;
+  SceneFlags scene_flags;
+  std::string planner = "rrt-connect";
+  PlannerOptions planner_options;
+  double resolution_deg = 1.0;
+  bool no_smooth = false;
+  bool save_trees = false;
+};
+
+nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& o) {
+  return {{"name", name},
+          {"seed", o.seed},
+          {"time_limit_s", o.time_limit},
+          {"max_iterations", o.max_iterations},
+          {"step", o.step},
+          {"goal_tolerance", o.goal_tolerance},
+          {"resolution", o.resolution},
+          {"padding", o.padding},
+          {"goal_bias", o.goal_bias},
+          {"shortcut_attempts", o.shortcut_attempts},
+          {"smooth", o.smooth},
+          {"pf",
+           {{"zeta", o.pf.zeta},
+            {"eta", o.pf.eta},
+            {"rho0", o.pf.rho0},
+            {"d_star", o.pf.d_star},
+            {"step", o.pf.step},
+            {"window", o.pf.window},
+            {"walk_length", o.pf.walk_length},
+            {"joint_weight", o.pf.joint_weight}}}};
+}
+
+// Figures that depend on the seed alone (no wall times), so that the same seed gives the same file.
+nlohmann::ordered_json StatsJson(const PlanResult& r) {
+  const PlannerStats& s = r.stats;
+  return {{"status", ToString(r.status)},
+          {"iterations", s.iterations},
+          {"nodes", s.nodes},
+          {"escapes", s.escapes},
+          {"checks", s.checks},
+          {"raw_waypoints", s.raw_waypoints},
+          {"waypoints", s.waypoints},
+          {"raw_length", s.raw_length},
+          {"length", s.length},
+          {"min_clearance", s.min_clearance}};
+}
+
+int RunPlan(PlanOptions options) {
+  std::shared_ptr<const Scene> scene;
+  JointVector start, goal;
+  nlohmann::ordered_json problem_json;
+  if (!options.problem.empty()) {
+    const Problem p = LoadProblem(options.problem);
+    SceneOptions scene_options = p.scene_options;
+    if (!options.scene_flags.joints.empty()) scene_options.joint_names = options.scene_flags.joints;
+    scene = Scene::Load(p.scene_path, scene_options);
+    start = p.start;
+    goal = p.goal;
+    problem_json["problem"] = p.path;
+  } else {
+    start = ParseJointList(options.start, options.degrees, "--start");
+    goal = ParseJointList(options.goal, options.degrees, "--goal");
+    scene = Scene::Load(options.scene, options.scene_flags.options());
+  }
+  MakeSearchAlgorithm(options.planner);  // an unknown name is bad input, before any work
+  PlannerOptions& po = options.planner_options;
+  po.resolution = DegToRad(options.resolution_deg);
+  po.smooth = !options.no_smooth;
+  po.keep_trees = options.save_trees;
+
+  if (options.planner.rfind("ompl:", 0) == 0) SeedOmpl(po.seed);  // before OMPL's first use
+  const PlanResult result = PlanPath(options.planner, scene, start, goal, po);
+  const PlannerStats& s = result.stats;
+  std::fprintf(stderr,
+               "urplan plan: %s %s in %.1f ms (search %.1f ms), %lld checks, %lld nodes, "
+               "%lld escapes, waypoints %d -> %d, length %.3f -> %.3f rad",
+               options.planner.c_str(), ToString(result.status), s.total_ms, s.plan_ms,
+               static_cast<long long>(s.checks), static_cast<long long>(s.nodes),
+               static_cast<long long>(s.escapes), s.raw_waypoints, s.waypoints, s.raw_length,
+               s.length);
+  if (result.status == PlanStatus::kSolved) {
+    std::fprintf(stderr, ", min clearance %.2f mm\n", s.min_clearance * 1000);
+  } else {
+    std::fprintf(stderr, "\nurplan plan: %s\n", result.message.c_str());
+  }
+  if (result.status == PlanStatus::kInvalidStart || result.status == PlanStatus::kInvalidGoal) {
+    return kExitBadInput;
+  }
+  if (result.status != PlanStatus::kSolved) return kExitNo;
+
+  // Timed as the controller will run it with the report's movej parameters (a = v = 1, r = 0).
+  const MoveParameters move;
+  const Timing timing = TimePath(result.path, move);
+  nlohmann::ordered_json doc = TrajectoryJson(*scene, result.path, PlannerJson(options.planner, po),
+                                              StatsJson(result), &timing.time_from_start);
+  doc["timing"] = {{"model", "movej"},
+                   {"a", move.a},
+                   {"v", move.v},
+                   {"r", move.r},
+                   {"duration_s", timing.duration},
+                   {"peak_speed", JointsJson(timing.peak_speed)},
+                   {"peak_accel", JointsJson(timing.peak_accel)}};
+  problem_json["scene"] = scene->path();
+  problem_json["start"] = JointsJson(start);
+  problem_json["goal"] = JointsJson(goal);
+  doc["problem"] = problem_json;
+  nlohmann::ordered_json raw = nlohmann::ordered_json::array();
+  for (const JointVector& q : result.raw_path) raw.push_back(JointsJson(q));
+  doc["raw_path"] = raw;
+  if (options.save_trees) {
+    nlohmann::ordered_json trees = nlohmann::ordered_json::array();
+    for (const SearchTree& t : result.trees) {
+      nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+      for (const JointVector& q : t.nodes) nodes.push_back(JointsJson(q));
+      trees.push_back({{"nodes", nodes}, {"parents", t.parents}});
+    }
+    doc["trees"] = trees;
+  }
+  std::vector<std::pair<std::string, std::string>> files = {{options.out, doc.dump(2) + "\n"}};
+  if (!options.csv.empty()) files.push_back({options.csv, PathCsv(*scene, result.path)});
+  WriteFilesAtomically(files);
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterPlan(CLI::App& root, Commands& commands) {
+  auto options = std::make_shared<PlanOptions>();
+  CLI::App* app = root.add_subcommand(
+      "plan", "Plan a collision-free path; exit 0 solved, 1 no path found, 2 bad input");
+  auto* problem =
+      app->add_option("--problem", options->problem, "Problem JSON (scene, start, goal)");
+  auto* scene = app->add_option("--scene", options->scene, "MJCF scene file");
+  auto* start = app->add_option("--start", options->start, "Start: six joint values (see --deg)");
+  auto* goal = app->add_option("--goal", options->goal, "Goal: six joint values (see --deg)");
+  scene->needs(start)->needs(goal);
+  start->needs(scene);
+  goal->needs(scene);
+  problem->excludes(scene)->excludes(start)->excludes(goal);
+  app->add_flag("--deg", options->degrees, "--start and --goal are in degrees");
+  options->scene_flags.Add(app);
+  PlannerOptions& po = options->planner_options;
+  app->add_option("--planner", options->planner, "Planner: " + JoinNames(PlannerNames()))
+      ->capture_default_str();
+  app->add_option("--seed", po.seed, "Seed of the planner's random choices")->capture_default_str();
+  app->add_option("--time-limit", po.time_limit, "Seconds for the whole call")
+      ->check(CLI::Range(0.001, 86400.0))
+      ->capture_default_str();
+  app->add_option("--max-iterations", po.max_iterations, "Iterations of the search")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--step", po.step, "Extension step [rad] (default: rrt 0.05, rrt-connect 0.3)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--goal-tolerance", po.goal_tolerance,
+                  "RRT: distance [rad] to connect to the goal")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--resolution-deg", options->resolution_deg,
+                  "Edge resolution: degrees of the fastest-moving joint between checks")
+      ->check(CLI::Range(1e-4, 90.0))
+      ->capture_default_str();
+  app->add_option("--padding", po.padding, "Clearance [m] planned around every geom")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--shortcut-attempts", po.shortcut_attempts, "Post-processing shortcut attempts")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_flag("--no-smooth", options->no_smooth, "Keep the path as the search found it");
+  auto& pf = po.pf;
+  app->add_option("--pf-zeta", pf.zeta, "pf: attractive gain")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--pf-eta", pf.eta, "pf: repulsive gain")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--pf-rho0", pf.rho0, "pf: influence distance of obstacles [m]")
+      ->check(CLI::Range(1e-4, 2.0))
+      ->capture_default_str();
+  app->add_option("--pf-dstar", pf.d_star, "pf: parabolic-to-conic switch distance [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--pf-step", pf.step, "pf: largest step [rad]")
+      ->check(CLI::Range(1e-5, 1.0))
+      ->capture_default_str();
+  app->add_option("--pf-window", pf.window, "pf: steps without progress that mean a local minimum")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app->add_option("--pf-walk", pf.walk_length, "pf: random steps of an escape")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app->add_option("--pf-joint-weight", pf.joint_weight,
+                  "pf: share of joint-space attraction before arrival")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--out", options->out, "Trajectory JSON to write")->required();
+  app->add_option("--csv", options->csv, "Also write the path as an i x 6 CSV matrix [rad]");
+  app->add_flag("--save-tree", options->save_trees,
+                "Store the search trees in the trajectory (\"trees\": nodes and parents), for "
+                "urplan play --tree");
+  app->footer(
+      "Examples:\n"
+      "  urplan plan --problem mjcf/problems/seed.json --out seed.json --csv seed.csv\n"
+      "  urplan plan --problem mjcf/problems/seed.json --planner rrt --seed 7 --out rrt.json\n"
+      "  urplan plan --problem mjcf/problems/shelf.json --planner pf --out pf.json\n"
+      "  urplan plan --scene mjcf/scenes/seed_workspace.xml --deg \\\n"
+      "      --start -150,-80,75,-85,-90,0 --goal -275,-80,75,-85,-90,0 --out t.json");
+  commands.push_back({app, [options] { return RunPlan(*options); }});
+}
+
+}  // namespace urplan::cli

@@ -1,0 +1,295 @@
+// urplan play: plays a trajectory (JSON) or a program (URScript) back in MuJoCo and captures it
+// headless with EGL: PNG frames, an MP4 video, or one overview picture.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "src/io/atomic_file.h"
+#include "src/render/frame_sink.h"
+#include "src/io/interrupt.h"
+#include "src/io/joint_input.h"
+#include "src/kinematics/kinematics.h"
+#include "src/render/playback.h"
+#include "src/render/renderer.h"
+#include "src/io/trajectory_io.h"
+#include "src/io/urscript.h"
+#include "cli/cli.h"
+
+namespace urplan::cli {
+namespace {
+
+struct PlayOptions {
+  std::string scene, trajectory, frames, video, image, camera, lookat, quality = "auto";
+  SceneFlags scene_flags;
+  int width = 640, height = 480, egl_device = -1;
+  double fps = 30.0;
+  std::optional<double> azimuth, elevation, distance;
+  MoveParameters move;
+  bool move_given = false, dynamic = false, no_feedforward = false, tree = false, no_trace = false,
+       quiet = false;
+};
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  const auto doc = nlohmann::json::parse(in, nullptr, false);
+  if (doc.is_discarded()) throw InputError(path + ": not valid JSON");
+  return doc;
+}
+
+// The motion to play: a program's own, or the trajectory timed with its recorded movej
+// parameters (or the options', or the report's defaults).
+Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side) {
+  if (IsScriptPath(o.trajectory)) {
+    const ScriptMotion motion = MotionOf(LoadUrScript(o.trajectory), o.trajectory);
+    // The goal of a program that returns is where it first holds.
+    std::size_t goal = motion.path.size() - 1;
+    for (std::size_t i = 0; i < motion.path.size(); ++i) {
+      if (motion.hold[i] > 0 && i > 0) {
+        goal = i;
+        break;
+      }
+    }
+    goal_side->assign(motion.path.begin(), motion.path.begin() + goal + 1);
+    return Timeline::OfProgram(motion);
+  }
+  const Path path = LoadTrajectory(o.trajectory, scene);
+  MoveParameters move = o.move;
+  if (!o.move_given) {
+    const auto doc = ReadJson(o.trajectory);
+    if (doc.contains("timing") && doc["timing"].is_object()) {
+      const auto& t = doc["timing"];
+      if (t.contains("a") && t["a"].is_number()) move.a = t["a"].get<double>();
+      if (t.contains("v") && t["v"].is_number()) move.v = t["v"].get<double>();
+      if (t.contains("t") && t["t"].is_number()) move.t = t["t"].get<double>();
+    }
+  }
+  *goal_side = path;
+  return Timeline::OfPath(path, move);
+}
+
+// The search trees stored by urplan plan --save-tree, as TCP line segments.
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> TreeLines(
+    const std::string& file, const std::shared_ptr<const Scene>& scene) {
+  if (IsScriptPath(file)) {
+    throw InputError("--tree draws the trees of a trajectory JSON planned with --save-tree; " +
+                     file + " is a program");
+  }
+  const auto doc = ReadJson(file);
+  if (!doc.contains("trees") || !doc["trees"].is_array()) {
+    throw InputError(file + " has no search trees: plan with --save-tree (rrt, rrt-connect)");
+  }
+  Kinematics kinematics(scene);
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> lines;
+  int t = 0;
+  for (const auto& tree : doc["trees"]) {
+    const std::string where = file + ": trees[" + std::to_string(t++) + "]";
+    if (!tree.contains("nodes") || !tree.contains("parents") || !tree["nodes"].is_array() ||
+        !tree["parents"].is_array() || tree["nodes"].size() != tree["parents"].size()) {
+      throw InputError(where + " needs \"nodes\" and \"parents\" of the same length");
+    }
+    std::vector<Eigen::Vector3d> tcp;
+    for (const auto& node : tree["nodes"]) {
+      if (!node.is_array() || node.size() != kArmJoints) {
+        throw InputError(where + ".nodes: every node must be 6 numbers");
+      }
+      JointVector q;
+      for (int i = 0; i < kArmJoints; ++i) {
+        if (!node[i].is_number()) throw InputError(where + ".nodes: every node must be 6 numbers");
+        q[i] = node[i].get<double>();
+      }
+      tcp.push_back(kinematics.TcpPose(q).pos);
+    }
+    for (std::size_t i = 0; i < tcp.size(); ++i) {
+      const auto& parent = tree["parents"][i];
+      if (!parent.is_number_integer()) throw InputError(where + ".parents must be integers");
+      const long long p = parent.get<long long>();
+      if (p < -1 || p >= static_cast<long long>(tcp.size())) {
+        throw InputError(where + ".parents[" + std::to_string(i) + "] is not a node index");
+      }
+      if (p >= 0) lines.push_back({tcp[p], tcp[i]});
+    }
+  }
+  return lines;
+}
+
+int RunPlay(PlayOptions o) {
+  const int outputs = !o.frames.empty() + !o.video.empty() + !o.image.empty();
+  if (outputs != 1)
+    throw InputError("give exactly one of --frames DIR, --video F.mp4, --image F.png");
+  if (!o.image.empty() && o.dynamic) throw InputError("--image is a still picture: drop --dynamic");
+  if (!o.camera.empty() && (o.azimuth || o.elevation || o.distance || !o.lookat.empty())) {
+    throw InputError("--camera names a model camera; the free camera options go without it");
+  }
+  const auto scene = Scene::Load(o.scene, o.scene_flags.options());
+  Path goal_side;
+  const Timeline timeline = LoadTimeline(o, *scene, &goal_side);
+
+  RenderOptions ro;
+  ro.width = o.width;
+  ro.height = o.height;
+  ro.camera.name = o.camera;
+  ro.camera.azimuth = o.azimuth;
+  ro.camera.elevation = o.elevation;
+  ro.camera.distance = o.distance;
+  if (!o.lookat.empty()) {
+    ro.camera.lookat = ParsePoint(o.lookat, "--lookat");
+  }
+  Overlay overlay;
+  if (!o.no_trace) overlay.trace = TcpTrace(scene, timeline);
+  if (o.tree) overlay.lines = TreeLines(o.trajectory, scene);
+
+  EglContext context(o.egl_device);
+  ro.high_quality =
+      o.quality == "high" || (o.quality == "auto" && (!context.software() || !o.image.empty()));
+  if (!o.quiet) {
+    std::cerr << "urplan play: rendering with " << context.renderer() << " (" << context.platform()
+              << ")"
+              << (context.software() ? "; a software renderer, about 100x slower than a GPU" : "")
+              << "\n";
+  }
+  Renderer renderer(scene, ro, context);
+  if (renderer.enlarged() && !o.quiet) {
+    std::cerr << "urplan play: the model's offscreen buffer (<visual><global offwidth offheight>) "
+                 "is smaller than "
+              << o.width << "x" << o.height << "; rendering with an enlarged copy\n";
+  }
+
+  nlohmann::ordered_json doc;
+  if (!o.image.empty()) {
+    // The picture for a report: the arm at the start, ghosts along the way, the goal.
+    const auto t0 = std::chrono::steady_clock::now();
+    const Timeline one_way = Timeline::OfPath(goal_side, MoveParameters{});
+    for (const double f : {0.25, 0.5, 0.75}) {
+      overlay.ghosts.push_back({one_way.At(f * one_way.duration()), 0.25f});
+    }
+    overlay.ghosts.push_back({goal_side.back(), 0.6f});
+    const Image& image = renderer.Render(goal_side.front(), overlay);
+    WriteFileAtomically(o.image, EncodePng(image, 6));
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    doc = {{"image", o.image},
+           {"width", o.width},
+           {"height", o.height},
+           {"frames", 1},
+           {"duration_s", timeline.duration()},
+           {"wall_s", wall}};
+  } else {
+    // A signal stops the playback at the next frame; the sink then removes what it wrote.
+    const CooperativeInterrupts cooperative;
+    std::unique_ptr<FrameSink> sink;
+    if (!o.frames.empty()) {
+      sink = std::make_unique<PngFolderSink>(o.frames);
+    } else {
+      sink = std::make_unique<VideoSink>(o.video, o.width, o.height, o.fps);
+    }
+    PlaybackOptions po;
+    po.fps = o.fps;
+    po.dynamic = o.dynamic;
+    po.feedforward = !o.no_feedforward;
+    auto last = std::chrono::steady_clock::now();
+    const auto start = last;
+    if (!o.quiet) {
+      po.progress = [&](int done, int total) {
+        const auto now = std::chrono::steady_clock::now();
+        if (done < total && now - last < std::chrono::seconds(1)) return;
+        last = now;
+        const double s = std::chrono::duration<double>(now - start).count();
+        std::fprintf(stderr, "urplan play: %d/%d frames, %.1f fps\n", done, total,
+                     s > 0 ? done / s : 0.0);
+      };
+    }
+    const PlaybackReport r = Play(scene, timeline, &renderer, sink.get(), overlay, po);
+    nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
+    for (const PlaybackContact& c : r.contacts) {
+      contacts.push_back(
+          {{"geom1", c.geom1}, {"geom2", c.geom2}, {"time_s", c.time}, {"depth", c.depth}});
+    }
+    doc = {{"frames", r.frames},
+           {"duration_s", r.duration},
+           {"fps", o.fps},
+           {"render_fps", r.wall_s > 0 ? r.frames / r.wall_s : 0.0},
+           {"wall_s", r.wall_s},
+           {"width", o.width},
+           {"height", o.height},
+           {"output", o.frames.empty() ? o.video : o.frames},
+           {"mode", o.dynamic ? "dynamic" : "kinematic"},
+           {"contacts", contacts}};
+    if (o.dynamic) {
+      doc["max_tracking_error"] = JointsJson(r.max_tracking_error);
+      doc["peak_torque"] = JointsJson(r.peak_torque);
+      doc["feedforward"] = !o.no_feedforward;
+    }
+  }
+  doc["renderer"] = context.renderer();
+  doc["platform"] = context.platform();
+  doc["software_renderer"] = context.software();
+  doc["quality"] = ro.high_quality ? "high" : "fast";
+  PrintJson(doc);
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterPlay(CLI::App& root, Commands& commands) {
+  auto o = std::make_shared<PlayOptions>();
+  CLI::App* app = root.add_subcommand(
+      "play", "Play a trajectory or program back in MuJoCo, headless: PNG frames, MP4, a picture");
+  app->add_option("trajectory", o->trajectory, "Trajectory JSON or URScript program (.script)")
+      ->required();
+  app->add_option("--scene", o->scene, "MJCF scene file")->required();
+  o->scene_flags.Add(app);
+  app->add_option("--frames", o->frames, "Folder for frame_00000.png, ...");
+  app->add_option("--video", o->video, "MP4 (H.264) file, through ffmpeg");
+  app->add_option("--image", o->image, "One overview picture (PNG): start, ghosts, goal, trace");
+  app->add_option("--width", o->width, "Image width [px]")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
+  app->add_option("--height", o->height, "Image height [px]")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
+  app->add_option("--fps", o->fps, "Frames per second of motion")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app->add_option("--camera", o->camera, "A camera of the model, by name (default: its first)");
+  app->add_option("--azimuth", o->azimuth, "Free camera azimuth [deg]");
+  app->add_option("--elevation", o->elevation, "Free camera elevation [deg]");
+  app->add_option("--distance", o->distance, "Free camera distance [m]")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--lookat", o->lookat, "Free camera target X,Y,Z [m]");
+  app->add_flag("--dynamic", o->dynamic,
+                "Simulate: position actuators track the motion under gravity; report tracking "
+                "error and contacts");
+  app->add_flag("--no-feedforward", o->no_feedforward,
+                "Dynamic: servos alone, without the inverse-dynamics torques of the motion");
+  app->add_flag("--tree", o->tree, "Draw the search trees saved by urplan plan --save-tree");
+  app->add_flag("--no-trace", o->no_trace, "Do not draw the TCP trace");
+  app->add_option("--quality", o->quality,
+                  "high (shadows, reflections, 4x MSAA), fast, or auto (high on a GPU and for "
+                  "--image, fast on a CPU renderer)")
+      ->check(CLI::IsMember({"auto", "high", "fast"}))
+      ->capture_default_str();
+  app->add_option("--egl-device", o->egl_device,
+                  "EGL device index (also URPLAN_EGL_DEVICE); default: first GPU, else CPU")
+      ->check(CLI::Range(0, 1000));
+  auto* a = app->add_option("--a", o->move.a, "movej acceleration for a trajectory JSON");
+  auto* v = app->add_option("--v", o->move.v, "movej speed for a trajectory JSON");
+  a->check(CLI::PositiveNumber);
+  v->check(CLI::PositiveNumber);
+  app->add_flag("--quiet", o->quiet, "No progress or renderer messages on stderr");
+  app->footer(
+      "Examples:\n"
+      "  urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --frames "
+      "out/frames\n"
+      "  urplan play --scene mjcf/scenes/seed_workspace.xml out/seed.script --video out/seed.mp4\n"
+      "  urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --image "
+      "out/seed.png --width 1280 --height 720\n"
+      "  urplan play --scene S.xml t.json --frames f --dynamic --azimuth 90 --elevation -20");
+  commands.push_back({app, [o, a, v] {
+                        o->move_given = a->count() > 0 || v->count() > 0;
+                        return RunPlay(*o);
+                      }});
+}
+
+}  // namespace urplan::cli

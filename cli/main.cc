@@ -1,0 +1,103 @@
+// urplan: plan, verify, export and play back UR5 motions among capsule obstacles, in MuJoCo.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+
+#include "src/io/interrupt.h"
+#include "cli/cli.h"
+
+int main(int argc, char** argv) {
+  using namespace urplan::cli;
+  // A video encoder that exits early must give an error, not kill urplan with SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
+  // SIGINT/SIGTERM/SIGHUP remove the temporaries of atomic writes: no partial output files.
+  urplan::InstallInterruptHandlers();
+  CLI::App app{
+      "urplan: collision-free motion planning for a UR5 (or any 6-joint arm MJCF) in MuJoCo.\n"
+      "Angles are radians unless --deg is given; results are JSON on stdout, messages on stderr.\n"
+      "Exit status: 0 done/yes, 1 a negative answer, 2 bad input or usage, 3 internal error."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "urplan 0.1.0");
+  Commands commands;
+  RegisterFk(app, commands);
+  RegisterCheck(app, commands);
+  RegisterPlan(app, commands);
+  RegisterVerify(app, commands);
+  RegisterExport(app, commands);
+  RegisterSend(app, commands);
+  RegisterScene(app, commands);
+#ifdef URPLAN_HAVE_RENDER
+  RegisterPlay(app, commands);
+#endif
+  RegisterBench(app, commands);
+
+  // A word where a command is expected must name one, at every level ("urplan scene paint").
+  {
+    const CLI::App* level = &app;
+    std::string path = "urplan";
+    for (int i = 1; i < argc && argv[i][0] != '-'; ++i) {
+      const auto subs = level->get_subcommands([](const CLI::App*) { return true; });
+      if (subs.empty()) break;
+      const CLI::App* next = nullptr;
+      std::vector<std::string> names;
+      for (const CLI::App* sub : subs) {
+        names.push_back(sub->get_name());
+        if (sub->check_name(argv[i])) next = sub;
+      }
+      if (!next) {
+        const auto positionals =
+            level->get_options([](const CLI::Option* o) { return o->get_positional(); });
+        if (!positionals.empty()) break;  // the word is an argument
+        std::cerr << path << ": unknown command '" << argv[i]
+                  << "'; commands are: " << urplan::JoinNames(names) << ". Run '" << path
+                  << " --help'.\n";
+        return kExitBadInput;
+      }
+      level = next;
+      path += " " + next->get_name();
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "urplan: " << e.what() << "\nRun 'urplan --help' (or 'urplan COMMAND --help').\n";
+    return kExitBadInput;
+  }
+
+  for (const Command& command : commands) {
+    if (!command.app->parsed()) continue;
+    std::string name = command.app->get_name();
+    for (const CLI::App* p = command.app->get_parent(); p && p->get_parent(); p = p->get_parent()) {
+      name = p->get_name() + " " + name;
+    }
+    try {
+      return command.run();
+    } catch (const urplan::Interrupted& e) {
+      std::cerr << "urplan " << name << ": " << e.what() << "; no output was left\n";
+      std::signal(e.signal(), SIG_DFL);
+      std::raise(e.signal());
+      return 128 + e.signal();
+    } catch (const urplan::InputError& e) {
+      std::cerr << "urplan " << name << ": " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // A path the user gave that the system refuses.
+      std::cerr << "urplan " << name << ": " << e.code().message() << ": '" << e.path1().string()
+                << "'\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "urplan " << name << ": internal error: " << e.what() << "\n";
+      return kExitInternal;
+    }
+  }
+  std::cerr << "urplan: no command given; run 'urplan --help'\n";
+  return kExitBadInput;
+}

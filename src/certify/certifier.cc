@@ -1,0 +1,89 @@
+#include "src/certify/certifier.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace urplan {
+namespace {
+
+// Pairs farther apart than this beyond the required clearance are not measured exactly; the cap
+// is a lower bound.
+constexpr double kMeasureBeyond = 0.2;
+// The walk gives up when one stretch would be shorter than this fraction of the segment.
+constexpr double kMinStretch = 1e-7;
+// Then it looks this far ahead (a fraction of the segment) for the contact it creeps towards.
+constexpr double kProbeAhead = 1e-4;
+
+}  // namespace
+
+Certifier::Certifier(CollisionChecker& checker, double required)
+    : checker_(checker), required_(required) {
+  if (!(required_ >= 0.0)) throw InputError("required clearance must be >= 0 m");
+}
+
+SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b,
+                                      std::chrono::steady_clock::time_point deadline) {
+  const auto& pairs = checker_.scene().collision_pairs();
+  const JointVector delta = b - a, abs_delta = delta.cwiseAbs();
+  SegmentCertificate out;
+  out.min_clearance = std::numeric_limits<double>::infinity();
+  double s = 0.0;
+  while (true) {
+    const JointVector q = a + s * delta;
+    checker_.PairDistances(q, required_ + kMeasureBeyond, &distances_);
+    ++out.checks;
+    // The stretch of the segment (in s) that no pair can close: (distance - required) / speed.
+    double stretch = std::numeric_limits<double>::infinity();
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const double d = distances_[p];
+      if (d < out.min_clearance) {
+        out.min_clearance = d;
+        out.min_clearance_s = s;
+        out.geom1 = pairs[p].geom1;
+        out.geom2 = pairs[p].geom2;
+      }
+      const double speed = pairs[p].motion_weight.dot(abs_delta);
+      if (d < required_) {
+        out.s = s;
+        out.failure = SegmentCertificate::Failure::kTooClose;
+        out.geom1 = pairs[p].geom1;
+        out.geom2 = pairs[p].geom2;
+        out.min_clearance = d;
+        out.min_clearance_s = s;
+        return out;
+      }
+      if (speed > 0) stretch = std::min(stretch, (d - required_) / speed);
+    }
+    if (s >= 1.0) break;
+    if (stretch < kMinStretch) {
+      // The walk creeps towards a contact without reaching it: look just ahead for it.
+      const double ahead = std::min(1.0, s + kProbeAhead);
+      checker_.PairDistances(a + ahead * delta, required_ + kMeasureBeyond, &distances_);
+      ++out.checks;
+      out.s = s;
+      out.failure = SegmentCertificate::Failure::kStalled;
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        if (distances_[p] < required_ && distances_[p] < out.min_clearance) {
+          out.failure = SegmentCertificate::Failure::kTooClose;
+          out.s = ahead;
+          out.min_clearance = distances_[p];
+          out.min_clearance_s = ahead;
+          out.geom1 = pairs[p].geom1;
+          out.geom2 = pairs[p].geom2;
+        }
+      }
+      return out;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      out.s = s;
+      out.failure = SegmentCertificate::Failure::kTimeUp;
+      return out;
+    }
+    s = std::min(1.0, s + stretch);
+  }
+  out.s = 1.0;
+  out.certified = true;
+  return out;
+}
+
+}  // namespace urplan

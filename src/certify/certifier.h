@@ -1,0 +1,42 @@
+// Certifies that a straight joint-space segment is collision-free everywhere, not only at
+// samples: from each configuration, MuJoCo's pair distances and each pair's motion bound
+// (Scene's GeomPair::motion_weight) give a stretch of the segment that no geom can cross; the
+// walk advances by such stretches until it reaches the end or finds a pair closer than required.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "src/collision/collision_checker.h"
+
+namespace urplan {
+
+struct SegmentCertificate {
+  bool certified = false;
+  // Why not: a configuration closer than required (or in collision) at parameter s, or the
+  // walk stalled (clearance too close to the requirement to advance), or time ran out.
+  enum class Failure { kNone, kTooClose, kStalled, kTimeUp } failure = Failure::kNone;
+  double s = 0.0;                // where the walk stopped (1 when certified)
+  double min_clearance = 0.0;    // smallest pair distance seen at the visited configurations
+  double min_clearance_s = 0.0;  // where
+  int geom1 = -1, geom2 = -1;    // the closest pair there
+  std::int64_t checks = 0;       // configurations queried
+};
+
+class Certifier {
+ public:
+  // `required`: the clearance every configuration of the segment must keep (metres, >= 0).
+  explicit Certifier(CollisionChecker& checker, double required = 0.0);
+
+  SegmentCertificate Certify(const JointVector& a, const JointVector& b,
+                             std::chrono::steady_clock::time_point deadline =
+                                 std::chrono::steady_clock::time_point::max());
+
+ private:
+  CollisionChecker& checker_;
+  double required_;
+  std::vector<double> distances_;
+};
+
+}  // namespace urplan

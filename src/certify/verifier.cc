@@ -1,0 +1,180 @@
+#include "src/certify/verifier.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "src/certify/blend.h"
+#include "src/certify/certifier.h"
+#include "src/collision/collision_checker.h"
+#include "src/kinematics/kinematics.h"
+
+namespace urplan {
+namespace {
+
+std::string Format(const char* format, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
+                   const VerifyOptions& options, CollisionChecker& checker, VerifyReport* report) {
+  auto radius = [&](std::size_t i) {
+    if (!options.blends.empty()) return options.blends[i];
+    return (i > 0 && i + 1 < path.size()) ? options.move.r : 0.0;
+  };
+  auto add = [&](std::string kind, std::string message, int segment) {
+    report->violations.push_back({std::move(kind), std::move(message), segment});
+  };
+  std::unique_ptr<Kinematics> kinematics;
+  std::unique_ptr<BlendCertifier> certifier;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double r = radius(i);
+    if (!(r > 0)) continue;
+    const std::string at = "waypoint " + std::to_string(i) + Format(" (r = %.4g m): ", r);
+    if (i == 0 || i + 1 == path.size()) {
+      add("blend", at + "a blend at the first or last waypoint cannot be certified; use r = 0",
+          static_cast<int>(i));
+      continue;
+    }
+    if (!scene->has_tcp()) {
+      add("blend", at + "blends need the TCP (--tcp) to know where the blend starts",
+          static_cast<int>(i));
+      continue;
+    }
+    if (!certifier) {
+      kinematics = std::make_unique<Kinematics>(scene);
+      certifier = std::make_unique<BlendCertifier>(checker, *kinematics, options.clearance);
+    }
+    const BlendCertificate c = certifier->Certify(path[i - 1], path[i], path[i + 1], r);
+    if (c.min_clearance < report->min_clearance) {
+      report->min_clearance = c.min_clearance;
+      report->min_clearance_segment = static_cast<int>(i);
+      report->min_clearance_s = 0.0;
+      report->geom1 = c.geom1;
+      report->geom2 = c.geom2;
+    }
+    if (c.certified) {
+      ++report->blends;
+      continue;
+    }
+    const std::string pair =
+        c.geom1 >= 0 ? scene->GeomName(c.geom1) + " vs " + scene->GeomName(c.geom2) : "?";
+    std::string why;
+    switch (c.failure) {
+      case BlendCertificate::Failure::kTooLarge:
+        why =
+            "the blend sphere reaches the middle of a neighbouring segment (blends would "
+            "overlap)";
+        break;
+      case BlendCertificate::Failure::kTooClose:
+        why = c.min_clearance < 0 ? "the blend cuts into an obstacle: " + pair +
+                                        Format(" in contact (%.3f mm deep)", -c.min_clearance * 1e3)
+                                  : "the blend comes closer than required: " + pair +
+                                        Format(" %.3f mm apart, %.3f mm required",
+                                               c.min_clearance * 1e3, options.clearance * 1e3);
+        break;
+      default:
+        why = "the blend region cannot be certified against " + pair;
+    }
+    add("blend", at + why + "; export with r = 0 (stop at every waypoint) or a smaller r",
+        static_cast<int>(i));
+  }
+}
+
+}  // namespace
+
+VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
+                    const VerifyOptions& options) {
+  VerifyReport report;
+  auto add = [&](std::string kind, std::string message, int segment = -1) {
+    report.violations.push_back({std::move(kind), std::move(message), segment});
+  };
+  if (path.empty()) {
+    add("empty", "the trajectory has no waypoints");
+    return report;
+  }
+  report.segments = static_cast<int>(path.size()) - 1;
+  if (options.start && (path.front() - *options.start).cwiseAbs().maxCoeff() > 1e-9) {
+    add("start", "the first waypoint is not the problem's start");
+  }
+  auto is_goal = [&](const JointVector& q) {
+    return (q - *options.goal).cwiseAbs().maxCoeff() <= 1e-9;
+  };
+  if (options.goal && !options.goal_anywhere && !is_goal(path.back())) {
+    add("goal", "the last waypoint is not the problem's goal");
+  }
+  if (options.goal && options.goal_anywhere && std::none_of(path.begin(), path.end(), is_goal)) {
+    add("goal", "no waypoint is the problem's goal");
+  }
+  if (!options.segment_moves.empty() &&
+      options.segment_moves.size() != static_cast<std::size_t>(report.segments)) {
+    throw std::invalid_argument("VerifyOptions::segment_moves needs one move per segment");
+  }
+  if (!options.blends.empty() && options.blends.size() != path.size()) {
+    throw std::invalid_argument("VerifyOptions::blends needs one radius per waypoint");
+  }
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    for (const auto& v : scene->LimitViolations(path[i])) {
+      add("limits", "waypoint " + std::to_string(i) + ": " + scene->DescribeViolation(v, true));
+    }
+  }
+
+  CollisionChecker checker(scene);
+  Certifier certifier(checker, options.clearance);
+  report.min_clearance = std::numeric_limits<double>::infinity();
+  bool limits_ok = true;  // a segment with an end outside the limits is not walked
+  for (const Violation& v : report.violations) limits_ok = limits_ok && v.kind != "limits";
+  // A single waypoint is a segment of no length: its configuration is still checked.
+  const int walks = std::max(report.segments, 1);
+  for (int s = 0; s < walks && limits_ok; ++s) {
+    const SegmentCertificate c =
+        certifier.Certify(path[s], path[std::min<std::size_t>(s + 1, path.size() - 1)]);
+    if (c.min_clearance < report.min_clearance) {
+      report.min_clearance = c.min_clearance;
+      report.min_clearance_segment = s;
+      report.min_clearance_s = c.min_clearance_s;
+      report.geom1 = c.geom1;
+      report.geom2 = c.geom2;
+    }
+    if (!c.certified) {
+      const std::string where =
+          "segment " + std::to_string(s) + Format(" at s = %.6f: ", c.s) +
+          (c.geom1 >= 0 ? scene->GeomName(c.geom1) + " vs " + scene->GeomName(c.geom2)
+                        : std::string("?"));
+      if (c.min_clearance < 0) {
+        add("collision", where + Format(" in contact (%.3f mm deep)", -c.min_clearance * 1e3), s);
+      } else {
+        add("clearance",
+            where + Format(" %.3f mm apart, %.3f mm required", c.min_clearance * 1e3,
+                           options.clearance * 1e3),
+            s);
+      }
+    }
+  }
+  if (limits_ok) CertifyBlends(scene, path, options, checker, &report);
+  report.checks = checker.checks();
+
+  const Timing timing = options.segment_moves.empty() ? TimePath(path, options.move)
+                                                      : TimePath(path, options.segment_moves);
+  report.duration = timing.duration + options.hold_s;
+  for (int i = 0; i < kArmJoints; ++i) {
+    if (timing.peak_speed[i] > options.max_speed * (1 + 1e-12)) {
+      add("speed",
+          scene->joint_names()[i] + Format(" reaches %.4g rad/s, above the limit %.4g rad/s",
+                                           timing.peak_speed[i], options.max_speed));
+    }
+    if (timing.peak_accel[i] > options.max_accel * (1 + 1e-12)) {
+      add("acceleration",
+          scene->joint_names()[i] + Format(" reaches %.4g rad/s^2, above the limit %.4g rad/s^2",
+                                           timing.peak_accel[i], options.max_accel));
+    }
+  }
+  report.verified = report.violations.empty();
+  return report;
+}
+
+}  // namespace urplan

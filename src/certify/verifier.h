@@ -1,0 +1,55 @@
+// Verification of a path as the controller will run it: every segment certified collision-free
+// with the required clearance (src/certifier: no sampling), joint limits, start and goal, and the
+// joints' peak speeds and accelerations under the movej timing model.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "src/motion/path.h"
+#include "src/scene/scene.h"
+#include "src/motion/timing.h"
+
+namespace urplan {
+
+struct VerifyOptions {
+  double clearance = 0.0;                  // metres every configuration must keep
+  MoveParameters move;                     // how the path will be run
+  double max_speed = kPi;                  // rad/s, every UR5 joint
+  double max_accel = 15.0;                 // rad/s^2, the limit we check against (an option)
+  std::optional<JointVector> start, goal;  // must match when given (1e-9 rad)
+  bool goal_anywhere = false;              // the goal may be any waypoint (a program that returns)
+  // One movej per segment (a program's own parameters); when empty, `move` runs every segment.
+  std::vector<MoveParameters> segment_moves;
+  // The blend radius at each waypoint (metres); when empty, move.r at every interior waypoint.
+  // Every corner with a blend is certified (src/certify/blend.h); a blend at the first or last waypoint
+  // cannot be and is a violation.
+  std::vector<double> blends;
+  double hold_s = 0.0;  // time spent holding still (sleep), added to the duration
+};
+
+struct Violation {
+  std::string kind;     // "collision", "clearance", "limits", "speed", "acceleration", "start", ...
+  std::string message;  // names the segment, joint or geoms
+  int segment = -1;
+};
+
+struct VerifyReport {
+  bool verified = false;
+  double min_clearance = 0.0;
+  int min_clearance_segment = -1;
+  double min_clearance_s = 0.0;
+  int geom1 = -1, geom2 = -1;
+  int segments = 0;
+  int blends = 0;  // blended corners certified
+  std::int64_t checks = 0;
+  double duration = 0.0;
+  std::vector<Violation> violations;
+};
+
+VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
+                    const VerifyOptions& options);
+
+}  // namespace urplan

@@ -1,0 +1,179 @@
+#include "src/collision/collision_checker.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace urplan {
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOptions options)
+    : scene_(std::move(scene)), options_(options) {
+  if (!(options_.padding >= 0.0) || !std::isfinite(options_.padding)) {
+    throw InputError("collision padding must be a finite distance >= 0 m");
+  }
+  data_ = mj_makeData(scene_->query_model());
+  // The bodies the arm does not move keep these poses for good.
+  mj_kinematics(scene_->query_model(), data_);
+}
+
+CollisionChecker::~CollisionChecker() { mj_deleteData(data_); }
+
+void CollisionChecker::SetConfiguration(const JointVector& q) {
+  ++checks_;
+  scene_->SetArmQpos(q, data_->qpos);
+  const ArmKinematics& arm = scene_->arm_kinematics();
+  if (arm.supported()) {
+    arm.Update(scene_->query_model(), data_);
+  } else {
+    mj_kinematics(scene_->query_model(), data_);
+  }
+}
+
+bool CollisionChecker::MujocoContact(const GeomPair& pair, double margin, Contact* out) {
+  const mjModel* m = scene_->query_model();
+  // MuJoCo's functions look for contacts closer than a non-negative margin; the filter below
+  // applies the margin asked for, which may be negative once a penetration has been found.
+  const int n =
+      pair.collide(m, data_, buffer_.data(), pair.geom1, pair.geom2, std::max(margin, 0.0));
+  int best = -1;
+  for (int i = 0; i < n; ++i) {
+    if (buffer_[i].dist < margin && (best < 0 || buffer_[i].dist < buffer_[best].dist)) best = i;
+  }
+  if (best < 0) return false;
+  if (out) {
+    const mjContact& c = buffer_[best];
+    out->geom1 = pair.geom1;
+    out->geom2 = pair.geom2;
+    out->dist = c.dist;
+    for (int k = 0; k < 3; ++k) {
+      out->pos[k] = c.pos[k];
+      out->normal[k] = c.frame[k];
+    }
+  }
+  return true;
+}
+
+PlacedShape CollisionChecker::Placed(int geom) const {
+  PlacedShape s;
+  s.shape = &scene_->geom_shape(geom);
+  s.pos = Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * geom);
+  s.rot =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->geom_xmat + 9 * geom);
+  return s;
+}
+
+bool CollisionChecker::Beyond(const GeomPair& pair, double margin) const {
+  if (pair.rbound <= 0) return false;
+  const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
+  const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;
+  const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
+  const double reach = pair.rbound + margin;
+  return dx * dx + dy * dy + dz * dz > reach * reach;
+}
+
+double CollisionChecker::Bound(const GeomPair& pair, double cap) const {
+  const GeomShape& s1 = scene_->geom_shape(pair.geom1);
+  const GeomShape& s2 = scene_->geom_shape(pair.geom2);
+  if (IsSegmentLike(s1.core) && IsSegmentLike(s2.core)) {
+    return SegmentPairBound(s1, data_->geom_xpos + 3 * pair.geom1,
+                            data_->geom_xmat + 9 * pair.geom1, s2,
+                            data_->geom_xpos + 3 * pair.geom2, data_->geom_xmat + 9 * pair.geom2);
+  }
+  return ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), cap).lower;
+}
+
+bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) {
+  if (Beyond(pair, margin)) return false;
+  Contact contact;
+  // Contact itself (margin 0, or a depth below an earlier one): MuJoCo's narrow phase decides.
+  if (margin <= 0.0) {
+    if (!MujocoContact(pair, margin, &contact)) return false;
+    if (dist) *dist = contact.dist;
+    return true;
+  }
+  // A distance: urplan's sound lower bound (src/collision/geom_distance.h), not MuJoCo's contact at a
+  // margin. Within kJudgeBand of contact MuJoCo decides as well, and its depth is kept.
+  double lower = Bound(pair, margin);
+  // Closer than the margin: yes whatever MuJoCo says; it is asked only for a depth wanted.
+  if (lower < margin && !dist) return true;
+  if (lower < kJudgeBand && MujocoContact(pair, 0.0, &contact))
+    lower = std::min(lower, contact.dist);
+  if (lower >= margin) return false;
+  if (dist) *dist = lower;
+  return true;
+}
+
+bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
+  if (Beyond(pair, margin)) return false;
+  if (margin <= 0.0) return MujocoContact(pair, margin, out);
+  const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), margin);
+  Contact contact;
+  if (d.lower < kJudgeBand && MujocoContact(pair, 0.0, &contact) && contact.dist < d.lower) {
+    *out = contact;
+    return true;
+  }
+  if (d.lower >= margin) return false;
+  out->geom1 = pair.geom1;
+  out->geom2 = pair.geom2;
+  out->dist = d.lower;
+  for (int k = 0; k < 3; ++k) {
+    out->pos[k] = 0.5 * (d.p1[k] + d.p2[k]);
+    out->normal[k] = d.normal[k];
+  }
+  return true;
+}
+
+bool CollisionChecker::IsValid(const JointVector& q) {
+  if (!scene_->WithinLimits(q)) {
+    ++checks_;
+    return false;
+  }
+  SetConfiguration(q);
+  const auto& pairs = scene_->collision_pairs();
+  if (pairs.empty()) return true;
+  if (Below(pairs[last_hit_], options_.padding, nullptr)) return false;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (i != last_hit_ && Below(pairs[i], options_.padding, nullptr)) {
+      last_hit_ = i;
+      return false;
+    }
+  }
+  return true;
+}
+
+double CollisionChecker::Clearance(const JointVector& q, double max_distance, Contact* nearest) {
+  SetConfiguration(q);
+  double best = max_distance;
+  Contact contact;
+  if (nearest) *nearest = Contact{};
+  for (const GeomPair& pair : scene_->collision_pairs()) {
+    // Each pair is asked only for contacts closer than the best so far.
+    if (Closest(pair, best, &contact)) {
+      best = contact.dist;
+      if (nearest) *nearest = contact;
+    }
+  }
+  return best;
+}
+
+void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
+                                     std::vector<double>* out) {
+  SetConfiguration(q);
+  const auto& pairs = scene_->collision_pairs();
+  out->resize(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    double d = max_distance;
+    (*out)[i] = Below(pairs[i], max_distance, &d) ? d : max_distance;
+  }
+}
+
+std::vector<Contact> CollisionChecker::Within(const JointVector& q, double distance) {
+  SetConfiguration(q);
+  std::vector<Contact> out;
+  Contact contact;
+  for (const GeomPair& pair : scene_->collision_pairs()) {
+    if (Closest(pair, distance, &contact)) out.push_back(contact);
+  }
+  return out;
+}
+
+}  // namespace urplan

@@ -1,0 +1,96 @@
+// CollisionChecker: is a configuration valid, how far is the arm from touching anything, and
+// which geoms touch. Backed by MuJoCo: mj_kinematics places the geoms and MuJoCo's own
+// narrow-phase functions (mjCOLLISIONFUNC, margin 0) decide contact for each pair of
+// Scene::collision_pairs(). Distances are urplan's sound lower bounds (src/collision/geom_distance.h), with
+// MuJoCo's depth for pairs in contact. One mjData per checker: use one checker per thread.
+// Geom poses come from ArmKinematics (the arm's bodies only), which tests hold to mj_kinematics.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "src/scene/scene.h"
+#include "src/types.h"
+
+namespace urplan {
+
+struct CheckerOptions {
+  // A configuration is valid when every checked pair is at least this far apart (metres, >= 0):
+  // 0 is MuJoCo's contact test, more is measured by the sound distance bound.
+  double padding = 0.0;
+};
+
+// One geom pair's nearest approach, as MuJoCo reports it.
+struct Contact {
+  int geom1 = -1;
+  int geom2 = -1;
+  double dist = 0.0;               // signed distance; negative: penetration depth
+  std::array<double, 3> pos{};     // midpoint between the two surfaces (world frame)
+  std::array<double, 3> normal{};  // from geom1 towards geom2
+};
+
+class CollisionChecker {
+ public:
+  // Distance beyond which Clearance stops looking; a clearance this large is a lower bound.
+  static constexpr double kDefaultMaxDistance = 1.0;
+  // A pair whose distance bound is below this (metres) is also asked of MuJoCo at margin 0.
+  static constexpr double kJudgeBand = 1e-3;
+
+  explicit CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOptions options = {});
+  ~CollisionChecker();
+  CollisionChecker(const CollisionChecker&) = delete;
+  CollisionChecker& operator=(const CollisionChecker&) = delete;
+
+  // Joint limits, then contacts: true when within limits and no pair is closer than the padding.
+  bool IsValid(const JointVector& q);
+  // The smallest signed distance over all checked pairs, capped at max_distance: never above
+  // the true distance, and within 2e-5 m + 1e-4 of it (exact for sphere/capsule pairs). When
+  // `nearest` is given it receives the closest pair (geom ids -1 if none is within max_distance).
+  double Clearance(const JointVector& q, double max_distance = kDefaultMaxDistance,
+                   Contact* nearest = nullptr);
+  // The distance of every pair of Scene::collision_pairs() (same order), each capped at
+  // max_distance (a capped value is a lower bound).
+  void PairDistances(const JointVector& q, double max_distance, std::vector<double>* out);
+  // Every pair closer than the padding (deepest contact per pair), in pair order.
+  std::vector<Contact> Contacts(const JointVector& q) { return Within(q, options_.padding); }
+  // Every pair closer than `distance` (nearest contact per pair), in pair order.
+  std::vector<Contact> Within(const JointVector& q, double distance);
+
+  // How many configurations this checker has been asked about.
+  std::int64_t checks() const { return checks_; }
+  const Scene& scene() const { return *scene_; }
+  const CheckerOptions& options() const { return options_; }
+  // The checker's mjData: xpos, xmat, geom_xpos and geom_xmat of the last configuration checked
+  // (other fields, xquat among them, are not kept up to date).
+  const mjData* data() const { return data_; }
+
+ private:
+  // Places the geoms for q: qpos, then the arm's bodies only (or mj_kinematics).
+  void SetConfiguration(const JointVector& q);
+  // The pair's nearest approach when it is closer than `margin`: for margin <= 0 MuJoCo's
+  // contact, otherwise the sound distance bound (and MuJoCo's depth when in contact).
+  bool Closest(const GeomPair& pair, double margin, Contact* out);
+  // The same question, for the distance alone (`dist` may be null: yes or no only).
+  bool Below(const GeomPair& pair, double margin, double* dist);
+  // The bounding spheres are farther apart than `margin`.
+  bool Beyond(const GeomPair& pair, double margin) const;
+  // The pair's sound distance bound (refined up to `cap`).
+  double Bound(const GeomPair& pair, double cap) const;
+  // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
+  bool MujocoContact(const GeomPair& pair, double margin, Contact* out);
+  PlacedShape Placed(int geom) const;
+
+  std::shared_ptr<const Scene> scene_;
+  CheckerOptions options_;
+  mjData* data_ = nullptr;
+  std::int64_t checks_ = 0;
+  std::size_t last_hit_ = 0;  // the pair that failed the last check is tried first next time
+  std::array<mjContact, mjMAXCONPAIR> buffer_;
+};
+
+}  // namespace urplan

@@ -1,0 +1,67 @@
+#include "src/io/joint_input.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace urplan {
+
+JointVector ToJointVector(const std::vector<double>& values, bool degrees,
+                          const std::string& what) {
+  if (values.size() != kArmJoints) {
+    throw InputError(what + " has " + std::to_string(values.size()) +
+                     " values; expected 6, one per arm joint");
+  }
+  JointVector q;
+  for (int i = 0; i < kArmJoints; ++i) {
+    if (!std::isfinite(values[i])) {
+      throw InputError(what + ": value " + std::to_string(i + 1) + " is not a finite number");
+    }
+    q[i] = degrees ? DegToRad(values[i]) : values[i];
+  }
+  return q;
+}
+
+std::vector<double> ParseNumbers(const std::string& text, const std::string& what) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto first = item.find_first_not_of(" \t");
+    const auto last = item.find_last_not_of(" \t");
+    item = first == std::string::npos ? "" : item.substr(first, last - first + 1);
+    const std::string where = what + ": value " + std::to_string(values.size() + 1);
+    if (item.empty()) throw InputError(where + " is empty; expected comma-separated numbers");
+    errno = 0;
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (end != item.c_str() + item.size() || errno == ERANGE) {
+      throw InputError(where + " ('" + item + "') is not a number");
+    }
+    values.push_back(value);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return values;
+}
+
+Eigen::Vector3d ParsePoint(const std::string& text, const std::string& what) {
+  const std::vector<double> v = ParseNumbers(text, what);
+  if (v.size() != 3) {
+    throw InputError(what + " has " + std::to_string(v.size()) + " values; expected X,Y,Z");
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(v[i])) {
+      throw InputError(what + ": value " + std::to_string(i + 1) + " is not a finite number");
+    }
+  }
+  return {v[0], v[1], v[2]};
+}
+
+JointVector ParseJointList(const std::string& text, bool degrees, const std::string& what) {
+  return ToJointVector(ParseNumbers(text, what), degrees, what);
+}
+
+}  // namespace urplan

@@ -1,0 +1,338 @@
+#include "src/io/urscript.h"
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+
+#include "src/io/atomic_file.h"
+#include "src/types.h"
+
+namespace urplan {
+namespace {
+
+bool IsPrintableAscii(std::string_view s) {
+  for (const char c : s) {
+    if (c < 0x20 || c > 0x7e) return false;
+  }
+  return true;
+}
+
+// One line's tokens: a cursor over the text with the line number for errors.
+class LineReader {
+ public:
+  LineReader(std::string_view text, std::string where) : text_(text), where_(std::move(where)) {}
+
+  [[noreturn]] void Fail(const std::string& what) const { throw InputError(where_ + ": " + what); }
+  void SkipSpace() {
+    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t')) ++pos_;
+  }
+  bool AtEnd() {
+    SkipSpace();
+    return pos_ >= text_.size() || text_[pos_] == '#';  // a trailing comment ends the line
+  }
+  bool Accept(char c) {
+    SkipSpace();
+    if (pos_ < text_.size() && text_[pos_] == c) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  void Expect(char c, const std::string& context) {
+    if (!Accept(c)) Fail(std::string("expected '") + c + "' " + context + Near());
+  }
+  std::string Identifier() {
+    SkipSpace();
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() &&
+           (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) {
+      ++pos_;
+    }
+    return std::string(text_.substr(start, pos_ - start));
+  }
+  // An identifier followed by '=' (a keyword argument), or nothing (the cursor is restored).
+  std::optional<std::string> Keyword() {
+    const std::size_t saved = pos_;
+    SkipSpace();
+    if (pos_ < text_.size() && std::isalpha(static_cast<unsigned char>(text_[pos_]))) {
+      std::string name = Identifier();
+      if (Accept('=')) return name;
+    }
+    pos_ = saved;
+    return std::nullopt;
+  }
+  bool PeekNumber() {
+    SkipSpace();
+    if (pos_ >= text_.size()) return false;
+    const char c = text_[pos_];
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.';
+  }
+  double Number(const std::string& what) {
+    SkipSpace();
+    std::size_t start = pos_;
+    if (pos_ < text_.size() && text_[pos_] == '+') start = ++pos_;
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(text_.data() + start, text_.data() + text_.size(), value,
+                                           std::chars_format::general);
+    if (ec != std::errc() || end == text_.data() + start) {
+      Fail("expected a number for " + what + Near());
+    }
+    pos_ = end - text_.data();
+    if (!std::isfinite(value)) Fail(what + " is not a finite number");
+    return value;
+  }
+  std::string StringLiteral() {
+    Expect('"', "to open a string");
+    std::string out;
+    while (pos_ < text_.size() && text_[pos_] != '"') out += text_[pos_++];
+    if (pos_ >= text_.size()) Fail("unterminated string");
+    ++pos_;
+    return out;
+  }
+  std::string Near() const {
+    if (pos_ >= text_.size()) return " at the end of the line";
+    return " near '" + std::string(text_.substr(pos_, 12)) + "'";
+  }
+
+ private:
+  std::string_view text_;
+  std::string where_;
+  std::size_t pos_ = 0;
+};
+
+ScriptStep ParseMovej(LineReader& in) {
+  ScriptStep step;
+  step.kind = ScriptStep::Kind::kMovej;
+  step.move = {kUrScriptDefaultA, kUrScriptDefaultV, 0.0, 0.0};
+  in.SkipSpace();
+  if (!in.Accept('[')) {
+    in.Fail(
+        "movej needs a list of 6 joint positions in radians, [q1, ..., q6] (pose targets "
+        "p[...] are not supported)" +
+        in.Near());
+  }
+  for (int i = 0; i < kArmJoints; ++i) {
+    if (i > 0) in.Expect(',', "between joint positions (movej needs 6)");
+    step.q[i] = in.Number("joint " + std::to_string(i + 1));
+  }
+  if (!in.Accept(']')) in.Fail("movej needs exactly 6 joint positions" + in.Near());
+  double* positional[] = {&step.move.a, &step.move.v, &step.move.t, &step.move.r};
+  const char* names[] = {"a", "v", "t", "r"};
+  bool given[4] = {false, false, false, false};
+  int next_positional = 0;
+  bool keywords_started = false;
+  while (in.Accept(',')) {
+    if (auto key = in.Keyword()) {
+      keywords_started = true;
+      int k = 0;
+      while (k < 4 && *key != names[k]) ++k;
+      if (k == 4) in.Fail("movej has no argument '" + *key + "' (a, v, t, r)");
+      if (given[k]) in.Fail("movej argument '" + *key + "' is given twice");
+      *positional[k] = in.Number(*key);
+      given[k] = true;
+    } else {
+      if (keywords_started) in.Fail("a positional movej argument follows a keyword one");
+      if (next_positional == 4) in.Fail("movej takes at most 5 arguments (q, a, v, t, r)");
+      *positional[next_positional] = in.Number(names[next_positional]);
+      given[next_positional++] = true;
+    }
+  }
+  in.Expect(')', "to close movej");
+  if (!(step.move.a > 0)) in.Fail("movej a must be > 0");
+  if (!(step.move.v > 0)) in.Fail("movej v must be > 0");
+  if (step.move.t < 0) in.Fail("movej t must be >= 0");
+  if (step.move.r < 0) in.Fail("movej r must be >= 0");
+  return step;
+}
+
+ScriptStep ParseStatement(LineReader& in) {
+  const std::string command = in.Identifier();
+  if (command.empty()) in.Fail("expected a command" + in.Near());
+  if (command != "movej" && command != "sleep" && command != "textmsg") {
+    in.Fail("unknown command '" + command + "' (urplan reads movej, sleep, textmsg)");
+  }
+  in.Expect('(', "after " + command);
+  ScriptStep step;
+  if (command == "movej") {
+    step = ParseMovej(in);
+  } else if (command == "sleep") {
+    step.kind = ScriptStep::Kind::kSleep;
+    step.seconds = in.Number("sleep's seconds");
+    if (step.seconds < 0) in.Fail("sleep needs seconds >= 0");
+    in.Expect(')', "to close sleep");
+  } else {
+    step.kind = ScriptStep::Kind::kTextmsg;
+    do {
+      in.SkipSpace();
+      if (in.PeekNumber()) {
+        step.text += ScriptNumber(in.Number("textmsg"));
+      } else {
+        step.text += in.StringLiteral();
+      }
+    } while (in.Accept(','));
+    in.Expect(')', "to close textmsg");
+  }
+  if (!in.AtEnd()) in.Fail("unexpected text after the statement" + in.Near());
+  return step;
+}
+
+}  // namespace
+
+bool IsValidProgramName(std::string_view name) {
+  if (name.empty() || name.size() > 31) return false;
+  if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
+  for (const char c : name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  }
+  return true;
+}
+
+std::string ScriptNumber(double x) {
+  if (!std::isfinite(x)) throw InputError("URScript has no literal for a non-finite number");
+  if (x == 0.0) return "0";  // also -0
+  char buf[512];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed);
+  if (ec != std::errc()) throw std::runtime_error("number formatting failed");
+  return std::string(buf, end);
+}
+
+std::string WriteUrScript(const UrProgram& program) {
+  const bool wrapped = !program.name.empty();
+  if (wrapped && !IsValidProgramName(program.name)) {
+    throw InputError("program name '" + program.name +
+                     "' is not [A-Za-z_][A-Za-z0-9_]* of at most 31 characters");
+  }
+  const std::string indent = wrapped ? "  " : "";
+  std::string out;
+  if (wrapped) out += "def " + program.name + "():\n";
+  for (const std::string& c : program.comments) {
+    if (!IsPrintableAscii(c)) throw InputError("a comment is not printable ASCII: " + c);
+    out += indent + "# " + c + "\n";
+  }
+  for (const ScriptStep& s : program.steps) {
+    out += indent;
+    switch (s.kind) {
+      case ScriptStep::Kind::kMovej: {
+        out += "movej([";
+        for (int i = 0; i < kArmJoints; ++i) out += (i ? ", " : "") + ScriptNumber(s.q[i]);
+        out += "], a=" + ScriptNumber(s.move.a) + ", v=" + ScriptNumber(s.move.v) +
+               ", t=" + ScriptNumber(s.move.t) + ", r=" + ScriptNumber(s.move.r) + ")";
+        break;
+      }
+      case ScriptStep::Kind::kSleep: {
+        std::string n = ScriptNumber(s.seconds);
+        if (n.find('.') == std::string::npos) n += ".0";  // sleep(2.0), as the report wrote
+        out += "sleep(" + n + ")";
+        break;
+      }
+      case ScriptStep::Kind::kTextmsg:
+        if (!IsPrintableAscii(s.text) || s.text.find('"') != std::string::npos) {
+          throw InputError("textmsg text must be printable ASCII without '\"'");
+        }
+        out += "textmsg(\"" + s.text + "\")";
+        break;
+    }
+    out += "\n";
+  }
+  if (wrapped) out += "end\n";
+  return out;
+}
+
+UrProgram ParseUrScript(std::string_view text, const std::string& source) {
+  UrProgram program;
+  enum class State { kBefore, kInside, kAfter } state = State::kBefore;
+  bool seen_statement = false;
+  int number = 0;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(begin, end - begin);
+    begin = end + 1;
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::string where = source + ":" + std::to_string(number);
+    for (const char c : line) {
+      if (static_cast<unsigned char>(c) > 0x7e || (c < 0x20 && c != '\t')) {
+        throw InputError(where + ": not a plain ASCII line (URScript files are ASCII)");
+      }
+    }
+    LineReader in(line, where);
+    if (in.AtEnd()) {
+      // A blank line or a comment; comments before the first statement form the header.
+      const std::size_t hash = line.find('#');
+      if (hash != std::string_view::npos && !seen_statement && state != State::kAfter) {
+        std::string_view c = line.substr(hash + 1);
+        if (!c.empty() && c.front() == ' ') c.remove_prefix(1);
+        program.comments.emplace_back(c);
+      }
+      continue;
+    }
+    if (state == State::kAfter) in.Fail("text after the program's 'end'");
+    std::string_view trimmed = line;
+    while (!trimmed.empty() && (trimmed.front() == ' ' || trimmed.front() == '\t')) {
+      trimmed.remove_prefix(1);
+    }
+    if (trimmed.rfind("def ", 0) == 0) {
+      if (state != State::kBefore || seen_statement) in.Fail("'def' inside a program");
+      LineReader def(trimmed.substr(4), where);
+      program.name = def.Identifier();
+      if (!IsValidProgramName(program.name)) {
+        in.Fail("program name '" + program.name +
+                "' must be [A-Za-z_][A-Za-z0-9_]* of at most 31 characters");
+      }
+      def.Expect('(', "after the program name");
+      def.Expect(')', "(programs take no arguments)");
+      def.Expect(':', "after def NAME()");
+      if (!def.AtEnd()) def.Fail("unexpected text after 'def " + program.name + "():'");
+      state = State::kInside;
+      continue;
+    }
+    {
+      LineReader word(trimmed, where);
+      if (word.Identifier() == "end" && word.AtEnd()) {
+        if (state != State::kInside) in.Fail("'end' without 'def'");
+        state = State::kAfter;
+        continue;
+      }
+    }
+    ScriptStep step = ParseStatement(in);
+    step.line = number;
+    program.steps.push_back(std::move(step));
+    seen_statement = true;
+  }
+  if (state == State::kInside) {
+    throw InputError(source + ": program '" + program.name + "' has no 'end'");
+  }
+  return program;
+}
+
+UrProgram LoadUrScript(const std::string& path) { return ParseUrScript(ReadFileBytes(path), path); }
+
+ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
+  ScriptMotion motion;
+  double pending_hold = 0.0;  // sleep since the last target
+  for (const ScriptStep& s : program.steps) {
+    if (s.kind == ScriptStep::Kind::kSleep) {
+      motion.sleep_s += s.seconds;
+      pending_hold += s.seconds;
+      if (!motion.blend.empty()) motion.blend.back() = 0.0;
+    } else if (s.kind == ScriptStep::Kind::kMovej) {
+      if (!motion.path.empty()) motion.moves.push_back(s.move);
+      motion.path.push_back(s.q);
+      motion.lines.push_back(s.line);
+      motion.blend.push_back(s.move.r);
+      motion.hold.push_back(0.0);
+      if (motion.path.size() > 1) {
+        motion.hold[motion.path.size() - 2] += pending_hold;
+        pending_hold = 0.0;
+      }
+    }
+  }
+  if (motion.path.empty()) throw InputError(source + ": the program has no movej");
+  motion.blend.back() = 0.0;  // the program ends there
+  motion.hold.back() += pending_hold;
+  return motion;
+}
+
+}  // namespace urplan

@@ -1,0 +1,29 @@
+#include "src/kinematics/kinematics.h"
+
+namespace urplan {
+
+Kinematics::Kinematics(std::shared_ptr<const Scene> scene) : scene_(std::move(scene)) {
+  data_ = mj_makeData(scene_->query_model());
+}
+
+Kinematics::~Kinematics() { mj_deleteData(data_); }
+
+Pose Kinematics::SitePose(const JointVector& q, int site) {
+  scene_->SetArmQpos(q, data_->qpos);
+  mj_kinematics(scene_->query_model(), data_);
+  Pose pose;
+  for (int r = 0; r < 3; ++r) {
+    pose.pos[r] = data_->site_xpos[3 * site + r];
+    for (int c = 0; c < 3; ++c) pose.rot(r, c) = data_->site_xmat[9 * site + 3 * r + c];
+  }
+  return pose;
+}
+
+Pose Kinematics::TcpPose(const JointVector& q) {
+  const Tcp& tcp = scene_->tcp();
+  scene_->SetArmQpos(q, data_->qpos);
+  mj_kinematics(scene_->query_model(), data_);
+  return tcp.WorldPose(data_);
+}
+
+}  // namespace urplan

@@ -1,0 +1,192 @@
+#include "src/render/renderer.h"
+
+#include <algorithm>
+#include <cstring>
+#include <set>
+
+namespace urplan {
+namespace {
+
+constexpr int kGeomBudget = 30000;  // overlay geoms the scene has room for
+constexpr float kObstacle[4] = {0.95f, 0.55f, 0.15f, 1.0f};
+constexpr float kContact[4] = {0.9f, 0.1f, 0.1f, 1.0f};
+constexpr float kTrace[4] = {0.1f, 0.6f, 1.0f, 1.0f};
+constexpr float kLine[4] = {0.2f, 0.8f, 0.3f, 0.8f};
+
+bool IsDefaultGrey(const float* rgba) {
+  return rgba[0] == 0.5f && rgba[1] == 0.5f && rgba[2] == 0.5f && rgba[3] == 1.0f;
+}
+
+}  // namespace
+
+Renderer::Renderer(std::shared_ptr<const Scene> scene, const RenderOptions& options,
+                   EglContext& context)
+    : scene_(std::move(scene)), options_(options) {
+  mjv_defaultScene(&scn_);
+  mjr_defaultContext(&con_);
+  try {
+    Build(context);
+  } catch (...) {
+    Release();  // a constructor that throws runs no destructor
+    throw;
+  }
+}
+
+void Renderer::Build(EglContext& context) {
+  if (options_.width <= 0 || options_.height <= 0 || options_.width > 8192 ||
+      options_.height > 8192) {
+    throw RenderError("image size " + std::to_string(options_.width) + "x" +
+                      std::to_string(options_.height) + " is outside 1..8192 pixels");
+  }
+  context.MakeCurrent();
+  model_ = mj_copyModel(nullptr, scene_->model());
+  mjVisual& vis = model_->vis;
+  if (options_.width > vis.global.offwidth || options_.height > vis.global.offheight) {
+    // The model's <visual><global offwidth offheight> is smaller: render with a larger copy.
+    vis.global.offwidth = std::max(vis.global.offwidth, options_.width);
+    vis.global.offheight = std::max(vis.global.offheight, options_.height);
+    enlarged_ = true;
+  }
+  if (!options_.high_quality) vis.quality.offsamples = 0;
+  data_ = mj_makeData(model_);
+  ghost_ = mj_makeData(model_);
+  mjv_defaultCamera(&cam_);
+  mjv_defaultOption(&opt_);
+  mjv_defaultPerturb(&pert_);
+  mjv_makeScene(model_, &scn_, model_->ngeom * 10 + kGeomBudget);
+  mjr_makeContext(model_, &con_, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  if (con_.currentBuffer != mjFB_OFFSCREEN || con_.offWidth < options_.width ||
+      con_.offHeight < options_.height) {
+    throw RenderError("the OpenGL driver could not make a " + std::to_string(options_.width) + "x" +
+                      std::to_string(options_.height) + " offscreen buffer");
+  }
+  scn_.flags[mjRND_SHADOW] = options_.high_quality;
+  scn_.flags[mjRND_REFLECTION] = options_.high_quality;
+
+  const CameraSpec& c = options_.camera;
+  if (!c.name.empty()) {
+    const int id = mj_name2id(model_, mjOBJ_CAMERA, c.name.c_str());
+    if (id < 0) {
+      std::vector<std::string> names;
+      for (int i = 0; i < model_->ncam; ++i) {
+        names.push_back(mj_id2name(model_, mjOBJ_CAMERA, i) ? mj_id2name(model_, mjOBJ_CAMERA, i)
+                                                            : "camera" + std::to_string(i));
+      }
+      throw RenderError(
+          "the scene has no camera '" + c.name + "'; its cameras: " +
+          (names.empty() ? std::string("none (use the free camera options)") : JoinNames(names)));
+    }
+    cam_.type = mjCAMERA_FIXED;
+    cam_.fixedcamid = id;
+  } else if (!c.free() && model_->ncam > 0) {
+    cam_.type = mjCAMERA_FIXED;
+    cam_.fixedcamid = 0;
+  } else {
+    cam_.type = mjCAMERA_FREE;
+    cam_.azimuth = c.azimuth.value_or(135.0);
+    cam_.elevation = c.elevation.value_or(-25.0);
+    cam_.distance = c.distance.value_or(2.2 * model_->stat.extent);
+    const Eigen::Vector3d lookat = c.lookat.value_or(
+        Eigen::Vector3d(model_->stat.center[0], model_->stat.center[1], model_->stat.center[2]));
+    for (int i = 0; i < 3; ++i) cam_.lookat[i] = lookat[i];
+  }
+  image_.width = options_.width;
+  image_.height = options_.height;
+  image_.rgb.resize(static_cast<std::size_t>(options_.width) * options_.height * 3);
+  flipped_.resize(image_.rgb.size());
+}
+
+Renderer::~Renderer() { Release(); }
+
+void Renderer::Release() {
+  mjr_freeContext(&con_);
+  mjv_freeScene(&scn_);
+  mj_deleteData(ghost_);
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
+  ghost_ = data_ = nullptr;
+  model_ = nullptr;
+}
+
+void Renderer::AddGeom(int type, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
+                       const float rgba[4]) {
+  if (scn_.ngeom >= scn_.maxgeom) return;
+  mjvGeom* g = scn_.geoms + scn_.ngeom++;
+  const mjtNum size[3] = {width, width, width};
+  mjv_initGeom(g, type, size, nullptr, nullptr, rgba);
+  mjv_makeConnector(g, type, width, a[0], a[1], a[2], b[0], b[1], b[2]);
+  g->category = mjCAT_DECOR;
+  g->objtype = mjOBJ_UNKNOWN;
+  g->objid = -1;
+}
+
+void Renderer::Draw(const Overlay& overlay) {
+  const std::set<int> red(overlay.red_geoms.begin(), overlay.red_geoms.end());
+  for (int i = 0; i < scn_.ngeom; ++i) {
+    mjvGeom& g = scn_.geoms[i];
+    if (g.objtype != mjOBJ_GEOM || g.objid < 0) continue;
+    if (red.count(g.objid)) {
+      std::memcpy(g.rgba, kContact, sizeof kContact);
+    } else if (scene_->geom_role(g.objid) == GeomRole::kEnvironment &&
+               model_->geom_type[g.objid] != mjGEOM_PLANE && model_->geom_matid[g.objid] < 0 &&
+               IsDefaultGrey(model_->geom_rgba + 4 * g.objid)) {
+      std::memcpy(g.rgba, kObstacle, sizeof kObstacle);  // obstacles the model left grey
+    }
+  }
+  for (const Overlay::Ghost& ghost : overlay.ghosts) {
+    mju_copy(ghost_->qpos, model_->qpos0, model_->nq);
+    scene_->SetArmQpos(ghost.q, ghost_->qpos);
+    mj_kinematics(model_, ghost_);
+    const int first = scn_.ngeom;
+    mjv_addGeoms(model_, ghost_, &opt_, &pert_, mjCAT_DYNAMIC, &scn_);
+    int kept = first;
+    for (int i = first; i < scn_.ngeom; ++i) {
+      mjvGeom g = scn_.geoms[i];
+      if (g.objtype != mjOBJ_GEOM || scene_->geom_role(g.objid) != GeomRole::kArm) continue;
+      g.rgba[3] = ghost.alpha;
+      g.transparent = 1;
+      g.segid = -1;
+      scn_.geoms[kept++] = g;
+    }
+    scn_.ngeom = kept;
+  }
+  // The trace: thin capsules in high quality; lines (a few triangles each) otherwise, since a
+  // CPU renderer spends most of a frame on hundreds of capsules.
+  for (std::size_t i = 1; i < overlay.trace.size(); ++i) {
+    if (options_.high_quality) {
+      AddGeom(mjGEOM_CAPSULE, overlay.trace[i - 1], overlay.trace[i], 0.004, kTrace);
+    } else {
+      AddGeom(mjGEOM_LINE, overlay.trace[i - 1], overlay.trace[i], 3.0, kTrace);
+    }
+  }
+  for (const auto& [a, b] : overlay.lines) AddGeom(mjGEOM_LINE, a, b, 1.5, kLine);
+
+  const mjrRect viewport = {0, 0, options_.width, options_.height};
+  mjr_render(viewport, &scn_, &con_);
+  mjr_readPixels(flipped_.data(), nullptr, viewport, &con_);
+  // MuJoCo's rows come bottom-up.
+  const std::size_t row = static_cast<std::size_t>(options_.width) * 3;
+  for (int y = 0; y < options_.height; ++y) {
+    std::memcpy(image_.rgb.data() + y * row, flipped_.data() + (options_.height - 1 - y) * row,
+                row);
+  }
+}
+
+const Image& Renderer::Render(const JointVector& q, const Overlay& overlay) {
+  mju_copy(data_->qpos, model_->qpos0, model_->nq);
+  scene_->SetArmQpos(q, data_->qpos);
+  mj_kinematics(model_, data_);
+  mj_camlight(model_, data_);
+  mjv_updateScene(model_, data_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+  Draw(overlay);
+  return image_;
+}
+
+const Image& Renderer::Render(mjData* d, const Overlay& overlay) {
+  mjv_updateScene(model_, d, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+  Draw(overlay);
+  return image_;
+}
+
+}  // namespace urplan

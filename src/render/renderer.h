@@ -1,0 +1,87 @@
+// Offscreen rendering of a scene with MuJoCo's renderer (mjr_render into the offscreen buffer,
+// mjr_readPixels), in an EGL context. Overlays: a polyline (the TCP trace), line segments (an RRT
+// tree), ghosted robot poses, geoms drawn red (in contact); obstacles in a distinct colour.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "src/render/egl_context.h"
+#include "src/render/png_io.h"
+#include "src/scene/scene.h"
+
+namespace urplan {
+
+// A named MJCF camera, or a free camera; unset free-camera fields take defaults framed on the
+// model. With nothing given: the model's first camera, else the free camera.
+struct CameraSpec {
+  std::string name;
+  std::optional<double> azimuth, elevation, distance;  // degrees, degrees, metres
+  std::optional<Eigen::Vector3d> lookat;
+  bool free() const { return azimuth || elevation || distance || lookat; }
+};
+
+struct RenderOptions {
+  int width = 640, height = 480;
+  CameraSpec camera;
+  // Shadows, reflections and 4x multisampling; off, a CPU renderer is several times faster.
+  bool high_quality = true;
+};
+
+struct Overlay {
+  std::vector<Eigen::Vector3d> trace;  // a polyline, drawn as thin capsules
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> lines;  // drawn as lines
+  struct Ghost {
+    JointVector q;
+    float alpha = 0.3f;
+  };
+  std::vector<Ghost> ghosts;   // the arm drawn translucent at these configurations
+  std::vector<int> red_geoms;  // model geom ids drawn red
+};
+
+class Renderer {
+ public:
+  // The context must be current on this thread. Throws RenderError (size beyond what the GL
+  // allows, unknown camera name listing the model's cameras).
+  Renderer(std::shared_ptr<const Scene> scene, const RenderOptions& options, EglContext& context);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // The arm at q (other joints at qpos0), with the overlay.
+  const Image& Render(const JointVector& q, const Overlay& overlay = {});
+  // The state in d (an mjData of scene->model(), e.g. under simulation), with the overlay.
+  const Image& Render(mjData* d, const Overlay& overlay = {});
+
+  // Whether the model's offscreen buffer had to be enlarged to the requested size.
+  bool enlarged() const { return enlarged_; }
+
+ private:
+  void Draw(const Overlay& overlay);
+  void AddGeom(int type, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
+               const float rgba[4]);
+
+  std::shared_ptr<const Scene> scene_;
+  RenderOptions options_;
+  void Build(EglContext& context);
+  void Release();
+
+  mjModel* model_ = nullptr;  // a copy, with the offscreen buffer sized for the request
+  mjData* data_ = nullptr;
+  mjData* ghost_ = nullptr;
+  mjvScene scn_;
+  mjvCamera cam_;
+  mjvOption opt_;
+  mjvPerturb pert_;
+  mjrContext con_;
+  Image image_;
+  std::vector<std::uint8_t> flipped_;
+  bool enlarged_ = false;
+};
+
+}  // namespace urplan

@@ -1,0 +1,82 @@
+#include "src/scene/problem.h"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "src/io/atomic_file.h"
+#include "src/io/joint_input.h"
+
+namespace urplan {
+namespace {
+
+using nlohmann::json;
+
+// Reads "<name>_deg" (degrees) or "<name>" (radians); exactly one must be present.
+JointVector ReadConfiguration(const json& doc, const std::string& name, const std::string& file,
+                              bool* degrees) {
+  const bool has_deg = doc.contains(name + "_deg"), has_rad = doc.contains(name);
+  if (has_deg == has_rad) {
+    throw InputError(file + ": give exactly one of '" + name + "_deg' (degrees) or '" + name +
+                     "' (radians)");
+  }
+  const std::string field = has_deg ? name + "_deg" : name;
+  const json& value = doc.at(field);
+  const std::string what = file + ": field '" + field + "'";
+  if (!value.is_array()) throw InputError(what + " must be an array of 6 numbers");
+  std::vector<double> values;
+  for (const json& v : value) {
+    if (!v.is_number()) throw InputError(what + " must hold numbers only");
+    values.push_back(v.get<double>());
+  }
+  *degrees = has_deg;
+  return ToJointVector(values, has_deg, what);
+}
+
+}  // namespace
+
+Problem LoadProblem(const std::string& path) { return ParseProblem(ReadFileBytes(path), path); }
+
+Problem ParseProblem(const std::string& text, const std::string& path) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(path + ": the file is empty");
+  }
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw InputError(path + ": expected a JSON object");
+  if (!doc.contains("scene") || !doc["scene"].is_string()) {
+    throw InputError(path + ": field 'scene' (path of the MJCF scene) is missing or not a string");
+  }
+  Problem problem;
+  problem.path = path;
+  std::filesystem::path scene = doc["scene"].get<std::string>();
+  if (scene.is_relative()) scene = std::filesystem::path(path).parent_path() / scene;
+  problem.scene_path = scene.lexically_normal().string();
+  bool start_deg = false, goal_deg = false;
+  problem.start = ReadConfiguration(doc, "start", path, &start_deg);
+  problem.goal = ReadConfiguration(doc, "goal", path, &goal_deg);
+  problem.degrees = start_deg || goal_deg;
+  if (doc.contains("joints")) {
+    const json& joints = doc["joints"];
+    if (!joints.is_array()) throw InputError(path + ": field 'joints' must be an array of names");
+    for (const json& j : joints) {
+      if (!j.is_string()) throw InputError(path + ": field 'joints' must hold joint names");
+      problem.scene_options.joint_names.push_back(j.get<std::string>());
+    }
+  }
+  // "tcp_site" keeps its name from when the TCP could only be a site; it takes what --tcp takes.
+  if (doc.contains("tcp_site")) {
+    if (!doc["tcp_site"].is_string()) {
+      throw InputError(path +
+                       ": field 'tcp_site' must be a site name or BODY[:X,Y,Z] (a body and an "
+                       "offset in its frame, metres)");
+    }
+    problem.scene_options.tcp = doc["tcp_site"].get<std::string>();
+  }
+  return problem;
+}
+
+}  // namespace urplan

@@ -1,0 +1,28 @@
+// A planning problem as a JSON file: the scene, and start and goal configurations.
+//   {"scene": "../scenes/seed_workspace.xml", "start_deg": [6], "goal_deg": [6]}
+// ("start"/"goal" in radians instead; optional "joints": [6 names], "tcp_site": the TCP as --tcp
+// takes it, a site name or "BODY:X,Y,Z").
+#pragma once
+
+#include <string>
+
+#include "src/scene/scene.h"
+#include "src/types.h"
+
+namespace urplan {
+
+struct Problem {
+  std::string path;        // the problem file
+  std::string scene_path;  // resolved relative to the problem file
+  SceneOptions scene_options;
+  JointVector start = JointVector::Zero();
+  JointVector goal = JointVector::Zero();
+  bool degrees = false;  // whether the file gave degrees (for messages)
+};
+
+// Reads and checks a problem file. Throws InputError naming the file and field.
+Problem LoadProblem(const std::string& path);
+// The same from the file's text; `path` names it in messages and anchors a relative scene path.
+Problem ParseProblem(const std::string& text, const std::string& path);
+
+}  // namespace urplan
