@@ -1,6 +1,5 @@
 #include "cli/cli.h"
 
-#include <filesystem>
 #include <iostream>
 
 #include "src/io/joint_input.h"
@@ -12,18 +11,20 @@ void SceneFlags::Add(CLI::App* app) {
                   "The arm's six hinge joints, base to tip (default: auto-detect)")
       ->delimiter(',')
       ->expected(kArmJoints);
-  app->add_option("--tcp", tcp,
+  tcp_option = app->add_option("--tcp", tcp,
                   "The tool centre point: a site, or a body with an optional offset in its "
                   "frame, BODY:X,Y,Z in metres (URDF has no sites: --tcp wrist_3_link:0,0,0.15)")
       ->capture_default_str();
 }
 
-SceneOptions SceneFlags::options() const {
-  SceneOptions options;
-  options.joint_names = joints;
-  options.tcp = tcp;
-  return options;
+SceneOverrides SceneFlags::overrides() const {
+  SceneOverrides out;
+  out.joints = joints;
+  if (tcp_option && tcp_option->count() > 0) out.tcp = tcp;
+  return out;
 }
+
+SceneOptions SceneFlags::options() const { return overrides().Apply(SceneOptions()); }
 
 void ConfigurationInput::Add(CLI::App* app) {
   auto* scene_opt = app->add_option("--scene", scene, "MJCF scene file");
@@ -40,11 +41,9 @@ void ConfigurationInput::Add(CLI::App* app) {
 ConfigurationInput::Loaded ConfigurationInput::Load() const {
   Loaded out;
   if (!problem.empty()) {
-    const Problem p = LoadProblem(problem);
-    SceneOptions options = p.scene_options;
-    if (!scene_flags.joints.empty()) options.joint_names = scene_flags.joints;
-    if (scene_flags.tcp != "tcp") options.tcp = scene_flags.tcp;
-    out.scene = Scene::Load(p.scene_path, options);
+    const ProblemScene loaded = LoadProblemScene(problem, scene_flags.overrides());
+    const Problem& p = loaded.problem;
+    out.scene = loaded.scene;
     out.configurations = {{"start", p.start}, {"goal", p.goal}};
     out.source = p.path;
     out.degrees = p.degrees;
@@ -116,19 +115,6 @@ void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help
   app->add_option("--max-accel", v.max_accel, "Joint acceleration limit [rad/s^2]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-}
-
-VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base) {
-  base.segment_moves = motion.moves;
-  base.blends = motion.blend;
-  base.hold_s = motion.sleep_s;
-  base.goal_anywhere = true;
-  return base;
-}
-
-bool IsScriptPath(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  return ext == ".script" || ext == ".urscript";
 }
 
 }  // namespace urplan::cli

@@ -13,6 +13,7 @@
 #include "src/scene/problem.h"
 #include "src/scene/scene.h"
 #include "src/io/urscript.h"
+#include "src/app/verify.h"
 #include "src/certify/verifier.h"
 
 namespace urplan::cli {
@@ -50,7 +51,11 @@ inline constexpr int kExitInternal = 3;
 struct SceneFlags {
   std::vector<std::string> joints;
   std::string tcp = "tcp";
+  CLI::Option* tcp_option = nullptr;
   void Add(CLI::App* app);
+  // What the user gave: joints when given, the TCP when given.
+  SceneOverrides overrides() const;
+  // The overrides over the defaults (a scene given directly).
   SceneOptions options() const;
 };
 
@@ -85,13 +90,6 @@ nlohmann::ordered_json JointsJson(const JointVector& q);
 // --clearance, --a, --v, --t, --r (with `r_help`), --max-speed, --max-accel: how a motion is
 // verified (urplan verify and urplan export).
 void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help);
-
-// `base` for the motion a program encodes: its own movej parameters, blends and sleeps, and the
-// goal anywhere along it (a program returns to its start).
-VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base);
-
-// Whether a path names a URScript program (.script, .urscript) rather than a trajectory JSON.
-bool IsScriptPath(const std::string& path);
 
 // Prints a JSON document on stdout.
 void PrintJson(const nlohmann::ordered_json& doc);

@@ -11,7 +11,7 @@
 #include "src/render/frame_sink.h"
 #include "src/render/playback.h"
 #include "src/render/renderer.h"
-#include "src/io/trajectory_io.h"
+#include "src/io/trajectory_file.h"
 #include "cli/cli.h"
 
 namespace urplan::cli {

@@ -311,7 +311,6 @@ int RunSuite(const SuiteOptions& o) {
     for (const auto& n : OmplPlannerNames()) planners.push_back(n);
   }
   for (const auto& p : planners) MakeSearchAlgorithm(p);  // unknown names fail before any work
-  SeedOmpl(1);  // OMPL's generator is process-global: OMPL runs are not reproducible per seed
   std::vector<Problem> problems;
   std::vector<std::shared_ptr<const Scene>> scenes;
   for (const auto& p : problem_paths) {

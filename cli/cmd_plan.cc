@@ -2,12 +2,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "planners/ompl_planner.h"
 #include "planners/planner.h"
-#include "src/io/atomic_file.h"
+#include "src/app/plan.h"
 #include "src/io/joint_input.h"
-#include "src/motion/timing.h"
-#include "src/io/trajectory_io.h"
 #include "cli/cli.h"
 
 namespace urplan::cli {
@@ -24,69 +21,30 @@ struct PlanOptions {
   bool save_trees = false;
 };
 
-nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& o) {
-  return {{"name", name},
-          {"seed", o.seed},
-          {"time_limit_s", o.time_limit},
-          {"max_iterations", o.max_iterations},
-          {"step", o.step},
-          {"goal_tolerance", o.goal_tolerance},
-          {"resolution", o.resolution},
-          {"padding", o.padding},
-          {"goal_bias", o.goal_bias},
-          {"shortcut_attempts", o.shortcut_attempts},
-          {"smooth", o.smooth},
-          {"pf",
-           {{"zeta", o.pf.zeta},
-            {"eta", o.pf.eta},
-            {"rho0", o.pf.rho0},
-            {"d_star", o.pf.d_star},
-            {"step", o.pf.step},
-            {"window", o.pf.window},
-            {"walk_length", o.pf.walk_length},
-            {"joint_weight", o.pf.joint_weight}}}};
-}
-
-// Figures that depend on the seed alone (no wall times), so that the same seed gives the same file.
-nlohmann::ordered_json StatsJson(const PlanResult& r) {
-  const PlannerStats& s = r.stats;
-  return {{"status", ToString(r.status)},
-          {"iterations", s.iterations},
-          {"nodes", s.nodes},
-          {"escapes", s.escapes},
-          {"checks", s.checks},
-          {"raw_waypoints", s.raw_waypoints},
-          {"waypoints", s.waypoints},
-          {"raw_length", s.raw_length},
-          {"length", s.length},
-          {"min_clearance", s.min_clearance}};
-}
-
 int RunPlan(PlanOptions options) {
   std::shared_ptr<const Scene> scene;
   JointVector start, goal;
-  nlohmann::ordered_json problem_json;
+  PlanRequest request;
   if (!options.problem.empty()) {
-    const Problem p = LoadProblem(options.problem);
-    SceneOptions scene_options = p.scene_options;
-    if (!options.scene_flags.joints.empty()) scene_options.joint_names = options.scene_flags.joints;
-    scene = Scene::Load(p.scene_path, scene_options);
-    start = p.start;
-    goal = p.goal;
-    problem_json["problem"] = p.path;
+    const ProblemScene loaded = LoadProblemScene(options.problem, options.scene_flags.overrides());
+    scene = loaded.scene;
+    start = loaded.problem.start;
+    goal = loaded.problem.goal;
+    request.problem_path = loaded.problem.path;
   } else {
     start = ParseJointList(options.start, options.degrees, "--start");
     goal = ParseJointList(options.goal, options.degrees, "--goal");
     scene = Scene::Load(options.scene, options.scene_flags.options());
   }
-  MakeSearchAlgorithm(options.planner);  // an unknown name is bad input, before any work
-  PlannerOptions& po = options.planner_options;
+  request.planner = options.planner;
+  request.options = options.planner_options;
+  PlannerOptions& po = request.options;
   po.resolution = DegToRad(options.resolution_deg);
   po.smooth = !options.no_smooth;
   po.keep_trees = options.save_trees;
 
-  if (options.planner.rfind("ompl:", 0) == 0) SeedOmpl(po.seed);  // before OMPL's first use
-  const PlanResult result = PlanPath(options.planner, scene, start, goal, po);
+  const PlanOutcome outcome = Plan(scene, start, goal, request);
+  const PlanResult& result = outcome.result;
   const PlannerStats& s = result.stats;
   std::fprintf(stderr,
                "urplan plan: %s %s in %.1f ms (search %.1f ms), %lld checks, %lld nodes, "
@@ -104,38 +62,7 @@ int RunPlan(PlanOptions options) {
     return kExitBadInput;
   }
   if (result.status != PlanStatus::kSolved) return kExitNo;
-
-  // Timed as the controller will run it with the report's movej parameters (a = v = 1, r = 0).
-  const MoveParameters move;
-  const Timing timing = TimePath(result.path, move);
-  nlohmann::ordered_json doc = TrajectoryJson(*scene, result.path, PlannerJson(options.planner, po),
-                                              StatsJson(result), &timing.time_from_start);
-  doc["timing"] = {{"model", "movej"},
-                   {"a", move.a},
-                   {"v", move.v},
-                   {"r", move.r},
-                   {"duration_s", timing.duration},
-                   {"peak_speed", JointsJson(timing.peak_speed)},
-                   {"peak_accel", JointsJson(timing.peak_accel)}};
-  problem_json["scene"] = scene->path();
-  problem_json["start"] = JointsJson(start);
-  problem_json["goal"] = JointsJson(goal);
-  doc["problem"] = problem_json;
-  nlohmann::ordered_json raw = nlohmann::ordered_json::array();
-  for (const JointVector& q : result.raw_path) raw.push_back(JointsJson(q));
-  doc["raw_path"] = raw;
-  if (options.save_trees) {
-    nlohmann::ordered_json trees = nlohmann::ordered_json::array();
-    for (const SearchTree& t : result.trees) {
-      nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
-      for (const JointVector& q : t.nodes) nodes.push_back(JointsJson(q));
-      trees.push_back({{"nodes", nodes}, {"parents", t.parents}});
-    }
-    doc["trees"] = trees;
-  }
-  std::vector<std::pair<std::string, std::string>> files = {{options.out, doc.dump(2) + "\n"}};
-  if (!options.csv.empty()) files.push_back({options.csv, PathCsv(*scene, result.path)});
-  WriteFilesAtomically(files);
+  WriteTrajectoryFile(outcome.trajectory, options.out, options.csv);
   return kExitOk;
 }
 

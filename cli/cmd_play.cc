@@ -13,7 +13,7 @@
 #include "src/kinematics/kinematics.h"
 #include "src/render/playback.h"
 #include "src/render/renderer.h"
-#include "src/io/trajectory_io.h"
+#include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
 #include "cli/cli.h"
 
@@ -31,13 +31,6 @@ struct PlayOptions {
        quiet = false;
 };
 
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  const auto doc = nlohmann::json::parse(in, nullptr, false);
-  if (doc.is_discarded()) throw InputError(path + ": not valid JSON");
-  return doc;
-}
-
 // The motion to play: a program's own, or the trajectory timed with its recorded movej
 // parameters (or the options', or the report's defaults).
 Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side) {
@@ -54,19 +47,15 @@ Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side)
     goal_side->assign(motion.path.begin(), motion.path.begin() + goal + 1);
     return Timeline::OfProgram(motion);
   }
-  const Path path = LoadTrajectory(o.trajectory, scene);
+  const TrajectoryFile trajectory = ReadTrajectoryFile(o.trajectory, scene);
   MoveParameters move = o.move;
-  if (!o.move_given) {
-    const auto doc = ReadJson(o.trajectory);
-    if (doc.contains("timing") && doc["timing"].is_object()) {
-      const auto& t = doc["timing"];
-      if (t.contains("a") && t["a"].is_number()) move.a = t["a"].get<double>();
-      if (t.contains("v") && t["v"].is_number()) move.v = t["v"].get<double>();
-      if (t.contains("t") && t["t"].is_number()) move.t = t["t"].get<double>();
-    }
+  if (!o.move_given && trajectory.timing) {
+    move.a = trajectory.timing->move.a;
+    move.v = trajectory.timing->move.v;
+    move.t = trajectory.timing->move.t;
   }
-  *goal_side = path;
-  return Timeline::OfPath(path, move);
+  *goal_side = trajectory.path;
+  return Timeline::OfPath(trajectory.path, move);
 }
 
 // The search trees stored by urplan plan --save-tree, as TCP line segments.
@@ -76,39 +65,17 @@ std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> TreeLines(
     throw InputError("--tree draws the trees of a trajectory JSON planned with --save-tree; " +
                      file + " is a program");
   }
-  const auto doc = ReadJson(file);
-  if (!doc.contains("trees") || !doc["trees"].is_array()) {
+  const TrajectoryFile trajectory = ReadTrajectoryFile(file, *scene);
+  if (trajectory.trees.empty()) {
     throw InputError(file + " has no search trees: plan with --save-tree (rrt, rrt-connect)");
   }
   Kinematics kinematics(scene);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> lines;
-  int t = 0;
-  for (const auto& tree : doc["trees"]) {
-    const std::string where = file + ": trees[" + std::to_string(t++) + "]";
-    if (!tree.contains("nodes") || !tree.contains("parents") || !tree["nodes"].is_array() ||
-        !tree["parents"].is_array() || tree["nodes"].size() != tree["parents"].size()) {
-      throw InputError(where + " needs \"nodes\" and \"parents\" of the same length");
-    }
+  for (const SearchTree& tree : trajectory.trees) {
     std::vector<Eigen::Vector3d> tcp;
-    for (const auto& node : tree["nodes"]) {
-      if (!node.is_array() || node.size() != kArmJoints) {
-        throw InputError(where + ".nodes: every node must be 6 numbers");
-      }
-      JointVector q;
-      for (int i = 0; i < kArmJoints; ++i) {
-        if (!node[i].is_number()) throw InputError(where + ".nodes: every node must be 6 numbers");
-        q[i] = node[i].get<double>();
-      }
-      tcp.push_back(kinematics.TcpPose(q).pos);
-    }
+    for (const JointVector& q : tree.nodes) tcp.push_back(kinematics.TcpPose(q).pos);
     for (std::size_t i = 0; i < tcp.size(); ++i) {
-      const auto& parent = tree["parents"][i];
-      if (!parent.is_number_integer()) throw InputError(where + ".parents must be integers");
-      const long long p = parent.get<long long>();
-      if (p < -1 || p >= static_cast<long long>(tcp.size())) {
-        throw InputError(where + ".parents[" + std::to_string(i) + "] is not a node index");
-      }
-      if (p >= 0) lines.push_back({tcp[p], tcp[i]});
+      if (tree.parents[i] >= 0) lines.push_back({tcp[tree.parents[i]], tcp[i]});
     }
   }
   return lines;

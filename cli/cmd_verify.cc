@@ -1,14 +1,8 @@
 // urplan verify: certifies a trajectory as the controller will run it (see src/certify/verifier.h).
-#include <filesystem>
 #include <iostream>
 
-#include "src/io/atomic_file.h"
+#include "src/app/verify.h"
 #include "src/scene/problem.h"
-#include "src/io/script_stamp.h"
-#include "src/io/sha256.h"
-#include "src/io/trajectory_io.h"
-#include "src/io/urscript.h"
-#include "src/certify/verifier.h"
 #include "cli/cli.h"
 
 namespace urplan::cli {
@@ -27,51 +21,12 @@ int RunVerify(VerifyCliOptions options) {
     options.verify.start = p.start;
     options.verify.goal = p.goal;
   }
-  Path path;
-  nlohmann::ordered_json program_json;
-  if (IsScriptPath(options.trajectory)) {
-    // The motion the program encodes, with its own movej parameters, blends and sleeps.
-    const std::string text = ReadFileBytes(options.trajectory);
-    const UrProgram program = ParseUrScript(text, options.trajectory);
-    const ScriptMotion motion = MotionOf(program, options.trajectory);
-    path = motion.path;
-    options.verify = ProgramVerifyOptions(motion, options.verify);
-    const StampCheck stamp = CheckStamp(text);
-    program_json = {{"name", program.name},
-                    {"movej", motion.path.size()},
-                    {"sleep_s", motion.sleep_s},
-                    {"stamp", StampStatusName(stamp.status)}};
-    if (!stamp.scene_sha256.empty()) {
-      const bool same = stamp.scene_sha256 == Sha256OfFile(options.scene);
-      program_json["scene_sha256_matches"] = same;
-      if (!same) {
-        std::cerr << "urplan verify: note: the program's header names another scene (SHA-256 "
-                  << stamp.scene_sha256 << "); verifying it in " << options.scene << "\n";
-      }
-    }
-  } else {
-    path = LoadTrajectory(options.trajectory, *scene);
-  }
-  const VerifyReport r = Verify(scene, path, options.verify);
-  nlohmann::ordered_json violations = nlohmann::ordered_json::array();
-  for (const Violation& v : r.violations) {
-    violations.push_back({{"kind", v.kind}, {"message", v.message}, {"segment", v.segment}});
-    std::cerr << "urplan verify: " << v.message << "\n";
-  }
-  nlohmann::ordered_json geoms = nlohmann::ordered_json::array();
-  if (r.geom1 >= 0) geoms = {scene->GeomName(r.geom1), scene->GeomName(r.geom2)};
-  nlohmann::ordered_json doc = {
-      {"verified", r.verified},
-      {"min_clearance", r.min_clearance_segment >= 0 ? r.min_clearance : 0.0},
-      {"min_clearance_at",
-       {{"segment", r.min_clearance_segment}, {"s", r.min_clearance_s}, {"geoms", geoms}}},
-      {"segments", r.segments},
-      {"checks", r.checks},
-      {"blends", r.blends},
-      {"duration_s", r.duration},
-      {"clearance_required", options.verify.clearance},
-      {"violations", violations}};
-  if (!program_json.is_null()) doc["program"] = program_json;
+  const MotionToVerify motion =
+      ReadMotionToVerify(options.trajectory, *scene, options.verify);
+  for (const std::string& note : motion.notes) std::cerr << "urplan verify: note: " << note << "\n";
+  const VerifyReport r = Verify(scene, motion.path, motion.options);
+  for (const Violation& v : r.violations) std::cerr << "urplan verify: " << v.message << "\n";
+  const nlohmann::ordered_json doc = VerifyReportJson(*scene, r, motion.options, motion.program);
   PrintJson(doc);
   return r.verified ? kExitOk : kExitNo;
 }

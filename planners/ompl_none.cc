@@ -6,6 +6,5 @@ namespace urplan {
 bool HaveOmpl() { return false; }
 std::vector<std::string> OmplPlannerNames() { return {}; }
 std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string&) { return nullptr; }
-void SeedOmpl(std::uint64_t) {}
 
 }  // namespace urplan

@@ -67,6 +67,12 @@ class OmplSearch : public SearchAlgorithm {
   SearchOutcome Search(const SearchContext& context) override {
     static std::once_flag quiet;
     std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
+    // OMPL's generator is process-global and takes a seed only before its first use: the first
+    // OMPL search of a process seeds it, and later ones continue its sequence.
+    static std::once_flag seeded;
+    std::call_once(seeded, [&] {
+      ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(context.options.seed));
+    });
     const Scene& scene = context.motion.checker().scene();
     auto space = std::make_shared<ob::RealVectorStateSpace>(kArmJoints);
     ob::RealVectorBounds bounds(kArmJoints);
@@ -162,7 +168,5 @@ std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name) {
   }
   return nullptr;
 }
-
-void SeedOmpl(std::uint64_t seed) { ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed)); }
 
 }  // namespace urplan

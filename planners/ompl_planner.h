@@ -2,7 +2,8 @@
 // comparison: the same CollisionChecker for states and our MotionValidator (the same edge
 // resolution, the same padding) for edges, so that the comparison measures planning, not
 // checking. OMPL's own simplifySolution post-processes; PlanPath certifies the result as it does
-// for every planner. Names: "ompl:RRTConnect", "ompl:RRT", "ompl:RRTstar", "ompl:BITstar".
+// for every planner. OMPL's random generator is process-global: the first OMPL search of a
+// process seeds it with its seed, so an OMPL run is reproducible only as a process's first. Names: "ompl:RRTConnect", "ompl:RRT", "ompl:RRTstar", "ompl:BITstar".
 #pragma once
 
 #include <cstdint>
@@ -20,9 +21,5 @@ bool HaveOmpl();
 
 // nullptr when `name` is not an OMPL planner of this build.
 std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name);
-
-// OMPL's random generator is process-global and takes a seed only before its first use: call
-// this once, before any OMPL planning, for a reproducible OMPL run in this process.
-void SeedOmpl(std::uint64_t seed);
 
 }  // namespace urplan

@@ -70,12 +70,6 @@ struct PlannerStats {
   std::int64_t escapes = 0;  // potential field: random walks out of local minima
 };
 
-// A search tree as the planner grew it: nodes and each node's parent (-1 for the root).
-struct SearchTree {
-  Path nodes;
-  std::vector<int> parents;
-};
-
 struct PlanResult {
   PlanStatus status = PlanStatus::kTimeout;
   std::string message;            // what went wrong, naming joints or geoms; empty when solved

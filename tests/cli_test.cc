@@ -286,6 +286,31 @@ TEST(CliPlan, WritesTrajectoryAndCsvAndIsDeterministic) {
   EXPECT_EQ(rows, static_cast<int>(points.size()));
 }
 
+// --tcp and --joints apply over a problem's scene options in every command, plan included
+// (plan --problem once ignored --tcp).
+TEST(CliPlan, ProblemTakesTcpAndJointsFromTheCommandLine) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "t.json").string();
+  const std::string problem = SourcePath("mjcf/problems/seed.json");
+  for (const char* command : {"plan", "check"}) {
+    std::vector<std::string> args = {command, "--problem", problem, "--tcp", "no_such_body:0,0,0.1"};
+    if (std::string(command) == "plan") args.insert(args.end(), {"--out", out});
+    auto r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_THAT(r.err, HasSubstr("TCP 'no_such_body:0,0,0.1': no body named 'no_such_body'"))
+        << command;
+    args = {command, "--problem", problem, "--joints", "a,b,c,d,e,f"};
+    if (std::string(command) == "plan") args.insert(args.end(), {"--out", out});
+    r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_THAT(r.err, HasSubstr("'a'")) << command;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // A TCP that exists is taken: the plan succeeds with it.
+  auto r = RunCli({"plan", "--problem", problem, "--tcp", "wrist_3_link:0,0,0.1", "--out", out});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST(CliPlan, FailuresWriteNothing) {
   testing::TempDir dir;
   const std::string out = (dir.path() / "t.json").string();

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "src/scene/scene.h"
-#include "src/io/trajectory_io.h"
+#include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
 #include "tests/test_util.h"
 

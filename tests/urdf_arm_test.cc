@@ -10,7 +10,7 @@
 #include "src/collision/collision_checker.h"
 #include "src/scene/problem.h"
 #include "src/scene/scene.h"
-#include "src/io/trajectory_io.h"
+#include "src/io/trajectory_file.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -23,7 +23,7 @@
 #include "src/certify/motion_validator.h"
 #include "src/scene/problem.h"
 #include "src/scene/scene.h"
-#include "src/io/trajectory_io.h"
+#include "src/io/trajectory_file.h"
 #include "tests/test_util.h"
 #include "tests/user_arm_problems.h"
 

@@ -79,4 +79,17 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
   return problem;
 }
 
+SceneOptions SceneOverrides::Apply(SceneOptions options) const {
+  if (!joints.empty()) options.joint_names = joints;
+  if (tcp) options.tcp = *tcp;
+  return options;
+}
+
+ProblemScene LoadProblemScene(const std::string& path, const SceneOverrides& overrides) {
+  ProblemScene out;
+  out.problem = LoadProblem(path);
+  out.scene = Scene::Load(out.problem.scene_path, overrides.Apply(out.problem.scene_options));
+  return out;
+}
+
 }  // namespace urplan

@@ -4,7 +4,10 @@
 // takes it, a site name or "BODY:X,Y,Z").
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "src/scene/scene.h"
 #include "src/types.h"
@@ -24,5 +27,20 @@ struct Problem {
 Problem LoadProblem(const std::string& path);
 // The same from the file's text; `path` names it in messages and anchors a relative scene path.
 Problem ParseProblem(const std::string& text, const std::string& path);
+
+// What a caller sets over a problem's (or the defaults') scene options: the arm's joints when
+// not empty, the TCP when given.
+struct SceneOverrides {
+  std::vector<std::string> joints;
+  std::optional<std::string> tcp;
+  SceneOptions Apply(SceneOptions options) const;
+};
+
+// A problem and its scene, loaded with the overrides.
+struct ProblemScene {
+  Problem problem;
+  std::shared_ptr<const Scene> scene;
+};
+ProblemScene LoadProblemScene(const std::string& path, const SceneOverrides& overrides = {});
 
 }  // namespace urplan

@@ -16,7 +16,7 @@
 #include "src/scene/scene.h"
 #include "src/scene/scene_edit.h"
 #include "src/io/script_stamp.h"
-#include "src/io/trajectory_io.h"
+#include "src/io/trajectory_file.h"
 #include "src/types.h"
 #include "src/io/urscript.h"
 
@@ -40,7 +40,7 @@ inline int FuzzTrajectory(const std::uint8_t* data, std::size_t size) {
   static const auto scene =
       Scene::Load(std::string(URPLAN_SOURCE_DIR) + "/mjcf/scenes/seed_workspace.xml");
   try {
-    const Path path = ParseTrajectory(Text(data, size), "fuzz/trajectory.json", *scene);
+    const Path path = ParseTrajectoryFile(Text(data, size), "fuzz/trajectory.json", *scene).path;
     if (path.empty()) __builtin_trap();  // the reader promises at least one point
   } catch (const InputError&) {
   }

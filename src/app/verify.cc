@@ -1,0 +1,78 @@
+#include "src/app/verify.h"
+
+#include <filesystem>
+
+#include "src/io/atomic_file.h"
+#include "src/io/script_stamp.h"
+#include "src/io/sha256.h"
+#include "src/io/trajectory_file.h"
+
+namespace urplan {
+
+VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base) {
+  base.segment_moves = motion.moves;
+  base.blends = motion.blend;
+  base.hold_s = motion.sleep_s;
+  base.goal_anywhere = true;
+  return base;
+}
+
+bool IsScriptPath(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".script" || ext == ".urscript";
+}
+
+MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene,
+                                  VerifyOptions base) {
+  MotionToVerify out;
+  if (!IsScriptPath(file)) {
+    out.path = LoadTrajectory(file, scene);
+    out.options = base;
+    return out;
+  }
+  const std::string text = ReadFileBytes(file);
+  const UrProgram program = ParseUrScript(text, file);
+  const ScriptMotion motion = MotionOf(program, file);
+  out.path = motion.path;
+  out.options = ProgramVerifyOptions(motion, base);
+  const StampCheck stamp = CheckStamp(text);
+  out.program = {{"name", program.name},
+                 {"movej", motion.path.size()},
+                 {"sleep_s", motion.sleep_s},
+                 {"stamp", StampStatusName(stamp.status)}};
+  if (!stamp.scene_sha256.empty()) {
+    const bool same = stamp.scene_sha256 == Sha256OfFile(scene.path());
+    out.program["scene_sha256_matches"] = same;
+    if (!same) {
+      out.notes.push_back("the program's header names another scene (SHA-256 " +
+                          stamp.scene_sha256 + "); verifying it in " + scene.path());
+    }
+  }
+  return out;
+}
+
+nlohmann::ordered_json VerifyReportJson(const Scene& scene, const VerifyReport& r,
+                                        const VerifyOptions& options,
+                                        const nlohmann::ordered_json& program) {
+  nlohmann::ordered_json violations = nlohmann::ordered_json::array();
+  for (const Violation& v : r.violations) {
+    violations.push_back({{"kind", v.kind}, {"message", v.message}, {"segment", v.segment}});
+  }
+  nlohmann::ordered_json geoms = nlohmann::ordered_json::array();
+  if (r.geom1 >= 0) geoms = {scene.GeomName(r.geom1), scene.GeomName(r.geom2)};
+  nlohmann::ordered_json doc = {
+      {"verified", r.verified},
+      {"min_clearance", r.min_clearance_segment >= 0 ? r.min_clearance : 0.0},
+      {"min_clearance_at",
+       {{"segment", r.min_clearance_segment}, {"s", r.min_clearance_s}, {"geoms", geoms}}},
+      {"segments", r.segments},
+      {"checks", r.checks},
+      {"blends", r.blends},
+      {"duration_s", r.duration},
+      {"clearance_required", options.clearance},
+      {"violations", violations}};
+  if (!program.is_null()) doc["program"] = program;
+  return doc;
+}
+
+}  // namespace urplan
