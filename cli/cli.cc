@@ -2,6 +2,9 @@
 
 #include <iostream>
 
+#include <type_traits>
+
+#include "planners/registry.h"
 #include "src/io/joint_input.h"
 
 namespace urplan::cli {
@@ -90,6 +93,53 @@ nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact) {
 nlohmann::ordered_json JointsJson(const JointVector& q) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (int i = 0; i < kArmJoints; ++i) out.push_back(q[i]);
+  return out;
+}
+
+namespace {
+
+// Registers each described setting as a flag with its range.
+class SettingFlags : public SettingsVisitor {
+ public:
+  explicit SettingFlags(CLI::App* app) : app_(app) {}
+  void Real(const SettingInfo& i, double& v) override { Add(i, v); }
+  void Integer(const SettingInfo& i, int& v) override { Add(i, v); }
+  void Integer64(const SettingInfo& i, std::int64_t& v) override { Add(i, v); }
+
+ private:
+  template <typename T>
+  void Add(const SettingInfo& i, T& v) {
+    if (!i.flag) return;  // not on the command line (a flag of its own gives it)
+    const bool integer = !std::is_floating_point_v<T>;
+    CLI::Validator range(
+        [i, integer](std::string& text) -> std::string {
+          double x = 0;
+          try {
+            x = std::stod(text);
+          } catch (const std::exception&) {
+            return "not a number: " + text;
+          }
+          const std::string error = SettingValueError(i, x, integer);
+          return error.empty() ? "" : "value " + text + " " + error;
+        },
+        "");
+    app_->add_option(i.flag, v, i.help)->check(range)->capture_default_str();
+  }
+  CLI::App* app_;
+};
+
+}  // namespace
+
+void AddPlannerSettingFlags(CLI::App* app, PlannerOptions& options) {
+  SettingFlags flags(app);
+  DescribeAllSettings(options, flags);
+}
+
+std::string PlannerHelp() {
+  std::string out;
+  for (const PlannerEntry& e : Planners()) {
+    out += (out.empty() ? "" : "; ") + e.name + " (" + e.summary + ")";
+  }
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "src/scene/problem.h"
 #include "src/scene/scene.h"
 #include "src/io/urscript.h"
+#include "planners/planner.h"
 #include "src/app/verify.h"
 #include "src/certify/verifier.h"
 
@@ -90,6 +91,12 @@ nlohmann::ordered_json JointsJson(const JointVector& q);
 // --clearance, --a, --v, --t, --r (with `r_help`), --max-speed, --max-accel: how a motion is
 // verified (urplan verify and urplan export).
 void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help);
+
+// A flag for every planner setting the registry describes (planners/registry.h), with its
+// range checked.
+void AddPlannerSettingFlags(CLI::App* app, PlannerOptions& options);
+// "rrt (the report's RRT ...), rrt-connect (...), ...": the registry's names and summaries.
+std::string PlannerHelp();
 
 // Prints a JSON document on stdout.
 void PrintJson(const nlohmann::ordered_json& doc);

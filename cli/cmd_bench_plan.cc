@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "planners/planner.h"
+#include "planners/registry.h"
 #include "cli/bench_runs.h"
 #include "cli/cli.h"
 
@@ -24,7 +24,7 @@ int RunBenchPlan(BenchPlanOptions options) {
     options.problems = {"mjcf/problems/seed.json", "mjcf/problems/shelf.json",
                         "mjcf/problems/cluttered.json"};
   }
-  if (options.planners.empty()) options.planners = {"rrt", "rrt-connect", "pf"};
+  if (options.planners.empty()) options.planners = DefaultPlannerNames();
   for (const auto& p : options.planners) MakeSearchAlgorithm(p);  // unknown names fail first
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   if (!options.json) {

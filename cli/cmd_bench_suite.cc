@@ -307,7 +307,7 @@ int RunSuite(const SuiteOptions& o) {
   const std::vector<std::string> problem_paths = SuiteProblems(o);
   std::vector<std::string> planners = o.planners;
   if (planners.empty()) {
-    planners = {"rrt", "rrt-connect", "pf"};
+    planners = DefaultPlannerNames();
     for (const auto& n : OmplPlannerNames()) planners.push_back(n);
   }
   for (const auto& p : planners) MakeSearchAlgorithm(p);  // unknown names fail before any work

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "planners/planner.h"
+#include "planners/registry.h"
 #include "src/app/plan.h"
 #include "src/io/joint_input.h"
 #include "cli/cli.h"
@@ -84,58 +84,19 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
   app->add_flag("--deg", options->degrees, "--start and --goal are in degrees");
   options->scene_flags.Add(app);
   PlannerOptions& po = options->planner_options;
-  app->add_option("--planner", options->planner, "Planner: " + JoinNames(PlannerNames()))
+  app->add_option("--planner", options->planner, "Planner: " + PlannerHelp())
       ->capture_default_str();
   app->add_option("--seed", po.seed, "Seed of the planner's random choices")->capture_default_str();
   app->add_option("--time-limit", po.time_limit, "Seconds for the whole call")
       ->check(CLI::Range(0.001, 86400.0))
       ->capture_default_str();
-  app->add_option("--max-iterations", po.max_iterations, "Iterations of the search")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--step", po.step, "Extension step [rad] (default: rrt 0.05, rrt-connect 0.3)")
-      ->check(CLI::NonNegativeNumber);
-  app->add_option("--goal-tolerance", po.goal_tolerance,
-                  "RRT: distance [rad] to connect to the goal")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
   app->add_option("--resolution-deg", options->resolution_deg,
                   "Edge resolution: degrees of the fastest-moving joint between checks")
       ->check(CLI::Range(1e-4, 90.0))
       ->capture_default_str();
-  app->add_option("--padding", po.padding, "Clearance [m] planned around every geom")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app->add_option("--shortcut-attempts", po.shortcut_attempts, "Post-processing shortcut attempts")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
   app->add_flag("--no-smooth", options->no_smooth, "Keep the path as the search found it");
-  auto& pf = po.pf;
-  app->add_option("--pf-zeta", pf.zeta, "pf: attractive gain")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--pf-eta", pf.eta, "pf: repulsive gain")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app->add_option("--pf-rho0", pf.rho0, "pf: influence distance of obstacles [m]")
-      ->check(CLI::Range(1e-4, 2.0))
-      ->capture_default_str();
-  app->add_option("--pf-dstar", pf.d_star, "pf: parabolic-to-conic switch distance [m]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app->add_option("--pf-step", pf.step, "pf: largest step [rad]")
-      ->check(CLI::Range(1e-5, 1.0))
-      ->capture_default_str();
-  app->add_option("--pf-window", pf.window, "pf: steps without progress that mean a local minimum")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
-  app->add_option("--pf-walk", pf.walk_length, "pf: random steps of an escape")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
-  app->add_option("--pf-joint-weight", pf.joint_weight,
-                  "pf: share of joint-space attraction before arrival")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
+  // Every planner's settings, as the registry describes them (planners/registry.h).
+  AddPlannerSettingFlags(app, po);
   app->add_option("--out", options->out, "Trajectory JSON to write")->required();
   app->add_option("--csv", options->csv, "Also write the path as an i x 6 CSV matrix [rad]");
   app->add_flag("--save-tree", options->save_trees,

@@ -5,6 +5,6 @@ namespace urplan {
 
 bool HaveOmpl() { return false; }
 std::vector<std::string> OmplPlannerNames() { return {}; }
-std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string&) { return nullptr; }
+std::vector<PlannerEntry> OmplPlannerEntries() { return {}; }
 
 }  // namespace urplan

@@ -62,7 +62,6 @@ class EdgeValidator : public ob::MotionValidator {
 class OmplSearch : public SearchAlgorithm {
  public:
   explicit OmplSearch(std::string name) : name_(std::move(name)) {}
-  bool post_processes() const override { return true; }
 
   SearchOutcome Search(const SearchContext& context) override {
     static std::once_flag quiet;
@@ -81,12 +80,12 @@ class OmplSearch : public SearchAlgorithm {
       bounds.setHigh(i, scene.upper()[i]);
     }
     space->setBounds(bounds);
-    og::SimpleSetup setup(space);
+    setup_ = std::make_unique<og::SimpleSetup>(space);
+    og::SimpleSetup& setup = *setup_;
     const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
     MotionValidator& motion = context.motion;
-    std::mutex mutex;
-    setup.setStateValidityChecker([&](const ob::State* s) {
-      std::lock_guard<std::mutex> lock(mutex);
+    setup.setStateValidityChecker([this, &motion](const ob::State* s) {
+      std::lock_guard<std::mutex> lock(mutex_);
       return motion.checker().IsValid(ToJoints(s));
     });
     si->setMotionValidator(std::make_shared<EdgeValidator>(si, motion));
@@ -122,7 +121,6 @@ class OmplSearch : public SearchAlgorithm {
         ob::timedPlannerTerminationCondition(std::max(seconds, 0.0)),
         ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
     const ob::PlannerStatus status = setup.solve(ptc);
-    const auto t0 = std::chrono::steady_clock::now();
     ob::PlannerData data(si);
     setup.getPlannerData(data);
     out.nodes = data.numVertices();
@@ -131,27 +129,33 @@ class OmplSearch : public SearchAlgorithm {
       out.message = std::string("OMPL: ") + status.asString();
       return out;
     }
-    auto to_path = [&](const og::PathGeometric& p) {
-      Path path;
-      for (std::size_t i = 0; i < p.getStateCount(); ++i) path.push_back(ToJoints(p.getState(i)));
-      // OMPL's own interpolation is not exact at the ends: use the problem's start and goal.
-      if (!path.empty()) {
-        path.front() = context.start;
-        path.back() = context.goal;
-      }
-      return path;
-    };
-    out.path = to_path(setup.getSolutionPath());
-    setup.simplifySolution(ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
-    out.post_processed_path = to_path(setup.getSolutionPath());
-    out.post_processing_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.path = ToPath(setup.getSolutionPath(), context);
     out.status = PlanStatus::kSolved;
     return out;
   }
 
+  // OMPL's simplifySolution of the path Search found.
+  std::optional<Path> PostProcess(const SearchContext& context) override {
+    if (!setup_ || !setup_->haveSolutionPath()) return std::nullopt;
+    setup_->simplifySolution(ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
+    return ToPath(setup_->getSolutionPath(), context);
+  }
+
  private:
+  static Path ToPath(const og::PathGeometric& p, const SearchContext& context) {
+    Path path;
+    for (std::size_t i = 0; i < p.getStateCount(); ++i) path.push_back(ToJoints(p.getState(i)));
+    // OMPL's own interpolation is not exact at the ends: use the problem's start and goal.
+    if (!path.empty()) {
+      path.front() = context.start;
+      path.back() = context.goal;
+    }
+    return path;
+  }
+
   std::string name_;
+  std::unique_ptr<og::SimpleSetup> setup_;  // the last Search's, for PostProcess
+  std::mutex mutex_;
 };
 
 }  // namespace
@@ -162,11 +166,26 @@ std::vector<std::string> OmplPlannerNames() {
   return {"ompl:RRTConnect", "ompl:RRT", "ompl:RRTstar", "ompl:BITstar"};
 }
 
-std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name) {
-  for (const std::string& n : OmplPlannerNames()) {
-    if (n == name) return std::make_unique<OmplSearch>(name);
-  }
-  return nullptr;
+std::vector<PlannerEntry> OmplPlannerEntries() {
+  auto make = [](const std::string& name) {
+    return [name] { return std::unique_ptr<SearchAlgorithm>(std::make_unique<OmplSearch>(name)); };
+  };
+  auto step = [](PlannerOptions& o, SettingsVisitor& v) {
+    v.Real({"step", "--step",
+            "Extension step [rad] (0: the planner's default, rrt 0.05, rrt-connect 0.3)", 0.0,
+            10.0},
+           o.step);
+  };
+  auto goal_bias = [](PlannerOptions& o, SettingsVisitor& v) {
+    v.Real({"goal_bias", "--goal-bias", "RRT: probability that a sample is the goal", 0.0, 1.0},
+           o.goal_bias);
+  };
+  return {
+      {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"), step},
+      {"ompl:RRT", "OMPL's RRT", false, make("ompl:RRT"), goal_bias},
+      {"ompl:RRTstar", "OMPL's RRT* (asymptotically optimal)", false, make("ompl:RRTstar"), {}},
+      {"ompl:BITstar", "OMPL's BIT* (asymptotically optimal)", false, make("ompl:BITstar"), {}},
+  };
 }
 
 }  // namespace urplan

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "planners/planner.h"
+#include "planners/registry.h"
 
 namespace urplan {
 
@@ -19,7 +20,7 @@ namespace urplan {
 std::vector<std::string> OmplPlannerNames();
 bool HaveOmpl();
 
-// nullptr when `name` is not an OMPL planner of this build.
-std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name);
+// Their registry entries (planners/registry.h).
+std::vector<PlannerEntry> OmplPlannerEntries();
 
 }  // namespace urplan

@@ -3,10 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "planners/ompl_planner.h"
-#include "planners/potential_field.h"
-#include "planners/rrt.h"
-#include "planners/rrt_connect.h"
+#include "planners/registry.h"
 #include "src/certify/certifier.h"
 #include "src/motion/smoother.h"
 
@@ -69,26 +66,6 @@ const char* ToString(PlanStatus status) {
   return "unknown";
 }
 
-std::vector<std::string> PlannerNames() {
-  std::vector<std::string> names = {"rrt", "rrt-connect", "pf"};
-  for (const std::string& n : OmplPlannerNames()) names.push_back(n);
-  return names;
-}
-
-std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
-  if (name == "rrt") return std::make_unique<Rrt>();
-  if (name == "rrt-connect") return std::make_unique<RrtConnect>();
-  if (name == "pf") return std::make_unique<PotentialField>();
-  if (auto ompl = MakeOmplSearch(name)) return ompl;
-  if (name.rfind("ompl:", 0) == 0 && !HaveOmpl()) {
-    throw InputError("planner '" + name +
-                     "': this urplan was built without OMPL (install "
-                     "libompl-dev and rebuild); planners are: " +
-                     JoinNames(PlannerNames()));
-  }
-  throw InputError("unknown planner '" + name + "'; planners are: " + JoinNames(PlannerNames()));
-}
-
 JointVector SampleUniform(const Scene& scene, std::mt19937_64& rng) {
   JointVector q;
   for (int i = 0; i < kArmJoints; ++i) {
@@ -134,9 +111,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   SearchContext context{start, goal, options, motion, rng, deadline};
   const auto search_start = Clock::now();
   SearchOutcome outcome = algorithm->Search(context);
-  // The search alone: without the post-processing an algorithm does inside Search (OMPL's).
-  result.stats.plan_ms =
-      MillisecondsSince(search_start) - std::max(outcome.post_processing_ms, 0.0);
+  result.stats.plan_ms = MillisecondsSince(search_start);
   result.stats.iterations = outcome.iterations;
   result.stats.nodes = outcome.nodes;
   result.stats.escapes = outcome.escapes;
@@ -152,10 +127,14 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
     return finish(outcome.status, message);
   }
 
-  Path path =
-      algorithm->post_processes() ? (options.smooth ? outcome.post_processed_path : outcome.path)
-      : options.smooth ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
-                       : RemoveCollinear(outcome.path);
+  Path path;
+  if (!options.smooth) {
+    path = RemoveCollinear(outcome.path);
+  } else if (std::optional<Path> own = algorithm->PostProcess(context)) {
+    path = std::move(*own);
+  } else {
+    path = Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline);
+  }
 
   // Certify every segment on the true (unpadded) geometry: samples alone prove nothing between
   // them. A post-processed segment can dip into an obstacle between its padded samples; then the

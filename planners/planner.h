@@ -6,7 +6,9 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -40,6 +42,10 @@ struct PlannerOptions {
   int shortcut_attempts = 100;      // post-processing
   bool smooth = true;
   bool keep_trees = false;  // return the search trees (for pictures of the search)
+  // A caller's stop condition beside the time limit (like OMPL's PlannerTerminationCondition),
+  // polled by the searches at every iteration: a stopped search ends as kTimeout. Must be
+  // safe to call from the planning thread.
+  std::function<bool()> stop;
   // Potential field (--planner pf).
   struct PotentialField {
     double zeta = 1.0;      // attractive gain
@@ -86,7 +92,10 @@ struct SearchContext {
   MotionValidator& motion;
   std::mt19937_64& rng;
   std::chrono::steady_clock::time_point deadline;
-  bool TimeUp() const { return std::chrono::steady_clock::now() > deadline; }
+  // Past the deadline, or the caller's stop condition holds.
+  bool TimeUp() const {
+    return std::chrono::steady_clock::now() > deadline || (options.stop && options.stop());
+  }
 };
 
 struct SearchOutcome {
@@ -97,24 +106,19 @@ struct SearchOutcome {
   std::int64_t escapes = 0;       // potential field: random walks out of local minima
   std::string message;            // where a failed search got stuck, when it can say
   std::vector<SearchTree> trees;  // when PlannerOptions::keep_trees (RRT: one, RRT-Connect: two)
-  // For algorithms with their own post-processing (OMPL's simplifySolution): its result, and
-  // the time of the post-processing (negative when there is none).
-  Path post_processed_path;
-  double post_processing_ms = -1.0;
 };
 
 class SearchAlgorithm {
  public:
   virtual ~SearchAlgorithm() = default;
   virtual SearchOutcome Search(const SearchContext& context) = 0;
-  // Whether Search post-processes its path itself (SearchOutcome::post_processed_path).
-  virtual bool post_processes() const { return false; }
+  // An algorithm's own post-processing of the path its last Search found (OMPL's
+  // simplifySolution), or nullopt for the shared one (Smooth). Called only when smoothing.
+  virtual std::optional<Path> PostProcess(const SearchContext& context) {
+    (void)context;
+    return std::nullopt;
+  }
 };
-
-// The planners by name: "rrt", "rrt-connect", "pf".
-std::vector<std::string> PlannerNames();
-// Throws InputError for an unknown name, listing the known ones.
-std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name);
 
 // Plans from start to goal. The checker's scene gives the limits; its padding is ignored in
 // favour of options.padding.

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "planners/planner.h"
+#include "planners/settings.h"
 
 namespace urplan {
 
@@ -14,5 +15,8 @@ class PotentialField : public SearchAlgorithm {
  public:
   SearchOutcome Search(const SearchContext& context) override;
 };
+
+// Its own settings (the pf settings), for the registry.
+void DescribePotentialFieldSettings(PlannerOptions& options, SettingsVisitor& visitor);
 
 }  // namespace urplan

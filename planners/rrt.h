@@ -4,6 +4,7 @@
 #pragma once
 
 #include "planners/planner.h"
+#include "planners/settings.h"
 
 namespace urplan {
 
@@ -12,5 +13,8 @@ class Rrt : public SearchAlgorithm {
   static constexpr double kDefaultStep = 0.05;
   SearchOutcome Search(const SearchContext& context) override;
 };
+
+// Its own settings (step, goal_tolerance, goal_bias, max_extend_steps), for the registry.
+void DescribeRrtSettings(PlannerOptions& options, SettingsVisitor& visitor);
 
 }  // namespace urplan

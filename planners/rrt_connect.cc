@@ -100,4 +100,10 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
   return done();
 }
 
+void DescribeRrtConnectSettings(PlannerOptions& o, SettingsVisitor& v) {
+  v.Real({"step", "--step",
+          "Extension step [rad] (0: the planner's default, rrt 0.05, rrt-connect 0.3)", 0.0, 10.0},
+         o.step);
+}
+
 }  // namespace urplan

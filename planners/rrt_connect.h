@@ -6,6 +6,7 @@
 #pragma once
 
 #include "planners/planner.h"
+#include "planners/settings.h"
 
 namespace urplan {
 
@@ -14,5 +15,8 @@ class RrtConnect : public SearchAlgorithm {
   static constexpr double kDefaultStep = 0.3;
   SearchOutcome Search(const SearchContext& context) override;
 };
+
+// Its own settings (step), for the registry.
+void DescribeRrtConnectSettings(PlannerOptions& options, SettingsVisitor& visitor);
 
 }  // namespace urplan

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "planners/planner.h"
+#include "planners/registry.h"
 #include "src/io/trajectory_file.h"
 
 namespace urplan {
