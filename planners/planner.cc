@@ -41,7 +41,7 @@ std::string ProblemWithEndpoint(const std::string& what, const JointVector& q,
   if (clearance < padding) {
     return what + " is " + Millimetres(clearance) + " from touching (" +
            scene.GeomName(nearest.geom1) + " vs " + scene.GeomName(nearest.geom2) +
-           "), inside the planning padding of " + Millimetres(padding) + " (lower --padding)";
+           "), inside the planning padding of " + Millimetres(padding) + " (lower the padding)";
   }
   return "";
 }

@@ -113,7 +113,7 @@ TEST(Scene, MissingTcpListsTheSitesAndBodies) {
     scene->tcp();
     FAIL() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("no site or body named 'tcp' for the TCP (--tcp); sites are: "
+    EXPECT_THAT(e.what(), HasSubstr("no site or body named 'tcp' for the TCP; sites are: "
                                     "attachment_site; bodies are: "));
     EXPECT_THAT(e.what(), HasSubstr("wrist_3_link"));
   }

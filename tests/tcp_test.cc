@@ -145,7 +145,7 @@ TEST(Tcp, BadSpecsAreBadInputNamingTheText) {
     std::string message;
   } cases[] = {
       {{"--tcp", "nosuch"},
-       "no site or body named 'nosuch' for the TCP (--tcp); sites are: (none); bodies are: "
+       "no site or body named 'nosuch' for the TCP; sites are: (none); bodies are: "
        "base_link, shoulder_link"},
       {{"--tcp", "nosuch:0,0,0.1"}, "TCP 'nosuch:0,0,0.1': no body named 'nosuch'; sites are"},
       {{"--tcp", "wrist_3_link:1,2"},

@@ -41,7 +41,7 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
       continue;
     }
     if (!scene->has_tcp()) {
-      add("blend", at + "blends need the TCP (--tcp) to know where the blend starts",
+      add("blend", at + "blends need a TCP to know where the blend starts",
           static_cast<int>(i));
       continue;
     }

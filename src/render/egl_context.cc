@@ -92,7 +92,7 @@ EglContext::EglContext(int device) {
   if (device >= 0) {
     if (device >= count) {
       throw RenderError("EGL device " + std::to_string(device) + " does not exist (" +
-                        std::to_string(count) + " found; --egl-device / URPLAN_EGL_DEVICE)");
+                        std::to_string(count) + " found; URPLAN_EGL_DEVICE chooses one)");
     }
     candidates.push_back(
         {EGL_PLATFORM_DEVICE_EXT, devices[device], "EGL device " + std::to_string(device)});

@@ -129,7 +129,7 @@ VideoSink::VideoSink(const std::string& path, int width, int height, double fps)
   if (!FfmpegAvailable()) {
     throw RenderError(
         "ffmpeg is not installed, so no video can be written (sudo apt-get install ffmpeg); "
-        "--frames DIR writes PNG frames instead");
+        "PNG frames can be written instead");
   }
   const std::filesystem::path target(path);
   temp_ = (target.parent_path() / ("." + target.filename().string() + ".partial.mp4")).string();

@@ -346,7 +346,7 @@ std::string Scene::SiteList() const {
 
 const Tcp& Scene::tcp() const {
   if (!tcp_) {
-    throw InputError(path_ + ": no site or body named '" + tcp_name_ + "' for the TCP (--tcp); " +
+    throw InputError(path_ + ": no site or body named '" + tcp_name_ + "' for the TCP; " +
                      TcpCandidates(model_));
   }
   return *tcp_;
