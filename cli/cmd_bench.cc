@@ -9,6 +9,7 @@
 #include <random>
 
 #include "cli/cli.h"
+#include "src/scene/mujoco_ptr.h"
 
 namespace urplan::cli {
 namespace {
@@ -56,7 +57,8 @@ Rates Measure(const std::shared_ptr<const Scene>& scene, const std::vector<Joint
               double seconds) {
   const mjModel* m = scene->model();
   CollisionChecker checker(scene);
-  mjData* d = mj_makeData(m);
+  const DataPtr data = MakeData(m);
+  mjData* d = data.get();
   Rates rates;
   long sink = 0;  // keeps the results observable
   auto ours = [&] {
@@ -96,7 +98,6 @@ Rates Measure(const std::shared_ptr<const Scene>& scene, const std::vector<Joint
     rates.margin_floor =
         std::max(rates.margin_floor, n * PassesPerSecond(seconds / 12, margin_floor));
   }
-  mj_deleteData(d);
   if (sink < 0) std::cerr << "";
   return rates;
 }

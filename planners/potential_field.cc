@@ -50,11 +50,9 @@ class Field {
         scene_(context.motion.checker().scene()),
         p_(context.options.pf),
         points_(MakeControlPoints(scene_)) {
-    data_ = mj_makeData(scene_.query_model());
     PrepareJacobians(scene_, context.goal, data_);
     for (ControlPoint& p : points_) p.goal = WorldPoint(data_, p);
   }
-  ~Field() { mj_deleteData(data_); }
 
   // The joint-space force at q and the potential there; `workspace_error` gets the largest
   // distance of a control point from its goal position.
@@ -151,7 +149,8 @@ class Field {
   const Scene& scene_;
   const PlannerOptions::PotentialField& p_;
   std::vector<ControlPoint> points_;
-  mjData* data_ = nullptr;
+  const DataPtr owner_ = MakeData(scene_.query_model());  // made after scene_, freed with Field
+  mjData* const data_ = owner_.get();
 };
 
 JointVector Clamp(const Scene& scene, const JointVector& q) {

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "planners/planner.h"
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/scene.h"
 #include "tests/test_util.h"
 
@@ -16,9 +17,9 @@ void ExpectSameAsMujoco(const std::string& path) {
   const auto scene = Scene::Load(path);
   const mjModel* m = scene->query_model();
   ASSERT_TRUE(scene->arm_kinematics().supported());
-  mjData* ours = mj_makeData(m);
-  mjData* theirs = mj_makeData(m);
-  mj_kinematics(m, ours);  // static parts
+  const DataPtr ours = MakeData(m);
+  const DataPtr theirs = MakeData(m);
+  mj_kinematics(m, ours.get());  // static parts
   std::mt19937_64 rng(17);
   double worst = 0;
   for (int n = 0; n < 1000; ++n) {
@@ -29,8 +30,8 @@ void ExpectSameAsMujoco(const std::string& path) {
     const JointVector q = SampleUniform(*scene, rng);
     scene->SetArmQpos(q, ours->qpos);
     scene->SetArmQpos(q, theirs->qpos);
-    scene->arm_kinematics().Update(m, ours);
-    mj_kinematics(m, theirs);
+    scene->arm_kinematics().Update(m, ours.get());
+    mj_kinematics(m, theirs.get());
     for (int i = 0; i < 3 * m->ngeom; ++i) {
       worst = std::max(worst, std::abs(ours->geom_xpos[i] - theirs->geom_xpos[i]));
     }
@@ -39,8 +40,6 @@ void ExpectSameAsMujoco(const std::string& path) {
     }
   }
   EXPECT_LT(worst, 1e-12) << path;
-  mj_deleteData(ours);
-  mj_deleteData(theirs);
 }
 
 TEST(ArmKinematics, SeedWorkspace) {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/problem.h"
 #include "tests/test_util.h"
 
@@ -245,7 +246,8 @@ void ExpectAgreementWithMujoco(const std::string& path, double expected_invalid_
   const auto scene = Scene::Load(path);
   CollisionChecker checker(scene);
   const mjModel* m = scene->model();
-  mjData* d = mj_makeData(m);
+  const DataPtr data = MakeData(m);
+  mjData* d = data.get();
   std::mt19937_64 rng(5);
   int invalid = 0;
   const int n = 4000;
@@ -261,7 +263,6 @@ void ExpectAgreementWithMujoco(const std::string& path, double expected_invalid_
     EXPECT_EQ(valid, !penetrating) << "configuration " << i;
     invalid += !valid;
   }
-  mj_deleteData(d);
   EXPECT_NEAR(invalid / static_cast<double>(n), expected_invalid_fraction, 0.03);
 }
 

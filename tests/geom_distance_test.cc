@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "src/scene/mujoco_handlers.h"
+#include "src/scene/mujoco_ptr.h"
 #include "tests/distance_reference.h"
 #include "tests/test_util.h"
 
@@ -61,9 +62,9 @@ class Shapes {
     InstallMujocoHandlers();
     const std::string path = dir_.Write("shapes.xml", xml.str());
     char error[512] = "";
-    mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
-    if (!m) throw std::runtime_error(error);
-    model_.reset(m);
+    model_.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+    if (!model_) throw std::runtime_error(error);
+    const mjModel* m = model_.get();
     for (int g = 0; g < m->ngeom; ++g) {
       by_type_[m->geom_type[g]].push_back(ShapeOf(m, g));
       ids_[m->geom_type[g]].push_back(g);
@@ -75,11 +76,8 @@ class Shapes {
   const mjModel* model() const { return model_.get(); }
 
  private:
-  struct Free {
-    void operator()(mjModel* m) const { mj_deleteModel(m); }
-  };
   testing::TempDir dir_;
-  std::unique_ptr<mjModel, Free> model_;
+  ModelPtr model_;
   std::map<int, std::vector<GeomShape>> by_type_;
   std::map<int, std::vector<int>> ids_;
 };
@@ -182,13 +180,15 @@ TEST(GeomDistanceHField, SoundForEitherTriangulationAndAgreesWithMujoco) {
       <geom type="box" size="0.1 0.04 0.06"/><geom type="mesh" mesh="m"/></worldbody></mujoco>)");
   InstallMujocoHandlers();
   char error[512] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
-  ASSERT_NE(m, nullptr) << error;
+  const ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  ASSERT_NE(model.get(), nullptr) << error;
+  mjModel* m = model.get();
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> unit(0.0, 1.0), around(-0.6, 0.6), height(-0.1, 0.45);
   // Random elevations, written into the compiled model (MuJoCo reads them from there too).
   for (int i = 0; i < m->nhfielddata; ++i) m->hfield_data[i] = static_cast<float>(unit(rng));
-  mjData* d = mj_makeData(m);
+  const DataPtr data = MakeData(m);
+  mjData* d = data.get();
   const GeomShape field = ShapeOf(m, 0);
   ASSERT_EQ(field.core, CoreKind::kHField);
   std::array<mjContact, mjMAXCONPAIR> contacts;
@@ -243,8 +243,6 @@ TEST(GeomDistanceHField, SoundForEitherTriangulationAndAgreesWithMujoco) {
     }
   }
   EXPECT_GT(touching, pairs / 20);
-  mj_deleteData(d);
-  mj_deleteModel(m);
 }
 
 // The shapes are MuJoCo's: wherever MuJoCo's own narrow phase (margin 0) finds contact the bound
@@ -254,7 +252,8 @@ TEST_P(GeomDistance, AgreesWithMujocosContactTest) {
   const int t1 = GetParam();
   const Shapes shapes(200 + t1);
   const mjModel* m = shapes.model();
-  mjData* d = mj_makeData(m);
+  const DataPtr data = MakeData(m);
+  mjData* d = data.get();
   std::mt19937_64 rng(50 + t1);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), reach(0.0, 0.6);
   std::array<mjContact, mjMAXCONPAIR> contacts;
@@ -287,7 +286,6 @@ TEST_P(GeomDistance, AgreesWithMujocosContactTest) {
     EXPECT_GT(touching, n / 50) << GeomTypeName(t1) << " vs " << GeomTypeName(t2);
     EXPECT_GT(apart, n / 10) << GeomTypeName(t1) << " vs " << GeomTypeName(t2);
   }
-  mj_deleteData(d);
 }
 
 INSTANTIATE_TEST_SUITE_P(Types, GeomDistance, ::testing::ValuesIn(kConvexTypes),

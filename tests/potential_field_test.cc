@@ -7,6 +7,7 @@
 #include <random>
 
 #include "src/kinematics/jacobian.h"
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/problem.h"
 #include "tests/test_util.h"
 
@@ -18,7 +19,8 @@ using testing::SourcePath;
 TEST(Jacobian, MatchesFiniteDifferencesAtControlPoints) {
   const auto scene = Scene::Load(SourcePath("mjcf/scenes/seed_workspace.xml"));
   const mjModel* m = scene->query_model();
-  mjData* d = mj_makeData(m);
+  const DataPtr data = MakeData(m);
+  mjData* d = data.get();
   std::mt19937_64 rng(4);
   auto world = [&](int body, const Eigen::Vector3d& local) {
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rot(d->xmat + 9 * body);
@@ -53,7 +55,6 @@ TEST(Jacobian, MatchesFiniteDifferencesAtControlPoints) {
       }
     }
   }
-  mj_deleteData(d);
   EXPECT_LT(worst, 1e-6);
 }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "src/scene/mujoco_ptr.h"
 #include "src/types.h"
 #include "tests/test_util.h"
 
@@ -230,16 +231,12 @@ class Compiled {
  public:
   explicit Compiled(const std::string& path) {
     char error[1024] = "";
-    m_ = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+    m_.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
     if (!m_) throw std::runtime_error(error);
-    d_ = mj_makeData(m_);
-    mj_kinematics(m_, d_);
+    d_ = MakeData(m_.get());
+    mj_kinematics(m_.get(), d_.get());
   }
-  ~Compiled() {
-    mj_deleteData(d_);
-    mj_deleteModel(m_);
-  }
-  int Geom(const std::string& name) const { return mj_name2id(m_, mjOBJ_GEOM, name.c_str()); }
+  int Geom(const std::string& name) const { return mj_name2id(m_.get(), mjOBJ_GEOM, name.c_str()); }
   int Type(int g) const { return m_->geom_type[g]; }
   Eigen::Vector3d Size(int g) const { return Eigen::Vector3d(m_->geom_size + 3 * g); }
   Eigen::Vector3d Pos(int g) const { return Eigen::Vector3d(d_->geom_xpos + 3 * g); }
@@ -248,8 +245,8 @@ class Compiled {
   }
 
  private:
-  mjModel* m_ = nullptr;
-  mjData* d_ = nullptr;
+  ModelPtr m_;
+  DataPtr d_;
 };
 
 Eigen::Matrix3d AxisRotation(int axis, double deg) {

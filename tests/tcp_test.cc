@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/kinematics/kinematics.h"
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/scene.h"
 #include "tests/test_util.h"
 
@@ -28,26 +29,22 @@ class Reference {
  public:
   Reference(const std::string& path, const std::vector<std::string>& joints, const double* q) {
     char error[1000] = "";
-    model_ = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
-    EXPECT_NE(model_, nullptr) << error;
-    data_ = mj_makeData(model_);
+    model_.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+    EXPECT_NE(model_.get(), nullptr) << error;
+    data_ = MakeData(model_.get());
     for (std::size_t i = 0; i < joints.size(); ++i) {
-      const int j = mj_name2id(model_, mjOBJ_JOINT, joints[i].c_str());
+      const int j = mj_name2id(model_.get(), mjOBJ_JOINT, joints[i].c_str());
       EXPECT_GE(j, 0) << joints[i];
       data_->qpos[model_->jnt_qposadr[j]] = q[i];
     }
-    mj_kinematics(model_, data_);
+    mj_kinematics(model_.get(), data_.get());
   }
-  ~Reference() {
-    mj_deleteData(data_);
-    mj_deleteModel(model_);
-  }
-  const mjModel* m() const { return model_; }
-  const mjData* d() const { return data_; }
+  const mjModel* m() const { return model_.get(); }
+  const mjData* d() const { return data_.get(); }
 
  private:
-  mjModel* model_ = nullptr;
-  mjData* data_ = nullptr;
+  ModelPtr model_;
+  DataPtr data_;
 };
 
 const std::vector<std::string> kUrJoints = {"shoulder_pan_joint", "shoulder_lift_joint",

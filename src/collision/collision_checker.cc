@@ -10,21 +10,19 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOp
   if (!(options_.padding >= 0.0) || !std::isfinite(options_.padding)) {
     throw InputError("collision padding must be a finite distance >= 0 m");
   }
-  data_ = mj_makeData(scene_->query_model());
+  data_ = MakeData(scene_->query_model());
   // The bodies the arm does not move keep these poses for good.
-  mj_kinematics(scene_->query_model(), data_);
+  mj_kinematics(scene_->query_model(), data_.get());
 }
-
-CollisionChecker::~CollisionChecker() { mj_deleteData(data_); }
 
 void CollisionChecker::SetConfiguration(const JointVector& q) {
   ++checks_;
   scene_->SetArmQpos(q, data_->qpos);
   const ArmKinematics& arm = scene_->arm_kinematics();
   if (arm.supported()) {
-    arm.Update(scene_->query_model(), data_);
+    arm.Update(scene_->query_model(), data_.get());
   } else {
-    mj_kinematics(scene_->query_model(), data_);
+    mj_kinematics(scene_->query_model(), data_.get());
   }
 }
 
@@ -33,7 +31,7 @@ bool CollisionChecker::MujocoContact(const GeomPair& pair, double margin, Contac
   // MuJoCo's functions look for contacts closer than a non-negative margin; the filter below
   // applies the margin asked for, which may be negative once a penetration has been found.
   const int n =
-      pair.collide(m, data_, buffer_.data(), pair.geom1, pair.geom2, std::max(margin, 0.0));
+      pair.collide(m, data_.get(), buffer_.data(), pair.geom1, pair.geom2, std::max(margin, 0.0));
   int best = -1;
   for (int i = 0; i < n; ++i) {
     if (buffer_[i].dist < margin && (best < 0 || buffer_[i].dist < buffer_[best].dist)) best = i;

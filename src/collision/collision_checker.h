@@ -14,6 +14,7 @@
 #include <memory>
 #include <vector>
 
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/scene.h"
 #include "src/types.h"
 
@@ -42,7 +43,6 @@ class CollisionChecker {
   static constexpr double kJudgeBand = 1e-3;
 
   explicit CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOptions options = {});
-  ~CollisionChecker();
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
 
@@ -67,7 +67,7 @@ class CollisionChecker {
   const CheckerOptions& options() const { return options_; }
   // The checker's mjData: xpos, xmat, geom_xpos and geom_xmat of the last configuration checked
   // (other fields, xquat among them, are not kept up to date).
-  const mjData* data() const { return data_; }
+  const mjData* data() const { return data_.get(); }
 
  private:
   // Places the geoms for q: qpos, then the arm's bodies only (or mj_kinematics).
@@ -87,7 +87,7 @@ class CollisionChecker {
 
   std::shared_ptr<const Scene> scene_;
   CheckerOptions options_;
-  mjData* data_ = nullptr;
+  DataPtr data_;
   std::int64_t checks_ = 0;
   std::size_t last_hit_ = 0;  // the pair that failed the last check is tried first next time
   std::array<mjContact, mjMAXCONPAIR> buffer_;

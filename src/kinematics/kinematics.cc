@@ -3,14 +3,12 @@
 namespace urplan {
 
 Kinematics::Kinematics(std::shared_ptr<const Scene> scene) : scene_(std::move(scene)) {
-  data_ = mj_makeData(scene_->query_model());
+  data_ = MakeData(scene_->query_model());
 }
-
-Kinematics::~Kinematics() { mj_deleteData(data_); }
 
 Pose Kinematics::SitePose(const JointVector& q, int site) {
   scene_->SetArmQpos(q, data_->qpos);
-  mj_kinematics(scene_->query_model(), data_);
+  mj_kinematics(scene_->query_model(), data_.get());
   Pose pose;
   for (int r = 0; r < 3; ++r) {
     pose.pos[r] = data_->site_xpos[3 * site + r];
@@ -22,8 +20,8 @@ Pose Kinematics::SitePose(const JointVector& q, int site) {
 Pose Kinematics::TcpPose(const JointVector& q) {
   const Tcp& tcp = scene_->tcp();
   scene_->SetArmQpos(q, data_->qpos);
-  mj_kinematics(scene_->query_model(), data_);
-  return tcp.WorldPose(data_);
+  mj_kinematics(scene_->query_model(), data_.get());
+  return tcp.WorldPose(data_.get());
 }
 
 }  // namespace urplan

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "src/kinematics/pose.h"
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/scene.h"
 
 namespace urplan {
@@ -15,7 +16,6 @@ namespace urplan {
 class Kinematics {
  public:
   explicit Kinematics(std::shared_ptr<const Scene> scene);
-  ~Kinematics();
   Kinematics(const Kinematics&) = delete;
   Kinematics& operator=(const Kinematics&) = delete;
 
@@ -26,7 +26,7 @@ class Kinematics {
 
  private:
   std::shared_ptr<const Scene> scene_;
-  mjData* data_ = nullptr;
+  DataPtr data_;
 };
 
 }  // namespace urplan

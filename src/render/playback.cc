@@ -7,6 +7,7 @@
 
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/kinematics.h"
+#include "src/scene/mujoco_ptr.h"
 
 namespace urplan {
 
@@ -189,63 +190,57 @@ PlaybackReport Play(const std::shared_ptr<const Scene>& scene, const Timeline& t
   } else {
     const std::array<int, kArmJoints> actuators = PositionActuators(*scene);
     const mjModel* m = scene->model();
-    mjData* d = mj_makeData(m);
-    mjData* inverse = mj_makeData(m);
+    const DataPtr data = MakeData(m);
+    const DataPtr inverse_data = MakeData(m);
+    mjData* d = data.get();
+    mjData* inverse = inverse_data.get();
     scene->SetArmQpos(timeline.At(0.0), d->qpos);
     for (int i = 0; i < kArmJoints; ++i) d->ctrl[actuators[i]] = timeline.At(0.0)[i];
     mj_forward(m, d);
     const auto& addresses = scene->qpos_addresses();
     int next_frame = 0;
     const double end = timeline.duration() + options.settle_s;
-    try {
-      while (true) {
-        // Frames at their times, rendered from the state reached.
-        while (next_frame < frames && d->time >= next_frame / options.fps - 1e-12) {
-          frame_overlay.red_geoms = overlay.red_geoms;
-          for (int c = 0; c < d->ncon && options.show_contacts; ++c) {
-            const mjContact& con = d->contact[c];
-            for (const int g : {con.geom1, con.geom2}) {
-              if (con.dist < 0 && scene->geom_role(g) == GeomRole::kArm) {
-                frame_overlay.red_geoms.push_back(g);
-              }
+    while (true) {
+      // Frames at their times, rendered from the state reached.
+      while (next_frame < frames && d->time >= next_frame / options.fps - 1e-12) {
+        frame_overlay.red_geoms = overlay.red_geoms;
+        for (int c = 0; c < d->ncon && options.show_contacts; ++c) {
+          const mjContact& con = d->contact[c];
+          for (const int g : {con.geom1, con.geom2}) {
+            if (con.dist < 0 && scene->geom_role(g) == GeomRole::kArm) {
+              frame_overlay.red_geoms.push_back(g);
             }
           }
-          emit([&]() -> const Image& { return renderer->Render(d, frame_overlay); });
-          ++next_frame;
         }
-        if (d->time >= end) break;
-        if (options.feedforward) {
-          Feedforward(*scene, timeline, actuators, d, inverse);
-        } else {
-          const JointVector reference = timeline.At(d->time);
-          for (int i = 0; i < kArmJoints; ++i) d->ctrl[actuators[i]] = reference[i];
-        }
-        mj_step(m, d);
-        for (int i = 0; i < kArmJoints; ++i) {
-          const int dof = m->jnt_dofadr[scene->joint_ids()[i]];
-          report.peak_torque[i] =
-              std::max(report.peak_torque[i],
-                       std::abs(d->actuator_force[actuators[i]] + d->qfrc_applied[dof]));
-        }
-        const JointVector target = timeline.At(d->time);
-        for (int i = 0; i < kArmJoints; ++i) {
-          report.max_tracking_error[i] =
-              std::max(report.max_tracking_error[i], std::abs(d->qpos[addresses[i]] - target[i]));
-        }
-        for (int c = 0; c < d->ncon; ++c) {
-          const mjContact& con = d->contact[c];
-          const bool arm = scene->geom_role(con.geom1) == GeomRole::kArm ||
-                           scene->geom_role(con.geom2) == GeomRole::kArm;
-          if (arm && con.dist < 0) log.Add(con.geom1, con.geom2, d->time, -con.dist);
-        }
+        emit([&]() -> const Image& { return renderer->Render(d, frame_overlay); });
+        ++next_frame;
       }
-    } catch (...) {
-      mj_deleteData(inverse);
-      mj_deleteData(d);
-      throw;
+      if (d->time >= end) break;
+      if (options.feedforward) {
+        Feedforward(*scene, timeline, actuators, d, inverse);
+      } else {
+        const JointVector reference = timeline.At(d->time);
+        for (int i = 0; i < kArmJoints; ++i) d->ctrl[actuators[i]] = reference[i];
+      }
+      mj_step(m, d);
+      for (int i = 0; i < kArmJoints; ++i) {
+        const int dof = m->jnt_dofadr[scene->joint_ids()[i]];
+        report.peak_torque[i] =
+            std::max(report.peak_torque[i],
+                     std::abs(d->actuator_force[actuators[i]] + d->qfrc_applied[dof]));
+      }
+      const JointVector target = timeline.At(d->time);
+      for (int i = 0; i < kArmJoints; ++i) {
+        report.max_tracking_error[i] =
+            std::max(report.max_tracking_error[i], std::abs(d->qpos[addresses[i]] - target[i]));
+      }
+      for (int c = 0; c < d->ncon; ++c) {
+        const mjContact& con = d->contact[c];
+        const bool arm = scene->geom_role(con.geom1) == GeomRole::kArm ||
+                         scene->geom_role(con.geom2) == GeomRole::kArm;
+        if (arm && con.dist < 0) log.Add(con.geom1, con.geom2, d->time, -con.dist);
+      }
     }
-    mj_deleteData(inverse);
-    mj_deleteData(d);
   }
   if (sink) sink->Finish();
   report.contacts = log.Contacts();

@@ -39,7 +39,7 @@ void Renderer::Build(EglContext& context) {
                       std::to_string(options_.height) + " is outside 1..8192 pixels");
   }
   context.MakeCurrent();
-  model_ = mj_copyModel(nullptr, scene_->model());
+  model_ = CopyModel(scene_->model());
   mjVisual& vis = model_->vis;
   if (options_.width > vis.global.offwidth || options_.height > vis.global.offheight) {
     // The model's <visual><global offwidth offheight> is smaller: render with a larger copy.
@@ -48,13 +48,13 @@ void Renderer::Build(EglContext& context) {
     enlarged_ = true;
   }
   if (!options_.high_quality) vis.quality.offsamples = 0;
-  data_ = mj_makeData(model_);
-  ghost_ = mj_makeData(model_);
+  data_ = MakeData(model_.get());
+  ghost_ = MakeData(model_.get());
   mjv_defaultCamera(&cam_);
   mjv_defaultOption(&opt_);
   mjv_defaultPerturb(&pert_);
-  mjv_makeScene(model_, &scn_, model_->ngeom * 10 + kGeomBudget);
-  mjr_makeContext(model_, &con_, mjFONTSCALE_100);
+  mjv_makeScene(model_.get(), &scn_, model_->ngeom * 10 + kGeomBudget);
+  mjr_makeContext(model_.get(), &con_, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
   if (con_.currentBuffer != mjFB_OFFSCREEN || con_.offWidth < options_.width ||
       con_.offHeight < options_.height) {
@@ -66,12 +66,12 @@ void Renderer::Build(EglContext& context) {
 
   const CameraSpec& c = options_.camera;
   if (!c.name.empty()) {
-    const int id = mj_name2id(model_, mjOBJ_CAMERA, c.name.c_str());
+    const int id = mj_name2id(model_.get(), mjOBJ_CAMERA, c.name.c_str());
     if (id < 0) {
       std::vector<std::string> names;
       for (int i = 0; i < model_->ncam; ++i) {
-        names.push_back(mj_id2name(model_, mjOBJ_CAMERA, i) ? mj_id2name(model_, mjOBJ_CAMERA, i)
-                                                            : "camera" + std::to_string(i));
+        const char* name = mj_id2name(model_.get(), mjOBJ_CAMERA, i);
+        names.push_back(name ? name : "camera" + std::to_string(i));
       }
       throw RenderError(
           "the scene has no camera '" + c.name + "'; its cameras: " +
@@ -102,11 +102,9 @@ Renderer::~Renderer() { Release(); }
 void Renderer::Release() {
   mjr_freeContext(&con_);
   mjv_freeScene(&scn_);
-  mj_deleteData(ghost_);
-  mj_deleteData(data_);
-  mj_deleteModel(model_);
-  ghost_ = data_ = nullptr;
-  model_ = nullptr;
+  ghost_.reset();
+  data_.reset();
+  model_.reset();
 }
 
 void Renderer::AddGeom(int type, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
@@ -137,9 +135,9 @@ void Renderer::Draw(const Overlay& overlay) {
   for (const Overlay::Ghost& ghost : overlay.ghosts) {
     mju_copy(ghost_->qpos, model_->qpos0, model_->nq);
     scene_->SetArmQpos(ghost.q, ghost_->qpos);
-    mj_kinematics(model_, ghost_);
+    mj_kinematics(model_.get(), ghost_.get());
     const int first = scn_.ngeom;
-    mjv_addGeoms(model_, ghost_, &opt_, &pert_, mjCAT_DYNAMIC, &scn_);
+    mjv_addGeoms(model_.get(), ghost_.get(), &opt_, &pert_, mjCAT_DYNAMIC, &scn_);
     int kept = first;
     for (int i = first; i < scn_.ngeom; ++i) {
       mjvGeom g = scn_.geoms[i];
@@ -176,15 +174,15 @@ void Renderer::Draw(const Overlay& overlay) {
 const Image& Renderer::Render(const JointVector& q, const Overlay& overlay) {
   mju_copy(data_->qpos, model_->qpos0, model_->nq);
   scene_->SetArmQpos(q, data_->qpos);
-  mj_kinematics(model_, data_);
-  mj_camlight(model_, data_);
-  mjv_updateScene(model_, data_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+  mj_kinematics(model_.get(), data_.get());
+  mj_camlight(model_.get(), data_.get());
+  mjv_updateScene(model_.get(), data_.get(), &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
   Draw(overlay);
   return image_;
 }
 
 const Image& Renderer::Render(mjData* d, const Overlay& overlay) {
-  mjv_updateScene(model_, d, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+  mjv_updateScene(model_.get(), d, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
   Draw(overlay);
   return image_;
 }

@@ -13,6 +13,7 @@
 
 #include "src/render/egl_context.h"
 #include "src/render/png_io.h"
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/scene.h"
 
 namespace urplan {
@@ -71,9 +72,9 @@ class Renderer {
   void Build(EglContext& context);
   void Release();
 
-  mjModel* model_ = nullptr;  // a copy, with the offscreen buffer sized for the request
-  mjData* data_ = nullptr;
-  mjData* ghost_ = nullptr;
+  ModelPtr model_;  // a copy, with the offscreen buffer sized for the request
+  DataPtr data_;
+  DataPtr ghost_;
   mjvScene scn_;
   mjvCamera cam_;
   mjvOption opt_;

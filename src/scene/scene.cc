@@ -51,11 +51,6 @@ std::string JointName(const mjModel* m, int j) {
 
 }  // namespace
 
-Scene::~Scene() {
-  if (query_model_) mj_deleteModel(query_model_);
-  if (model_) mj_deleteModel(model_);
-}
-
 std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOptions& options) {
   InstallMujocoHandlers();
   std::error_code ec;
@@ -63,19 +58,20 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
 
   char error[1024] = "";
-  mjModel* model = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
-  if (!model) {
+  ModelPtr loaded(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  if (!loaded) {
     std::string text = error;
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
     throw InputError(path + ": MuJoCo cannot load it: " + (text.empty() ? "unknown error" : text));
   }
   std::shared_ptr<Scene> scene(new Scene());
-  scene->model_ = model;
+  scene->model_ = std::move(loaded);
+  const mjModel* model = scene->model_.get();
   if (model->ngeom > kMaxGeoms) {
     throw InputError(path + ": " + std::to_string(model->ngeom) + " geoms, more than the " +
                      std::to_string(kMaxGeoms) + " urplan takes in one model");
   }
-  scene->query_model_ = mj_copyModel(nullptr, model);
+  scene->query_model_ = CopyModel(model);
   // Queries use neither MuJoCo's contact list nor its constraint arrays (njmax^2 doubles).
   scene->query_model_->nstack = std::min(model->nstack, kQueryStack);
   scene->query_model_->nconmax = 1;
@@ -94,14 +90,14 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   }
   scene->ClassifyGeoms();
   scene->ComputeMotionWeights();
-  scene->arm_kinematics_ =
-      std::make_unique<ArmKinematics>(scene->query_model_, model->jnt_bodyid[scene->joint_ids_[0]]);
+  scene->arm_kinematics_ = std::make_unique<ArmKinematics>(scene->query_model_.get(),
+                                                           model->jnt_bodyid[scene->joint_ids_[0]]);
   scene->BuildPairs();
   return scene;
 }
 
 void Scene::FindArm(const SceneOptions& options) {
-  const mjModel* m = model_;
+  const mjModel* m = model_.get();
   std::vector<int> hinges;
   std::vector<std::string> hinge_names;
   for (int j = 0; j < m->njnt; ++j) {
@@ -179,7 +175,7 @@ void Scene::FindArm(const SceneOptions& options) {
 }
 
 void Scene::ClassifyGeoms() {
-  const mjModel* m = model_;
+  const mjModel* m = model_.get();
   const int arm_root = m->jnt_bodyid[joint_ids_[0]];
   // The robot's fixed base is the body that carries the arm, unless that is the world itself.
   const int base_root = m->body_parentid[arm_root];
@@ -197,8 +193,9 @@ void Scene::ClassifyGeoms() {
 void Scene::ComputeMotionWeights() {
   // Distances between consecutive joint anchors, and from each geom to the anchor of the last arm
   // joint that moves it, are the same in every configuration; chaining them bounds the reach.
-  const mjModel* m = query_model_;
-  mjData* d = mj_makeData(query_model_);
+  const mjModel* m = query_model_.get();
+  const DataPtr data = MakeData(m);
+  mjData* d = data.get();
   mj_kinematics(m, d);
   auto anchor = [&](int i) {
     return Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint_ids_[i]);
@@ -225,11 +222,10 @@ void Scene::ComputeMotionWeights() {
         reach_of(m->geom_bodyid[g], Eigen::Vector3d(d->geom_xpos + 3 * g), m->geom_rbound[g]);
   }
   if (tcp_) tcp_reach_ = reach_of(tcp_->body, tcp_->WorldPoint(d), 0.0);
-  mj_deleteData(d);
 }
 
 void Scene::BuildPairs() {
-  const mjModel* m = model_;
+  const mjModel* m = model_.get();
   std::set<std::pair<int, int>> excluded_bodies;
   for (int i = 0; i < m->nexclude; ++i) {
     // MuJoCo 2.2 stores ((body1 + 1) << 16) + body2 + 1 (other versions differ).
@@ -338,7 +334,7 @@ void Scene::SetArmQpos(const JointVector& q, mjtNum* qpos) const {
 std::string Scene::SiteList() const {
   std::vector<std::string> names;
   for (int s = 0; s < model_->nsite; ++s) {
-    const char* name = mj_id2name(model_, mjOBJ_SITE, s);
+    const char* name = mj_id2name(model_.get(), mjOBJ_SITE, s);
     if (name) names.push_back(name);
   }
   return JoinNames(names);
@@ -347,13 +343,13 @@ std::string Scene::SiteList() const {
 const Tcp& Scene::tcp() const {
   if (!tcp_) {
     throw InputError(path_ + ": no site or body named '" + tcp_name_ + "' for the TCP (--tcp); " +
-                     TcpCandidates(model_));
+                     TcpCandidates(model_.get()));
   }
   return *tcp_;
 }
 
 int Scene::FindSite(const std::string& name) const {
-  const int id = mj_name2id(model_, mjOBJ_SITE, name.c_str());
+  const int id = mj_name2id(model_.get(), mjOBJ_SITE, name.c_str());
   if (id < 0) {
     throw InputError(path_ + ": no site named '" + name + "'; sites are: " + SiteList());
   }
@@ -361,12 +357,12 @@ int Scene::FindSite(const std::string& name) const {
 }
 
 std::string Scene::BodyName(int body) const {
-  const char* name = mj_id2name(model_, mjOBJ_BODY, body);
+  const char* name = mj_id2name(model_.get(), mjOBJ_BODY, body);
   return name ? name : "body" + std::to_string(body);
 }
 
 std::string Scene::GeomName(int geom) const {
-  const char* name = mj_id2name(model_, mjOBJ_GEOM, geom);
+  const char* name = mj_id2name(model_.get(), mjOBJ_GEOM, geom);
   if (name) return name;
   const int body = model_->geom_bodyid[geom];
   return BodyName(body) + "/geom" + std::to_string(geom - model_->body_geomadr[body]);

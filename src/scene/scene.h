@@ -13,6 +13,7 @@
 #include "src/kinematics/arm_kinematics.h"
 #include "src/collision/geom_distance.h"
 #include "src/kinematics/pose.h"
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/tcp.h"
 #include "src/types.h"
 
@@ -62,16 +63,15 @@ class Scene {
   // the file and what is wrong.
   static std::shared_ptr<const Scene> Load(const std::string& path,
                                            const SceneOptions& options = {});
-  ~Scene();
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
   // The model as loaded (for simulation and rendering).
-  const mjModel* model() const { return model_; }
+  const mjModel* model() const { return model_.get(); }
   // The same model with a small mjData (small stack, no contact or constraint buffers), for
   // kinematics and collision queries, which use none of them: an mjData of the loaded model is
   // megabytes, all written when it is made.
-  const mjModel* query_model() const { return query_model_; }
+  const mjModel* query_model() const { return query_model_.get(); }
   const std::string& path() const { return path_; }
 
   const std::array<int, kArmJoints>& joint_ids() const { return joint_ids_; }
@@ -130,8 +130,8 @@ class Scene {
   void ComputeMotionWeights();
   std::string SiteList() const;
 
-  mjModel* model_ = nullptr;
-  mjModel* query_model_ = nullptr;
+  ModelPtr model_;
+  ModelPtr query_model_;
   std::string path_;
   std::array<int, kArmJoints> joint_ids_{};
   std::array<int, kArmJoints> qpos_addresses_{};

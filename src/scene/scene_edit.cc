@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "src/io/atomic_file.h"
+#include "src/scene/mujoco_ptr.h"
 #include "src/scene/scene.h"
 #include "src/types.h"
 
@@ -92,16 +93,11 @@ XmlText ReadMjcf(const std::string& text, const std::string& path) {
   return scanned;
 }
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-
 ModelPtr Compile(const std::string& path, const std::string& shown) {
   char error[1024] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  ModelPtr m(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
   if (!m) throw InputError(shown + ": MuJoCo does not accept it: " + error);
-  return ModelPtr(m);
+  return m;
 }
 
 // Rewrites the relative paths a file written at `from_dir` holds for a copy at `to_dir`.
@@ -239,10 +235,9 @@ Eigen::Vector3d EulerFromQuat(const Eigen::Vector4d& quat) {
 void CompileAt(const std::string& text, const std::string& out) {
   const std::string temp = TemporaryBeside(out, "check", text);
   char error[1024] = "";
-  mjModel* m = mj_loadXML(temp.c_str(), nullptr, error, sizeof error);
+  const ModelPtr m(mj_loadXML(temp.c_str(), nullptr, error, sizeof error));
   unlink(temp.c_str());
   if (!m) throw InputError("the edited scene does not compile, MuJoCo says: " + std::string(error));
-  mj_deleteModel(m);
 }
 
 SceneFile::SceneFile(const std::string& path)
