@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "src/io/interrupt.h"
+#include "src/scene/mujoco_handlers.h"
 #include "cli/cli.h"
 
 int main(int argc, char** argv) {
@@ -93,6 +94,10 @@ int main(int argc, char** argv) {
       std::cerr << "urplan " << name << ": " << e.code().message() << ": '" << e.path1().string()
                 << "'\n";
       return kExitBadInput;
+    } catch (const urplan::MujocoError& e) {
+      // MuJoCo raised an error (src/scene/mujoco_handlers.h); unwinding removed partial outputs.
+      std::cerr << "urplan: internal error in MuJoCo: " << e.what() << "\n";
+      return kExitInternal;
     } catch (const std::exception& e) {
       std::cerr << "urplan " << name << ": internal error: " << e.what() << "\n";
       return kExitInternal;

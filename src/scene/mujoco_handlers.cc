@@ -3,7 +3,6 @@
 #include <mujoco/mujoco.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <mutex>
 
 namespace urplan {
@@ -11,12 +10,8 @@ namespace {
 
 void Warning(const char* message) { std::fprintf(stderr, "urplan: MuJoCo warning: %s\n", message); }
 
-// MuJoCo cannot continue after an error; C frames cannot be unwound, so report and exit 3.
-[[noreturn]] void Error(const char* message) {
-  std::fprintf(stderr, "urplan: internal error in MuJoCo: %s\n", message);
-  std::fflush(stderr);
-  std::_Exit(3);
-}
+// Must not return (see the header): MuJoCo would carry on after the error.
+[[noreturn]] void Error(const char* message) { throw MujocoError(message); }
 
 }  // namespace
 
