@@ -12,7 +12,7 @@
 #include "src/io/joint_input.h"
 #include "src/kinematics/kinematics.h"
 #include "src/certify/motion_validator.h"
-#include "src/scene/scene_edit.h"
+#include "src/scene/new_scene.h"
 #include "cli/cli.h"
 
 namespace urplan::cli {

@@ -6,6 +6,8 @@
 
 #include "src/io/atomic_file.h"
 #include "src/io/joint_input.h"
+#include "src/scene/new_scene.h"
+#include "src/scene/obstacle_io.h"
 #include "src/scene/scene_edit.h"
 #include "cli/cli.h"
 

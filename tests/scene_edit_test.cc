@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "src/scene/mujoco_ptr.h"
+#include "src/scene/obstacle_io.h"
 #include "src/types.h"
 #include "tests/test_util.h"
 

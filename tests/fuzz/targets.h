@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "src/scene/obstacle_io.h"
 #include "src/scene/problem.h"
 #include "src/scene/scene.h"
 #include "src/scene/scene_edit.h"
