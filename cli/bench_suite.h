@@ -1,0 +1,45 @@
+// urplan bench (cli/cmd_bench_suite.cc): its options, and what it writes from the runs, a file
+// per output: the OMPL benchmark logs (cli/bench_suite_ompl_log.cc), report.md
+// (cli/bench_suite_report.cc) and the plots (cli/bench_suite_plots.cc).
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/bench_runs.h"
+
+namespace urplan::cli {
+
+struct SuiteOptions {
+  std::vector<std::string> suites, problems, planners;
+  int runs = 20, threads = 1;
+  double time_limit = 5.0;
+  std::string out;
+  bool no_plots = false;
+};
+
+// A problem's name in tables, plots and logs: its file name without the extension.
+inline std::string ShortName(const std::string& problem) {
+  return std::filesystem::path(problem).stem().string();
+}
+
+// ompl/PROBLEM.log: the runs of one problem in the .log format of ompl::tools::Benchmark (which
+// ompl_benchmark_statistics.py and Planner Arena read); `seconds` the time all runs took,
+// `started` when they started (UTC).
+std::string OmplLog(const std::string& problem, const std::vector<std::string>& planners,
+                    const std::vector<RunRecord>& records, const SuiteOptions& o, double seconds,
+                    const std::string& started);
+
+// Tables per problem and a comparison drawn from the numbers.
+std::string Report(const nlohmann::ordered_json& results, const std::vector<std::string>& problems,
+                   const std::vector<std::string>& planners, const SuiteOptions& o);
+
+// plots/: the data (success.tsv, length.tsv, times.tsv) and plots.gp, and the PNGs through
+// gnuplot where it is installed.
+void Plots(const std::string& out, const std::vector<RunRecord>& records,
+           const nlohmann::ordered_json& results, const std::vector<std::string>& problems,
+           const std::vector<std::string>& planners);
+
+}  // namespace urplan::cli
