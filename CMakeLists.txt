@@ -101,6 +101,44 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wpedantic)
 endif()
 
+# Python bindings (python/, the module urplan): pybind11 against Debian's Python. /usr/bin/python3
+# is preferred when it exists: it is the interpreter that has Debian's numpy and pytest, while a
+# python3 earlier on PATH (pyenv, a venv) may have neither. -DPython_EXECUTABLE=... overrides.
+# Off under the sanitizers: an instrumented module cannot be loaded by an uninstrumented python3.
+set(_urplan_python_default OFF)
+set(_urplan_python_why "")
+if(URPLAN_SANITIZE OR URPLAN_TSAN)
+  set(_urplan_python_why "a sanitizer build (python3 cannot load an instrumented module)")
+else()
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the bindings")
+  endif()
+  find_package(Python 3.7 COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(NOT Python_FOUND)
+    set(_urplan_python_why "no Python development files (install python3-dev)")
+  elseif(NOT pybind11_FOUND)
+    set(_urplan_python_why "pybind11 not found (install pybind11-dev)")
+  else()
+    set(_urplan_python_default ON)
+  endif()
+endif()
+option(URPLAN_PYTHON "Build the Python module urplan (pybind11)" ${_urplan_python_default})
+if(URPLAN_PYTHON AND NOT _urplan_python_default)
+  message(FATAL_ERROR "URPLAN_PYTHON=ON, but: ${_urplan_python_why}; tools/install_deps.sh "
+                      "installs pybind11-dev python3-dev python3-numpy python3-pytest")
+endif()
+if(URPLAN_PYTHON)
+  message(STATUS "Python: module urplan for ${Python_EXECUTABLE} (${Python_VERSION}), "
+                 "pybind11 ${pybind11_VERSION}: ${CMAKE_BINARY_DIR}/python/urplan")
+elseif(_urplan_python_default)
+  message(STATUS "Python: bindings off (URPLAN_PYTHON=OFF)")
+else()
+  message(STATUS "Python: bindings off: ${_urplan_python_why}")
+endif()
+
 # --- the library ---------------------------------------------------------------------------------
 # src/<concept>/*.cc and planners/*.cc; src/render/ is a library of its own (EGL, OpenGL, libpng).
 file(GLOB URPLAN_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cc)
@@ -128,6 +166,22 @@ if(URPLAN_RENDER)
   target_link_libraries(urplan_render PUBLIC urplan_core OpenGL::EGL OpenGL::OpenGL PNG::PNG)
   target_compile_definitions(urplan_render PUBLIC URPLAN_HAVE_RENDER=1)
 endif()
+# The Python module links these static libraries into a shared object: position-independent code.
+# -fno-semantic-interposition keeps -fPIC from stopping inlining and direct calls between the
+# library's own functions (nothing interposes them: they are linked statically, and hidden in
+# the module), so that the CLI runs at the speed of a build without the module.
+if(URPLAN_PYTHON)
+  set(_urplan_pic_libraries urplan_core)
+  if(URPLAN_RENDER)
+    list(APPEND _urplan_pic_libraries urplan_render)
+  endif()
+  foreach(library ${_urplan_pic_libraries})
+    set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+      target_compile_options(${library} PRIVATE -fno-semantic-interposition)
+    endif()
+  endforeach()
+endif()
 
 # --- the command line ----------------------------------------------------------------------------
 file(GLOB URPLAN_TOOL_SOURCES CONFIGURE_DEPENDS cli/*.cc)
@@ -140,6 +194,32 @@ add_executable(urplan ${URPLAN_TOOL_SOURCES})
 target_link_libraries(urplan PRIVATE urplan_core CLI11::CLI11)
 if(URPLAN_RENDER)
   target_link_libraries(urplan PRIVATE urplan_render)
+endif()
+
+# --- the Python module ---------------------------------------------------------------------------
+# build/python/urplan/: the compiled _urplan and a copy of __init__.py, so that build/python on
+# sys.path (tools/run_seed.sh writes a urplan.pth for it) makes `import urplan` work.
+if(URPLAN_PYTHON)
+  set(URPLAN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/urplan")
+  pybind11_add_module(_urplan MODULE python/urplan_module.cc)
+  target_link_libraries(_urplan PRIVATE urplan_core)
+  if(URPLAN_RENDER)
+    target_link_libraries(_urplan PRIVATE urplan_render)
+  endif()
+  # The libraries' symbols stay inside the module (no clash with another module's Eigen or
+  # MuJoCo wrappers), which also lets the linker bind their calls directly.
+  target_link_options(_urplan PRIVATE -Wl,--exclude-libs,ALL)
+  set_target_properties(_urplan PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${URPLAN_PYTHON_DIR}")
+  add_custom_command(
+    TARGET _urplan POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py" "${URPLAN_PYTHON_DIR}/__init__.py")
+  # The copy follows edits of __init__.py without a rebuild of the module.
+  add_custom_target(urplan_python_files ALL
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py" "${URPLAN_PYTHON_DIR}/__init__.py"
+    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py")
+  add_dependencies(urplan_python_files _urplan)
 endif()
 
 # --- tests ---------------------------------------------------------------------------------------
@@ -166,6 +246,27 @@ if(URPLAN_BUILD_TESTS)
     target_compile_definitions(urplan_tests PRIVATE URPLAN_SANITIZED=1)
   endif()
   gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 60)
+  if(URPLAN_PYTHON)
+    execute_process(COMMAND "${Python_EXECUTABLE}" -c "import pytest, numpy"
+                    RESULT_VARIABLE _urplan_pytest_missing OUTPUT_QUIET ERROR_QUIET)
+    if(_urplan_pytest_missing)
+      message(STATUS "Python: no pytest or numpy for ${Python_EXECUTABLE}: the python.* tests "
+                     "are left out (install python3-pytest python3-numpy)")
+    endif()
+  endif()
+  if(URPLAN_PYTHON AND NOT _urplan_pytest_missing)
+    # One ctest per pytest file (python.test_scene, ...): they run in parallel under ctest -j.
+    file(GLOB URPLAN_PYTEST_FILES CONFIGURE_DEPENDS python/tests/test_*.py)
+    foreach(test_file ${URPLAN_PYTEST_FILES})
+      get_filename_component(test_name "${test_file}" NAME_WE)
+      add_test(NAME python.${test_name}
+               COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${test_file}"
+               WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
+      set_tests_properties(python.${test_name} PROPERTIES
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;URPLAN_BINARY=$<TARGET_FILE:urplan>;URPLAN_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+        TIMEOUT 120)
+    endforeach()
+  endif()
 endif()
 
 if(URPLAN_FUZZ)

@@ -127,11 +127,7 @@ int RunPlay(PlayOptions o) {
   if (!o.image.empty()) {
     // The picture for a report: the arm at the start, ghosts along the way, the goal.
     const auto t0 = std::chrono::steady_clock::now();
-    const Timeline one_way = Timeline::OfPath(goal_side, MoveParameters{});
-    for (const double f : {0.25, 0.5, 0.75}) {
-      overlay.ghosts.push_back({one_way.At(f * one_way.duration()), 0.25f});
-    }
-    overlay.ghosts.push_back({goal_side.back(), 0.6f});
+    AddOverviewGhosts(goal_side, &overlay);
     const Image& image = renderer.Render(goal_side.front(), overlay);
     WriteFileAtomically(o.image, EncodePng(image, 6));
     const double wall =

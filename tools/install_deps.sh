@@ -21,6 +21,8 @@ packages=(
   libpng-dev           # PNG frames and pictures
   ffmpeg               # MP4 video of a playback
   libgtest-dev libgmock-dev          # tests
+  python3-dev pybind11-dev           # the Python module urplan (optional in the build)
+  python3-numpy python3-pytest       # its arrays, its tests
 )
 if [ "${1:-}" = "--dev" ]; then
   packages+=(

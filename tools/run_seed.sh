@@ -4,7 +4,7 @@
 # poses), plan a certified collision-free path into out/, verify it as the controller will run
 # it, export it as a verified URScript program (out/seed.script) and verify that program, then
 # render it headless: PNG frames (out/frames/), an overview picture (out/seed.png) and, with
-# ffmpeg, a video of the program (out/seed.mp4).
+# ffmpeg, a video of the program (out/seed.mp4). Makes the Python module importable (urplan.pth).
 # Safe to run again: each step is a no-op when already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +12,24 @@ cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j"$(nproc)"
+
+# `import urplan` from any folder, without environment variables: a urplan.pth naming
+# build/python in the user site-packages of each python3 (Debian's, and the one on PATH when it
+# is another).
+if [ -d build/python/urplan ]; then
+  done_sites=""
+  for py in /usr/bin/python3 "$(command -v python3 || true)"; do
+    [ -n "$py" ] && [ -x "$py" ] || continue
+    site="$("$py" -m site --user-site)" || continue
+    case " $done_sites " in *" $site "*) continue ;; esac
+    done_sites="$done_sites $site"
+    mkdir -p "$site"
+    echo "$PWD/build/python" > "$site/urplan.pth.tmp"
+    mv "$site/urplan.pth.tmp" "$site/urplan.pth"
+    echo "== $py: import urplan finds $PWD/build/python ($site/urplan.pth)" >&2
+    (cd / && "$py" -c "import urplan")
+  done
+fi
 
 problem=mjcf/problems/seed.json
 echo "== urplan check --problem $problem" >&2

@@ -68,6 +68,14 @@ std::vector<Eigen::Vector3d> TcpTrace(const std::shared_ptr<const Scene>& scene,
   return out;
 }
 
+void AddOverviewGhosts(const Path& goal_side, Overlay* overlay) {
+  const Timeline one_way = Timeline::OfPath(goal_side, MoveParameters{});
+  for (const double f : {0.25, 0.5, 0.75}) {
+    overlay->ghosts.push_back({one_way.At(f * one_way.duration()), 0.25f});
+  }
+  overlay->ghosts.push_back({goal_side.back(), 0.6f});
+}
+
 namespace {
 
 // The actuator of each arm joint, which must be a position servo (gain kp, bias -kp q).

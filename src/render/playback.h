@@ -88,4 +88,9 @@ PlaybackReport Play(const std::shared_ptr<const Scene>& scene, const Timeline& t
 std::vector<Eigen::Vector3d> TcpTrace(const std::shared_ptr<const Scene>& scene,
                                       const Timeline& timeline, int n = 200);
 
+// The overview picture's ghosts (urplan play --image, urplan.render of a trajectory): the arm a
+// quarter, half and three quarters of the way along `goal_side` (timed with the report's movej)
+// and, more opaque, at its end. The picture shows the arm at goal_side.front().
+void AddOverviewGhosts(const Path& goal_side, Overlay* overlay);
+
 }  // namespace urplan

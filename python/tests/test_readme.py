@@ -1,0 +1,30 @@
+"""The README's Python example, run as written in a scratch folder beside the repository's mjcf/."""
+
+import os
+import re
+import subprocess
+import sys
+
+from conftest import SOURCE_DIR
+
+
+def readme_example():
+    text = (SOURCE_DIR / "README.md").read_text()
+    section = text[text.index("\n## Python\n"):]
+    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+
+
+def test_readme_example_runs(tmp_path):
+    code = readme_example()
+    assert 8 <= len(code.strip().splitlines()) <= 12
+    (tmp_path / "mjcf").symlink_to(SOURCE_DIR / "mjcf")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120, env=os.environ)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0].startswith("CheckResult(valid=True")
+    assert lines[1].startswith("solved (")
+    assert lines[2] == "True"
+    script = (tmp_path / "seed.script").read_text()
+    assert script.startswith("def urplan_program():") and "movej(" in script
+    assert (tmp_path / "seed.png").read_bytes().startswith(b"\x89PNG")

@@ -1,0 +1,74 @@
+"""render(): arrays of the arm and of a trajectory's overview (the CLI's play --image picture)."""
+
+
+import numpy as np
+import pytest
+
+import urplan
+from conftest import SEED_PROBLEM, SEED_SCENE, run_cli
+
+pytestmark = pytest.mark.skipif(not urplan.have_render, reason="built without URPLAN_RENDER")
+
+
+def test_render_a_configuration(problem):
+    img = urplan.render(problem.scene, problem.start, width=64, height=48)
+    assert img.shape == (48, 64, 3) and img.dtype == np.uint8
+    assert img.std() > 5  # not a blank picture
+    moved = urplan.render(problem.scene, problem.goal, width=64, height=48)
+    assert np.any(moved != img)
+    free = urplan.render(problem.scene, problem.start, width=64, height=48, azimuth=120,
+                         elevation=-30, distance=3.0, lookat=[0, 0, 0.5])
+    assert np.any(free != img)
+
+
+def test_overview_is_the_cli_picture(tmp_path, problem, solved):
+    out = tmp_path / "t.json"
+    status, _, _ = run_cli("plan", "--problem", SEED_PROBLEM, "--seed", 1, "--out", out)
+    assert status == 0
+    png = tmp_path / "t.png"
+    status, _, err = run_cli("play", "--scene", SEED_SCENE, out, "--image", png, "--width", 160,
+                             "--height", 120, "--quiet")
+    assert status == 0, err
+    img = urplan.render(problem.scene, solved, width=160, height=120)
+    assert img.shape == (120, 160, 3)
+    assert urplan.encode_png(img) == png.read_bytes()
+    urplan.write_png(tmp_path / "py.png", img)
+    assert (tmp_path / "py.png").read_bytes() == png.read_bytes()
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    ({"width": 8}, urplan.InputError, r"width = 8 is not in \[16, 8192\]"),
+    ({"zoom": 2}, urplan.InputError, r"unknown render option 'zoom'; render options are: "
+                                     r"camera, azimuth, elevation, distance, lookat"),
+    ({"lookat": [0, 0]}, urplan.InputError, r"lookat must have shape \(3,\), got \(2,\)"),
+    ({"camera": "nope"}, urplan.RenderError, r"nope"),
+    ({"camera": "overview", "azimuth": 3}, urplan.InputError, r"free camera"),
+    ({"quality": "best"}, urplan.InputError, r"quality must be"),
+])
+def test_bad_render_options(problem, kwargs, error, message):
+    with pytest.raises(error, match=message):
+        urplan.render(problem.scene, problem.start, **kwargs)
+
+
+def test_a_file_name_is_not_a_picture(problem):
+    with pytest.raises(urplan.InputError, match=r"load_trajectory\(path, scene\)"):
+        urplan.render(problem.scene, "t.json")
+
+
+def test_failed_trajectory_cannot_be_drawn(problem):
+    t = urplan.plan(problem.scene, problem.start, problem.goal, planner="rrt", max_iterations=1)
+    with pytest.raises(urplan.InputError, match="no points"):
+        urplan.render(problem.scene, t, width=32, height=32)
+
+
+def test_png_arguments(tmp_path):
+    with pytest.raises(urplan.InputError, match=r"shape \(height, width, 3\), dtype uint8, got "
+                                                r"\(4, 4, 3\) float64"):
+        urplan.encode_png(np.zeros((4, 4, 3)))
+    with pytest.raises(urplan.InputError, match="got list"):
+        urplan.write_png(tmp_path / "x.png", [[0, 0, 0]])
+    data = urplan.encode_png(np.zeros((4, 5, 3), dtype=np.uint8))
+    assert data.startswith(b"\x89PNG\r\n\x1a\n")
+    with pytest.raises(urplan.InputError):
+        urplan.write_png(tmp_path / "no" / "such" / "folder" / "x.png",
+                         np.zeros((4, 5, 3), dtype=np.uint8))

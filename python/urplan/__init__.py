@@ -1,0 +1,64 @@
+"""urplan for Python: collision-free motion planning for a UR5 (or any six-joint arm) in MuJoCo.
+
+The same library as the ``urplan`` command line, in-process::
+
+    import urplan
+    problem = urplan.load_problem("mjcf/problems/seed.json")
+    traj = urplan.plan(problem.scene, problem.start, problem.goal, seed=1, time_limit=2.0)
+    traj.status, traj.positions.shape          # 'solved', (N, 6)
+    problem.scene.check(problem.start).valid   # True
+    urplan.verify(problem.scene, traj)["verified"]
+    text = urplan.export_urscript(problem.scene, traj)   # raises NotVerified when it cannot be
+    traj.save("seed.json")                     # the file `urplan plan --out` writes
+
+Joint values are radians. Configurations go in as any sequence or ndarray of six numbers and
+come out as numpy arrays (numpy is loaded when the first array is made). Everything urplan
+refuses raises :class:`Error` (:class:`InputError` for bad input) with the command line's
+message; planning, verification and rendering release the GIL, so threads plan side by side.
+"""
+
+from ._urplan import (  # noqa: F401  (re-exported)
+    CheckResult,
+    Error,
+    InputError,
+    NotVerified,
+    Problem,
+    RenderError,
+    Scene,
+    Trajectory,
+    export_urscript,
+    have_render,
+    load_problem,
+    load_trajectory,
+    plan,
+    planner_settings,
+    planners,
+    verify,
+)
+
+__all__ = [
+    "CheckResult",
+    "Error",
+    "InputError",
+    "NotVerified",
+    "Problem",
+    "RenderError",
+    "Scene",
+    "Trajectory",
+    "export_urscript",
+    "have_render",
+    "load_problem",
+    "load_trajectory",
+    "plan",
+    "planner_settings",
+    "planners",
+    "verify",
+]
+
+# Built with URPLAN_RENDER (EGL, OpenGL, libpng): pictures of scenes and trajectories.
+if have_render:
+    from ._urplan import encode_png, render, write_png  # noqa: F401
+
+    __all__ += ["encode_png", "render", "write_png"]
+
+__version__ = "0.1.0"

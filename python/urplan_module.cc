@@ -1,0 +1,1192 @@
+// The Python module urplan._urplan (python/urplan/__init__.py re-exports it): scenes, checks,
+// kinematics, planning, verification, export and rendering from the library, for Python.
+//
+// The boundary rules: every C++ exception becomes urplan.Error (urplan.InputError for bad input)
+// with the message the command line prints after "urplan COMMAND: ", so nothing unwinds into
+// the interpreter; joint vectors come in as any sequence of six numbers and go out as numpy
+// arrays (numpy is imported when the first array is made, not by `import urplan`); planning,
+// verification and rendering release the GIL, so Python threads plan side by side, and Ctrl-C
+// stops a plan in the main thread. The application's policies (trajectory files, export,
+// reports, planner settings) are the library's (src/app, planners/registry): the CLI and Python
+// give the same bytes.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planners/planner.h"
+#include "planners/registry.h"
+#include "planners/settings.h"
+#include "src/app/export.h"
+#include "src/app/plan.h"
+#include "src/app/verify.h"
+#include "src/certify/verifier.h"
+#include "src/collision/collision_checker.h"
+#include "src/io/atomic_file.h"
+#include "src/io/joint_input.h"
+#include "src/io/trajectory_file.h"
+#include "src/kinematics/kinematics.h"
+#include "src/motion/timing.h"
+#include "src/scene/mujoco_handlers.h"
+#include "src/scene/problem.h"
+#include "src/scene/scene.h"
+#include "src/types.h"
+
+#ifdef URPLAN_HAVE_RENDER
+#include "src/render/egl_context.h"
+#include "src/render/playback.h"
+#include "src/render/png_io.h"
+#include "src/render/renderer.h"
+#endif
+
+namespace py = pybind11;
+
+namespace urplan::python {
+namespace {
+
+// The Python exception classes, made in the module's init.
+PyObject* g_error = nullptr;         // urplan.Error(Exception)
+PyObject* g_input_error = nullptr;   // urplan.InputError(Error)
+PyObject* g_render_error = nullptr;  // urplan.RenderError(InputError)
+PyObject* g_not_verified = nullptr;  // urplan.NotVerified(Error)
+
+// ---- arguments in ------------------------------------------------------------------------------
+
+std::string TypeName(py::handle obj) { return py::str(py::type::of(obj).attr("__name__")); }
+
+bool IsSequence(py::handle obj) {
+  return PySequence_Check(obj.ptr()) && !py::isinstance<py::str>(obj) &&
+         !py::isinstance<py::bytes>(obj);
+}
+
+// The shape of an array-like as numpy would give it: an ndarray's own, a sequence's lengths
+// down its first elements. Throws InputError for something that is neither.
+py::tuple ShapeOf(py::handle obj, const std::string& name, const std::string& expected) {
+  if (py::hasattr(obj, "shape") && py::hasattr(obj, "dtype")) return py::tuple(obj.attr("shape"));
+  if (!IsSequence(obj)) {
+    throw InputError(name + " must be a sequence or array of shape " + expected + ", got " +
+                     TypeName(obj));
+  }
+  py::list dims;
+  py::object level = py::reinterpret_borrow<py::object>(obj);
+  while (IsSequence(level)) {
+    const py::ssize_t n = py::len(level);
+    dims.append(n);
+    if (n == 0) break;
+    level = level[py::int_(0)];
+  }
+  return py::tuple(dims);
+}
+
+std::string ShapeText(const py::tuple& shape) { return py::str(py::object(shape)); }
+
+double ToDouble(py::handle item, const std::string& where) {
+  if (py::isinstance<py::bool_>(item) || py::isinstance<py::str>(item)) {
+    throw InputError(where + " is not a number (" + TypeName(item) + ")");
+  }
+  try {
+    return py::float_(py::reinterpret_borrow<py::object>(item));
+  } catch (const py::error_already_set&) {
+    throw InputError(where + " is not a number (" + TypeName(item) + ")");
+  }
+}
+
+// Six joint values in radians from any sequence or ndarray of shape (6,); NaN and infinities are
+// refused with the command line's message ("q: value 3 is not a finite number").
+JointVector JointsArg(py::handle obj, const std::string& name) {
+  const py::tuple shape = ShapeOf(obj, name, "(6,)");
+  if (shape.size() != 1 || shape[0].cast<py::ssize_t>() != kArmJoints) {
+    throw InputError(name + " must have shape (6,), got " + ShapeText(shape));
+  }
+  std::vector<double> values;
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  for (int i = 0; i < kArmJoints; ++i) {
+    values.push_back(ToDouble(seq[i], name + "[" + std::to_string(i) + "]"));
+  }
+  return ToJointVector(values, false, name);
+}
+
+// A finite number (int or float, not bool) for an option.
+double NumberArg(py::handle obj, const std::string& name, bool finite = true) {
+  if (py::isinstance<py::bool_>(obj) ||
+      !(py::isinstance<py::int_>(obj) || py::isinstance<py::float_>(obj) ||
+        py::hasattr(obj, "__float__"))) {
+    throw InputError(name + " must be a number, got " + TypeName(obj));
+  }
+  const double x = ToDouble(obj, name);
+  if (finite && !std::isfinite(x)) throw InputError(name + " must be a finite number");
+  return x;
+}
+
+// Within [lo, hi] (or (lo, hi] when lo_open).
+double RangeArg(py::handle obj, const std::string& name, double lo, double hi,
+                bool lo_open = false) {
+  const double x = NumberArg(obj, name);
+  if (x < lo || x > hi || (lo_open && x == lo)) {
+    std::string range = (lo_open ? "(" : "[") + py::str(py::float_(lo)).cast<std::string>() + ", " +
+                        py::str(py::float_(hi)).cast<std::string>() + "]";
+    throw InputError(name + " = " + py::str(py::float_(x)).cast<std::string>() + " is not in " +
+                     range);
+  }
+  return x;
+}
+
+long long IntArg(py::handle obj, const std::string& name, long long lo, long long hi) {
+  if (py::isinstance<py::bool_>(obj) || !py::isinstance<py::int_>(obj)) {
+    throw InputError(name + " must be an integer, got " + TypeName(obj));
+  }
+  long long x = 0;
+  try {
+    x = obj.cast<long long>();
+  } catch (const py::cast_error&) {
+    throw InputError(name + " is out of range");
+  }
+  if (x < lo || x > hi) {
+    throw InputError(name + " = " + std::to_string(x) + " is not in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  }
+  return x;
+}
+
+bool BoolArg(py::handle obj, const std::string& name) {
+  if (!py::isinstance<py::bool_>(obj)) {
+    throw InputError(name + " must be True or False, got " + TypeName(obj));
+  }
+  return obj.cast<bool>();
+}
+
+std::string StringArg(py::handle obj, const std::string& name) {
+  if (!py::isinstance<py::str>(obj))
+    throw InputError(name + " must be a str, got " + TypeName(obj));
+  return obj.cast<std::string>();
+}
+
+// A file name argument: str or os.PathLike.
+std::string FileArg(py::handle obj, const std::string& name) {
+  if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
+  if (py::hasattr(obj, "__fspath__")) {
+    py::object p = obj.attr("__fspath__")();
+    if (py::isinstance<py::str>(p)) return p.cast<std::string>();
+  }
+  throw InputError(name + " must be a path (str or os.PathLike), got " + TypeName(obj));
+}
+
+// Keyword options checked against a table: an unknown name is bad input, naming it and the
+// known ones.
+using OptionSetters = std::vector<std::pair<std::string, std::function<void(py::handle)>>>;
+
+void ApplyOptions(const py::kwargs& kwargs, const OptionSetters& setters, const std::string& what) {
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::str(key);
+    bool found = false;
+    for (const auto& [known, set] : setters) {
+      if (known == name) {
+        set(value);
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      std::vector<std::string> names;
+      for (const auto& s : setters) names.push_back(s.first);
+      throw InputError("unknown " + what + " '" + name + "'; " + what +
+                       "s are: " + JoinNames(names));
+    }
+  }
+}
+
+// ---- values out --------------------------------------------------------------------------------
+
+py::array_t<double> Array(const double* data, std::vector<py::ssize_t> shape) {
+  py::array_t<double> out(shape);
+  std::copy(data, data + out.size(), out.mutable_data());
+  return out;
+}
+
+py::array_t<double> JointsArray(const JointVector& q) { return Array(q.data(), {kArmJoints}); }
+
+py::array_t<double> PathArray(const Path& path) {
+  py::array_t<double> out({static_cast<py::ssize_t>(path.size()), py::ssize_t{kArmJoints}});
+  double* p = out.mutable_data();
+  for (const JointVector& q : path) p = std::copy(q.data(), q.data() + kArmJoints, p);
+  return out;
+}
+
+template <typename Json>
+py::object ToPython(const Json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.template get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.template get<long long>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.template get<unsigned long long>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.template get<double>());
+    case nlohmann::json::value_t::string:
+      return py::str(j.template get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list out;
+      for (const auto& item : j) out.append(ToPython(item));
+      return out;
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict out;
+      for (auto it = j.begin(); it != j.end(); ++it) out[py::str(it.key())] = ToPython(it.value());
+      return out;
+    }
+    default:
+      return py::none();
+  }
+}
+
+// ---- scenes ------------------------------------------------------------------------------------
+
+// A loaded scene and, made on first use, a checker and kinematics for check() and fk(). Those
+// run with the GIL held, which is what keeps one checker per scene safe between Python threads.
+class PyScene {
+ public:
+  explicit PyScene(std::shared_ptr<const Scene> scene) : scene_(std::move(scene)) {}
+
+  static std::shared_ptr<PyScene> Load(const std::string& path, const SceneOptions& options) {
+    std::shared_ptr<const Scene> scene;
+    {
+      py::gil_scoped_release release;
+      scene = Scene::Load(path, options);
+    }
+    return std::make_shared<PyScene>(std::move(scene));
+  }
+
+  const std::shared_ptr<const Scene>& scene() const { return scene_; }
+
+  CollisionChecker& Checker(double padding) {
+    if (!checker_ || checker_->options().padding != padding) {
+      CheckerOptions options;
+      options.padding = padding;
+      checker_ = std::make_unique<CollisionChecker>(scene_, options);
+    }
+    return *checker_;
+  }
+
+  Kinematics& kinematics() {
+    if (!kinematics_) kinematics_ = std::make_unique<Kinematics>(scene_);
+    return *kinematics_;
+  }
+
+  // After a MujocoError their mjData hold what the failed call left: made afresh next time.
+  void Discard() {
+    checker_.reset();
+    kinematics_.reset();
+  }
+
+ private:
+  std::shared_ptr<const Scene> scene_;
+  std::unique_ptr<CollisionChecker> checker_;
+  std::unique_ptr<Kinematics> kinematics_;
+};
+
+// A urplan.Scene argument (any other object is bad input, not pybind11's TypeError).
+std::shared_ptr<PyScene> SceneArg(py::handle obj, const std::string& name = "scene") {
+  if (!py::isinstance<PyScene>(obj)) {
+    throw InputError(name + " must be a urplan.Scene, got " + TypeName(obj));
+  }
+  return obj.cast<std::shared_ptr<PyScene>>();
+}
+
+std::optional<std::string> OptionalStringArg(py::handle obj, const std::string& name) {
+  if (obj.is_none()) return std::nullopt;
+  return StringArg(obj, name);
+}
+
+// Joint names: None, or a sequence of str.
+std::optional<std::vector<std::string>> NamesArg(py::handle obj, const std::string& name) {
+  if (obj.is_none()) return std::nullopt;
+  if (!IsSequence(obj)) {
+    throw InputError(name + " must be a list of six joint names, got " + TypeName(obj));
+  }
+  std::vector<std::string> names;
+  for (py::handle item : py::reinterpret_borrow<py::sequence>(obj)) {
+    names.push_back(StringArg(item, name + "[" + std::to_string(names.size()) + "]"));
+  }
+  return names;
+}
+
+SceneOptions SceneOptionsArg(const std::optional<std::string>& tcp,
+                             const std::optional<std::vector<std::string>>& joints) {
+  SceneOptions options;
+  if (tcp) options.tcp = *tcp;
+  if (joints) options.joint_names = *joints;
+  return options;
+}
+
+// What `urplan check` says about one configuration.
+struct CheckResult {
+  JointVector q = JointVector::Zero();
+  bool valid = false;
+  bool within_limits = false;
+  double clearance = 0.0;
+  std::vector<std::pair<std::string, std::string>> contacts;  // geom names
+  std::vector<double> contact_distances;                      // metres, negative: depth
+  std::vector<std::string> limit_violations;                  // messages
+};
+
+CheckResult CheckQuery(PyScene& py_scene, py::handle q_arg, py::handle padding_arg) {
+  const JointVector q = JointsArg(q_arg, "q");
+  const double padding = RangeArg(padding_arg, "padding", 0.0, 1000.0);
+  const Scene& scene = *py_scene.scene();
+  CollisionChecker& checker = py_scene.Checker(padding);
+  CheckResult r;
+  r.q = q;
+  r.within_limits = scene.WithinLimits(q);
+  for (const auto& v : scene.LimitViolations(q)) {
+    r.limit_violations.push_back(scene.DescribeViolation(v, false));
+  }
+  r.valid = checker.IsValid(q);
+  r.clearance = checker.Clearance(q);
+  for (const Contact& c : checker.Contacts(q)) {
+    r.contacts.emplace_back(scene.GeomName(c.geom1), scene.GeomName(c.geom2));
+    r.contact_distances.push_back(c.dist);
+  }
+  return r;
+}
+
+// A query on the scene's cached checker and kinematics, which a MujocoError leaves unusable.
+template <typename Query>
+auto Discarding(Query query) {
+  return [query](PyScene& scene, py::handle q, py::handle option) {
+    try {
+      return query(scene, q, option);
+    } catch (const MujocoError&) {
+      scene.Discard();
+      throw;
+    }
+  };
+}
+
+// As `urplan fk`: the configuration must be within the joint limits.
+void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what) {
+  const auto violations = scene.LimitViolations(q);
+  if (violations.empty()) return;
+  std::string message = what + ": ";
+  for (std::size_t i = 0; i < violations.size(); ++i) {
+    message += (i ? "; " : "") + scene.DescribeViolation(violations[i], false);
+  }
+  throw InputError(message);
+}
+
+py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
+  const JointVector q = JointsArg(q_arg, "q");
+  const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
+  const Scene& scene = *py_scene.scene();
+  const int site_id = site ? scene.FindSite(*site) : -1;
+  if (!site) scene.tcp();  // no TCP: the message lists the sites and bodies
+  RequireWithinLimits(scene, q, "q");
+  Kinematics& kinematics = py_scene.kinematics();
+  const Pose p = site ? kinematics.SitePose(q, site_id) : kinematics.TcpPose(q);
+  const Eigen::Vector4d quat = p.quat();
+  return py::make_tuple(Array(p.pos.data(), {3}), Array(quat.data(), {4}));
+}
+
+// ---- problems ----------------------------------------------------------------------------------
+
+struct PyProblem {
+  std::string path;
+  std::shared_ptr<PyScene> scene;
+  JointVector start = JointVector::Zero();
+  JointVector goal = JointVector::Zero();
+  bool degrees = false;
+};
+
+PyProblem LoadProblemArg(const std::string& path, const std::optional<std::string>& tcp,
+                         const std::optional<std::vector<std::string>>& joints) {
+  SceneOverrides overrides;
+  if (joints) overrides.joints = *joints;
+  overrides.tcp = tcp;
+  ProblemScene loaded;
+  {
+    py::gil_scoped_release release;
+    loaded = LoadProblemScene(path, overrides);
+  }
+  PyProblem out;
+  out.path = loaded.problem.path;
+  out.scene = std::make_shared<PyScene>(loaded.scene);
+  out.start = loaded.problem.start;
+  out.goal = loaded.problem.goal;
+  out.degrees = loaded.problem.degrees;
+  return out;
+}
+
+// ---- trajectories ------------------------------------------------------------------------------
+
+// A trajectory file (src/io/trajectory_file.h: the one reader and writer of its fields) and the
+// scene it is for; planned ones also keep how the call went.
+struct PyTrajectory {
+  std::shared_ptr<PyScene> scene;
+  TrajectoryFile file;
+  std::string status;   // the planner's status (the file's stats.status when loaded)
+  std::string message;  // why planning failed
+  double plan_ms = 0.0, total_ms = 0.0;
+};
+
+std::string RecordedStatus(const TrajectoryFile& file) {
+  if (file.stats.is_object() && file.stats.contains("status") && file.stats["status"].is_string()) {
+    return file.stats["status"].get<std::string>();
+  }
+  return "unknown";
+}
+
+// The trajectory must be for this scene's arm: the same joints, as when a file is read.
+void RequireSameArm(const TrajectoryFile& file, const Scene& scene) {
+  const std::vector<std::string> arm(scene.joint_names().begin(), scene.joint_names().end());
+  if (file.joint_names != arm) {
+    throw InputError("the trajectory's joint_names (" + JoinNames(file.joint_names) +
+                     ") are not the scene's arm joints (" + JoinNames(arm) + ")");
+  }
+}
+
+// Waypoints from an array-like of shape (N, 6), N >= 1.
+Path WaypointsArg(py::handle obj, const std::string& name) {
+  const py::tuple shape = ShapeOf(obj, name, "(N, 6)");
+  if (shape.size() != 2 || shape[1].cast<py::ssize_t>() != kArmJoints ||
+      shape[0].cast<py::ssize_t>() < 1) {
+    throw InputError(name + " must have shape (N, 6) with N >= 1, got " + ShapeText(shape));
+  }
+  const py::ssize_t n = shape[0].cast<py::ssize_t>();
+  if (static_cast<std::size_t>(n) > kMaxTrajectoryPoints) {
+    throw InputError(name + ": " + std::to_string(n) + " points, more than the " +
+                     std::to_string(kMaxTrajectoryPoints) + " urplan takes in one trajectory");
+  }
+  Path path;
+  const py::sequence rows = py::reinterpret_borrow<py::sequence>(obj);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    path.push_back(JointsArg(rows[i], name + "[" + std::to_string(i) + "]"));
+  }
+  return path;
+}
+
+PyTrajectory LoadTrajectoryArg(const std::string& path, std::shared_ptr<PyScene> py_scene) {
+  if (!py_scene) {
+    // The scene the trajectory records: the problem file it was planned for (its TCP and
+    // joints), else the scene file. Paths are as recorded: relative ones are tried from the
+    // working folder, then from the trajectory's folder.
+    nlohmann::json doc = nlohmann::json::parse(ReadFileBytes(path), nullptr, false);
+    const nlohmann::json* problem =
+        doc.is_object() && doc.contains("problem") && doc["problem"].is_object() ? &doc["problem"]
+                                                                                 : nullptr;
+    auto recorded = [&](const char* key) -> std::string {
+      if (!problem || !problem->contains(key) || !(*problem)[key].is_string()) return "";
+      const std::filesystem::path p = (*problem)[key].get<std::string>();
+      if (p.is_absolute() || std::filesystem::exists(p)) return p.string();
+      const std::filesystem::path beside = std::filesystem::path(path).parent_path() / p;
+      return std::filesystem::exists(beside) ? beside.string() : p.string();
+    };
+    if (const std::string p = recorded("problem"); !p.empty()) {
+      py_scene = std::make_shared<PyScene>(LoadProblemScene(p).scene);
+    } else if (const std::string s = recorded("scene"); !s.empty()) {
+      py_scene = PyScene::Load(s, {});
+    } else {
+      throw InputError(path +
+                       " records no scene (field 'problem'); give the scene: "
+                       "load_trajectory(path, scene)");
+    }
+  }
+  PyTrajectory t;
+  t.scene = py_scene;
+  t.file = ReadTrajectoryFile(path, *py_scene->scene());
+  t.status = RecordedStatus(t.file);
+  return t;
+}
+
+// A Trajectory argument, or a trajectory file's path (read for this scene).
+PyTrajectory TrajectoryArg(py::handle obj, const std::shared_ptr<PyScene>& py_scene) {
+  if (py::isinstance<PyTrajectory>(obj)) {
+    const PyTrajectory& t = obj.cast<const PyTrajectory&>();
+    RequireSameArm(t.file, *py_scene->scene());
+    if (t.file.path.empty()) {
+      throw InputError("the trajectory has no points (planning: " + t.status + ")");
+    }
+    return t;
+  }
+  if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
+    return LoadTrajectoryArg(FileArg(obj, "trajectory"), py_scene);
+  }
+  throw InputError("trajectory must be a Trajectory or a trajectory file's path, got " +
+                   TypeName(obj));
+}
+
+// ---- planning ----------------------------------------------------------------------------------
+
+// The planner's keywords: its settings in the registry (planners/registry.h: the ranges the
+// command line's flags check too), and the two switches, smooth and keep_trees.
+void ApplyPlannerOptions(const std::string& planner, const py::kwargs& kwargs,
+                         PlannerOptions* options) {
+  struct Keys : SettingsVisitor {
+    std::vector<std::string> names;
+    void Real(const SettingInfo& info, double&) override { names.push_back(info.key); }
+    void Integer(const SettingInfo& info, int&) override { names.push_back(info.key); }
+    void Integer64(const SettingInfo& info, std::int64_t&) override { names.push_back(info.key); }
+  } keys;
+  PlannerOptions scratch;
+  DescribePlannerSettings(planner, scratch, keys);  // an unknown planner: the list of planners
+  keys.names.push_back("smooth");
+  keys.names.push_back("keep_trees");
+  for (const auto& [key_obj, value] : kwargs) {
+    const std::string key = py::str(key_obj);
+    if (key == "smooth") {
+      options->smooth = BoolArg(value, key);
+    } else if (key == "keep_trees") {
+      options->keep_trees = BoolArg(value, key);
+    } else if (std::find(keys.names.begin(), keys.names.end(), key) != keys.names.end()) {
+      SetPlannerSetting(planner, *options, key, NumberArg(value, key, /*finite=*/false));
+    } else {
+      throw InputError("planner '" + planner + "' has no setting '" + key +
+                       "'; its settings are: " + JoinNames(keys.names));
+    }
+  }
+}
+
+// Ctrl-C while planning in the main thread: the search polls options.stop (with the GIL
+// released); every 100 ms it takes the GIL for Python's signal handlers, and a
+// KeyboardInterrupt stops the search, to be raised when the call returns. Other threads get no
+// signals, so they do not poll (taking the GIL would slow them beside busy Python threads).
+class SignalWatch {
+ public:
+  explicit SignalWatch(PlannerOptions* options) {
+    const py::module_ threading = py::module_::import("threading");
+    if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
+    options->stop = [this] { return Poll(); };
+  }
+  // Raises the KeyboardInterrupt (or whatever a handler raised); call with the GIL held.
+  void RaiseIfInterrupted() {
+    if (error_) throw *error_;
+  }
+
+ private:
+  bool Poll() {
+    if (error_) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_) return false;
+    next_ = now + std::chrono::milliseconds(100);
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    error_.emplace();  // fetches the exception the handler raised
+    return true;
+  }
+  std::chrono::steady_clock::time_point next_ = std::chrono::steady_clock::now();
+  std::optional<py::error_already_set> error_;
+};
+
+PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal_arg,
+                     py::handle planner_arg, py::handle seed, py::handle time_limit,
+                     const py::kwargs& kwargs) {
+  const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
+  const JointVector start = JointsArg(start_arg, "start");
+  const JointVector goal = JointsArg(goal_arg, "goal");
+  PlanRequest request;
+  request.planner = StringArg(planner_arg, "planner");
+  PlannerOptions& options = request.options;
+  options.seed =
+      static_cast<std::uint64_t>(IntArg(seed, "seed", 0, std::numeric_limits<long long>::max()));
+  options.time_limit = RangeArg(time_limit, "time_limit", 0.001, 86400.0);
+  ApplyPlannerOptions(request.planner, kwargs, &options);
+  SignalWatch signals(&options);
+
+  PlanOutcome outcome;
+  {
+    py::gil_scoped_release release;
+    outcome = Plan(py_scene->scene(), start, goal, request);
+  }
+  signals.RaiseIfInterrupted();
+  const PlanResult& result = outcome.result;
+  if (result.status == PlanStatus::kInvalidStart || result.status == PlanStatus::kInvalidGoal) {
+    throw InputError(result.message);
+  }
+  PyTrajectory t;
+  t.scene = py_scene;
+  t.file = std::move(outcome.trajectory);
+  t.status = ToString(result.status);
+  t.message = result.message;
+  t.plan_ms = result.stats.plan_ms;
+  t.total_ms = result.stats.total_ms;
+  // A failed plan's file records nothing; its figures and settings are still worth seeing.
+  if (t.file.stats.is_null()) t.file.stats = ToJson(result);
+  if (t.file.planner.is_null()) t.file.planner = PlannerJson(request.planner, options);
+  return t;
+}
+
+// ---- verification and export ------------------------------------------------------------------
+
+// The command line's --clearance --a --v --t --r --max-speed --max-accel, and --problem (or
+// start and goal directly) whose start and goal the motion must match.
+void AddVerifySetters(VerifyOptions& v, OptionSetters* setters) {
+  setters->insert(
+      setters->end(),
+      {{"a", [&](py::handle x) { v.move.a = RangeArg(x, "a", 0.0, 1e6, true); }},
+       {"v", [&](py::handle x) { v.move.v = RangeArg(x, "v", 0.0, 1e6, true); }},
+       {"t", [&](py::handle x) { v.move.t = RangeArg(x, "t", 0.0, 1e6); }},
+       {"r", [&](py::handle x) { v.move.r = RangeArg(x, "r", 0.0, 2.0); }},
+       {"max_speed", [&](py::handle x) { v.max_speed = RangeArg(x, "max_speed", 0.0, 1e6, true); }},
+       {"max_accel", [&](py::handle x) { v.max_accel = RangeArg(x, "max_accel", 0.0, 1e6, true); }},
+       {"problem",
+        [&](py::handle x) {
+          const Problem p = LoadProblem(FileArg(x, "problem"));
+          v.start = p.start;
+          v.goal = p.goal;
+        }},
+       {"start", [&](py::handle x) { v.start = JointsArg(x, "start"); }},
+       {"goal", [&](py::handle x) { v.goal = JointsArg(x, "goal"); }}});
+}
+
+py::dict VerifyArg(py::handle scene_arg, py::handle trajectory, py::handle clearance,
+                   const py::kwargs& kwargs) {
+  const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
+  const std::shared_ptr<const Scene>& scene = py_scene->scene();
+  VerifyOptions base;
+  base.clearance = RangeArg(clearance, "clearance", 0.0, 1.0);
+  OptionSetters setters;
+  AddVerifySetters(base, &setters);
+  ApplyOptions(kwargs, setters, "verify option");
+  // A program is verified with its own movej parameters, blends and sleeps (ReadMotionToVerify).
+  MotionToVerify motion;
+  if (py::isinstance<PyTrajectory>(trajectory)) {
+    motion.path = TrajectoryArg(trajectory, py_scene).file.path;
+    motion.options = base;
+  } else if (py::isinstance<py::str>(trajectory) || py::hasattr(trajectory, "__fspath__")) {
+    const std::string file = FileArg(trajectory, "trajectory");
+    py::gil_scoped_release release;
+    motion = ReadMotionToVerify(file, *scene, base);
+  } else {
+    throw InputError(
+        "trajectory must be a Trajectory, or a trajectory JSON or program file's "
+        "path, got " +
+        TypeName(trajectory));
+  }
+  for (const std::string& note : motion.notes) {
+    if (PyErr_WarnEx(PyExc_UserWarning, ("urplan.verify: " + note).c_str(), 1) < 0) {
+      throw py::error_already_set();
+    }
+  }
+  nlohmann::ordered_json doc;
+  {
+    py::gil_scoped_release release;
+    const VerifyReport report = Verify(scene, motion.path, motion.options);
+    doc = VerifyReportJson(*scene, report, motion.options, motion.program);
+  }
+  return ToPython(doc);
+}
+
+// Raised as urplan.NotVerified, with the report.
+struct NotVerifiedError : std::runtime_error {
+  NotVerifiedError(const std::string& message, nlohmann::ordered_json report)
+      : std::runtime_error(message), report(std::move(report)) {}
+  nlohmann::ordered_json report;
+};
+
+std::string ExportArg(py::handle scene_arg, py::handle trajectory, const py::kwargs& kwargs) {
+  const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
+  const std::shared_ptr<const Scene>& scene = py_scene->scene();
+  ProgramOptions o;
+  OptionSetters setters = {
+      {"clearance", [&](py::handle x) { o.verify.clearance = RangeArg(x, "clearance", 0.0, 1.0); }},
+      {"sleep", [&](py::handle x) { o.sleep_s = RangeArg(x, "sleep", 0.0, 3600.0); }},
+      {"one_way", [&](py::handle x) { o.one_way = BoolArg(x, "one_way"); }},
+      {"bare", [&](py::handle x) { o.bare = BoolArg(x, "bare"); }},
+      {"name", [&](py::handle x) { o.name = StringArg(x, "name"); }}};
+  AddVerifySetters(o.verify, &setters);
+  ApplyOptions(kwargs, setters, "export option");
+  const PyTrajectory t = TrajectoryArg(trajectory, py_scene);
+  ExportedProgram exported;
+  {
+    py::gil_scoped_release release;
+    exported = ExportProgram(scene, t.file, o);
+  }
+  if (!exported.verified) {
+    std::string message = "not verified";
+    for (std::size_t i = 0; i < exported.report.violations.size(); ++i) {
+      message += (i ? "; " : ": ") + exported.report.violations[i].message;
+    }
+    throw NotVerifiedError(message, VerifyReportJson(*scene, exported.report, o.verify));
+  }
+  return exported.text;
+}
+
+// ---- rendering ---------------------------------------------------------------------------------
+
+#ifdef URPLAN_HAVE_RENDER
+
+py::array_t<std::uint8_t> ImageArray(const Image& image) {
+  py::array_t<std::uint8_t> out(
+      {py::ssize_t{image.height}, py::ssize_t{image.width}, py::ssize_t{3}});
+  std::copy(image.rgb.begin(), image.rgb.end(), out.mutable_data());
+  return out;
+}
+
+Image ImageArg(py::handle obj) {
+  const bool ok = py::isinstance<py::array_t<std::uint8_t>>(obj) &&
+                  py::reinterpret_borrow<py::array>(obj).ndim() == 3 &&
+                  py::reinterpret_borrow<py::array>(obj).shape(2) == 3;
+  if (!ok) {
+    std::string got = TypeName(obj);
+    if (py::hasattr(obj, "shape")) got = ShapeText(py::tuple(obj.attr("shape")));
+    if (py::hasattr(obj, "dtype")) got += " " + py::str(obj.attr("dtype")).cast<std::string>();
+    throw InputError("image must be an array of shape (height, width, 3), dtype uint8, got " + got);
+  }
+  const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> a =
+      py::reinterpret_borrow<py::array>(obj);
+  Image image;
+  image.height = static_cast<int>(a.shape(0));
+  image.width = static_cast<int>(a.shape(1));
+  image.rgb.assign(a.data(), a.data() + a.size());
+  return image;
+}
+
+py::array_t<std::uint8_t> RenderArg(py::handle scene_arg, py::handle what, py::handle width_arg,
+                                    py::handle height_arg, const py::kwargs& kwargs) {
+  const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
+  const std::shared_ptr<const Scene>& scene = py_scene->scene();
+  RenderOptions ro;
+  ro.width = static_cast<int>(IntArg(width_arg, "width", 16, 8192));
+  ro.height = static_cast<int>(IntArg(height_arg, "height", 16, 8192));
+  std::string quality = "auto";
+  bool trace = true;
+  ApplyOptions(
+      kwargs,
+      {{"camera", [&](py::handle v) { ro.camera.name = StringArg(v, "camera"); }},
+       {"azimuth", [&](py::handle v) { ro.camera.azimuth = NumberArg(v, "azimuth"); }},
+       {"elevation", [&](py::handle v) { ro.camera.elevation = NumberArg(v, "elevation"); }},
+       {"distance",
+        [&](py::handle v) { ro.camera.distance = RangeArg(v, "distance", 0.0, 1e6, true); }},
+       {"lookat",
+        [&](py::handle v) {
+          const py::tuple shape = ShapeOf(v, "lookat", "(3,)");
+          if (shape.size() != 1 || shape[0].cast<py::ssize_t>() != 3) {
+            throw InputError("lookat must have shape (3,), got " + ShapeText(shape));
+          }
+          Eigen::Vector3d p;
+          const py::sequence seq = py::reinterpret_borrow<py::sequence>(v);
+          for (int i = 0; i < 3; ++i) p[i] = NumberArg(seq[i], "lookat[" + std::to_string(i) + "]");
+          ro.camera.lookat = p;
+        }},
+       {"quality",
+        [&](py::handle v) {
+          quality = StringArg(v, "quality");
+          if (quality != "auto" && quality != "high" && quality != "fast") {
+            throw InputError("quality must be 'auto', 'high' or 'fast', got '" + quality + "'");
+          }
+        }},
+       {"trace", [&](py::handle v) { trace = BoolArg(v, "trace"); }}},
+      "render option");
+  if (!ro.camera.name.empty() && ro.camera.free()) {
+    throw InputError("camera names a model camera; the free camera options go without it");
+  }
+  // A trajectory gives the overview picture of `urplan play --image`; a configuration the arm.
+  const bool overview = py::isinstance<PyTrajectory>(what);
+  Path path;
+  MoveParameters move;
+  JointVector q = JointVector::Zero();
+  if (overview) {
+    const PyTrajectory t = TrajectoryArg(what, py_scene);
+    path = t.file.path;
+    // Timed with its recorded movej parameters, as `urplan play` does.
+    if (t.file.timing) {
+      move.a = t.file.timing->move.a;
+      move.v = t.file.timing->move.v;
+      move.t = t.file.timing->move.t;
+    }
+  } else if (py::isinstance<py::str>(what) || py::hasattr(what, "__fspath__")) {
+    throw InputError("render takes a configuration or a Trajectory; read a file with "
+                     "load_trajectory(path, scene)");
+  } else {
+    q = JointsArg(what, "q");
+  }
+  Image image;
+  {
+    py::gil_scoped_release release;
+    Overlay overlay;
+    if (overview) {
+      const Timeline timeline = Timeline::OfPath(path, move);
+      if (trace) overlay.trace = TcpTrace(scene, timeline);
+      AddOverviewGhosts(path, &overlay);
+      q = path.front();
+    }
+    EglContext context;
+    ro.high_quality = quality == "high" || (quality == "auto" && (!context.software() || overview));
+    Renderer renderer(scene, ro, context);
+    image = renderer.Render(q, overlay);
+  }
+  return ImageArray(image);
+}
+
+#endif  // URPLAN_HAVE_RENDER
+
+// ---- errors ------------------------------------------------------------------------------------
+
+void TranslateExceptions(std::exception_ptr p) {
+  try {
+    if (p) std::rethrow_exception(p);
+  } catch (const py::error_already_set&) {
+    throw;  // a Python exception on its way through: pybind11 restores it
+  } catch (const py::builtin_exception&) {
+    throw;  // pybind11's own (cast errors, stop_iteration): its translator maps them
+  } catch (const NotVerifiedError& e) {
+    py::object error = py::reinterpret_borrow<py::object>(g_not_verified)(e.what());
+    error.attr("report") = ToPython(e.report);
+    PyErr_SetObject(g_not_verified, error.ptr());
+  } catch (const RenderError& e) {
+    PyErr_SetString(g_render_error, e.what());
+  } catch (const InputError& e) {
+    PyErr_SetString(g_input_error, e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that the system refuses (the command line's wording).
+    const std::string message = e.code().message() + ": '" + e.path1().string() + "'";
+    PyErr_SetString(g_input_error, message.c_str());
+  } catch (const MujocoError& e) {
+    const std::string message = std::string("internal error in MuJoCo: ") + e.what();
+    PyErr_SetString(g_error, message.c_str());
+  } catch (const std::bad_alloc&) {
+    PyErr_SetString(PyExc_MemoryError, "urplan: out of memory");
+  } catch (const std::exception& e) {
+    PyErr_SetString(g_error, (std::string("internal error: ") + e.what()).c_str());
+  } catch (...) {
+    PyErr_SetString(g_error, "internal error: an unknown C++ exception");
+  }
+}
+
+PyObject* NewException(py::module_& m, const char* name, PyObject* base, const char* doc) {
+  const std::string qualified = std::string("urplan.") + name;
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, base, nullptr);
+  if (!type) throw py::error_already_set();
+  m.add_object(name, py::handle(type));
+  return type;
+}
+
+void InitModule(py::module_& m) {
+  m.doc() = "urplan's C++ library for Python; import urplan, not this module.";
+  // Arguments are taken as Python objects and converted here (so that a wrong type is
+  // urplan.InputError): pybind11's signatures would read "handle"; each docstring's first
+  // line gives the call instead.
+  py::options options;
+  options.disable_function_signatures();
+
+  g_error = NewException(m, "Error", PyExc_Exception,
+                         "Anything urplan refuses or cannot do; the message says what and where.");
+  g_input_error = NewException(m, "InputError", g_error,
+                               "Bad input: a file, field, value or option (the command line's "
+                               "exit status 2), with the command line's message.");
+  g_render_error = NewException(m, "RenderError", g_input_error,
+                                "Rendering cannot start or go on (no EGL display, a size the GL "
+                                "cannot make); the message says what to install or change.");
+  g_not_verified = NewException(m, "NotVerified", g_error,
+                                "The motion could not be verified (export refuses it); .report "
+                                "holds the verification report.");
+  py::register_exception_translator(&TranslateExceptions);
+
+  py::class_<CheckResult>(m, "CheckResult", "What `urplan check` says about a configuration.")
+      .def_property_readonly(
+          "q", [](const CheckResult& r) { return JointsArray(r.q); },
+          "The configuration (radians), ndarray (6,).")
+      .def_readonly("valid", &CheckResult::valid,
+                    "Within the joint limits and no checked geom pair closer than the padding.")
+      .def_readonly("within_limits", &CheckResult::within_limits)
+      .def_readonly("clearance", &CheckResult::clearance,
+                    "Smallest signed distance [m] between the arm and anything it can touch, "
+                    "capped at 1 m (a lower bound).")
+      .def_readonly("contacts", &CheckResult::contacts,
+                    "The geom pairs closer than the padding, as (geom1, geom2) names.")
+      .def_readonly("contact_distances", &CheckResult::contact_distances,
+                    "Signed distance [m] of each contact (negative: penetration depth).")
+      .def_readonly("limit_violations", &CheckResult::limit_violations,
+                    "A message per joint outside its range.")
+      .def("__bool__", [](const CheckResult& r) { return r.valid; })
+      .def("__repr__", [](const CheckResult& r) {
+        return "CheckResult(valid=" + std::string(r.valid ? "True" : "False") +
+               ", within_limits=" + (r.within_limits ? "True" : "False") +
+               ", clearance=" + py::repr(py::float_(r.clearance)).cast<std::string>() +
+               ", contacts=" + py::repr(py::cast(r.contacts)).cast<std::string>() + ")";
+      });
+
+  py::class_<PyScene, std::shared_ptr<PyScene>>(
+      m, "Scene",
+      "Scene(path, tcp=None, joints=None): an MJCF or URDF model and its six-joint arm.\n\n"
+      "tcp: the tool centre point, a site or BODY[:X,Y,Z] (default 'tcp'); joints: the arm's six\n"
+      "hinge joints, base to tip (default: auto-detected). Raises urplan.InputError naming what\n"
+      "is wrong with the file.")
+      .def(py::init([](py::handle path, py::handle tcp, py::handle joints) {
+             return PyScene::Load(
+                 FileArg(path, "path"),
+                 SceneOptionsArg(OptionalStringArg(tcp, "tcp"), NamesArg(joints, "joints")));
+           }),
+           py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none())
+      .def_property_readonly("path", [](const PyScene& s) { return s.scene()->path(); })
+      .def_property_readonly(
+          "joint_names",
+          [](const PyScene& s) {
+            const auto& n = s.scene()->joint_names();
+            return std::vector<std::string>(n.begin(), n.end());
+          },
+          "The arm's six joints, base to tip.")
+      .def_property_readonly(
+          "lower", [](const PyScene& s) { return JointsArray(s.scene()->lower()); },
+          "Lower joint limits [rad] (unlimited hinges: -2 pi).")
+      .def_property_readonly(
+          "upper", [](const PyScene& s) { return JointsArray(s.scene()->upper()); },
+          "Upper joint limits [rad] (unlimited hinges: 2 pi).")
+      .def_property_readonly(
+          "tcp",
+          [](const PyScene& s) -> py::object {
+            if (!s.scene()->has_tcp()) return py::none();
+            return py::str(s.scene()->tcp_name());
+          },
+          "The TCP as named, or None when the scene has none.")
+      .def("check", Discarding(&CheckQuery), py::arg("q"), py::arg("padding") = 0.0,
+           "check(q, padding=0.0) -> CheckResult: joint limits, contacts and clearance of a\n"
+           "configuration (radians), as `urplan check`.")
+      .def("fk", Discarding(&FkQuery), py::arg("q"), py::arg("site") = py::none(),
+           "fk(q, site=None) -> (pos, quat): the world pose of the TCP (or a site) at q\n"
+           "(radians, within the limits), as `urplan fk`: pos [m] ndarray (3,), quat (w, x, y, z)\n"
+           "ndarray (4,) with w >= 0.")
+      .def("__repr__", [](const PyScene& s) {
+        return "Scene(" + py::repr(py::str(s.scene()->path())).cast<std::string>() + ")";
+      });
+
+  py::class_<PyProblem>(m, "Problem", "A planning problem: a scene, a start and a goal.")
+      .def_readonly("path", &PyProblem::path)
+      .def_readonly("scene", &PyProblem::scene)
+      .def_property_readonly(
+          "start", [](const PyProblem& p) { return JointsArray(p.start); },
+          "Start configuration [rad], ndarray (6,).")
+      .def_property_readonly(
+          "goal", [](const PyProblem& p) { return JointsArray(p.goal); },
+          "Goal configuration [rad], ndarray (6,).")
+      .def("__repr__", [](const PyProblem& p) {
+        return "Problem(" + py::repr(py::str(p.path)).cast<std::string>() + ")";
+      });
+
+  m.def(
+      "load_problem",
+      [](py::handle path, py::handle tcp, py::handle joints) {
+        return LoadProblemArg(FileArg(path, "path"), OptionalStringArg(tcp, "tcp"),
+                              NamesArg(joints, "joints"));
+      },
+      py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
+      "load_problem(path, tcp=None, joints=None) -> Problem: a problem JSON file (scene, start,\n"
+      "goal); tcp and joints override the file's.");
+
+  py::class_<PyTrajectory>(
+      m, "Trajectory",
+      "Trajectory(scene, positions): waypoints [rad] for the scene's arm (any (N, 6) array-like),\n"
+      "with nothing else recorded. plan() and load_trajectory() give ones with times, the\n"
+      "planner and its statistics: a trajectory file's fields, written by save() as `urplan\n"
+      "plan` writes them.")
+      .def(py::init([](py::handle scene_arg, py::handle positions) {
+             const std::shared_ptr<PyScene> scene = SceneArg(scene_arg);
+             PyTrajectory t;
+             t.scene = scene;
+             t.file = MakeTrajectoryFile(*scene->scene(), WaypointsArg(positions, "positions"));
+             t.status = RecordedStatus(t.file);
+             return t;
+           }),
+           py::arg("scene"), py::arg("positions"))
+      .def_readonly("status", &PyTrajectory::status,
+                    "'solved', 'timeout', 'max_iterations' or 'uncertified' (a loaded file: its\n"
+                    "stats' status, 'unknown' without).")
+      .def_readonly("message", &PyTrajectory::message, "Why planning failed; empty when solved.")
+      .def_readonly("scene", &PyTrajectory::scene, "The scene it is for.")
+      .def_property_readonly(
+          "positions", [](const PyTrajectory& t) { return PathArray(t.file.path); },
+          "Waypoints [rad], ndarray (N, 6), float64 (N = 0 when planning failed).")
+      .def_property_readonly(
+          "time_from_start",
+          [](const PyTrajectory& t) {
+            const auto& times = t.file.time_from_start;
+            return Array(times.data(), {static_cast<py::ssize_t>(times.size())});
+          },
+          "Seconds from the start at each waypoint (movej model), ndarray (N,); empty when the\n"
+          "trajectory records no times.")
+      .def_property_readonly(
+          "duration",
+          [](const PyTrajectory& t) -> py::object {
+            if (t.file.timing) return py::float_(t.file.timing->duration_s);
+            if (!t.file.time_from_start.empty()) return py::float_(t.file.time_from_start.back());
+            return py::none();
+          },
+          "Seconds from start to goal, or None without times.")
+      .def_property_readonly(
+          "raw_path", [](const PyTrajectory& t) { return PathArray(t.file.raw_path); },
+          "The path as the search found it, ndarray (M, 6).")
+      .def_property_readonly(
+          "stats", [](const PyTrajectory& t) { return ToPython(t.file.stats); },
+          "The planner's figures as the trajectory file has them (no wall times), or None.")
+      .def_property_readonly(
+          "planner", [](const PyTrajectory& t) { return ToPython(t.file.planner); },
+          "The planner's name, seed and options as recorded, or None.")
+      .def_property_readonly(
+          "timing",
+          [](const PyTrajectory& t) -> py::object {
+            const nlohmann::ordered_json doc = t.file.ToJson();
+            return doc.contains("timing") ? ToPython(doc["timing"]) : py::none();
+          },
+          "How the times were computed (movej a, v, r, duration, peaks), or None.")
+      .def_property_readonly(
+          "problem", [](const PyTrajectory& t) { return ToPython(t.file.problem); },
+          "The scene, start and goal it was planned for, or None.")
+      .def_readonly("plan_ms", &PyTrajectory::plan_ms, "Wall time of the search [ms].")
+      .def_readonly("total_ms", &PyTrajectory::total_ms,
+                    "Wall time of the whole planning call in C++ [ms].")
+      .def_property_readonly(
+          "source", [](const PyTrajectory& t) { return t.file.source; },
+          "The file it was read from; empty when made in memory.")
+      .def_property_readonly(
+          "trees",
+          [](const PyTrajectory& t) {
+            py::list out;
+            for (const SearchTree& tree : t.file.trees) {
+              out.append(py::make_tuple(PathArray(tree.nodes), py::cast(tree.parents)));
+            }
+            return out;
+          },
+          "With keep_trees=True: each search tree as (nodes ndarray (K, 6), parents list).")
+      .def(
+          "save",
+          [](const PyTrajectory& t, py::handle path, py::handle csv) {
+            if (t.file.path.empty()) {
+              throw InputError("the trajectory has no points (planning: " + t.status +
+                               "); nothing to save");
+            }
+            const std::string file = FileArg(path, "path");
+            const std::string csv_file = csv.is_none() ? "" : FileArg(csv, "csv");
+            py::gil_scoped_release release;
+            WriteTrajectoryFile(t.file, file, csv_file);
+          },
+          py::arg("path"), py::arg("csv") = py::none(),
+          "save(path, csv=None): writes the trajectory JSON as `urplan plan --out` does (and the\n"
+          "i x 6 CSV matrix), atomically: both files or neither.")
+      .def(
+          "to_json", [](const PyTrajectory& t) { return t.file.Text(); },
+          "The trajectory file's text.")
+      .def("__len__", [](const PyTrajectory& t) { return t.file.path.size(); })
+      .def("__repr__", [](const PyTrajectory& t) {
+        return "Trajectory(status=" + py::repr(py::str(t.status)).cast<std::string>() +
+               ", waypoints=" + std::to_string(t.file.path.size()) + ")";
+      });
+
+  m.def("plan", &PlanArg, py::arg("scene"), py::arg("start"), py::arg("goal"),
+        py::arg("planner") = "rrt-connect", py::arg("seed") = 1, py::arg("time_limit") = 5.0,
+        "plan(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)\n"
+        "-> Trajectory, as `urplan plan`: a certified collision-free path; the same seed gives\n"
+        "the same path. options: the planner's settings by key (planner_settings(planner): for\n"
+        "every planner max_iterations, padding [m], resolution [rad], shortcut_attempts; rrt\n"
+        "step, goal_tolerance, goal_bias, max_extend_steps; rrt-connect step; pf zeta, eta,\n"
+        "rho0, d_star, step, window, walk_length, joint_weight), and smooth, keep_trees. A start\n"
+        "or goal outside the limits or in collision raises InputError; a search that fails\n"
+        "returns a Trajectory whose status says why. Ctrl-C stops it (KeyboardInterrupt).");
+  m.def(
+      "planner_settings",
+      [](py::handle planner_arg) {
+        const std::string planner = StringArg(planner_arg, "planner");
+        struct Describe : SettingsVisitor {
+          py::dict out;
+          void Add(const SettingInfo& info, py::object value, bool integer) {
+            py::dict d;
+            d["default"] = value;
+            d["min"] = info.min;
+            d["max"] = info.max;
+            d["above_min"] = info.above_min;
+            d["integer"] = integer;
+            d["help"] = info.help;
+            out[py::str(info.key)] = d;
+          }
+          void Real(const SettingInfo& info, double& v) override {
+            Add(info, py::float_(v), false);
+          }
+          void Integer(const SettingInfo& info, int& v) override { Add(info, py::int_(v), true); }
+          void Integer64(const SettingInfo& info, std::int64_t& v) override {
+            Add(info, py::int_(v), true);
+          }
+        } describe;
+        PlannerOptions defaults;
+        DescribePlannerSettings(planner, defaults, describe);
+        return describe.out;
+      },
+      py::arg("planner") = "rrt-connect",
+      "planner_settings(planner='rrt-connect') -> dict: the numeric keywords plan() takes for\n"
+      "this planner, each {'default', 'min', 'max', 'above_min', 'integer', 'help'} (besides\n"
+      "them: smooth, keep_trees).");
+  m.def(
+      "load_trajectory",
+      [](py::handle path, py::handle scene) {
+        return LoadTrajectoryArg(FileArg(path, "path"),
+                                 scene.is_none() ? nullptr : SceneArg(scene));
+      },
+      py::arg("path"), py::arg("scene") = py::none(),
+      "load_trajectory(path, scene=None) -> Trajectory: a trajectory JSON file, checked against\n"
+      "the scene's arm joints. Without a scene, the one the file records (its problem file,\n"
+      "else its scene file; relative paths from the working folder, then the file's folder).");
+  m.def("verify", &VerifyArg, py::arg("scene"), py::arg("trajectory"), py::arg("clearance") = 0.0,
+        "verify(scene, trajectory, clearance=0.0, **options) -> dict: the report `urplan verify`\n"
+        "prints ('verified', 'min_clearance', 'min_clearance_at', 'segments', 'checks', 'blends',\n"
+        "'duration_s', 'clearance_required', 'violations'; 'program' for a program). trajectory:\n"
+        "a Trajectory, or a trajectory JSON or URScript program's path (a program with its own\n"
+        "movej parameters). options: a, v, t, r, max_speed, max_accel; problem (a file), or\n"
+        "start and goal, that the motion must begin and end at.");
+  m.def("export_urscript", &ExportArg, py::arg("scene"), py::arg("trajectory"),
+        "export_urscript(scene, trajectory, **options) -> str: the verified URScript program,\n"
+        "as `urplan export` writes it. options: a, v, t, r, clearance, sleep, one_way, bare,\n"
+        "name, max_speed, max_accel, problem, start, goal. Raises NotVerified (with .report)\n"
+        "when the motion cannot be verified.");
+  m.def("planners", &PlannerNames, "The planner names plan() takes.");
+
+#ifdef URPLAN_HAVE_RENDER
+  m.def("render", &RenderArg, py::arg("scene"), py::arg("what"), py::arg("width") = 640,
+        py::arg("height") = 480,
+        "render(scene, q_or_trajectory, width=640, height=480, **camera) -> ndarray (height,\n"
+        "width, 3) uint8: the arm at q, or a trajectory's overview picture (as `urplan play\n"
+        "--image`: start, ghosts, goal, TCP trace). camera: azimuth, elevation [deg], distance\n"
+        "[m], lookat (x, y, z), or camera=NAME; quality 'auto' | 'high' | 'fast'; trace.");
+  m.def(
+      "encode_png",
+      [](py::handle image, py::handle level) {
+        Image img = ImageArg(image);
+        const int l = static_cast<int>(IntArg(level, "level", 0, 9));
+        std::string bytes;
+        {
+          py::gil_scoped_release release;
+          bytes = EncodePng(img, l);
+        }
+        return py::bytes(bytes);
+      },
+      py::arg("image"), py::arg("level") = 6,
+      "encode_png(image, level=6) -> bytes: a PNG of an (h, w, 3) uint8 image (libpng).");
+  m.def(
+      "write_png",
+      [](py::handle path, py::handle image) {
+        const std::string file = FileArg(path, "path");
+        Image img = ImageArg(image);
+        py::gil_scoped_release release;
+        WriteFileAtomically(file, EncodePng(img, 6));
+      },
+      py::arg("path"), py::arg("image"),
+      "write_png(path, image): writes an (h, w, 3) uint8 image as a PNG file (whole or not at "
+      "all).");
+  m.attr("have_render") = true;
+#else
+  m.attr("have_render") = false;
+#endif
+}
+
+}  // namespace
+}  // namespace urplan::python
+
+PYBIND11_MODULE(_urplan, m) { urplan::python::InitModule(m); }
