@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "planners/ompl_planner.h"
+#include "src/app/plan.h"
 #include "src/io/atomic_file.h"
 #include "cli/bench_runs.h"
 #include "cli/bench_suite.h"
@@ -84,19 +85,10 @@ int RunSuite(const SuiteOptions& o) {
       for (const RunRecord& r : records) {
         if (r.problem != p || r.planner != planner) continue;
         runs.push_back(&r);
-        per_run.push_back({{"seed", r.seed},
-                           {"status", ToString(r.status)},
-                           {"plan_ms", r.stats.plan_ms},
-                           {"total_ms", r.stats.total_ms},
-                           {"checks", r.stats.checks},
-                           {"iterations", r.stats.iterations},
-                           {"nodes", r.stats.nodes},
-                           {"raw_length", r.stats.raw_length},
-                           {"length", r.stats.length},
-                           {"raw_waypoints", r.stats.raw_waypoints},
-                           {"waypoints", r.stats.waypoints},
-                           {"min_clearance", r.stats.min_clearance},
-                           {"verified", r.verified}});
+        nlohmann::ordered_json run = {{"seed", r.seed}, {"status", ToString(r.status)}};
+        run.update(ToJson(r.stats, true));
+        run["verified"] = r.verified;
+        per_run.push_back(run);
       }
       nlohmann::ordered_json agg = Aggregate(runs, o.time_limit);
       agg["runs_detail"] = per_run;

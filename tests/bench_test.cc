@@ -108,12 +108,15 @@ TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
 
 TEST(Bench, TwoThreadsGiveTheSamePerSeedResultsAsOne) {
   testing::TempDir dir;
+  // Four seeds a planner and problem; two in sanitizer builds (tools/sanitize.sh tsan runs it too).
+  const int runs_each = testing::CaseCount("URPLAN_BENCH_RUNS", 4, 2);
+  const std::string runs = std::to_string(runs_each);
   auto run = [&](const std::string& threads) {
     const std::string out = (dir.path() / ("t" + threads)).string();
     const auto r = RunCli({"bench", "--problem", SourcePath("mjcf/problems/seed.json"), "--problem",
                            SourcePath("mjcf/problems/shelf.json"), "--problem",
                            SourcePath("mjcf/problems/cluttered.json"), "--planners",
-                           "rrt-connect,pf", "--runs", "4", "--time-limit", "5", "--threads",
+                           "rrt-connect,pf", "--runs", runs, "--time-limit", "5", "--threads",
                            threads, "--out", out, "--no-plots"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     std::ifstream in(out + "/results.json");
@@ -130,7 +133,7 @@ TEST(Bench, TwoThreadsGiveTheSamePerSeedResultsAsOne) {
     return kept;
   };
   const auto one = run("1"), two = run("2");
-  ASSERT_EQ(one.size(), 24u);
+  ASSERT_EQ(one.size(), static_cast<std::size_t>(3 * 2 * runs_each));  // problems x planners
   for (std::size_t i = 0; i < one.size(); ++i) {
     // A timeout depends on the clock, not on the seed.
     if (one[i][2]["status"] == "timeout" || two[i][2]["status"] == "timeout") continue;

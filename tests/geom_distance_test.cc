@@ -198,9 +198,11 @@ TEST(GeomDistanceHField, SoundForEitherTriangulationAndAgreesWithMujoco) {
     return Vector3d(-0.5 + c * dx, -0.4 + r * dy, z);
   };
   int touching = 0, pairs = 0;
+  // 300 placements per geom type; 60 in sanitizer builds.
+  const int placements = testing::CaseCount("URPLAN_HFIELD_PAIRS", 300, 60);
   for (int g = 1; g < m->ngeom; ++g) {
     const GeomShape shape = ShapeOf(m, g);
-    for (int i = 0; i < 300; ++i) {
+    for (int i = 0; i < placements; ++i) {
       const PlacedShape f = Place(field, Vector3d(0, 0, 0), RandomRotation(rng));
       const PlacedShape o =
           Place(shape, f.pos + f.rot * Vector3d(around(rng), around(rng), height(rng)),

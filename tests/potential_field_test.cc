@@ -65,7 +65,9 @@ TEST(PotentialField, ConvergesWithoutObstaclesFromTwentyRandomStarts) {
   ASSERT_TRUE(checker.IsValid(goal));
   std::mt19937_64 rng(8);
   int tried = 0;
-  while (tried < 20) {
+  // Twenty starts; five in sanitizer builds (each plan is ~20x slower there).
+  const int starts = testing::CaseCount("URPLAN_PF_STARTS", 20, 5);
+  while (tried < starts) {
     const JointVector start = SampleUniform(*scene, rng);
     if (!checker.IsValid(start) || checker.Clearance(start) < 0.01) continue;
     ++tried;
@@ -85,7 +87,9 @@ TEST(PotentialField, EscapesADesignedLocalMinimum) {
   const Problem problem = LoadProblem(SourcePath("tests/data/local_minimum.json"));
   const auto scene = Scene::Load(problem.scene_path);
   int escaped = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+  // Five seeds; two in sanitizer builds.
+  const int seeds = testing::CaseCount("URPLAN_PF_SEEDS", 5, 2);
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
     PlannerOptions options;
     options.seed = seed;
     options.time_limit = 10 * testing::kTimeScale;
@@ -94,7 +98,7 @@ TEST(PotentialField, EscapesADesignedLocalMinimum) {
     EXPECT_GT(r.stats.min_clearance, 0.0);
     escaped += r.stats.escapes > 0;
   }
-  EXPECT_EQ(escaped, 5);  // descent alone stops at the square every time
+  EXPECT_EQ(escaped, seeds);  // descent alone stops at the square every time
 }
 
 TEST(PotentialField, FailureSaysWhereItGotStuck) {

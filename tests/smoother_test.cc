@@ -77,7 +77,9 @@ TEST_F(SeedSmoothing, CertifierAgreesWithDenseSampling) {
   std::mt19937_64 rng(21);
   std::normal_distribution<double> n(0.0, 0.4);
   int certified = 0, refused = 0;
-  for (int t = 0; t < 200; ++t) {
+  // 200 segments; 60 in sanitizer builds.
+  const int trials = testing::CaseCount("URPLAN_DENSE_SEGMENTS", 200, 60);
+  for (int t = 0; t < trials; ++t) {
     JointVector a = problem_.start, b = problem_.goal;
     for (int i = 0; i < kArmJoints; ++i) {
       a[i] += n(rng);
@@ -101,8 +103,8 @@ TEST_F(SeedSmoothing, CertifierAgreesWithDenseSampling) {
       EXPECT_FALSE(c.certified) << "trial " << t;
     }
   }
-  EXPECT_GT(certified, 20);
-  EXPECT_GT(refused, 20);
+  EXPECT_GT(certified, trials / 10);
+  EXPECT_GT(refused, trials / 10);
 }
 
 TEST_F(SeedSmoothing, CertifierNamesTheBlockingPair) {

@@ -34,18 +34,27 @@ nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions
             {"joint_weight", o.pf.joint_weight}}}};
 }
 
+nlohmann::ordered_json ToJson(const PlannerStats& s, bool times) {
+  nlohmann::ordered_json out = {{"iterations", s.iterations},
+                                {"nodes", s.nodes},
+                                {"escapes", s.escapes},
+                                {"checks", s.checks},
+                                {"raw_waypoints", s.raw_waypoints},
+                                {"waypoints", s.waypoints},
+                                {"raw_length", s.raw_length},
+                                {"length", s.length},
+                                {"min_clearance", s.min_clearance}};
+  if (times) {
+    out["plan_ms"] = s.plan_ms;
+    out["total_ms"] = s.total_ms;
+  }
+  return out;
+}
+
 nlohmann::ordered_json ToJson(const PlanResult& r) {
-  const PlannerStats& s = r.stats;
-  return {{"status", ToString(r.status)},
-          {"iterations", s.iterations},
-          {"nodes", s.nodes},
-          {"escapes", s.escapes},
-          {"checks", s.checks},
-          {"raw_waypoints", s.raw_waypoints},
-          {"waypoints", s.waypoints},
-          {"raw_length", s.raw_length},
-          {"length", s.length},
-          {"min_clearance", s.min_clearance}};
+  nlohmann::ordered_json out = {{"status", ToString(r.status)}};
+  out.update(ToJson(r.stats, false));
+  return out;
 }
 
 PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& start,

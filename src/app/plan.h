@@ -15,8 +15,11 @@ namespace urplan {
 // The planner's name, seed and options.
 nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& options);
 
-// The status and the figures that depend on the seed alone (no wall times), so that the same
-// seed gives the same file.
+// A planner's figures: those that depend on the seed alone, and with `times` the wall times
+// (plan_ms, total_ms) too.
+nlohmann::ordered_json ToJson(const PlannerStats& stats, bool times);
+// The status and the seed-determined figures (no wall times), so that the same seed gives the
+// same file: the trajectory file's "stats".
 nlohmann::ordered_json ToJson(const PlanResult& result);
 
 struct PlanRequest {
