@@ -63,16 +63,6 @@ ConfigurationInput::Loaded ConfigurationInput::Load() const {
   return out;
 }
 
-void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what,
-                         bool degrees) {
-  const auto violations = scene.LimitViolations(q);
-  if (violations.empty()) return;
-  std::string message = what + ": ";
-  for (std::size_t i = 0; i < violations.size(); ++i) {
-    message += (i ? "; " : "") + scene.DescribeViolation(violations[i], degrees);
-  }
-  throw InputError(message);
-}
 
 nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose) {
   const Eigen::Vector4d quat = pose.quat();
@@ -88,12 +78,6 @@ nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact) {
           {"body1", scene.BodyName(m->geom_bodyid[contact.geom1])},
           {"body2", scene.BodyName(m->geom_bodyid[contact.geom2])},
           {"dist", contact.dist}};
-}
-
-nlohmann::ordered_json JointsJson(const JointVector& q) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (int i = 0; i < kArmJoints; ++i) out.push_back(q[i]);
-  return out;
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include "src/kinematics/kinematics.h"
 #include "src/scene/problem.h"
 #include "src/scene/scene.h"
+#include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
 #include "planners/planner.h"
 #include "src/app/verify.h"
@@ -80,13 +81,9 @@ struct ConfigurationInput {
   Loaded Load() const;
 };
 
-// Throws InputError naming the joints outside their limits.
-void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what,
-                         bool degrees);
 
 nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose);
 nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact);
-nlohmann::ordered_json JointsJson(const JointVector& q);
 
 // --clearance, --a, --v, --t, --r (with `r_help`), --max-speed, --max-accel: how a motion is
 // verified (urplan verify and urplan export).

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/cli.h"
+#include "src/app/check.h"
 
 namespace urplan::cli {
 namespace {
@@ -16,13 +17,14 @@ nlohmann::ordered_json CheckOne(CollisionChecker& checker, Kinematics& kinematic
                                 const JointVector& q, const std::string& what, bool degrees,
                                 bool* valid, bool* in_limits) {
   const Scene& scene = checker.scene();
+  const ConfigurationCheck check = CheckConfiguration(checker, q);
   nlohmann::ordered_json out;
   out["q"] = JointsJson(q);
-  *in_limits = scene.WithinLimits(q);
+  *in_limits = check.within_limits;
   out["within_limits"] = *in_limits;
   if (!*in_limits) {
     nlohmann::ordered_json violations = nlohmann::ordered_json::array();
-    for (const auto& v : scene.LimitViolations(q)) {
+    for (const auto& v : check.violations) {
       const std::string message = what + ": " + scene.DescribeViolation(v, degrees);
       std::cerr << "urplan check: " << message << "\n";
       violations.push_back({{"joint", scene.joint_names()[v.joint]},
@@ -32,11 +34,11 @@ nlohmann::ordered_json CheckOne(CollisionChecker& checker, Kinematics& kinematic
     }
     out["limit_violations"] = violations;
   }
-  *valid = checker.IsValid(q);
+  *valid = check.valid;
   out["valid"] = *valid;
-  out["clearance"] = checker.Clearance(q);
+  out["clearance"] = check.clearance;
   nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
-  for (const Contact& c : checker.Contacts(q)) contacts.push_back(ContactJson(scene, c));
+  for (const Contact& c : check.contacts) contacts.push_back(ContactJson(scene, c));
   out["contacts"] = contacts;
   if (scene.has_tcp()) out["tcp"] = PoseJson(scene.tcp_name(), kinematics.TcpPose(q));
   return out;

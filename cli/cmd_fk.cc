@@ -16,8 +16,8 @@ int RunFk(const FkOptions& options) {
   const int site = options.site.empty() ? -1 : scene.FindSite(options.site);
   const std::string site_name = site >= 0 ? options.site : scene.tcp().name;
   for (const auto& [name, q] : loaded.configurations) {
-    RequireWithinLimits(
-        scene, q, loaded.configurations.size() == 1 ? loaded.source : loaded.source + " " + name,
+    scene.RequireWithinLimits(
+        q, loaded.configurations.size() == 1 ? loaded.source : loaded.source + " " + name,
         loaded.degrees);
   }
   Kinematics kinematics(loaded.scene);

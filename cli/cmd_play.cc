@@ -32,8 +32,9 @@ struct PlayOptions {
 };
 
 // The motion to play: a program's own, or the trajectory timed with its recorded movej
-// parameters (or the options', or the report's defaults).
-Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side) {
+// parameters (or the options', or the report's defaults); a trajectory's search trees too.
+Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side,
+                      std::vector<SearchTree>* trees) {
   if (IsScriptPath(o.trajectory)) {
     const ScriptMotion motion = MotionOf(LoadUrScript(o.trajectory), o.trajectory);
     // The goal of a program that returns is where it first holds.
@@ -55,23 +56,24 @@ Timeline LoadTimeline(const PlayOptions& o, const Scene& scene, Path* goal_side)
     move.t = trajectory.timing->move.t;
   }
   *goal_side = trajectory.path;
+  *trees = trajectory.trees;
   return Timeline::OfPath(trajectory.path, move);
 }
 
 // The search trees stored by urplan plan --save-tree, as TCP line segments.
 std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> TreeLines(
-    const std::string& file, const std::shared_ptr<const Scene>& scene) {
+    const std::string& file, const std::vector<SearchTree>& trees,
+    const std::shared_ptr<const Scene>& scene) {
   if (IsScriptPath(file)) {
     throw InputError("--tree draws the trees of a trajectory JSON planned with --save-tree; " +
                      file + " is a program");
   }
-  const TrajectoryFile trajectory = ReadTrajectoryFile(file, *scene);
-  if (trajectory.trees.empty()) {
+  if (trees.empty()) {
     throw InputError(file + " has no search trees: plan with --save-tree (rrt, rrt-connect)");
   }
   Kinematics kinematics(scene);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> lines;
-  for (const SearchTree& tree : trajectory.trees) {
+  for (const SearchTree& tree : trees) {
     std::vector<Eigen::Vector3d> tcp;
     for (const JointVector& q : tree.nodes) tcp.push_back(kinematics.TcpPose(q).pos);
     for (std::size_t i = 0; i < tcp.size(); ++i) {
@@ -91,7 +93,8 @@ int RunPlay(PlayOptions o) {
   }
   const auto scene = Scene::Load(o.scene, o.scene_flags.options());
   Path goal_side;
-  const Timeline timeline = LoadTimeline(o, *scene, &goal_side);
+  std::vector<SearchTree> trees;
+  const Timeline timeline = LoadTimeline(o, *scene, &goal_side, &trees);
 
   RenderOptions ro;
   ro.width = o.width;
@@ -105,7 +108,7 @@ int RunPlay(PlayOptions o) {
   }
   Overlay overlay;
   if (!o.no_trace) overlay.trace = TcpTrace(scene, timeline);
-  if (o.tree) overlay.lines = TreeLines(o.trajectory, scene);
+  if (o.tree) overlay.lines = TreeLines(o.trajectory, trees, scene);
 
   EglContext context(o.egl_device);
   ro.high_quality =

@@ -170,19 +170,10 @@ std::vector<PlannerEntry> OmplPlannerEntries() {
   auto make = [](const std::string& name) {
     return [name] { return std::unique_ptr<SearchAlgorithm>(std::make_unique<OmplSearch>(name)); };
   };
-  auto step = [](PlannerOptions& o, SettingsVisitor& v) {
-    v.Real({"step", "--step",
-            "Extension step [rad] (0: the planner's default, rrt 0.05, rrt-connect 0.3)", 0.0,
-            10.0},
-           o.step);
-  };
-  auto goal_bias = [](PlannerOptions& o, SettingsVisitor& v) {
-    v.Real({"goal_bias", "--goal-bias", "RRT: probability that a sample is the goal", 0.0, 1.0},
-           o.goal_bias);
-  };
   return {
-      {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"), step},
-      {"ompl:RRT", "OMPL's RRT", false, make("ompl:RRT"), goal_bias},
+      {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"),
+       DescribeStepSetting},
+      {"ompl:RRT", "OMPL's RRT", false, make("ompl:RRT"), DescribeGoalBiasSetting},
       {"ompl:RRTstar", "OMPL's RRT* (asymptotically optimal)", false, make("ompl:RRTstar"), {}},
       {"ompl:BITstar", "OMPL's BIT* (asymptotically optimal)", false, make("ompl:BITstar"), {}},
   };

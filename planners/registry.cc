@@ -100,6 +100,17 @@ void DescribeSharedSettings(PlannerOptions& o, SettingsVisitor& v) {
             o.shortcut_attempts);
 }
 
+void DescribeStepSetting(PlannerOptions& o, SettingsVisitor& v) {
+  v.Real({"step", "--step",
+          "Extension step [rad] (0: the planner's default, rrt 0.05, rrt-connect 0.3)", 0.0, 10.0},
+         o.step);
+}
+
+void DescribeGoalBiasSetting(PlannerOptions& o, SettingsVisitor& v) {
+  v.Real({"goal_bias", "--goal-bias", "RRT: probability that a sample is the goal", 0.0, 1.0},
+         o.goal_bias);
+}
+
 void DescribePlannerSettings(const std::string& planner, PlannerOptions& options,
                              SettingsVisitor& visitor) {
   const PlannerEntry* e = FindPlanner(planner);

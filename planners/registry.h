@@ -36,6 +36,11 @@ const PlannerEntry* FindPlanner(const std::string& name);
 
 // The settings every planner takes: the iteration limit, padding, post-processing attempts.
 void DescribeSharedSettings(PlannerOptions& options, SettingsVisitor& visitor);
+// Settings that several planners take, described once (one flag, one help, one range): the
+// extension step (rrt, rrt-connect, ompl:RRTConnect) and the goal bias (rrt, ompl:RRT).
+void DescribeStepSetting(PlannerOptions& options, SettingsVisitor& visitor);
+void DescribeGoalBiasSetting(PlannerOptions& options, SettingsVisitor& visitor);
+
 // Shared and own settings of one planner (InputError for an unknown planner).
 void DescribePlannerSettings(const std::string& planner, PlannerOptions& options,
                              SettingsVisitor& visitor);

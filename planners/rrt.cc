@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "planners/registry.h"
 #include "planners/tree.h"
 
 namespace urplan {
@@ -64,14 +65,11 @@ SearchOutcome Rrt::Search(const SearchContext& context) {
 }
 
 void DescribeRrtSettings(PlannerOptions& o, SettingsVisitor& v) {
-  v.Real({"step", "--step",
-          "Extension step [rad] (0: the planner's default, rrt 0.05, rrt-connect 0.3)", 0.0, 10.0},
-         o.step);
-  v.Real({"goal_tolerance", "--goal-tolerance", "RRT: distance [rad] to connect to the goal", 0.0, 10.0,
-          true},
+  DescribeStepSetting(o, v);
+  v.Real({"goal_tolerance", "--goal-tolerance", "RRT: distance [rad] to connect to the goal", 0.0,
+          10.0, true},
          o.goal_tolerance);
-  v.Real({"goal_bias", "--goal-bias", "RRT: probability that a sample is the goal", 0.0, 1.0},
-         o.goal_bias);
+  DescribeGoalBiasSetting(o, v);
   v.Integer({"max_extend_steps", "--max-extend-steps", "RRT: steps of one extension", 1, 1000},
             o.max_extend_steps);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "planners/registry.h"
 #include "planners/tree.h"
 
 namespace urplan {
@@ -101,9 +102,7 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
 }
 
 void DescribeRrtConnectSettings(PlannerOptions& o, SettingsVisitor& v) {
-  v.Real({"step", "--step",
-          "Extension step [rad] (0: the planner's default, rrt 0.05, rrt-connect 0.3)", 0.0, 10.0},
-         o.step);
+  DescribeStepSetting(o, v);
 }
 
 }  // namespace urplan

@@ -27,6 +27,7 @@
 #include "planners/planner.h"
 #include "planners/registry.h"
 #include "planners/settings.h"
+#include "src/app/check.h"
 #include "src/app/export.h"
 #include "src/app/plan.h"
 #include "src/app/verify.h"
@@ -347,15 +348,16 @@ CheckResult CheckQuery(PyScene& py_scene, py::handle q_arg, py::handle padding_a
   const double padding = RangeArg(padding_arg, "padding", 0.0, 1000.0);
   const Scene& scene = *py_scene.scene();
   CollisionChecker& checker = py_scene.Checker(padding);
+  const ConfigurationCheck check = CheckConfiguration(checker, q);
   CheckResult r;
   r.q = q;
-  r.within_limits = scene.WithinLimits(q);
-  for (const auto& v : scene.LimitViolations(q)) {
+  r.within_limits = check.within_limits;
+  for (const auto& v : check.violations) {
     r.limit_violations.push_back(scene.DescribeViolation(v, false));
   }
-  r.valid = checker.IsValid(q);
-  r.clearance = checker.Clearance(q);
-  for (const Contact& c : checker.Contacts(q)) {
+  r.valid = check.valid;
+  r.clearance = check.clearance;
+  for (const Contact& c : check.contacts) {
     r.contacts.emplace_back(scene.GeomName(c.geom1), scene.GeomName(c.geom2));
     r.contact_distances.push_back(c.dist);
   }
@@ -375,24 +377,13 @@ auto Discarding(Query query) {
   };
 }
 
-// As `urplan fk`: the configuration must be within the joint limits.
-void RequireWithinLimits(const Scene& scene, const JointVector& q, const std::string& what) {
-  const auto violations = scene.LimitViolations(q);
-  if (violations.empty()) return;
-  std::string message = what + ": ";
-  for (std::size_t i = 0; i < violations.size(); ++i) {
-    message += (i ? "; " : "") + scene.DescribeViolation(violations[i], false);
-  }
-  throw InputError(message);
-}
-
 py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
   const JointVector q = JointsArg(q_arg, "q");
   const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
   const Scene& scene = *py_scene.scene();
   const int site_id = site ? scene.FindSite(*site) : -1;
   if (!site) scene.tcp();  // no TCP: the message lists the sites and bodies
-  RequireWithinLimits(scene, q, "q");
+  scene.RequireWithinLimits(q, "q", false);  // as `urplan fk`
   Kinematics& kinematics = py_scene.kinematics();
   const Pose p = site ? kinematics.SitePose(q, site_id) : kinematics.TcpPose(q);
   const Eigen::Vector4d quat = p.quat();
@@ -449,11 +440,7 @@ std::string RecordedStatus(const TrajectoryFile& file) {
 
 // The trajectory must be for this scene's arm: the same joints, as when a file is read.
 void RequireSameArm(const TrajectoryFile& file, const Scene& scene) {
-  const std::vector<std::string> arm(scene.joint_names().begin(), scene.joint_names().end());
-  if (file.joint_names != arm) {
-    throw InputError("the trajectory's joint_names (" + JoinNames(file.joint_names) +
-                     ") are not the scene's arm joints (" + JoinNames(arm) + ")");
-  }
+  RequireArmJoints(file.joint_names, scene, "the trajectory's joint_names");
 }
 
 // Waypoints from an array-like of shape (N, 6), N >= 1.

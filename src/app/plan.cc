@@ -3,13 +3,6 @@
 #include "planners/ompl_planner.h"
 
 namespace urplan {
-namespace {
-
-nlohmann::ordered_json JointsJson(const JointVector& q) {
-  return nlohmann::ordered_json(std::vector<double>(q.data(), q.data() + kArmJoints));
-}
-
-}  // namespace
 
 nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& o) {
   return {{"name", name},

@@ -11,10 +11,6 @@ namespace {
 using Json = nlohmann::json;
 using OrderedJson = nlohmann::ordered_json;
 
-OrderedJson JointsJson(const JointVector& q) {
-  return OrderedJson(std::vector<double>(q.data(), q.data() + kArmJoints));
-}
-
 OrderedJson PathJson(const Path& path) {
   OrderedJson out = OrderedJson::array();
   for (const JointVector& q : path) out.push_back(JointsJson(q));
@@ -112,6 +108,10 @@ std::vector<SearchTree> ReadTrees(const Json& trees, const std::string& where) {
 
 }  // namespace
 
+OrderedJson JointsJson(const JointVector& q) {
+  return OrderedJson(std::vector<double>(q.data(), q.data() + kArmJoints));
+}
+
 OrderedJson TrajectoryFile::ToJson() const {
   OrderedJson doc;
   doc["format"] = "urplan-trajectory";
@@ -161,6 +161,15 @@ std::string TrajectoryFile::PlannerSummary() const {
   return out;
 }
 
+void RequireArmJoints(const std::vector<std::string>& names, const Scene& scene,
+                      const std::string& what) {
+  const std::vector<std::string> arm(scene.joint_names().begin(), scene.joint_names().end());
+  if (names != arm) {
+    throw InputError(what + " (" + JoinNames(names) + ") are not the scene's arm joints (" +
+                     JoinNames(arm) + ")");
+  }
+}
+
 TrajectoryFile MakeTrajectoryFile(const Scene& scene, const Path& path) {
   TrajectoryFile out;
   out.joint_names.assign(scene.joint_names().begin(), scene.joint_names().end());
@@ -194,19 +203,14 @@ TrajectoryFile ParseTrajectoryFile(const std::string& text, const std::string& f
   }
   TrajectoryFile out;
   out.source = file;
-  const auto& arm = scene.joint_names();
-  const std::vector<std::string> arm_names(arm.begin(), arm.end());
-  out.joint_names = arm_names;
+  out.joint_names.assign(scene.joint_names().begin(), scene.joint_names().end());
   if (doc.contains("joint_names")) {
     if (!doc["joint_names"].is_array())
       throw InputError(file + ": field 'joint_names' must be an array");
     std::vector<std::string> names;
     for (const auto& n : doc["joint_names"])
       names.push_back(n.is_string() ? n.get<std::string>() : "?");
-    if (names != arm_names) {
-      throw InputError(file + ": joint_names (" + JoinNames(names) +
-                       ") are not the scene's arm joints (" + JoinNames(arm_names) + ")");
-    }
+    RequireArmJoints(names, scene, file + ": joint_names");
   }
   if (!doc.contains("points") || !doc["points"].is_array()) {
     throw InputError(file + ": field 'points' is missing or not an array");

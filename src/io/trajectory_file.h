@@ -49,6 +49,11 @@ struct TrajectoryFile {
   std::string PlannerSummary() const;
 };
 
+// Throws InputError "<what> (names) are not the scene's arm joints (...)" unless `names` are the
+// scene's arm joints in order (a trajectory for another robot).
+void RequireArmJoints(const std::vector<std::string>& names, const Scene& scene,
+                      const std::string& what);
+
 // A trajectory of `path` for this scene, with nothing else recorded.
 TrajectoryFile MakeTrajectoryFile(const Scene& scene, const Path& path);
 
@@ -70,6 +75,9 @@ void WriteTrajectoryFile(const TrajectoryFile& trajectory, const std::string& pa
                          const std::string& csv_path = "");
 
 std::string PathCsv(const Path& path);
+
+// Six joint values as a JSON array (the form of every configuration in urplan's files).
+nlohmann::ordered_json JointsJson(const JointVector& q);
 
 // The most waypoints a trajectory (and each of its raw path and trees) may have.
 constexpr std::size_t kMaxTrajectoryPoints = 1000000;

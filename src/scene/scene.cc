@@ -331,6 +331,17 @@ void Scene::SetArmQpos(const JointVector& q, mjtNum* qpos) const {
   for (int i = 0; i < kArmJoints; ++i) qpos[qpos_addresses_[i]] = q[i];
 }
 
+void Scene::RequireWithinLimits(const JointVector& q, const std::string& what,
+                                bool degrees) const {
+  const auto violations = LimitViolations(q);
+  if (violations.empty()) return;
+  std::string message = what + ": ";
+  for (std::size_t i = 0; i < violations.size(); ++i) {
+    message += (i ? "; " : "") + DescribeViolation(violations[i], degrees);
+  }
+  throw InputError(message);
+}
+
 std::string Scene::SiteList() const {
   std::vector<std::string> names;
   for (int s = 0; s < model_->nsite; ++s) {

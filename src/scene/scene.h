@@ -86,6 +86,8 @@ class Scene {
   std::vector<LimitViolation> LimitViolations(const JointVector& q) const;
   // "elbow_joint = 200° is outside [-180°, 180°]" (degrees) or the same in radians.
   std::string DescribeViolation(const LimitViolation& v, bool degrees) const;
+  // Throws InputError "<what>: <every violation described>" when q is outside the limits.
+  void RequireWithinLimits(const JointVector& q, const std::string& what, bool degrees) const;
 
   // Writes q into qpos (other joints keep their values).
   void SetArmQpos(const JointVector& q, mjtNum* qpos) const;
