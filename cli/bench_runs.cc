@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "src/certify/verifier.h"
+#include "src/motion/timing.h"
 
 namespace urplan::cli {
 
@@ -47,6 +48,14 @@ std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_li
         rec.seed = job.seed;
         rec.status = r.status;
         rec.stats = r.stats;
+        if (r.status == PlanStatus::kSolved) {
+          // Timed as `urplan plan` times its result (the report's movej a = v = 1).
+          const auto t0 = std::chrono::steady_clock::now();
+          (void)TimePath(r.path, MoveParameters{});
+          rec.stats.timing_ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
+        }
         if (verify && r.status == PlanStatus::kSolved) {
           const auto t0 = std::chrono::steady_clock::now();
           VerifyOptions vo;
@@ -80,7 +89,9 @@ std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_li
 
 nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, double time_limit) {
   std::vector<double> plan_ms, total_ms, checks, length, waypoints, raw_length, raw_waypoints;
-  std::vector<double> iterations, escapes, clearance, verify_ms, all_ms;
+  std::vector<double> iterations, escapes, clearance, verify_ms, all_ms, queries, timing_ms;
+  // Per phase: ms, checks, distance queries.
+  std::vector<double> phase_values[3][3];
   int solved = 0, verified = 0;
   for (const RunRecord* r : runs) {
     all_ms.push_back(r->stats.total_ms);
@@ -98,7 +109,23 @@ nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, doub
     escapes.push_back(static_cast<double>(r->stats.escapes));
     clearance.push_back(r->stats.min_clearance);
     verify_ms.push_back(r->verify_ms);
+    queries.push_back(static_cast<double>(r->stats.distance_queries));
+    timing_ms.push_back(r->stats.timing_ms);
+    const PhaseStats* phases[] = {&r->stats.search, &r->stats.smoothing, &r->stats.certification};
+    for (int p = 0; p < 3; ++p) {
+      phase_values[p][0].push_back(phases[p]->ms);
+      phase_values[p][1].push_back(static_cast<double>(phases[p]->checks));
+      phase_values[p][2].push_back(static_cast<double>(phases[p]->distance_queries));
+    }
   }
+  nlohmann::ordered_json phases;
+  const char* names[] = {"search", "smoothing", "certification"};
+  for (int p = 0; p < 3; ++p) {
+    phases[names[p]] = {{"median_ms", Quantile(phase_values[p][0], 0.5)},
+                        {"median_checks", Quantile(phase_values[p][1], 0.5)},
+                        {"median_distance_queries", Quantile(phase_values[p][2], 0.5)}};
+  }
+  phases["timing"] = {{"median_ms", Quantile(timing_ms, 0.5)}};
   const double n = runs.empty() ? 1.0 : static_cast<double>(runs.size());
   auto max_of = [](const std::vector<double>& v) {
     return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
@@ -113,6 +140,8 @@ nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, doub
           {"max_ms", max_of(total_ms)},
           {"p90_all_runs_ms", Quantile(all_ms, 0.9)},
           {"median_checks", Quantile(checks, 0.5)},
+          {"median_distance_queries", Quantile(queries, 0.5)},
+          {"phases", phases},
           {"median_raw_length", Quantile(raw_length, 0.5)},
           {"median_length", Quantile(length, 0.5)},
           {"median_raw_waypoints", Quantile(raw_waypoints, 0.5)},

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "planners/registry.h"
 #include "cli/bench_runs.h"
 #include "cli/cli.h"
+#include "planners/registry.h"
 
 namespace urplan::cli {
 namespace {
@@ -28,8 +28,9 @@ int RunBenchPlan(BenchPlanOptions options) {
   for (const auto& p : options.planners) MakeSearchAlgorithm(p);  // unknown names fail first
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   if (!options.json) {
-    std::printf("%-12s %-28s %5s %7s %9s %9s %9s %8s %13s %9s\n", "planner", "problem", "runs",
-                "success", "plan_ms", "median_ms", "p90_ms", "checks", "length", "waypoints");
+    std::printf("%-12s %-28s %5s %7s %9s %9s %9s %9s %9s %8s %8s %13s %9s\n", "planner", "problem",
+                "runs", "success", "plan_ms", "smooth_ms", "cert_ms", "median_ms", "p90_ms",
+                "checks", "queries", "length", "waypoints");
   }
   for (const auto& path : options.problems) {
     const Problem problem = LoadProblem(path);
@@ -45,13 +46,16 @@ int RunBenchPlan(BenchPlanOptions options) {
       const auto r = Aggregate(runs, options.time_limit);
       results.push_back(r);
       if (!options.json) {
-        std::printf("%-12s %-28s %5d %6.0f%% %9.2f %9.2f %9.2f %8.0f %6.2f->%-6.2f %4.0f->%-4.0f\n",
-                    planner.c_str(), path.c_str(), options.runs,
-                    100 * r["success_rate"].get<double>(), r["median_plan_ms"].get<double>(),
-                    r["median_ms"].get<double>(), r["p90_ms"].get<double>(),
-                    r["median_checks"].get<double>(), r["median_raw_length"].get<double>(),
-                    r["median_length"].get<double>(), r["median_raw_waypoints"].get<double>(),
-                    r["median_waypoints"].get<double>());
+        std::printf(
+            "%-12s %-28s %5d %6.0f%% %9.2f %9.2f %9.2f %9.2f %9.2f %8.0f %8.0f %6.2f->%-6.2f "
+            "%4.0f->%-4.0f\n",
+            planner.c_str(), path.c_str(), options.runs, 100 * r["success_rate"].get<double>(),
+            r["median_plan_ms"].get<double>(), r["phases"]["smoothing"]["median_ms"].get<double>(),
+            r["phases"]["certification"]["median_ms"].get<double>(), r["median_ms"].get<double>(),
+            r["p90_ms"].get<double>(), r["median_checks"].get<double>(),
+            r["median_distance_queries"].get<double>(), r["median_raw_length"].get<double>(),
+            r["median_length"].get<double>(), r["median_raw_waypoints"].get<double>(),
+            r["median_waypoints"].get<double>());
         std::fflush(stdout);
       }
     }

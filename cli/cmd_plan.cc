@@ -2,10 +2,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/cli.h"
 #include "planners/registry.h"
 #include "src/app/plan.h"
 #include "src/io/joint_input.h"
-#include "cli/cli.h"
 
 namespace urplan::cli {
 namespace {
@@ -47,10 +47,12 @@ int RunPlan(PlanOptions options) {
   const PlanResult& result = outcome.result;
   const PlannerStats& s = result.stats;
   std::fprintf(stderr,
-               "urplan plan: %s %s in %.1f ms (search %.1f ms), %lld checks, %lld nodes, "
+               "urplan plan: %s %s in %.2f ms (search %.2f, smoothing %.2f, certification %.2f, "
+               "timing %.2f ms), %lld checks, %lld distance queries, %lld nodes, "
                "%lld escapes, waypoints %d -> %d, length %.3f -> %.3f rad",
-               options.planner.c_str(), ToString(result.status), s.total_ms, s.plan_ms,
-               static_cast<long long>(s.checks), static_cast<long long>(s.nodes),
+               options.planner.c_str(), ToString(result.status), s.total_ms, s.search.ms,
+               s.smoothing.ms, s.certification.ms, s.timing_ms, static_cast<long long>(s.checks),
+               static_cast<long long>(s.distance_queries), static_cast<long long>(s.nodes),
                static_cast<long long>(s.escapes), s.raw_waypoints, s.waypoints, s.raw_length,
                s.length);
   if (result.status == PlanStatus::kSolved) {

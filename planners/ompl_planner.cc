@@ -135,6 +135,7 @@ class OmplSearch : public SearchAlgorithm {
   }
 
   // OMPL's simplifySolution of the path Search found.
+  bool CertifiedEdges() const override { return false; }
   std::optional<Path> PostProcess(const SearchContext& context) override {
     if (!setup_ || !setup_->haveSolutionPath()) return std::nullopt;
     setup_->simplifySolution(ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));

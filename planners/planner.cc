@@ -5,12 +5,16 @@
 
 #include "planners/registry.h"
 #include "src/certify/certifier.h"
+#include "src/certify/edge_certifier.h"
 #include "src/motion/smoother.h"
 
 namespace urplan {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Quick rejection of shortcuts: samples this many times the edge resolution apart.
+constexpr double kQuickReject = 8.0;
 
 double MillisecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -85,13 +89,42 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   padded_options.padding = options.padding;
   CollisionChecker padded(scene, padded_options);
   CollisionChecker exact(scene);
-  MotionValidator motion(padded, options.resolution);
+  // Our planners' edges are certified to keep the padding (the same checker, so the same mjData);
+  // OMPL's are sampled at the resolution.
+  EdgeCertifier edges(padded, options.padding);
+  MotionValidator motion(padded, options.resolution,
+                         algorithm->CertifiedEdges() ? &edges : nullptr);
+  // Long segments (the straight line, shortcuts) are mostly blocked: coarse samples refuse most
+  // of them before a certificate is attempted.
+  motion.set_quick_reject(kQuickReject);
 
   PlanResult result;
+  // Each phase's figures: from the end of the previous one to now.
+  auto phase_start = t0;  // the search phase includes the setup and the endpoint checks
+  std::int64_t checks_before = 0, queries_before = 0;
+  // The phases in order; `current` is the one running (null after the last).
+  PhaseStats* const phases[] = {&result.stats.search, &result.stats.smoothing,
+                                &result.stats.certification, nullptr};
+  PhaseStats* const* current = phases;
+  auto end_phase = [&](PhaseStats& phase) {
+    while (*current && *current != &phase) ++current;  // phases skipped cost nothing
+    if (*current) ++current;
+    const auto now = Clock::now();
+    phase.ms = std::chrono::duration<double, std::milli>(now - phase_start).count();
+    const std::int64_t checks = padded.checks() + exact.checks();
+    const std::int64_t queries = padded.distance_queries() + exact.distance_queries();
+    phase.checks = checks - checks_before;
+    phase.distance_queries = queries - queries_before;
+    checks_before = checks;
+    queries_before = queries;
+    phase_start = now;
+  };
   auto finish = [&](PlanStatus status, std::string message) {
+    if (*current) end_phase(**current);
     result.status = status;
     result.message = std::move(message);
     result.stats.checks = padded.checks() + exact.checks();
+    result.stats.distance_queries = padded.distance_queries() + exact.distance_queries();
     result.stats.total_ms = MillisecondsSince(t0);
     result.stats.raw_waypoints = static_cast<int>(result.raw_path.size());
     result.stats.raw_length = PathLength(result.raw_path);
@@ -109,9 +142,9 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
 
   std::mt19937_64 rng(options.seed);
   SearchContext context{start, goal, options, motion, rng, deadline};
-  const auto search_start = Clock::now();
   SearchOutcome outcome = algorithm->Search(context);
-  result.stats.plan_ms = MillisecondsSince(search_start);
+  end_phase(result.stats.search);
+  result.stats.plan_ms = result.stats.search.ms;
   result.stats.iterations = outcome.iterations;
   result.stats.nodes = outcome.nodes;
   result.stats.escapes = outcome.escapes;
@@ -135,6 +168,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   } else {
     path = Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline);
   }
+  end_phase(result.stats.smoothing);
 
   // Certify every segment on the true (unpadded) geometry: samples alone prove nothing between
   // them. A post-processed segment can dip into an obstacle between its padded samples; then the
@@ -147,7 +181,13 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   auto certify = [&](const Path& candidate) {
     min_clearance = std::numeric_limits<double>::infinity();
     for (std::size_t i = 1; i < candidate.size(); ++i) {
-      const SegmentCertificate c = certifier.Certify(candidate[i - 1], candidate[i], deadline);
+      // A segment the search or the post-processing certified (keeping the padding) is not
+      // walked again; the others are, on the unpadded geometry.
+      std::optional<SegmentCertificate> known =
+          algorithm->CertifiedEdges() ? edges.Known(candidate[i - 1], candidate[i]) : std::nullopt;
+      const SegmentCertificate c =
+          known && known->certified ? *known
+                                    : certifier.Certify(candidate[i - 1], candidate[i], deadline);
       if (!c.certified) {
         failed = c;
         failed_segment = i - 1;
@@ -179,6 +219,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
                       " vs " + scene->GeomName(failed.geom2) + " at " +
                       Millimetres(failed.min_clearance) + ", s = " + std::to_string(failed.s));
   }
+  end_phase(result.stats.certification);
   result.path = std::move(path);
   result.stats.min_clearance = min_clearance;
   return finish(PlanStatus::kSolved, "");

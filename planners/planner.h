@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "src/collision/collision_checker.h"
 #include "src/certify/motion_validator.h"
+#include "src/collision/collision_checker.h"
 #include "src/motion/path.h"
 
 namespace urplan {
@@ -62,13 +62,26 @@ struct PlannerOptions {
   } pf;
 };
 
+// What one phase of a plan cost.
+struct PhaseStats {
+  double ms = 0;                      // wall time
+  std::int64_t checks = 0;            // configurations placed and checked
+  std::int64_t distance_queries = 0;  // geom-pair distances computed (not bounding-sphere tests)
+};
+
 struct PlannerStats {
   std::int64_t iterations = 0;
   std::int64_t nodes = 0;
-  std::int64_t checks = 0;  // validity checks (configurations), certification included
-  double plan_ms = 0;       // search alone
-  double total_ms = 0;      // the whole call
-  double raw_length = 0;    // radians, joint-space
+  std::int64_t checks = 0;            // validity checks (configurations), certification included
+  std::int64_t distance_queries = 0;  // geom-pair distances, every phase
+  double plan_ms = 0;                 // search alone
+  double total_ms = 0;                // the whole call
+  // The phases: the search (its edge checks included; start and goal checks before it count
+  // here too), the post-processing, the certification of the segments not certified before,
+  // and the timing of the result (filled by whoever times it: Plan, the benchmark).
+  PhaseStats search, smoothing, certification;
+  double timing_ms = 0;
+  double raw_length = 0;  // radians, joint-space
   double length = 0;
   int raw_waypoints = 0;
   int waypoints = 0;
@@ -114,6 +127,10 @@ class SearchAlgorithm {
   virtual SearchOutcome Search(const SearchContext& context) = 0;
   // An algorithm's own post-processing of the path its last Search found (OMPL's
   // simplifySolution), or nullopt for the shared one (Smooth). Called only when smoothing.
+  // Whether the search's edges (and the shared post-processing's) are certified segments
+  // (EdgeCertifier) rather than sampled at the options' resolution. OMPL's planners sample, as
+  // their users run them.
+  virtual bool CertifiedEdges() const { return true; }
   virtual std::optional<Path> PostProcess(const SearchContext& context) {
     (void)context;
     return std::nullopt;

@@ -127,6 +127,7 @@ TEST(Bench, TwoThreadsGiveTheSamePerSeedResultsAsOne) {
       for (auto& d : rec["runs_detail"]) {
         d.erase("plan_ms");
         d.erase("total_ms");
+        for (auto& [name, phase] : d["phases"].items()) phase.erase("ms");
         kept.push_back({rec["planner"], rec["problem"], d});
       }
     }

@@ -10,8 +10,9 @@
 #include <random>
 
 #include "src/certify/certifier.h"
-#include "src/collision/collision_checker.h"
+#include "src/certify/edge_certifier.h"
 #include "src/certify/verifier.h"
+#include "src/collision/collision_checker.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -54,15 +55,25 @@ bool Passes(CollisionChecker& checker, const JointVector& a, const JointVector& 
 
 struct Hunt {
   int segments = 0, certified = 0, colliding_rejected = 0, wrong = 0;
+  int edge_certified = 0, padded_certified = 0;  // by EdgeCertifier, required 0 and kPadding
 };
+
+constexpr double kPadding = 0.001;
 
 // Parallel-link segments in scene `path`: returns the tally; every certificate checked.
 Hunt HuntParallel(const std::string& path, const std::string& tcp, std::uint64_t seed, int count) {
   SceneOptions options;
   options.tcp = tcp;
   auto scene = Scene::Load(path, options);
-  CollisionChecker checker(scene), dense(scene);
+  CollisionChecker checker(scene), dense(scene), edge_checker(scene);
+  CheckerOptions padded_options;
+  // A micrometre less: a sample where the true distance is the padding to the nanometre may
+  // measure a rounding below it.
+  padded_options.padding = kPadding - 1e-6;
+  CollisionChecker dense_padded(scene, padded_options);
   Certifier certifier(checker, 0.0);
+  // The planners' certifier, on the bare geometry and with the planning padding.
+  EdgeCertifier edges(edge_checker, 0.0), padded_edges(edge_checker, kPadding);
   std::mt19937_64 rng(seed);
   auto deg = [&](int lo, int hi) {
     return static_cast<double>(std::uniform_int_distribution<int>(lo, hi)(rng));
@@ -105,10 +116,33 @@ Hunt HuntParallel(const std::string& path, const std::string& tcp, std::uint64_t
     } else if (!free) {
       ++hunt.colliding_rejected;
     }
+    // Either way round.
+    const bool forward = rng() % 2;
+    const SegmentCertificate e = forward ? edges.Certify(a, b) : edges.Certify(b, a);
+    if (e.certified) {
+      ++hunt.edge_certified;
+      if (!free) {
+        ++hunt.wrong;
+        ADD_FAILURE() << path << ": edge certified but collides: " << a.transpose() * (180 / kPi)
+                      << " -> " << b.transpose() * (180 / kPi);
+      }
+    }
+    // The padded certificate re-checked on every fourth segment (dense sampling is the cost).
+    if (padded_edges.Certify(a, b).certified) {
+      ++hunt.padded_certified;
+      if (hunt.segments % 4 == 0 && !DenseFree(dense_padded, a, b)) {
+        ++hunt.wrong;
+        ADD_FAILURE() << path << ": certified to keep " << kPadding
+                      << " m but a sample is closer: " << a.transpose() * (180 / kPi) << " -> "
+                      << b.transpose() * (180 / kPi);
+      }
+    }
   }
   std::printf(
-      "%s: %d parallel-link segments, %d certified, %d colliding (all rejected), %d wrong\n",
-      path.c_str(), hunt.segments, hunt.certified, hunt.colliding_rejected, hunt.wrong);
+      "%s: %d parallel-link segments, %d certified, %d colliding (all rejected); edge "
+      "certifier: %d certified, %d keeping %.0f mm; %d wrong\n",
+      path.c_str(), hunt.segments, hunt.certified, hunt.colliding_rejected, hunt.edge_certified,
+      hunt.padded_certified, kPadding * 1000, hunt.wrong);
   return hunt;
 }
 
@@ -118,6 +152,8 @@ TEST(CertifyProperty, ParallelLinksInTheSeedWorkspace) {
   // The hunt must find what it hunts: many colliding segments near the posts, many certified.
   EXPECT_GT(h.colliding_rejected, h.segments / 200);
   EXPECT_GT(h.certified, h.segments / 5);
+  EXPECT_GT(h.edge_certified, h.segments / 5);
+  EXPECT_GT(h.padded_certified, h.segments / 10);
 }
 
 TEST(CertifyProperty, ParallelLinksOnMenageriesUr5e) {

@@ -42,7 +42,12 @@ TEST_F(SeedVerify, AcceptsAPlannedPathWithItsClearance) {
   options.goal = problem_.goal;
   const VerifyReport r = Verify(scene_, plan.path, options);
   EXPECT_TRUE(r.verified);
-  EXPECT_NEAR(r.min_clearance, plan.stats.min_clearance, 1e-12);
+  // The planner certified its segments to keep the padding (1 mm); verify's own walk visits
+  // other configurations, so the smallest distances seen agree closely, not exactly.
+  const double padding = PlannerOptions{}.padding;
+  EXPECT_GE(plan.stats.min_clearance, padding);
+  EXPECT_GE(r.min_clearance, padding);
+  EXPECT_NEAR(r.min_clearance, plan.stats.min_clearance, 1e-4);
   EXPECT_GT(r.duration, 0.0);
   EXPECT_EQ(r.segments, static_cast<int>(plan.path.size()) - 1);
   // Asking for more clearance than the path has fails, naming the segment.

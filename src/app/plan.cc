@@ -1,5 +1,7 @@
 #include "src/app/plan.h"
 
+#include <chrono>
+
 #include "planners/ompl_planner.h"
 
 namespace urplan {
@@ -32,12 +34,22 @@ nlohmann::ordered_json ToJson(const PlannerStats& s, bool times) {
                                 {"nodes", s.nodes},
                                 {"escapes", s.escapes},
                                 {"checks", s.checks},
+                                {"distance_queries", s.distance_queries},
                                 {"raw_waypoints", s.raw_waypoints},
                                 {"waypoints", s.waypoints},
                                 {"raw_length", s.raw_length},
                                 {"length", s.length},
                                 {"min_clearance", s.min_clearance}};
+  auto phase = [times](const PhaseStats& p) {
+    nlohmann::ordered_json j = {{"checks", p.checks}, {"distance_queries", p.distance_queries}};
+    if (times) j["ms"] = p.ms;
+    return j;
+  };
+  out["phases"] = {{"search", phase(s.search)},
+                   {"smoothing", phase(s.smoothing)},
+                   {"certification", phase(s.certification)}};
   if (times) {
+    out["phases"]["timing"] = {{"ms", s.timing_ms}};
     out["plan_ms"] = s.plan_ms;
     out["total_ms"] = s.total_ms;
   }
@@ -63,7 +75,11 @@ PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& s
   t.path = r.path;
   // Timed as the controller will run it with the report's movej parameters (a = v = 1, r = 0).
   const MoveParameters move;
+  const auto timing_start = std::chrono::steady_clock::now();
   const Timing timing = TimePath(r.path, move);
+  out.result.stats.timing_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - timing_start)
+          .count();
   t.time_from_start = timing.time_from_start;
   t.timing = TrajectoryTiming{move, timing.duration, timing.peak_speed, timing.peak_accel};
   t.planner = PlannerJson(request.planner, request.options);

@@ -9,16 +9,19 @@ int SegmentPieces(const JointVector& a, const JointVector& b, double resolution)
   return std::max(1, static_cast<int>(std::ceil(longest / resolution - 1e-12)));
 }
 
-MotionValidator::MotionValidator(CollisionChecker& checker, double resolution)
-    : checker_(checker), resolution_(resolution) {
+MotionValidator::MotionValidator(CollisionChecker& checker, double resolution,
+                                 EdgeCertifier* certifier)
+    : checker_(checker), resolution_(resolution), certifier_(certifier) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw InputError("edge resolution must be a positive angle");
   }
 }
 
+bool MotionValidator::ValidConfiguration(const JointVector& q) { return checker_.IsValid(q); }
+
 bool MotionValidator::Valid(const JointVector& a, const JointVector& b) {
   ++motions_;
-  return checker_.IsValid(b) && ValidInterior(a, b);
+  return ValidConfiguration(b) && ValidInterior(a, b);
 }
 
 bool MotionValidator::ValidBetweenValid(const JointVector& a, const JointVector& b) {
@@ -26,8 +29,25 @@ bool MotionValidator::ValidBetweenValid(const JointVector& a, const JointVector&
   return ValidInterior(a, b);
 }
 
+bool MotionValidator::ValidPart(const JointVector& a, const JointVector& b,
+                                const JointVector& part_a, const JointVector& part_b,
+                                bool check_end) {
+  if (certifier_ && certifier_->Inherit(a, b, part_a, part_b)) {
+    ++motions_;
+    return true;
+  }
+  return check_end ? Valid(part_a, part_b) : ValidBetweenValid(part_a, part_b);
+}
+
 bool MotionValidator::ValidInterior(const JointVector& a, const JointVector& b) {
-  const int n = SegmentPieces(a, b, resolution_);
+  if (!certifier_) return SamplesValid(a, b, resolution_);
+  if (const auto known = certifier_->Known(a, b)) return known->certified;
+  if (quick_reject_ > 0 && !SamplesValid(a, b, resolution_ * quick_reject_)) return false;
+  return certifier_->Certify(a, b).certified;
+}
+
+bool MotionValidator::SamplesValid(const JointVector& a, const JointVector& b, double resolution) {
+  const int n = SegmentPieces(a, b, resolution);
   if (n == 1) return true;
   const JointVector delta = (b - a) / n;
   // Breadth-first bisection of the sample indices 1 .. n-1.

@@ -68,7 +68,8 @@ bool CollisionChecker::Beyond(const GeomPair& pair, double margin) const {
   return dx * dx + dy * dy + dz * dz > reach * reach;
 }
 
-double CollisionChecker::Bound(const GeomPair& pair, double cap) const {
+double CollisionChecker::Bound(const GeomPair& pair, double cap) {
+  ++distance_queries_;
   const GeomShape& s1 = scene_->geom_shape(pair.geom1);
   const GeomShape& s2 = scene_->geom_shape(pair.geom2);
   if (IsSegmentLike(s1.core) && IsSegmentLike(s2.core)) {
@@ -88,8 +89,8 @@ bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) 
     if (dist) *dist = contact.dist;
     return true;
   }
-  // A distance: urplan's sound lower bound (src/collision/geom_distance.h), not MuJoCo's contact at a
-  // margin. Within kJudgeBand of contact MuJoCo decides as well, and its depth is kept.
+  // A distance: urplan's sound lower bound (src/collision/geom_distance.h), not MuJoCo's contact at
+  // a margin. Within kJudgeBand of contact MuJoCo decides as well, and its depth is kept.
   double lower = Bound(pair, margin);
   // Closer than the margin: yes whatever MuJoCo says; it is asked only for a depth wanted.
   if (lower < margin && !dist) return true;
@@ -103,6 +104,7 @@ bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) 
 bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
   if (Beyond(pair, margin)) return false;
   if (margin <= 0.0) return MujocoContact(pair, margin, out);
+  ++distance_queries_;
   const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), margin);
   Contact contact;
   if (d.lower < kJudgeBand && MujocoContact(pair, 0.0, &contact) && contact.dist < d.lower) {
@@ -153,15 +155,26 @@ double CollisionChecker::Clearance(const JointVector& q, double max_distance, Co
   return best;
 }
 
+double CollisionChecker::PairDistance(std::size_t index, double cap) {
+  const GeomPair& pair = scene_->collision_pairs()[index];
+  if (pair.rbound > 0) {
+    // Each geom lies inside its bounding sphere, so the spheres' distance is a bound too.
+    const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;
+    const mjtNum* p2 = data_->geom_xpos + 3 * pair.geom2;
+    const double dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
+    const double centres = dx * dx + dy * dy + dz * dz, reach = pair.rbound + cap;
+    if (centres > reach * reach) return std::sqrt(centres) - pair.rbound - 1e-9;
+  }
+  double d = cap;
+  return Below(pair, cap, &d) ? d : cap;
+}
+
 void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
                                      std::vector<double>* out) {
   SetConfiguration(q);
-  const auto& pairs = scene_->collision_pairs();
-  out->resize(pairs.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    double d = max_distance;
-    (*out)[i] = Below(pairs[i], max_distance, &d) ? d : max_distance;
-  }
+  const std::size_t n = scene_->collision_pairs().size();
+  out->resize(n);
+  for (std::size_t i = 0; i < n; ++i) (*out)[i] = PairDistance(i, max_distance);
 }
 
 std::vector<Contact> CollisionChecker::Within(const JointVector& q, double distance) {

@@ -1,9 +1,10 @@
 // CollisionChecker: is a configuration valid, how far is the arm from touching anything, and
 // which geoms touch. Backed by MuJoCo: mj_kinematics places the geoms and MuJoCo's own
 // narrow-phase functions (mjCOLLISIONFUNC, margin 0) decide contact for each pair of
-// Scene::collision_pairs(). Distances are urplan's sound lower bounds (src/collision/geom_distance.h), with
-// MuJoCo's depth for pairs in contact. One mjData per checker: use one checker per thread.
-// Geom poses come from ArmKinematics (the arm's bodies only), which tests hold to mj_kinematics.
+// Scene::collision_pairs(). Distances are urplan's sound lower bounds
+// (src/collision/geom_distance.h), with MuJoCo's depth for pairs in contact. One mjData per
+// checker: use one checker per thread. Geom poses come from ArmKinematics (the arm's bodies only),
+// which tests hold to mj_kinematics.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -53,9 +54,16 @@ class CollisionChecker {
   // `nearest` is given it receives the closest pair (geom ids -1 if none is within max_distance).
   double Clearance(const JointVector& q, double max_distance = kDefaultMaxDistance,
                    Contact* nearest = nullptr);
-  // The distance of every pair of Scene::collision_pairs() (same order), each capped at
-  // max_distance (a capped value is a lower bound).
+  // The distance of every pair of Scene::collision_pairs() (same order), measured up to
+  // max_distance; a pair beyond it gets a lower bound of at least max_distance (PairDistance).
   void PairDistances(const JointVector& q, double max_distance, std::vector<double>* out);
+  // Places the geoms for q (one check); PairDistance then measures pairs there.
+  void Place(const JointVector& q) { SetConfiguration(q); }
+  // Pair `index` of Scene::collision_pairs() at the placed configuration: a sound lower bound on
+  // its distance (MuJoCo's depth when in contact), measured when the pair's bounding spheres are
+  // within `cap` of each other; otherwise the distance of the bounding spheres (also a bound,
+  // and more than `cap`).
+  double PairDistance(std::size_t index, double cap);
   // Every pair closer than the padding (deepest contact per pair), in pair order.
   std::vector<Contact> Contacts(const JointVector& q) { return Within(q, options_.padding); }
   // Every pair closer than `distance` (nearest contact per pair), in pair order.
@@ -63,6 +71,8 @@ class CollisionChecker {
 
   // How many configurations this checker has been asked about.
   std::int64_t checks() const { return checks_; }
+  // How many pair distances it has computed (bounding-sphere tests not counted).
+  std::int64_t distance_queries() const { return distance_queries_; }
   const Scene& scene() const { return *scene_; }
   const CheckerOptions& options() const { return options_; }
   // The checker's mjData: xpos, xmat, geom_xpos and geom_xmat of the last configuration checked
@@ -80,7 +90,7 @@ class CollisionChecker {
   // The bounding spheres are farther apart than `margin`.
   bool Beyond(const GeomPair& pair, double margin) const;
   // The pair's sound distance bound (refined up to `cap`).
-  double Bound(const GeomPair& pair, double cap) const;
+  double Bound(const GeomPair& pair, double cap);
   // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
   bool MujocoContact(const GeomPair& pair, double margin, Contact* out);
   PlacedShape Placed(int geom) const;
@@ -89,6 +99,7 @@ class CollisionChecker {
   CheckerOptions options_;
   DataPtr data_;
   std::int64_t checks_ = 0;
+  std::int64_t distance_queries_ = 0;
   std::size_t last_hit_ = 0;  // the pair that failed the last check is tried first next time
   std::array<mjContact, mjMAXCONPAIR> buffer_;
 };

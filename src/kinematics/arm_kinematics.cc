@@ -1,6 +1,7 @@
 #include "src/kinematics/arm_kinematics.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace urplan {
 namespace {
@@ -36,11 +37,19 @@ ArmKinematics::ArmKinematics(const mjModel* m, int arm_root) {
       joint.qpos0 = m->qpos0[joint.qpos];
       joint.axis = Eigen::Vector3d(m->jnt_axis + 3 * j).normalized();
       joint.pos = Eigen::Vector3d(m->jnt_pos + 3 * j);
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(std::abs(joint.axis[a]) - 1.0) < 1e-15 &&
+            joint.axis.squaredNorm() - joint.axis[a] * joint.axis[a] == 0.0) {
+          joint.coordinate_axis = a;
+          joint.axis_sign = joint.axis[a] > 0 ? 1.0 : -1.0;
+        }
+      }
       body.joints.push_back(joint);
     }
     for (int g = m->body_geomadr[b]; g < m->body_geomadr[b] + m->body_geomnum[b]; ++g) {
-      body.geoms.push_back(
-          {g, Eigen::Vector3d(m->geom_pos + 3 * g), QuatToMatrix(m->geom_quat + 4 * g)});
+      Geom geom{g, Eigen::Vector3d(m->geom_pos + 3 * g), QuatToMatrix(m->geom_quat + 4 * g)};
+      geom.identity = geom.rot == Eigen::Matrix3d::Identity();
+      body.geoms.push_back(geom);
     }
     bodies_.push_back(std::move(body));
   }
@@ -58,7 +67,16 @@ void ArmKinematics::Update(const mjModel*, mjData* d) const {
       if (joint.hinge) {
         // Rotation about the joint's axis through its anchor.
         const Eigen::Vector3d anchor = pos + rot * joint.pos;
-        rot = rot * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+        if (joint.coordinate_axis >= 0) {
+          // About a coordinate axis (+-x, y or z, as most arms' joints): two columns turn.
+          const double c = std::cos(value), s = std::sin(value) * joint.axis_sign;
+          const int i = (joint.coordinate_axis + 1) % 3, k = (joint.coordinate_axis + 2) % 3;
+          const Eigen::Vector3d ci = rot.col(i), ck = rot.col(k);
+          rot.col(i) = c * ci + s * ck;
+          rot.col(k) = c * ck - s * ci;
+        } else {
+          rot = rot * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+        }
         pos = anchor - rot * joint.pos;
       } else {
         pos += rot * joint.axis * value;
@@ -68,7 +86,11 @@ void ArmKinematics::Update(const mjModel*, mjData* d) const {
     Eigen::Map<RowMatrix>(d->xmat + 9 * body.id) = rot;
     for (const Geom& geom : body.geoms) {
       Eigen::Map<Eigen::Vector3d>(d->geom_xpos + 3 * geom.id) = pos + rot * geom.pos;
-      Eigen::Map<RowMatrix>(d->geom_xmat + 9 * geom.id) = rot * geom.rot;
+      if (geom.identity) {
+        Eigen::Map<RowMatrix>(d->geom_xmat + 9 * geom.id) = rot;
+      } else {
+        Eigen::Map<RowMatrix>(d->geom_xmat + 9 * geom.id).noalias() = rot * geom.rot;
+      }
     }
   }
 }

@@ -28,11 +28,14 @@ class ArmKinematics {
     int qpos = 0;
     double qpos0 = 0;
     Eigen::Vector3d axis, pos;
+    int coordinate_axis = -1;  // 0, 1, 2 when the axis is +-x, +-y or +-z exactly
+    double axis_sign = 1.0;
   };
   struct Geom {
     int id = 0;
     Eigen::Vector3d pos;
     Eigen::Matrix3d rot;
+    bool identity = false;
   };
   struct Body {
     int id = 0, parent = 0;

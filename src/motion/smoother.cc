@@ -73,7 +73,11 @@ Path Shortcut(const Path& path, MotionValidator& motion, std::mt19937_64& rng, i
     if (next_length > length - min_gain) continue;  // not worth a check
     // The three segments the shortcut creates are all checked: out[i]->a, a->b, b->out[j+1].
     if (!motion.Valid(a, b)) continue;
-    if (!motion.Valid(out[i], a) || !motion.ValidBetweenValid(b, out[j + 1])) continue;
+    // The other two lie on the path's own segments.
+    if (!motion.ValidPart(out[i], out[i + 1], out[i], a, true) ||
+        !motion.ValidPart(out[j], out[j + 1], b, out[j + 1], false)) {
+      continue;
+    }
     out = std::move(next);
     length = next_length;
     idle = 0;
