@@ -18,6 +18,9 @@ struct SuiteOptions {
   double time_limit = 5.0;
   std::string out;
   bool no_plots = false;
+  // An earlier run's results.json: report.md compares with it (before -> after).
+  std::string baseline;
+  nlohmann::ordered_json baseline_results;  // its "results", read before any run
 };
 
 // A problem's name in tables, plots and logs: its file name without the extension.
@@ -32,7 +35,11 @@ std::string OmplLog(const std::string& problem, const std::vector<std::string>& 
                     const std::vector<RunRecord>& records, const SuiteOptions& o, double seconds,
                     const std::string& started);
 
-// Tables per problem and a comparison drawn from the numbers.
+// The "results" of a results.json given as --baseline; InputError naming the file when it is not
+// one.
+nlohmann::ordered_json ReadBaseline(const std::string& path);
+
+// Tables per problem and a comparison drawn from the numbers (and the baseline's, when given).
 std::string Report(const nlohmann::ordered_json& results, const std::vector<std::string>& problems,
                    const std::vector<std::string>& planners, const SuiteOptions& o);
 

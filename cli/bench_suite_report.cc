@@ -1,4 +1,5 @@
 // urplan bench: report.md, tables per problem and a comparison (cli/bench_suite.h).
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -22,17 +23,18 @@ std::string Report(const nlohmann::ordered_json& results, const std::vector<std:
   md << "# urplan benchmark\n\n"
      << planners.size() << " planners, " << problems.size() << " problems, " << o.runs
      << " seeds each, time limit " << o.time_limit << " s, " << o.threads << " threads. Times in "
-     << "ms: `plan` the search alone, `median`/`p90` the whole call (post-processing and "
-     << "certification included). Lengths in radians (joint space), raw → post-processed.\n\n";
+     << "ms: `search`, `smooth` (post-processing) and `certify` (certification of the segments "
+     << "not certified before) are the phases' medians, `median`/`p90` the whole call. Lengths "
+     << "in radians (joint space), raw → post-processed.\n\n";
   std::map<std::string, std::map<std::string, nlohmann::ordered_json>> by;
   for (const auto& r : results)
     by[r["problem"].get<std::string>()][r["planner"].get<std::string>()] = r;
   std::map<std::string, int> wins_time, wins_length, full_success;
   for (const std::string& p : problems) {
     md << "## " << ShortName(p) << "\n\n`" << p << "`\n\n";
-    md << "| planner | success | plan | median | p90 | checks | length | waypoints | clearance mm "
-          "| "
-          "verified |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "| planner | success | search | smooth | certify | median | p90 | checks | length | "
+          "waypoints | clearance mm | verified "
+          "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::string fastest, shortest;
     double best_time = 1e300, best_length = 1e300;
     for (const std::string& planner : planners) {
@@ -40,6 +42,8 @@ std::string Report(const nlohmann::ordered_json& results, const std::vector<std:
       const double success = r["success_rate"].get<double>();
       md << "| " << planner << " | " << Fmt("%.0f %%", 100 * success) << " | "
          << Fmt("%.2f", r["median_plan_ms"].get<double>()) << " | "
+         << Fmt("%.2f", r["phases"]["smoothing"]["median_ms"].get<double>()) << " | "
+         << Fmt("%.2f", r["phases"]["certification"]["median_ms"].get<double>()) << " | "
          << Fmt("%.2f", r["median_ms"].get<double>()) << " | "
          << Fmt("%.2f", r["p90_ms"].get<double>()) << " | "
          << Fmt("%.0f", r["median_checks"].get<double>()) << " | "
@@ -85,6 +89,58 @@ std::string Report(const nlohmann::ordered_json& results, const std::vector<std:
     }
     if (weak) md << " Below 90 % success on: " << weak_list << ".";
     md << "\n";
+  }
+  // Ours against OMPL's RRTConnect, run for run in the same benchmark.
+  const std::string reference = "ompl:RRTConnect";
+  if (std::find(planners.begin(), planners.end(), reference) != planners.end()) {
+    md << "\n### Against " << reference << " (same run, medians)\n\n"
+       << "| problem | planner | whole call | × " << reference << " | search | × " << reference
+       << " | length | vs " << reference << " |\n|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& p : problems) {
+      const auto& base = by[p][reference];
+      for (const std::string& planner : planners) {
+        if (planner.rfind("ompl:", 0) == 0) continue;
+        const auto& r = by[p][planner];
+        if (r["success_rate"].get<double>() < 0.9 || base["success_rate"].get<double>() <= 0) {
+          continue;
+        }
+        auto ratio = [&](const char* key) {
+          const double b = base[key].get<double>();
+          return b > 0 ? Fmt("%.2f", r[key].get<double>() / b) : std::string("-");
+        };
+        const double lb = base["median_length"].get<double>();
+        md << "| " << ShortName(p) << " | " << planner << " | "
+           << Fmt("%.2f", r["median_ms"].get<double>()) << " | " << ratio("median_ms") << " | "
+           << Fmt("%.2f", r["median_plan_ms"].get<double>()) << " | " << ratio("median_plan_ms")
+           << " | " << Fmt("%.2f", r["median_length"].get<double>()) << " | "
+           << (lb > 0 ? Fmt("%+.1f %%", 100 * (r["median_length"].get<double>() / lb - 1))
+                      : std::string("-"))
+           << " |\n";
+      }
+    }
+  }
+  if (!o.baseline.empty()) {
+    md << "\n### Before → after (baseline `" << o.baseline << "`, medians)\n\n"
+       << "| problem | planner | whole call ms | search ms | checks | length | success |\n"
+       << "|---|---|---|---|---|---|---|\n";
+    for (const std::string& p : problems) {
+      for (const std::string& planner : planners) {
+        const nlohmann::ordered_json* before = nullptr;
+        for (const auto& b : o.baseline_results) {
+          if (b["problem"] == p && b["planner"] == planner) before = &b;
+        }
+        if (!before) continue;
+        const auto& r = by[p][planner];
+        auto pair = [&](const char* key, const char* format, double scale = 1.0) {
+          return Fmt(format, scale * (*before)[key].get<double>()) + " → " +
+                 Fmt(format, scale * r[key].get<double>());
+        };
+        md << "| " << ShortName(p) << " | " << planner << " | " << pair("median_ms", "%.2f")
+           << " | " << pair("median_plan_ms", "%.2f") << " | " << pair("median_checks", "%.0f")
+           << " | " << pair("median_length", "%.2f") << " | "
+           << pair("success_rate", "%.0f %%", 100.0) << " |\n";
+      }
+    }
   }
   md << "\nEvery solved path was certified collision-free segment by segment before it counted; "
         "`verified` re-checks it with `urplan verify` (start, goal, limits, speeds).\n";

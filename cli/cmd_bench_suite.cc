@@ -6,13 +6,14 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 
-#include "planners/ompl_planner.h"
-#include "src/app/plan.h"
-#include "src/io/atomic_file.h"
 #include "cli/bench_runs.h"
 #include "cli/bench_suite.h"
 #include "cli/cli.h"
+#include "planners/ompl_planner.h"
+#include "src/app/plan.h"
+#include "src/io/atomic_file.h"
 
 namespace urplan::cli {
 namespace {
@@ -36,7 +37,8 @@ std::vector<std::string> SuiteProblems(const SuiteOptions& o) {
   return out;
 }
 
-int RunSuite(const SuiteOptions& o) {
+int RunSuite(SuiteOptions o) {
+  if (!o.baseline.empty()) o.baseline_results = ReadBaseline(o.baseline);
   const std::vector<std::string> problem_paths = SuiteProblems(o);
   std::vector<std::string> planners = o.planners;
   if (planners.empty()) {
@@ -125,6 +127,35 @@ int RunSuite(const SuiteOptions& o) {
 
 }  // namespace
 
+nlohmann::ordered_json ReadBaseline(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the baseline");
+  nlohmann::ordered_json doc;
+  try {
+    doc = nlohmann::ordered_json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not JSON (" + e.what() + ")");
+  }
+  if (!doc.is_object() || doc.value("format", "") != "urplan-bench" || !doc.contains("results") ||
+      !doc["results"].is_array()) {
+    throw InputError(path + ": not a results.json of urplan bench");
+  }
+  for (const auto& r : doc["results"]) {
+    for (const char* key : {"problem", "planner"}) {
+      if (!r.is_object() || !r.contains(key) || !r[key].is_string()) {
+        throw InputError(path + ": a result without \"" + key + "\"");
+      }
+    }
+    for (const char* key :
+         {"median_ms", "median_plan_ms", "median_checks", "median_length", "success_rate"}) {
+      if (!r.contains(key) || !r[key].is_number()) {
+        throw InputError(path + ": a result without a number \"" + key + "\"");
+      }
+    }
+  }
+  return doc["results"];
+}
+
 void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
   auto o = std::make_shared<SuiteOptions>();
   bench.add_option("--suite", o->suites, "Folder of problem JSON files (repeatable; recursive)");
@@ -145,6 +176,8 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
       ->capture_default_str();
   bench.add_option("--out", o->out, "Folder for results.json, report.md, plots/, ompl/*.log");
   bench.add_flag("--no-plots", o->no_plots, "Skip the gnuplot PNGs");
+  bench.add_option("--baseline", o->baseline,
+                   "An earlier results.json: report.md adds a before -> after table");
   bench.footer(
       "Examples:\n"
       "  urplan bench --suite mjcf/problems --runs 20 --threads 2 --out bench/\n"

@@ -188,6 +188,42 @@ TEST(Bench, SuiteHasEightProblemsWithValidEnds) {
   EXPECT_GE(scenes.size(), 4u);
 }
 
+TEST(Bench, ReportComparesWithABaselineAndRefusesABadOne) {
+  testing::TempDir dir;
+  auto bench = [&](const std::string& out, const std::string& baseline) {
+    std::vector<std::string> args = {
+        "bench",      "--problem",   SourcePath("mjcf/problems/seed.json"),
+        "--planners", "rrt-connect", "--runs",
+        "2",          "--out",       out,
+        "--no-plots"};
+    if (!baseline.empty()) {
+      args.push_back("--baseline");
+      args.push_back(baseline);
+    }
+    return RunCli(args);
+  };
+  const std::string before = (dir.path() / "before").string();
+  ASSERT_EQ(bench(before, "").exit_code, 0);
+  const std::string after = (dir.path() / "after").string();
+  const auto r = bench(after, before + "/results.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string report = testing::ReadFile(after + "/report.md");
+  EXPECT_THAT(report, HasSubstr("### Before → after"));
+  EXPECT_THAT(report, HasSubstr("| seed | rrt-connect | "));
+  // Same seeds, same planner: the same checks before and after.
+  const auto doc = nlohmann::json::parse(testing::ReadFile(after + "/results.json"));
+  const std::string checks = std::to_string(doc["results"][0]["median_checks"].get<int>());
+  EXPECT_THAT(report, HasSubstr(checks + " → " + checks));
+  // Not a results.json: exit 2, naming it, and nothing written.
+  const std::string bad = (dir.path() / "bad.json").string();
+  { std::ofstream(bad) << "{\"results\": 3}"; }
+  const std::string none = (dir.path() / "none").string();
+  const auto b = bench(none, bad);
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_THAT(b.err, HasSubstr("bad.json: not a results.json of urplan bench"));
+  EXPECT_FALSE(std::filesystem::exists(none));
+}
+
 TEST(Bench, BadInput) {
   testing::TempDir dir;
   auto r = RunCli({"bench", "--suite", SourcePath("mjcf/problems")});
