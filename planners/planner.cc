@@ -166,6 +166,8 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   } else if (std::optional<Path> own = algorithm->PostProcess(context)) {
     path = std::move(*own);
   } else {
+    // The shared post-processing certifies every segment it makes, whatever the search did.
+    motion.set_certifier(&edges);
     path = Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline);
   }
   end_phase(result.stats.smoothing);
@@ -183,8 +185,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
     for (std::size_t i = 1; i < candidate.size(); ++i) {
       // A segment the search or the post-processing certified (keeping the padding) is not
       // walked again; the others are, on the unpadded geometry.
-      std::optional<SegmentCertificate> known =
-          algorithm->CertifiedEdges() ? edges.Known(candidate[i - 1], candidate[i]) : std::nullopt;
+      std::optional<SegmentCertificate> known = edges.Known(candidate[i - 1], candidate[i]);
       const SegmentCertificate c =
           known && known->certified ? *known
                                     : certifier.Certify(candidate[i - 1], candidate[i], deadline);

@@ -127,9 +127,9 @@ class SearchAlgorithm {
   virtual SearchOutcome Search(const SearchContext& context) = 0;
   // An algorithm's own post-processing of the path its last Search found (OMPL's
   // simplifySolution), or nullopt for the shared one (Smooth). Called only when smoothing.
-  // Whether the search's edges (and the shared post-processing's) are certified segments
-  // (EdgeCertifier) rather than sampled at the options' resolution. OMPL's planners sample, as
-  // their users run them.
+  // Whether the search's edges are certified segments (EdgeCertifier) rather than sampled at
+  // the options' resolution (OMPL's planners, as their users run them, and the report's RRT).
+  // The shared post-processing certifies its segments either way.
   virtual bool CertifiedEdges() const { return true; }
   virtual std::optional<Path> PostProcess(const SearchContext& context) {
     (void)context;

@@ -12,6 +12,9 @@ class Rrt : public SearchAlgorithm {
  public:
   static constexpr double kDefaultStep = 0.05;
   SearchOutcome Search(const SearchContext& context) override;
+  // Its edges are short (0.05 rad) and nearly all valid: 1-degree samples cost less than
+  // certificates; the post-processed path is certified all the same.
+  bool CertifiedEdges() const override { return false; }
 };
 
 // Its own settings (step, goal_tolerance, goal_bias, max_extend_steps), for the registry.

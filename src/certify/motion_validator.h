@@ -36,6 +36,8 @@ class MotionValidator {
   // apart (0: none).
   void set_quick_reject(double coarse) { quick_reject_ = coarse; }
   EdgeCertifier* certifier() { return certifier_; }
+  // Certified from now on (nullptr: sampled).
+  void set_certifier(EdgeCertifier* certifier) { certifier_ = certifier; }
 
   CollisionChecker& checker() { return checker_; }
   double resolution() const { return resolution_; }
