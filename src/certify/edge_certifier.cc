@@ -228,6 +228,13 @@ SegmentCertificate EdgeCertifier::Walk(const JointVector& a, const Node& na, con
       out.geom2 = pairs[p].geom2;
     }
   };
+  // Pair p closer than required at s: the segment is refused there (failure kTooClose).
+  auto too_close = [&](double d, std::size_t p, double s) {
+    out.s = s;
+    out.min_clearance = std::numeric_limits<double>::infinity();
+    closest(d, p, s);
+    return out;
+  };
   out.min_clearance = std::numeric_limits<double>::infinity();
   // The ends themselves.
   for (const auto& [node, s] : {std::pair<const Node*, double>{&na, 0.0}, {&nb, 1.0}}) {
@@ -267,11 +274,10 @@ SegmentCertificate EdgeCertifier::Walk(const JointVector& a, const Node& na, con
     open_.resize(keep);
   }
   bool front = true;
-  // Per side: the last binding pair measured, where and how far; the steps taken.
+  // Per side: the last binding pair measured and its distance.
   struct Side {
     int pair = -1;
-    double s = 0.0, d = 0.0;
-    int steps = 0;
+    double d = 0.0;
   } sides[2];
   while (!open_.empty()) {
     if (out.checks >= max_steps_) {
@@ -284,7 +290,6 @@ SegmentCertificate EdgeCertifier::Walk(const JointVector& a, const Node& na, con
     for (const int p : open_) s = front ? std::min(s, lo_[p]) : std::max(s, hi_[p]);
     checker_.Place(a + s * delta);
     ++out.checks;
-    ++sides[front ? 0 : 1].steps;
     // The binding pairs (proven up to s, no further) are measured first; they say where the next
     // step can go at best, and the other open pairs are measured only when their proof ends
     // before that (measured later, nearer the end of its proof, a pair's distance proves more).
@@ -299,52 +304,20 @@ SegmentCertificate EdgeCertifier::Walk(const JointVector& a, const Node& na, con
         closest(d, p, s);
         const double reach = (d - required_) / speed_[p];
         if (binding) {
-          if (d < required_) {
-            out.s = s;
-            out.geom1 = pairs[p].geom1;
-            out.geom2 = pairs[p].geom2;
-            out.min_clearance = d;
-            out.min_clearance_s = s;
-            return out;
-          }
+          if (d < required_) return too_close(d, p, s);
           if (reach < kMinStretch) {
             out.s = s;
             out.failure = SegmentCertificate::Failure::kStalled;
             return out;
           }
-          // A walk creeping towards a pair too close shortens its steps geometrically and
-          // never arrives. At steps 4, 8, 16, ... of a side, when the binding pair is closing
-          // in, the point where it would reach the required clearance at its observed rate is
-          // tried.
-          Side& side = sides[front ? 0 : 1];
           // Riding along the required clearance: given up (kRide).
+          Side& side = sides[front ? 0 : 1];
           if (side.pair == p && d <= side.d && d - required_ < kRide) {
             out.s = s;
             out.failure = SegmentCertificate::Failure::kStalled;
             return out;
           }
-          if (side.pair == p && d < side.d && side.steps >= 4 &&
-              (side.steps & (side.steps - 1)) == 0) {
-            const double rate = (side.d - d) / std::abs(s - side.s);
-            const double t = front ? std::min(1.0, s + (d - required_) / rate)
-                                   : std::max(0.0, s - (d - required_) / rate);
-            checker_.Place(a + t * delta);
-            ++out.checks;
-            const double dt = checker_.PairDistance(p, required_ + kMeasureBeyond);
-            closest(dt, p, t);
-            if (dt < required_) {
-              out.s = t;
-              out.geom1 = pairs[p].geom1;
-              out.geom2 = pairs[p].geom2;
-              out.min_clearance = dt;
-              out.min_clearance_s = t;
-              return out;
-            }
-            checker_.Place(a + s * delta);
-            ++out.checks;
-          }
           side.pair = p;
-          side.s = s;
           side.d = d;
         }
         // Within a stretch already proven (not binding) the distance only extends the proof.
