@@ -89,8 +89,8 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   padded_options.padding = options.padding;
   CollisionChecker padded(scene, padded_options);
   CollisionChecker exact(scene);
-  // Our planners' edges are certified to keep the padding (the same checker, so the same mjData);
-  // OMPL's are sampled at the resolution.
+  // Edges certified to keep the padding (the same checker, so the same mjData) for the searches
+  // that ask for it (SearchAlgorithm::CertifiedEdges), sampled at the resolution for the others.
   EdgeCertifier edges(padded, options.padding);
   MotionValidator motion(padded, options.resolution,
                          algorithm->CertifiedEdges() ? &edges : nullptr);

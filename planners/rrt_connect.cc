@@ -17,7 +17,7 @@ Extension Extend(Tree& tree, const JointVector& target, double step, MotionValid
   const int near = tree.Nearest(target);
   bool reached = false;
   const JointVector next = StepTowards(tree.q(near), target, step, &reached);
-  if (!motion.ValidConfiguration(next)) return Extension::kTrapped;
+  if (!motion.checker().IsValid(next)) return Extension::kTrapped;
   *node = tree.Add(next, near);
   return reached ? Extension::kReached : Extension::kAdvanced;
 }

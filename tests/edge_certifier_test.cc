@@ -42,8 +42,9 @@ struct Tally {
   int segments = 0, certified = 0, refused_colliding = 0;
 };
 
-// Random valid segments of 0.05 to 0.8 rad, kept when they pass within 3 cm of something at
-// their middle or collide there; each certificate (required 0 and the padding) re-checked.
+// Random segments of 0.05 to 0.8 rad between valid configurations, half of them through a
+// configuration in collision, kept when they pass within 3 cm of something at their middle or
+// collide there; each certificate (required 0 and the padding) re-checked.
 Tally Hunt(const std::string& path, std::uint64_t seed, int count) {
   auto scene = Scene::Load(path);
   CollisionChecker checker(scene), bare(scene);
@@ -55,10 +56,22 @@ Tally Hunt(const std::string& path, std::uint64_t seed, int count) {
   Tally t;
   int tries = 0;
   while (t.segments < count && ++tries < 200 * count) {
-    const JointVector a = Random(*scene, rng);
-    JointVector dir = Random(*scene, rng) - a;
-    const double length = std::uniform_real_distribution<double>(0.05, 0.8)(rng);
-    const JointVector b = a + dir.normalized() * length;
+    // Every other segment runs through a configuration in collision (random ones seldom do).
+    const bool through_collision = tries % 2 == 0;
+    JointVector m = Random(*scene, rng);
+    while (through_collision && bare.IsValid(m)) m = Random(*scene, rng);
+    JointVector a, b;
+    // Through a collision: directions and lengths until both ends are free (or give up).
+    for (int draw = 0; draw < (through_collision ? 50 : 1); ++draw) {
+      const JointVector dir = (Random(*scene, rng) - m).normalized();
+      const double length = std::uniform_real_distribution<double>(0.05, 0.8)(rng);
+      a = m - 0.5 * length * dir;
+      b = m + 0.5 * length * dir;
+      if (scene->WithinLimits(a) && scene->WithinLimits(b) && bare.IsValid(a) && bare.IsValid(b)) {
+        break;
+      }
+    }
+    if (!scene->WithinLimits(a)) continue;
     if (!scene->WithinLimits(b) || !bare.IsValid(a) || !bare.IsValid(b)) continue;
     const JointVector mid = 0.5 * (a + b);
     if (bare.IsValid(mid) && bare.Clearance(mid, 0.03) >= 0.03) continue;
@@ -88,18 +101,19 @@ int Count() { return testing::CaseCount("URPLAN_EDGE_SEGMENTS", 600, 150); }
 TEST(EdgeCertifier, CertificatesHoldInTheSeedWorkspace) {
   const Tally t = Hunt(SourcePath("mjcf/scenes/seed_workspace.xml"), 1, Count());
   EXPECT_GT(t.certified, t.segments / 4);
-  EXPECT_GT(t.refused_colliding, 0);
+  EXPECT_GT(t.refused_colliding, t.segments / 30);
 }
 
 TEST(EdgeCertifier, CertificatesHoldForTheMeshArmAmongBoxesCylindersAndMeshes) {
   const Tally t = Hunt(SourcePath("tests/data/mesh_arm/mesh_cell.xml"), 2, Count());
   EXPECT_GT(t.certified, t.segments / 4);
-  EXPECT_GT(t.refused_colliding, 0);
+  EXPECT_GT(t.refused_colliding, t.segments / 30);
 }
 
 TEST(EdgeCertifier, CertificatesHoldForTheUrdfArm) {
   const Tally t = Hunt(SourcePath("tests/data/urdf_arm/arm6.urdf"), 3, Count());
   EXPECT_GT(t.certified, t.segments / 4);
+  EXPECT_GT(t.refused_colliding, t.segments / 30);
 }
 
 TEST(EdgeCertifier, AnswersTheSameEitherWayRoundAndFromTheCache) {

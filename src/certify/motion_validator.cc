@@ -17,11 +17,9 @@ MotionValidator::MotionValidator(CollisionChecker& checker, double resolution,
   }
 }
 
-bool MotionValidator::ValidConfiguration(const JointVector& q) { return checker_.IsValid(q); }
-
 bool MotionValidator::Valid(const JointVector& a, const JointVector& b) {
   ++motions_;
-  return ValidConfiguration(b) && ValidInterior(a, b);
+  return checker_.IsValid(b) && ValidInterior(a, b);
 }
 
 bool MotionValidator::ValidBetweenValid(const JointVector& a, const JointVector& b) {

@@ -17,9 +17,6 @@ class MotionValidator {
  public:
   MotionValidator(CollisionChecker& checker, double resolution, EdgeCertifier* certifier = nullptr);
 
-  // A configuration: the checker's test, or the certifier's (cached) when certified.
-  bool ValidConfiguration(const JointVector& q);
-
   // The motion from a (assumed valid) to b. Samples are checked end first, then by bisection,
   // so that a blocked segment is usually rejected after few checks.
   bool Valid(const JointVector& a, const JointVector& b);
