@@ -30,6 +30,23 @@ bool DenseValid(CollisionChecker& checker, const JointVector& a, const JointVect
   return true;
 }
 
+// Every configuration along a-b at <= 0.05 degrees keeps `clearance` (the checker's sound
+// distance, MuJoCo's depth near contact). Not IsValid at that padding: a bound GJK stops just
+// above a cap under 1 mm is also asked of MuJoCo, whose box-cylinder test can report a contact
+// for shapes millimetres apart (measured on the URDF arm: 6 mm clear, refused at 0.999 mm only).
+bool DenseClear(CollisionChecker& checker, const JointVector& a, const JointVector& b,
+                double clearance) {
+  const int n =
+      std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / DegToRad(0.05))));
+  for (int i = 0; i <= n; ++i) {
+    if (checker.Clearance(a + (b - a) * (static_cast<double>(i) / n), 2 * clearance + 1e-3) <
+        clearance) {
+      return false;
+    }
+  }
+  return true;
+}
+
 JointVector Random(const Scene& scene, std::mt19937_64& rng) {
   JointVector q;
   for (int i = 0; i < kArmJoints; ++i) {
@@ -48,9 +65,6 @@ struct Tally {
 Tally Hunt(const std::string& path, std::uint64_t seed, int count) {
   auto scene = Scene::Load(path);
   CollisionChecker checker(scene), bare(scene);
-  CheckerOptions padded_options;
-  padded_options.padding = kPadding - 1e-6;  // a rounding below the padding is not a miss
-  CollisionChecker padded(scene, padded_options);
   EdgeCertifier edges(checker, 0.0), padded_edges(checker, kPadding);
   std::mt19937_64 rng(seed);
   Tally t;
@@ -86,7 +100,7 @@ Tally Hunt(const std::string& path, std::uint64_t seed, int count) {
       ++t.refused_colliding;
     }
     if (padded_edges.Certify(a, b).certified) {
-      EXPECT_TRUE(DenseValid(padded, a, b))
+      EXPECT_TRUE(DenseClear(bare, a, b, kPadding - 1e-6))
           << path << ": certified to keep 1 mm, a sample is closer: " << a.transpose() << " -> "
           << b.transpose();
     }
