@@ -31,9 +31,9 @@ bool DenseValid(CollisionChecker& checker, const JointVector& a, const JointVect
 }
 
 // Every configuration along a-b at <= 0.05 degrees keeps `clearance` (the checker's sound
-// distance, MuJoCo's depth near contact). Not IsValid at that padding: a bound GJK stops just
-// above a cap under 1 mm is also asked of MuJoCo, whose box-cylinder test can report a contact
-// for shapes millimetres apart (measured on the URDF arm: 6 mm clear, refused at 0.999 mm only).
+// distance, MuJoCo's depth near contact). Not IsValid at that padding: it refused a URDF-arm
+// configuration 6.0 mm clear at 0.999 mm only (valid at 0.9 and 1.0 mm; probably a GJK bound
+// stopping just above the cap, inside the 1 mm band where MuJoCo is asked too; not confirmed).
 bool DenseClear(CollisionChecker& checker, const JointVector& a, const JointVector& b,
                 double clearance) {
   const int n =
