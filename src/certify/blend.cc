@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <limits>
 
+#include "src/certify/certifier.h"
+
 namespace urplan {
 namespace {
 
-constexpr double kMeasureBeyond = 0.2;  // pairs farther than required + this are not measured
-constexpr int kMaxDepth = 10;           // triangle splits (4^10 pieces at most)
+constexpr int kMaxDepth = 10;  // triangle splits (4^10 pieces at most)
 constexpr std::int64_t kMaxChecks = 200000;
 constexpr double kMinStep = 1e-6;  // the sphere walk stops when a step gets this small
 constexpr int kProbeGrid = 32;     // an uncertified triangle is searched on this grid for a contact

@@ -6,9 +6,6 @@
 namespace urplan {
 namespace {
 
-// Pairs farther apart than this beyond the required clearance are not measured exactly; the cap
-// is a lower bound.
-constexpr double kMeasureBeyond = 0.2;
 // The walk gives up when one stretch would be shorter than this fraction of the segment.
 constexpr double kMinStretch = 1e-7;
 // Then it looks this far ahead (a fraction of the segment) for the contact it creeps towards.

@@ -12,6 +12,10 @@
 
 namespace urplan {
 
+// Certificates measure pairs exactly up to this far beyond the required clearance (metres);
+// farther pairs get a lower bound (PairDistance) of at least that.
+inline constexpr double kMeasureBeyond = 0.2;
+
 struct SegmentCertificate {
   bool certified = false;
   // Why not: a configuration closer than required (or in collision) at parameter s, or the

@@ -9,9 +9,6 @@
 namespace urplan {
 namespace {
 
-// Pairs farther apart than this beyond the required clearance are not measured exactly (their
-// bounding spheres give the bound), as in Certifier.
-constexpr double kMeasureBeyond = 0.2;
 // A side of the walk whose binding pair would advance less than this (a fraction of the
 // segment) is creeping towards a contact: the segment is given up.
 constexpr double kMinStretch = 1e-7;
@@ -40,6 +37,13 @@ SegmentCertificate AlongAb(SegmentCertificate c, bool forward) {
   return c;
 }
 
+template <std::size_t N>
+std::size_t HashOf(const std::array<double, N>& k) {
+  std::size_t h = 0;
+  for (const double v : k) h = Mix(h, v);
+  return h;
+}
+
 }  // namespace
 
 bool EdgeCertifier::MakeKey(const JointVector& a, const JointVector& b, SegmentKey* key) {
@@ -54,17 +58,8 @@ bool EdgeCertifier::MakeKey(const JointVector& a, const JointVector& b, SegmentK
   return forward;
 }
 
-std::size_t EdgeCertifier::KeyHash::operator()(const Key& k) const {
-  std::size_t h = 0;
-  for (const double v : k) h = Mix(h, v);
-  return h;
-}
-
-std::size_t EdgeCertifier::KeyHash::operator()(const SegmentKey& k) const {
-  std::size_t h = 0;
-  for (const double v : k) h = Mix(h, v);
-  return h;
-}
+std::size_t EdgeCertifier::KeyHash::operator()(const Key& k) const { return HashOf(k); }
+std::size_t EdgeCertifier::KeyHash::operator()(const SegmentKey& k) const { return HashOf(k); }
 
 EdgeCertifier::EdgeCertifier(CollisionChecker& checker, double required, int max_steps)
     : checker_(checker),
@@ -100,12 +95,6 @@ EdgeCertifier::EdgeCertifier(CollisionChecker& checker, double required, int max
   }
   speed_.resize(pairs_);
   open_.reserve(pairs_);
-}
-
-void EdgeCertifier::Clear() {
-  nodes_.clear();
-  distances_.clear();
-  segments_.clear();
 }
 
 const EdgeCertifier::Node& EdgeCertifier::NodeFor(const JointVector& q) {

@@ -41,8 +41,6 @@ class EdgeCertifier {
   double required() const { return required_; }
   // Segments certified or refused by a walk (cache hits not counted).
   std::int64_t walks() const { return walks_; }
-  // Forgets every cached distance and segment.
-  void Clear();
 
  private:
   using Key = std::array<double, kArmJoints>;
