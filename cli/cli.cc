@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "planners/registry.h"
+#include "src/app/ik.h"
 #include "src/io/joint_input.h"
 
 namespace urplan::cli {
@@ -64,21 +65,14 @@ ConfigurationInput::Loaded ConfigurationInput::Load() const {
 }
 
 
-nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose) {
+nlohmann::ordered_json PoseJson(const Scene& scene, const std::string& site, const Pose& pose) {
   const Eigen::Vector4d quat = pose.quat();
   return {{"site", site},
           {"pos", {pose.pos[0], pose.pos[1], pose.pos[2]}},
-          {"quat", {quat[0], quat[1], quat[2], quat[3]}}};
+          {"quat", {quat[0], quat[1], quat[2], quat[3]}},
+          {"pose", ToPendant(WorldToBase(scene, pose))}};
 }
 
-nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact) {
-  const mjModel* m = scene.model();
-  return {{"geom1", scene.GeomName(contact.geom1)},
-          {"geom2", scene.GeomName(contact.geom2)},
-          {"body1", scene.BodyName(m->geom_bodyid[contact.geom1])},
-          {"body2", scene.BodyName(m->geom_bodyid[contact.geom2])},
-          {"dist", contact.dist}};
-}
 
 namespace {
 

@@ -15,6 +15,7 @@
 #include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
 #include "planners/planner.h"
+#include "src/app/check.h"
 #include "src/app/verify.h"
 #include "src/certify/verifier.h"
 
@@ -29,6 +30,7 @@ using Commands = std::vector<Command>;
 
 void RegisterFk(CLI::App& root, Commands& commands);
 void RegisterCheck(CLI::App& root, Commands& commands);
+void RegisterIk(CLI::App& root, Commands& commands);
 void RegisterBench(CLI::App& root, Commands& commands);
 void RegisterPlan(CLI::App& root, Commands& commands);
 void RegisterVerify(CLI::App& root, Commands& commands);
@@ -82,8 +84,9 @@ struct ConfigurationInput {
 };
 
 
-nlohmann::ordered_json PoseJson(const std::string& site, const Pose& pose);
-nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact);
+// {"site", "pos" [m], "quat" [w,x,y,z] (world), "pose": [x,y,z,rx,ry,rz] (the arm's base frame,
+// metres and a rotation vector, as the pendant)}.
+nlohmann::ordered_json PoseJson(const Scene& scene, const std::string& site, const Pose& pose);
 
 // --clearance, --a, --v, --t, --r (with `r_help`), --max-speed, --max-accel: how a motion is
 // verified (urplan verify and urplan export).

@@ -40,7 +40,7 @@ nlohmann::ordered_json CheckOne(CollisionChecker& checker, Kinematics& kinematic
   nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
   for (const Contact& c : check.contacts) contacts.push_back(ContactJson(scene, c));
   out["contacts"] = contacts;
-  if (scene.has_tcp()) out["tcp"] = PoseJson(scene.tcp_name(), kinematics.TcpPose(q));
+  if (scene.has_tcp()) out["tcp"] = PoseJson(scene, scene.tcp_name(), kinematics.TcpPose(q));
   return out;
 }
 

@@ -24,7 +24,7 @@ int RunFk(const FkOptions& options) {
   nlohmann::ordered_json out;
   for (const auto& [name, q] : loaded.configurations) {
     const Pose p = site >= 0 ? kinematics.SitePose(q, site) : kinematics.TcpPose(q);
-    nlohmann::ordered_json pose = PoseJson(site_name, p);
+    nlohmann::ordered_json pose = PoseJson(scene, site_name, p);
     if (loaded.configurations.size() == 1) {
       out = pose;
     } else {
@@ -41,7 +41,8 @@ void RegisterFk(CLI::App& root, Commands& commands) {
   auto options = std::make_shared<FkOptions>();
   CLI::App* app = root.add_subcommand(
       "fk",
-      "Forward kinematics: the world pose {site, pos [m], quat [w,x,y,z]} of the TCP or a site");
+      "Forward kinematics: the pose of the TCP or a site: {site, pos [m], quat [w,x,y,z]} in the "
+      "world, pose [x,y,z,rx,ry,rz] in the arm's base frame as the pendant writes it");
   options->input.Add(app);
   app->add_option("--site", options->site, "A site to report instead of the TCP (--tcp)");
   app->footer(

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   Commands commands;
   RegisterFk(app, commands);
   RegisterCheck(app, commands);
+  RegisterIk(app, commands);
   RegisterPlan(app, commands);
   RegisterVerify(app, commands);
   RegisterExport(app, commands);

@@ -13,4 +13,13 @@ ConfigurationCheck CheckConfiguration(CollisionChecker& checker, const JointVect
   return out;
 }
 
+nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact) {
+  const mjModel* m = scene.model();
+  return {{"geom1", scene.GeomName(contact.geom1)},
+          {"geom2", scene.GeomName(contact.geom2)},
+          {"body1", scene.BodyName(m->geom_bodyid[contact.geom1])},
+          {"body2", scene.BodyName(m->geom_bodyid[contact.geom2])},
+          {"dist", contact.dist}};
+}
+
 }  // namespace urplan

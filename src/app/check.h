@@ -2,6 +2,7 @@
 // which joints are not), valid, its clearance, the contacts.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "src/collision/collision_checker.h"
@@ -17,5 +18,8 @@ struct ConfigurationCheck {
 };
 
 ConfigurationCheck CheckConfiguration(CollisionChecker& checker, const JointVector& q);
+
+// {"geom1", "geom2", "body1", "body2", "dist"} with the scene's names.
+nlohmann::ordered_json ContactJson(const Scene& scene, const Contact& contact);
 
 }  // namespace urplan

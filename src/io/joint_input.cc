@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cctype>
 #include <cstdlib>
 
 namespace urplan {
@@ -63,5 +64,56 @@ Eigen::Vector3d ParsePoint(const std::string& text, const std::string& what) {
 JointVector ParseJointList(const std::string& text, bool degrees, const std::string& what) {
   return ToJointVector(ParseNumbers(text, what), degrees, what);
 }
+
+PendantPose ParsePendantPose(const std::string& text, bool mm, const std::string& what) {
+  std::string body = text;
+  auto trim = [](std::string s) {
+    const auto first = s.find_first_not_of(" \t\r\n");
+    const auto last = s.find_last_not_of(" \t\r\n");
+    return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+  };
+  body = trim(body);
+  if (!body.empty() && (body[0] == 'p' || body[0] == 'P')) body = trim(body.substr(1));
+  if (!body.empty() && body[0] == '[') {
+    if (body.back() != ']') {
+      throw InputError(what + " ('" + text + "'): a '[' without its ']'; write p[x, y, z, rx, ry, rz]");
+    }
+    body = body.substr(1, body.size() - 2);
+  } else if (body != trim(text) || body.find_first_of("[]") != std::string::npos ||
+             (!body.empty() && std::isalpha(static_cast<unsigned char>(body[0])))) {
+    throw InputError(what + " ('" + text + "'): expected p[x, y, z, rx, ry, rz]");
+  }
+  const std::vector<double> v = ParseNumbers(body, what);
+  if (v.size() != 6) {
+    throw InputError(what + " has " + std::to_string(v.size()) +
+                     " values; expected 6: p[x, y, z, rx, ry, rz] (position" +
+                     (mm ? " in mm" : " in m") + ", rotation vector in rad)");
+  }
+  PendantPose out;
+  for (int i = 0; i < 6; ++i) {
+    if (!std::isfinite(v[i])) {
+      throw InputError(what + ": value " + std::to_string(i + 1) + " is not a finite number");
+    }
+    out[i] = i < 3 && mm ? v[i] * 1e-3 : v[i];
+  }
+  const double angle = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+  if (angle > 20 * kPi) {
+    throw InputError(what + ": the rotation vector [" + std::to_string(v[3]) + ", " +
+                     std::to_string(v[4]) + ", " + std::to_string(v[5]) + "] is " +
+                     std::to_string(angle) +
+                     " rad long; a rotation vector is the axis times the angle in radians "
+                     "(at most 20 pi here; the pendant writes at most pi)");
+  }
+  return out;
+}
+
+PoseFrame ParsePoseFrame(const std::string& text, const std::string& what) {
+  if (text == "base") return PoseFrame::kBase;
+  if (text == "world") return PoseFrame::kWorld;
+  throw InputError(what + " '" + text +
+                   "' is not a frame: give base (the arm's base, as the pendant) or world");
+}
+
+const char* ToString(PoseFrame frame) { return frame == PoseFrame::kBase ? "base" : "world"; }
 
 }  // namespace urplan

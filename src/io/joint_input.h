@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "src/kinematics/pose.h"
 #include "src/types.h"
 
 namespace urplan {
@@ -20,5 +21,18 @@ Eigen::Vector3d ParsePoint(const std::string& text, const std::string& what);
 
 // Six finite numbers to a joint vector (radians), converting from degrees when asked.
 JointVector ToJointVector(const std::vector<double>& values, bool degrees, const std::string& what);
+
+// A pose as the pendant writes it, "p[x, y, z, rx, ry, rz]" (metres and a rotation vector,
+// radians), or the six numbers alone; with `mm` x, y, z are millimetres. Throws InputError naming
+// `what` for anything else: a count other than six, a value that is not a finite number, a
+// rotation vector longer than 20 pi.
+PendantPose ParsePendantPose(const std::string& text, bool mm, const std::string& what);
+
+// The frame a pose is given in: the arm's base (the body that carries the first joint) or the
+// world.
+enum class PoseFrame { kBase, kWorld };
+// "base" or "world"; throws InputError naming `what`.
+PoseFrame ParsePoseFrame(const std::string& text, const std::string& what);
+const char* ToString(PoseFrame frame);
 
 }  // namespace urplan

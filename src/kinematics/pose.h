@@ -1,7 +1,10 @@
-// A rigid pose in the world frame: a position and a rotation matrix.
+// A rigid pose: a position and a rotation matrix (in the world frame unless said otherwise), and
+// the pendant's form of it, p[x, y, z, rx, ry, rz]: metres and a rotation vector (the unit axis
+// times the angle, radians), as URScript's get_actual_tcp_pose() returns it.
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 
 namespace urplan {
 
@@ -10,6 +13,23 @@ struct Pose {
   Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
   // Unit quaternion (w, x, y, z) with w >= 0.
   Eigen::Vector4d quat() const;
+  // This pose followed by `other` expressed in this pose's frame.
+  Pose operator*(const Pose& other) const { return {pos + rot * other.pos, rot * other.rot}; }
+  Pose Inverse() const { return {-(rot.transpose() * pos), rot.transpose()}; }
 };
+
+// The rotation about r / |r| by |r| radians (Rodrigues; exact near r = 0).
+Eigen::Matrix3d RotationFromVector(const Eigen::Vector3d& r);
+// The rotation vector of a rotation matrix, angle in [0, pi] (the pendant's choice; at exactly
+// pi either sign of the axis is the same rotation).
+Eigen::Vector3d RotationVector(const Eigen::Matrix3d& rot);
+
+// p[x, y, z, rx, ry, rz] <-> Pose.
+using PendantPose = std::array<double, 6>;
+Pose FromPendant(const PendantPose& p);
+PendantPose ToPendant(const Pose& pose);
+
+// The angle of the rotation that takes a to b (radians, in [0, pi]).
+double RotationDistance(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 
 }  // namespace urplan

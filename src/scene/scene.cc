@@ -90,10 +90,22 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   }
   scene->ClassifyGeoms();
   scene->ComputeMotionWeights();
+  scene->FindBase();
   scene->arm_kinematics_ = std::make_unique<ArmKinematics>(scene->query_model_.get(),
                                                            model->jnt_bodyid[scene->joint_ids_[0]]);
   scene->BuildPairs();
   return scene;
+}
+
+void Scene::FindBase() {
+  const mjModel* m = query_model_.get();
+  base_body_ = m->body_parentid[m->jnt_bodyid[joint_ids_[0]]];
+  const DataPtr data = MakeData(m);
+  mj_kinematics(m, data.get());
+  for (int r = 0; r < 3; ++r) {
+    base_pose_.pos[r] = data->xpos[3 * base_body_ + r];
+    for (int c = 0; c < 3; ++c) base_pose_.rot(r, c) = data->xmat[9 * base_body_ + 3 * r + c];
+  }
 }
 
 void Scene::FindArm(const SceneOptions& options) {

@@ -102,6 +102,11 @@ class Scene {
   const std::string& tcp_name() const { return tcp_name_; }
   // The TCP's world pose from d's xpos and xmat (mj_kinematics, or a checker's data).
   Pose TcpPose(const mjData* d) const { return tcp().WorldPose(d); }
+  // The arm's base frame: the body that carries the arm (the parent of the body the first arm
+  // joint moves; the world when the arm hangs from it), where the controller's poses live.
+  int base_body() const { return base_body_; }
+  // Its world pose (the body's frame at the model's reference configuration qpos0).
+  const Pose& base_pose() const { return base_pose_; }
   // A site by name; throws InputError listing the model's sites.
   int FindSite(const std::string& name) const;
 
@@ -130,6 +135,7 @@ class Scene {
   void ClassifyGeoms();
   void BuildPairs();
   void ComputeMotionWeights();
+  void FindBase();
   std::string SiteList() const;
 
   ModelPtr model_;
@@ -141,6 +147,8 @@ class Scene {
   JointVector lower_ = JointVector::Zero();
   JointVector upper_ = JointVector::Zero();
   std::optional<Tcp> tcp_;
+  int base_body_ = 0;
+  Pose base_pose_;
   std::string tcp_name_;
   std::vector<GeomRole> geom_roles_;
   std::vector<GeomShape> geom_shapes_;

@@ -1,0 +1,392 @@
+#include "src/kinematics/inverse_kinematics.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace urplan {
+namespace {
+
+constexpr double kTwoPi = 2.0 * kPi;
+// How far from exact the UR structure may be (unit vectors; the closed form's answers are then
+// polished by Newton steps to the tolerances).
+constexpr double kStructureTolerance = 1e-6;
+// Inside this of a branch point (cosines of +-1) the pose counts as singular there.
+constexpr double kSingularTolerance = 1e-9;
+
+double Wrap(double a) {
+  a = std::remainder(a, kTwoPi);  // in [-pi, pi]
+  return a <= -kPi ? a + kTwoPi : a;
+}
+
+double Angle2(const Eigen::Vector2d& v) { return std::atan2(v[1], v[0]); }
+
+Eigen::Vector2d Rot2(double a, const Eigen::Vector2d& v) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * v[0] - s * v[1], s * v[0] + c * v[1]};
+}
+
+// The rigid motion of a turn by `angle` about the axis (w, through p).
+Pose Screw(const Eigen::Vector3d& w, const Eigen::Vector3d& p, double angle) {
+  Pose out;
+  out.rot = RotationFromVector(w * angle);
+  out.pos = p - out.rot * p;
+  return out;
+}
+
+bool InSubtree(const mjModel* m, int body, int root) {
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    if (b == root) return true;
+  }
+  return root == 0;
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+bool Residual(const InverseKinematics& ik, const Pose& target, const JointVector& q) {
+  const Pose p = ik.Forward(q);
+  return (p.pos - target.pos).norm() <= kIkPositionTolerance &&
+         RotationDistance(p.rot, target.rot) <= kIkRotationTolerance;
+}
+
+// Largest per-joint difference modulo 2 pi.
+double CircularGap(const JointVector& a, const JointVector& b) {
+  double gap = 0;
+  for (int i = 0; i < kArmJoints; ++i) gap = std::max(gap, std::abs(Wrap(a[i] - b[i])));
+  return gap;
+}
+
+}  // namespace
+
+InverseKinematics::InverseKinematics(std::shared_ptr<const Scene> scene, const Tcp& frame)
+    : scene_(std::move(scene)), frame_(frame) {
+  const mjModel* m = scene_->query_model();
+  for (int i = 0; i < kArmJoints; ++i) {
+    const int body = m->jnt_bodyid[scene_->joint_ids()[i]];
+    if (!InSubtree(m, frame_.body, body)) {
+      throw InputError("'" + frame_.name + "' (on body '" + scene_->BodyName(frame_.body) +
+                       "') is not moved by the arm joint '" + scene_->joint_names()[i] +
+                       "': inverse kinematics needs a frame beyond the sixth joint");
+    }
+  }
+  data_ = MakeData(m);
+  ReadChain();
+  CheckStructure();
+}
+
+void InverseKinematics::ReadChain() {
+  const mjModel* m = scene_->query_model();
+  mjData* d = data_.get();
+  scene_->SetArmQpos(JointVector::Zero(), d->qpos);
+  mj_kinematics(m, d);
+  const Pose base_inv = scene_->base_pose().Inverse();
+  for (int i = 0; i < kArmJoints; ++i) {
+    const int j = scene_->joint_ids()[i];
+    w_[i] = (base_inv.rot * Eigen::Vector3d(d->xaxis + 3 * j)).normalized();
+    p_[i] = base_inv.rot * Eigen::Vector3d(d->xanchor + 3 * j) + base_inv.pos;
+  }
+  m_ = base_inv * frame_.WorldPose(d);
+}
+
+void InverseKinematics::CheckStructure() {
+  const double tol = kStructureTolerance;
+  auto fail = [&](const std::string& why) {
+    closed_form_ = false;
+    structure_note_ = why;
+  };
+  u_ = w_[1];
+  for (int i = 1; i < 4; ++i) {
+    if (w_[i].cross(u_).norm() > tol) {
+      return fail("joints 2, 3 and 4 are not parallel");
+    }
+    s_[i - 1] = w_[i].dot(u_) > 0 ? 1.0 : -1.0;
+  }
+  if (std::abs(w_[0].dot(u_)) > tol) return fail("joint 1 is not perpendicular to joint 2");
+  if (std::abs(w_[4].dot(u_)) > tol) return fail("joint 5 is not perpendicular to joint 4");
+  // Joints 5 and 6 must meet: the wrist centre.
+  const Eigen::Vector3d n = w_[4].cross(w_[5]);
+  if (n.norm() < 0.5) return fail("joints 5 and 6 are (nearly) parallel");
+  const Eigen::Vector3d gap = p_[5] - p_[4];
+  if (std::abs(gap.dot(n.normalized())) > tol) return fail("the axes of joints 5 and 6 do not meet");
+  // The point of joint 5's axis closest to joint 6's: p5 + t w5 with (p5 + t w5 - p6) . n' = 0.
+  const Eigen::Vector3d n6 = w_[5].cross(n);  // in joint 6's plane, across it
+  const double t = gap.dot(n6) / w_[4].dot(n6);
+  const Eigen::Vector3d c = p_[4] + t * w_[4];
+  // The plane across u.
+  e2_ = w_[0].cross(u_).normalized();
+  eb_ = u_.cross(e2_);
+  auto planar = [&](const Eigen::Vector3d& x) { return Eigen::Vector2d(x.dot(e2_), x.dot(eb_)); };
+  if ((planar(p_[2]) - planar(p_[1])).norm() < 1e-6 || (planar(p_[3]) - planar(p_[2])).norm() < 1e-6) {
+    return fail("joints 2, 3 and 4 do not span two links");
+  }
+  d_ = u_.dot(c - p_[0]);
+  c_t_ = m_.rot.transpose() * (c - m_.pos);
+  w6_t_ = m_.rot.transpose() * w_[5];
+  const double a = u_.dot(w_[5]), b = u_.dot(w_[4].cross(w_[5]));
+  h5_ = std::hypot(a, b);
+  if (h5_ < 0.5) return fail("joint 6 is (nearly) along joint 5's plane normal");
+  phi5_ = std::atan2(b, a);
+  closed_form_ = true;
+}
+
+Pose InverseKinematics::Forward(const JointVector& q) const {
+  Pose t;
+  for (int i = 0; i < kArmJoints; ++i) t = t * Screw(w_[i], p_[i], q[i]);
+  return t * m_;
+}
+
+int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector& near,
+                                          std::array<JointVector, 8>* out,
+                                          std::array<int, 8>* branches,
+                                          std::vector<std::string>* singular,
+                                          std::string* message) const {
+  auto mark = [&](const char* what) {
+    if (std::find(singular->begin(), singular->end(), what) == singular->end()) {
+      singular->push_back(what);
+    }
+  };
+  // The wrist centre and joint 6's axis where the target puts them.
+  const Eigen::Vector3d c = target.rot * c_t_ + target.pos;
+  const Eigen::Vector3d w6 = target.rot * w6_t_;
+  // Joint 1: joint 5's axis lies at u-offset d from joint 1's, so u1 . (c - p1) = d with
+  // u1 = cos(q1) u + sin(q1) e2.
+  const Eigen::Vector3d r = c - p_[0];
+  const double A = r.dot(u_), B = r.dot(e2_), rho = std::hypot(A, B);
+  std::array<double, 2> q1s;
+  int n1 = 2;
+  if (rho < 1e-12) {
+    if (std::abs(d_) > 1e-12) {
+      *message = "the wrist centre is on joint 1's axis, and the shoulder offset (" +
+                 Num(std::abs(d_)) + " m) keeps it off";
+      return 0;
+    }
+    mark("shoulder");
+    q1s = {near[0], near[0]};
+    n1 = 1;
+  } else {
+    const double ratio = d_ / rho;
+    if (std::abs(ratio) > 1.0 + kSingularTolerance) {
+      *message = "out of reach: the wrist centre is " + Num(rho) +
+                 " m from joint 1's axis, less than the shoulder offset " + Num(std::abs(d_)) +
+                 " m";
+      return 0;
+    }
+    const double base = std::atan2(B, A), spread = std::acos(std::clamp(ratio, -1.0, 1.0));
+    q1s = {base + spread, base - spread};
+    if (1.0 - std::abs(ratio) < kSingularTolerance) mark("shoulder");
+  }
+  int count = 0;
+  std::string why;
+  for (int i1 = 0; i1 < n1; ++i1) {
+    const double q1 = q1s[i1];
+    const Eigen::Vector3d u1 = std::cos(q1) * u_ + std::sin(q1) * e2_;
+    // Joint 5: u . Rot(w5, q5) w6 = h5 cos(q5 - phi5) must equal u1 . w6(target).
+    const double x = u1.dot(w6) / h5_;
+    if (std::abs(x) > 1.0 + kSingularTolerance) {
+      why = "the tool axis cannot be reached from joint 5";
+      continue;
+    }
+    const double spread5 = std::acos(std::clamp(x, -1.0, 1.0));
+    const bool wrist_singular = 1.0 - std::abs(x) < kSingularTolerance;
+    if (wrist_singular) mark("wrist");
+    const Pose e1_inv = Screw(w_[0], p_[0], q1).Inverse();
+    for (int i5 = 0; i5 < 2; ++i5) {
+      const double q5 = phi5_ + (i5 == 0 ? spread5 : -spread5);
+      // Joint 6: Rot(w6, q6) z = t, z = R_M R^T u1, t = Rot(w5, -q5) u.
+      const Eigen::Vector3d z = m_.rot * target.rot.transpose() * u1;
+      const Eigen::Vector3d tv = RotationFromVector(-q5 * w_[4]) * u_;
+      const Eigen::Vector3d zp = z - z.dot(w_[5]) * w_[5], tp = tv - tv.dot(w_[5]) * w_[5];
+      double q6 = near[5];
+      if (!wrist_singular && zp.norm() > 1e-12 && tp.norm() > 1e-12) {
+        q6 = std::atan2(w_[5].dot(zp.cross(tp)), zp.dot(tp));
+      }
+      // Joints 2-4 together: Rot(u, theta234) = Rot(w1, -q1) R R_M^T Rot(w6, -q6) Rot(w5, -q5).
+      const Eigen::Matrix3d g_rot = e1_inv.rot * target.rot * m_.rot.transpose() *
+                                    RotationFromVector(-q6 * w_[5]) *
+                                    RotationFromVector(-q5 * w_[4]);
+      const Eigen::Vector3d ge = g_rot * e2_;
+      const double theta234 = std::atan2(u_.dot(e2_.cross(ge)), e2_.dot(ge));
+      // Joints 2 and 3: E2 E3 p4 = G p4, G = E1^-1 T M^-1 E6^-1 E5^-1, in the plane across u.
+      const Pose g = e1_inv * target * m_.Inverse() * Screw(w_[5], p_[5], -q6) *
+                     Screw(w_[4], p_[4], -q5);
+      const Eigen::Vector3d qpt = g.pos + g.rot * p_[3];
+      auto planar = [&](const Eigen::Vector3d& v) {
+        return Eigen::Vector2d(v.dot(e2_), v.dot(eb_));
+      };
+      const Eigen::Vector2d a2 = planar(p_[1]), a3 = planar(p_[2]), pw = planar(p_[3]);
+      const Eigen::Vector2d v = a3 - a2, w = pw - a3, dv = planar(qpt) - a2;
+      const double l1 = v.norm(), l2 = w.norm(), dist = dv.norm();
+      const double cos3 = (dist * dist - l1 * l1 - l2 * l2) / (2 * l1 * l2);
+      if (std::abs(cos3) > 1.0 + kSingularTolerance) {
+        why = cos3 > 0 ? "out of reach: the wrist is " + Num(dist) +
+                             " m from the shoulder axis, the arm reaches " + Num(l1 + l2) + " m"
+                       : "too close: the wrist is " + Num(dist) +
+                             " m from the shoulder axis, the arm folds to " +
+                             Num(std::abs(l1 - l2)) + " m";
+        continue;
+      }
+      if (1.0 - std::abs(cos3) < kSingularTolerance) mark("elbow");
+      const double spread3 = std::acos(std::clamp(cos3, -1.0, 1.0));
+      for (int i3 = 0; i3 < 2; ++i3) {
+        const double phi3 = Angle2(v) - Angle2(w) + (i3 == 0 ? spread3 : -spread3);
+        const double phi2 = Angle2(dv) - Angle2(v + Rot2(phi3, w));
+        const double phi4 = theta234 - phi2 - phi3;
+        JointVector q;
+        q << q1, s_[0] * phi2, s_[1] * phi3, s_[2] * phi4, q5, q6;
+        for (int k = 0; k < kArmJoints; ++k) q[k] = Wrap(q[k]);
+        (*out)[count] = q;
+        (*branches)[count] = i1 | (i5 << 1) | (i3 << 2);
+        ++count;
+      }
+    }
+  }
+  if (count == 0) *message = why;
+  return count;
+}
+
+bool InverseKinematics::Newton(const Pose& target, JointVector* q, std::int64_t* iterations,
+                               int max_steps) {
+  const mjModel* m = scene_->query_model();
+  mjData* d = data_.get();
+  const Pose& base = scene_->base_pose();
+  const Pose target_world = base * target;
+  std::vector<mjtNum> jacp(3 * m->nv), jacr(3 * m->nv);
+  for (int step = 0; step < max_steps; ++step) {
+    scene_->SetArmQpos(*q, d->qpos);
+    mj_kinematics(m, d);
+    const Pose now = frame_.WorldPose(d);
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = target_world.pos - now.pos;
+    e.tail<3>() = RotationVector(target_world.rot * now.rot.transpose());
+    if (e.head<3>().norm() < 0.1 * kIkPositionTolerance &&
+        e.tail<3>().norm() < 0.1 * kIkRotationTolerance) {
+      return true;
+    }
+    ++*iterations;
+    mj_comPos(m, d);
+    mj_jac(m, d, jacp.data(), jacr.data(), now.pos.data(), frame_.body);
+    Eigen::Matrix<double, 6, 6> j;
+    for (int i = 0; i < kArmJoints; ++i) {
+      const int dof = m->jnt_dofadr[scene_->joint_ids()[i]];
+      for (int r = 0; r < 3; ++r) {
+        j(r, i) = jacp[r * m->nv + dof];
+        j(3 + r, i) = jacr[r * m->nv + dof];
+      }
+    }
+    const double lambda2 = 1e-4 * std::min(1.0, e.norm());
+    const Eigen::Matrix<double, 6, 6> jjt =
+        j * j.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
+    JointVector dq = j.transpose() * jjt.ldlt().solve(e);
+    const double biggest = dq.cwiseAbs().maxCoeff();
+    if (!std::isfinite(biggest)) return false;
+    if (biggest > 0.4) dq *= 0.4 / biggest;
+    *q += dq;
+  }
+  return false;
+}
+
+IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options) {
+  IkOutcome out;
+  std::vector<IkSolution> roots;
+  auto finish = [&](JointVector q, int branch) {
+    for (int k = 0; k < kArmJoints; ++k) q[k] = Wrap(q[k]);
+    roots.push_back({q, branch});
+  };
+  if (closed_form_ && !options.force_numeric) {
+    out.closed_form = true;
+    std::array<JointVector, 8> qs;
+    std::array<int, 8> branches;
+    const int n = ClosedFormBranches(target, options.near, &qs, &branches, &out.singular,
+                                     &out.message);
+    for (int i = 0; i < n; ++i) {
+      JointVector q = qs[i];
+      // A model that is UR-like only within kStructureTolerance, or a nearly singular pose,
+      // leaves residuals the Newton steps remove.
+      if (!Residual(*this, target, q) &&
+          !(Newton(target, &q, &out.iterations, 20) && Residual(*this, target, q))) {
+        continue;
+      }
+      bool seen = false;
+      for (const IkSolution& r : roots) seen = seen || CircularGap(r.q, q) < 1e-9;
+      if (!seen) finish(q, branches[i]);
+    }
+    if (n > 0 && roots.empty()) out.message = "no branch of the closed form converged";
+  } else {
+    std::mt19937_64 rng(options.seed);
+    const JointVector& lo = scene_->lower();
+    const JointVector& hi = scene_->upper();
+    for (int start = 0; start <= options.restarts; ++start) {
+      JointVector q = options.near;
+      if (start > 0) {
+        for (int k = 0; k < kArmJoints; ++k) {
+          q[k] = std::uniform_real_distribution<double>(lo[k], hi[k])(rng);
+        }
+      }
+      if (!Newton(target, &q, &out.iterations) || !Residual(*this, target, q)) continue;
+      bool seen = false;
+      for (const IkSolution& r : roots) seen = seen || CircularGap(r.q, q) < 1e-6;
+      if (!seen) finish(q, static_cast<int>(roots.size()));
+    }
+    if (roots.empty()) {
+      out.message = "no solution from " + std::to_string(options.restarts + 1) +
+                    " starts of the numeric solver (the pose is probably out of reach)";
+    }
+  }
+  // Within the limits: each joint's value and its 2 pi copies that fit.
+  const JointVector& lo = scene_->lower();
+  const JointVector& hi = scene_->upper();
+  int outside = 0;
+  for (const IkSolution& root : roots) {
+    std::array<std::vector<double>, kArmJoints> values;
+    bool fits = true;
+    for (int k = 0; k < kArmJoints; ++k) {
+      for (int turns = -3; turns <= 3; ++turns) {
+        const double v = root.q[k] + turns * kTwoPi;
+        if (v >= lo[k] && v <= hi[k] && (options.copies || values[k].empty())) {
+          values[k].push_back(v);
+        }
+      }
+      // Without copies, the value nearest `near`.
+      if (!options.copies && !values[k].empty()) {
+        double best = values[k][0];
+        for (int turns = -3; turns <= 3; ++turns) {
+          const double v = root.q[k] + turns * kTwoPi;
+          if (v >= lo[k] && v <= hi[k] &&
+              std::abs(v - options.near[k]) < std::abs(best - options.near[k])) {
+            best = v;
+          }
+        }
+        values[k] = {best};
+      }
+      fits = fits && !values[k].empty();
+    }
+    if (!fits) {
+      ++outside;
+      continue;
+    }
+    std::array<std::size_t, kArmJoints> index{};
+    while (true) {
+      IkSolution s{JointVector::Zero(), root.branch};
+      for (int k = 0; k < kArmJoints; ++k) s.q[k] = values[k][index[k]];
+      out.solutions.push_back(s);
+      int k = kArmJoints - 1;
+      while (k >= 0 && ++index[k] == values[k].size()) index[k--] = 0;
+      if (k < 0) break;
+    }
+  }
+  if (out.solutions.empty() && outside > 0) {
+    out.message = "reachable only outside the joint limits (" + std::to_string(outside) +
+                  (outside == 1 ? " solution" : " solutions") + " outside)";
+  }
+  return out;
+}
+
+}  // namespace urplan
