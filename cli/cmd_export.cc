@@ -23,9 +23,7 @@ int RunExport(ExportCliOptions o) {
   const auto scene = Scene::Load(o.scene, o.scene_flags.options());
   const TrajectoryFile trajectory = ReadTrajectoryFile(o.trajectory, *scene);
   if (!o.problem.empty()) {
-    const Problem p = LoadProblem(o.problem);
-    o.program.verify.start = p.start;
-    o.program.verify.goal = p.goal;
+    ApplyProblem(LoadProblem(o.problem), *scene, &o.program.verify);
   }
   const ExportedProgram exported = ExportProgram(scene, trajectory, o.program);
   if (!exported.verified) {

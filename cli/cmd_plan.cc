@@ -13,6 +13,10 @@ namespace {
 struct PlanOptions {
   std::string problem, scene, start, goal, out, csv;
   bool degrees = false;
+  // A goal pose: the text, its frame, millimetres, the frame it places, the branch.
+  std::string goal_pose, frame = "base", site, goal_branch = "nearest";
+  bool mm = false;
+  CLI::Option* goal_branch_option = nullptr;
   SceneFlags scene_flags;
   std::string planner = "rrt-connect";
   PlannerOptions planner_options;
@@ -25,17 +29,35 @@ int RunPlan(PlanOptions options) {
   std::shared_ptr<const Scene> scene;
   JointVector start, goal;
   PlanRequest request;
+  std::optional<GoalPoseRequest> goal_pose;
+  if (!options.goal_pose.empty()) {
+    // The text first: a typo is reported before MuJoCo's work.
+    GoalPoseRequest g;
+    g.target.pose = ParsePendantPose(options.goal_pose, options.mm, "--goal-pose");
+    g.target.frame = ParsePoseFrame(options.frame, "--frame");
+    g.target.site = options.site;
+    g.branch = options.goal_branch;
+    goal_pose = g;
+  }
   if (!options.problem.empty()) {
     const ProblemScene loaded = LoadProblemScene(options.problem, options.scene_flags.overrides());
     scene = loaded.scene;
     start = loaded.problem.start;
     goal = loaded.problem.goal;
     request.problem_path = loaded.problem.path;
+    if (!goal_pose && loaded.problem.goal_pose) {
+      goal_pose = GoalPoseRequest{*loaded.problem.goal_pose, loaded.problem.goal_branch};
+      if (options.goal_branch_option->count() > 0) goal_pose->branch = options.goal_branch;
+    }
   } else {
+    if (options.goal.empty() && !goal_pose) {
+      throw InputError("--scene needs a goal: --goal Q or --goal-pose P");
+    }
     start = ParseJointList(options.start, options.degrees, "--start");
-    goal = ParseJointList(options.goal, options.degrees, "--goal");
+    if (!goal_pose) goal = ParseJointList(options.goal, options.degrees, "--goal");
     scene = Scene::Load(options.scene, options.scene_flags.options());
   }
+  request.goal_pose = goal_pose;
   request.planner = options.planner;
   request.options = options.planner_options;
   PlannerOptions& po = request.options;
@@ -79,9 +101,28 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
   auto* scene = app->add_option("--scene", options->scene, "MJCF scene file");
   auto* start = app->add_option("--start", options->start, "Start: six joint values (see --deg)");
   auto* goal = app->add_option("--goal", options->goal, "Goal: six joint values (see --deg)");
-  scene->needs(start)->needs(goal);
+  auto* goal_pose = app->add_option(
+      "--goal-pose", options->goal_pose,
+      "Goal: a TCP pose p[x,y,z,rx,ry,rz] (metres, rotation vector in radians; see --frame, --mm, "
+      "--site) instead of --goal, also over a problem's goal");
+  app->add_option("--frame", options->frame,
+                  "The frame of --goal-pose: base (the arm's base, as the pendant) or world")
+      ->capture_default_str()
+      ->needs(goal_pose);
+  app->add_flag("--mm", options->mm, "--goal-pose's x, y, z are millimetres")->needs(goal_pose);
+  app->add_option("--site", options->site,
+                  "The frame --goal-pose places: a site (flange, ...) or BODY:X,Y,Z (default: "
+                  "the TCP, --tcp)")
+      ->needs(goal_pose);
+  options->goal_branch_option =
+      app->add_option("--goal-branch", options->goal_branch,
+                      "Which inverse-kinematics solution of a pose goal: nearest (the start) or "
+                      "any (rrt-connect grows toward all and takes the first reached)")
+          ->capture_default_str();
+  scene->needs(start);
   start->needs(scene);
   goal->needs(scene);
+  goal->excludes(goal_pose);
   problem->excludes(scene)->excludes(start)->excludes(goal);
   app->add_flag("--deg", options->degrees, "--start and --goal are in degrees");
   options->scene_flags.Add(app);
@@ -110,7 +151,9 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       "  urplan plan --problem mjcf/problems/seed.json --planner rrt --seed 7 --out rrt.json\n"
       "  urplan plan --problem mjcf/problems/shelf.json --planner pf --out pf.json\n"
       "  urplan plan --scene mjcf/scenes/seed_workspace.xml --deg \\\n"
-      "      --start -150,-80,75,-85,-90,0 --goal -275,-80,75,-85,-90,0 --out t.json");
+      "      --start -150,-80,75,-85,-90,0 --goal -275,-80,75,-85,-90,0 --out t.json\n"
+      "  urplan plan --problem mjcf/problems/seed.json --goal-pose 'p[0.2,-0.4,0.3,0,3.14,0]' \\\n"
+      "      --goal-branch any --out pose.json");
   commands.push_back({app, [options] { return RunPlan(*options); }});
 }
 

@@ -17,9 +17,7 @@ struct VerifyCliOptions {
 int RunVerify(VerifyCliOptions options) {
   const auto scene = Scene::Load(options.scene, options.scene_flags.options());
   if (!options.problem.empty()) {
-    const Problem p = LoadProblem(options.problem);
-    options.verify.start = p.start;
-    options.verify.goal = p.goal;
+    ApplyProblem(LoadProblem(options.problem), *scene, &options.verify);
   }
   const MotionToVerify motion =
       ReadMotionToVerify(options.trajectory, *scene, options.verify);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 
 #include "planners/registry.h"
 #include "src/certify/certifier.h"
@@ -81,6 +82,14 @@ JointVector SampleUniform(const Scene& scene, std::mt19937_64& rng) {
 PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
                     const JointVector& start, const JointVector& goal,
                     const PlannerOptions& options) {
+  return PlanPath(planner, scene, start, std::vector<JointVector>{goal}, options);
+}
+
+PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
+                    const JointVector& start, const std::vector<JointVector>& all_goals,
+                    const PlannerOptions& options) {
+  if (all_goals.empty()) throw std::invalid_argument("PlanPath: no goal");
+  const JointVector& goal = all_goals.front();
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(options.time_limit));
@@ -136,12 +145,17 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   if (auto why = ProblemWithEndpoint("start", start, exact, options.padding); !why.empty()) {
     return finish(PlanStatus::kInvalidStart, why);
   }
-  if (auto why = ProblemWithEndpoint("goal", goal, exact, options.padding); !why.empty()) {
-    return finish(PlanStatus::kInvalidGoal, why);
+  std::vector<JointVector> goals = {goal};
+  if (algorithm->MultipleGoals()) goals = all_goals;
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const std::string what = goals.size() == 1 ? "goal" : "goal " + std::to_string(i + 1);
+    if (auto why = ProblemWithEndpoint(what, goals[i], exact, options.padding); !why.empty()) {
+      return finish(PlanStatus::kInvalidGoal, why);
+    }
   }
 
   std::mt19937_64 rng(options.seed);
-  SearchContext context{start, goal, options, motion, rng, deadline};
+  SearchContext context{start, goal, options, motion, rng, deadline, goals};
   SearchOutcome outcome = algorithm->Search(context);
   end_phase(result.stats.search);
   result.stats.plan_ms = result.stats.search.ms;

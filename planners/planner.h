@@ -105,6 +105,9 @@ struct SearchContext {
   MotionValidator& motion;
   std::mt19937_64& rng;
   std::chrono::steady_clock::time_point deadline;
+  // Every acceptable goal, `goal` first (a pose goal's inverse-kinematics solutions); only
+  // searches with SearchAlgorithm::MultipleGoals() look past the first.
+  std::vector<JointVector> goals;
   // Past the deadline, or the caller's stop condition holds.
   bool TimeUp() const {
     return std::chrono::steady_clock::now() > deadline || (options.stop && options.stop());
@@ -131,6 +134,9 @@ class SearchAlgorithm {
   // the options' resolution (OMPL's planners, as their users run them, and the report's RRT).
   // The shared post-processing certifies its segments either way.
   virtual bool CertifiedEdges() const { return true; }
+  // Whether the search grows toward every goal of SearchContext::goals at once and ends on
+  // whichever it reaches (RRT-Connect: its goal tree has a root at each).
+  virtual bool MultipleGoals() const { return false; }
   virtual std::optional<Path> PostProcess(const SearchContext& context) {
     (void)context;
     return std::nullopt;
@@ -141,6 +147,12 @@ class SearchAlgorithm {
 // favour of options.padding.
 PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
                     const JointVector& start, const JointVector& goal,
+                    const PlannerOptions& options);
+
+// The same toward any of `goals` (not empty; the path ends exactly on the one reached, the first
+// for searches without SearchAlgorithm::MultipleGoals()). Every goal must be a valid endpoint.
+PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
+                    const JointVector& start, const std::vector<JointVector>& goals,
                     const PlannerOptions& options);
 
 // A uniformly random configuration within the scene's joint limits.

@@ -46,7 +46,8 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
   const PlannerOptions& options = context.options;
   const double step = options.step > 0 ? options.step : kDefaultStep;
   const Scene& scene = context.motion.checker().scene();
-  Tree from_start(context.start), from_goal(context.goal);
+  Tree from_start(context.start);
+  Tree from_goal(context.goals.empty() ? std::vector<JointVector>{context.goal} : context.goals);
   Tree* a = &from_start;
   Tree* b = &from_goal;
   SearchOutcome out;
@@ -57,11 +58,13 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
   };
 
   // A free straight line needs no tree.
-  if (context.motion.Valid(context.start, context.goal)) {
-    out.status = PlanStatus::kSolved;
-    out.path = {context.start, context.goal};
-    out.nodes = nodes();
-    return done();
+  for (int root = 0; root < from_goal.size(); ++root) {
+    if (context.motion.Valid(context.start, from_goal.q(root))) {
+      out.status = PlanStatus::kSolved;
+      out.path = {context.start, from_goal.q(root)};
+      out.nodes = nodes();
+      return done();
+    }
   }
   for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
     if (context.TimeUp()) {

@@ -1,5 +1,6 @@
 // RRT-Connect (Kuffner & LaValle 2000): trees from start and goal; each iteration extends one
 // towards a uniform sample, then greedily connects the other to the new node, then swaps them.
+// With several goals (a pose goal's solutions) the goal tree has a root at each.
 // Edges are checked lazily (Bohlin & Kavraki's lazy evaluation): growing a tree checks only the
 // new configurations; when the trees meet, the edges of that path are checked at the full edge
 // resolution, and an invalid one is cut off with the branch beyond it, and the search goes on.
@@ -14,6 +15,8 @@ class RrtConnect : public SearchAlgorithm {
  public:
   static constexpr double kDefaultStep = 0.3;
   SearchOutcome Search(const SearchContext& context) override;
+  // The goal tree has a root at every goal; the straight line is tried to each, in order.
+  bool MultipleGoals() const override { return true; }
 };
 
 // Its own settings (step), for the registry.

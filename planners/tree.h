@@ -12,6 +12,10 @@ namespace urplan {
 class Tree {
  public:
   explicit Tree(const JointVector& root) { Add(root, -1); }
+  // A tree with several roots (a goal tree toward any of several goals).
+  explicit Tree(const std::vector<JointVector>& roots) {
+    for (const JointVector& r : roots) Add(r, -1);
+  }
 
   int Add(const JointVector& q, int parent) {
     parents_.push_back(parent);

@@ -29,6 +29,7 @@
 #include "planners/settings.h"
 #include "src/app/check.h"
 #include "src/app/export.h"
+#include "src/app/ik.h"
 #include "src/app/plan.h"
 #include "src/app/verify.h"
 #include "src/certify/verifier.h"
@@ -390,6 +391,63 @@ py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
   return py::make_tuple(Array(p.pos.data(), {3}), Array(quat.data(), {4}));
 }
 
+// A pose as the pendant writes it: "p[x, y, z, rx, ry, rz]" or six numbers (a sequence or an
+// ndarray), x, y, z in metres (millimetres with mm).
+PendantPose PoseArg(py::handle obj, const std::string& name, bool mm) {
+  if (py::isinstance<py::str>(obj)) return ParsePendantPose(obj.cast<std::string>(), mm, name);
+  const py::tuple shape = ShapeOf(obj, name, "(6,)");
+  if (shape.size() != 1 || shape[0].cast<py::ssize_t>() != 6) {
+    throw InputError(name + " must be \"p[x, y, z, rx, ry, rz]\" or have shape (6,), got " +
+                     ShapeText(shape));
+  }
+  std::vector<double> values;
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  for (int i = 0; i < 6; ++i) {
+    values.push_back(ToDouble(seq[i], name + "[" + std::to_string(i) + "]"));
+  }
+  return ToPendantPose(values, mm, name);
+}
+
+PoseTarget PoseTargetArg(py::handle pose, py::handle frame, py::handle mm, py::handle site,
+                         const std::string& name) {
+  PoseTarget target;
+  target.pose = PoseArg(pose, name, BoolArg(mm, "mm"));
+  target.frame = ParsePoseFrame(StringArg(frame, "frame"), "frame");
+  if (const auto s = OptionalStringArg(site, "site")) target.site = *s;
+  return target;
+}
+
+py::object IkQuery(PyScene& py_scene, py::handle pose, py::handle site, py::handle frame,
+                   py::handle mm, py::handle near, py::handle padding, py::handle numeric) {
+  const PoseTarget target = PoseTargetArg(pose, frame, mm, site, "pose");
+  IkOptions options;
+  if (!near.is_none()) options.near = JointsArg(near, "near");
+  options.force_numeric = BoolArg(numeric, "numeric");
+  CheckerOptions checker_options;
+  checker_options.padding = RangeArg(padding, "padding", 0.0, 1.0);
+  const std::shared_ptr<const Scene>& scene = py_scene.scene();
+  nlohmann::ordered_json doc;
+  {
+    py::gil_scoped_release release;
+    CollisionChecker checker(scene, checker_options);
+    const IkReport report = SolvePose(scene, target, checker, options);
+    doc = ToJson(*scene, target, report);
+    if (report.candidates.empty()) doc["message"] = "no solution: " + report.outcome.message;
+  }
+  return ToPython(doc);
+}
+
+// The base-frame pose [x, y, z, rx, ry, rz] of the TCP (or a site) at q.
+py::array PoseQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
+  const JointVector q = JointsArg(q_arg, "q");
+  const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
+  const Scene& scene = *py_scene.scene();
+  const Tcp frame = TargetFrame(scene, site ? *site : "");
+  scene.RequireWithinLimits(q, "q", false);
+  const PendantPose p = ToPendant(WorldToBase(scene, py_scene.kinematics().FramePose(q, frame)));
+  return Array(p.data(), {6});
+}
+
 // ---- problems ----------------------------------------------------------------------------------
 
 struct PyProblem {
@@ -397,6 +455,8 @@ struct PyProblem {
   std::shared_ptr<PyScene> scene;
   JointVector start = JointVector::Zero();
   JointVector goal = JointVector::Zero();
+  std::optional<PoseTarget> goal_pose;
+  std::string goal_branch = "nearest";
   bool degrees = false;
 };
 
@@ -415,6 +475,8 @@ PyProblem LoadProblemArg(const std::string& path, const std::optional<std::strin
   out.scene = std::make_shared<PyScene>(loaded.scene);
   out.start = loaded.problem.start;
   out.goal = loaded.problem.goal;
+  out.goal_pose = loaded.problem.goal_pose;
+  out.goal_branch = loaded.problem.goal_branch;
   out.degrees = loaded.problem.degrees;
   return out;
 }
@@ -580,14 +642,61 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
                      const py::kwargs& kwargs) {
   const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
   const JointVector start = JointsArg(start_arg, "start");
-  const JointVector goal = JointsArg(goal_arg, "goal");
   PlanRequest request;
+  // The goal pose's keywords are not planner settings.
+  py::kwargs settings;
+  py::object goal_frame = py::str("base"), goal_mm = py::bool_(false), goal_site = py::none();
+  std::string goal_branch = "nearest";
+  for (const auto& [key_obj, value] : kwargs) {
+    const std::string key = py::str(key_obj);
+    if (key == "goal_frame") {
+      goal_frame = py::reinterpret_borrow<py::object>(value);
+    } else if (key == "goal_mm") {
+      goal_mm = py::reinterpret_borrow<py::object>(value);
+    } else if (key == "goal_site") {
+      goal_site = py::reinterpret_borrow<py::object>(value);
+    } else if (key == "goal_branch") {
+      goal_branch = StringArg(value, "goal_branch");
+    } else {
+      settings[key_obj] = value;
+    }
+  }
+  JointVector goal = JointVector::Zero();
+  // A str is a pose ("p[...]"); a dict is a problem's goal_pose; a sequence of six is joints
+  // unless goal_frame/goal_mm/goal_site say it is a pose.
+  const bool pose_keywords = kwargs.contains("goal_frame") || kwargs.contains("goal_mm") ||
+                             kwargs.contains("goal_site");
+  if (py::isinstance<py::dict>(goal_arg)) {
+    const py::dict d = py::reinterpret_borrow<py::dict>(goal_arg);
+    for (const auto& [k, v] : d) {
+      const std::string key = py::str(k);
+      if (key == "frame") goal_frame = py::reinterpret_borrow<py::object>(v);
+      else if (key == "mm") goal_mm = py::reinterpret_borrow<py::object>(v);
+      else if (key == "site") goal_site = py::reinterpret_borrow<py::object>(v);
+      else if (key == "branch" && !kwargs.contains("goal_branch")) goal_branch = StringArg(v, "branch");
+      else if (key != "pose" && key != "branch") {
+        throw InputError("goal: unknown key '" + key + "' (known: pose, frame, mm, site, branch)");
+      }
+    }
+    if (!d.contains("pose")) throw InputError("goal: a dict needs 'pose'");
+    request.goal_pose = GoalPoseRequest{
+        PoseTargetArg(d["pose"], goal_frame, goal_mm, goal_site, "goal"), goal_branch};
+  } else if (py::isinstance<py::str>(goal_arg) || pose_keywords) {
+    request.goal_pose =
+        GoalPoseRequest{PoseTargetArg(goal_arg, goal_frame, goal_mm, goal_site, "goal"),
+                        goal_branch};
+  } else {
+    goal = JointsArg(goal_arg, "goal");
+    if (kwargs.contains("goal_branch")) {
+      throw InputError("goal_branch is for a goal pose; goal is joint values");
+    }
+  }
   request.planner = StringArg(planner_arg, "planner");
   PlannerOptions& options = request.options;
   options.seed =
       static_cast<std::uint64_t>(IntArg(seed, "seed", 0, std::numeric_limits<long long>::max()));
   options.time_limit = RangeArg(time_limit, "time_limit", 0.001, 86400.0);
-  ApplyPlannerOptions(request.planner, kwargs, &options);
+  ApplyPlannerOptions(request.planner, settings, &options);
   SignalWatch signals(&options);
 
   PlanOutcome outcome;
@@ -617,7 +726,7 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
 
 // The command line's --clearance --a --v --t --r --max-speed --max-accel, and --problem (or
 // start and goal directly) whose start and goal the motion must match.
-void AddVerifySetters(VerifyOptions& v, OptionSetters* setters) {
+void AddVerifySetters(const Scene& scene, VerifyOptions& v, OptionSetters* setters) {
   setters->insert(
       setters->end(),
       {{"a", [&](py::handle x) { v.move.a = RangeArg(x, "a", 0.0, 1e6, true); }},
@@ -628,9 +737,7 @@ void AddVerifySetters(VerifyOptions& v, OptionSetters* setters) {
        {"max_accel", [&](py::handle x) { v.max_accel = RangeArg(x, "max_accel", 0.0, 1e6, true); }},
        {"problem",
         [&](py::handle x) {
-          const Problem p = LoadProblem(FileArg(x, "problem"));
-          v.start = p.start;
-          v.goal = p.goal;
+          ApplyProblem(LoadProblem(FileArg(x, "problem")), scene, &v);
         }},
        {"start", [&](py::handle x) { v.start = JointsArg(x, "start"); }},
        {"goal", [&](py::handle x) { v.goal = JointsArg(x, "goal"); }}});
@@ -643,7 +750,7 @@ py::dict VerifyArg(py::handle scene_arg, py::handle trajectory, py::handle clear
   VerifyOptions base;
   base.clearance = RangeArg(clearance, "clearance", 0.0, 1.0);
   OptionSetters setters;
-  AddVerifySetters(base, &setters);
+  AddVerifySetters(*scene, base, &setters);
   ApplyOptions(kwargs, setters, "verify option");
   // A program is verified with its own movej parameters, blends and sleeps (ReadMotionToVerify).
   MotionToVerify motion;
@@ -691,7 +798,7 @@ std::string ExportArg(py::handle scene_arg, py::handle trajectory, const py::kwa
       {"one_way", [&](py::handle x) { o.one_way = BoolArg(x, "one_way"); }},
       {"bare", [&](py::handle x) { o.bare = BoolArg(x, "bare"); }},
       {"name", [&](py::handle x) { o.name = StringArg(x, "name"); }}};
-  AddVerifySetters(o.verify, &setters);
+  AddVerifySetters(*scene, o.verify, &setters);
   ApplyOptions(kwargs, setters, "export option");
   const PyTrajectory t = TrajectoryArg(trajectory, py_scene);
   ExportedProgram exported;
@@ -944,6 +1051,18 @@ void InitModule(py::module_& m) {
            "fk(q, site=None) -> (pos, quat): the world pose of the TCP (or a site) at q\n"
            "(radians, within the limits), as `urplan fk`: pos [m] ndarray (3,), quat (w, x, y, z)\n"
            "ndarray (4,) with w >= 0.")
+      .def("pose", Discarding(&PoseQuery), py::arg("q"), py::arg("site") = py::none(),
+           "pose(q, site=None) -> ndarray (6,): the TCP's (or a site's) pose at q as the pendant\n"
+           "writes it, [x, y, z, rx, ry, rz] in the arm's base frame (metres, rotation vector in\n"
+           "radians), as `urplan fk`'s \"pose\".")
+      .def("ik", &IkQuery, py::arg("pose"), py::arg("site") = py::none(),
+           py::arg("frame") = "base", py::arg("mm") = false, py::arg("near") = py::none(),
+           py::arg("padding") = 0.0, py::arg("numeric") = false,
+           "ik(pose, site=None, frame='base', mm=False, near=None, padding=0.0, numeric=False)\n"
+           "-> dict: every joint configuration within the limits that puts the TCP (or a site) at\n"
+           "pose (\"p[x,y,z,rx,ry,rz]\" or six numbers; frame 'base' or 'world'), as `urplan ik`:\n"
+           "{'method', 'singular', 'solutions': [{'q', 'branch', 'valid', 'clearance',\n"
+           "'contacts'}]}, collision-free ones first, then nearest `near` (default zeros).")
       .def("__repr__", [](const PyScene& s) {
         return "Scene(" + py::repr(py::str(s.scene()->path())).cast<std::string>() + ")";
       });
@@ -955,8 +1074,27 @@ void InitModule(py::module_& m) {
           "start", [](const PyProblem& p) { return JointsArray(p.start); },
           "Start configuration [rad], ndarray (6,).")
       .def_property_readonly(
-          "goal", [](const PyProblem& p) { return JointsArray(p.goal); },
-          "Goal configuration [rad], ndarray (6,).")
+          "goal",
+          [](const PyProblem& p) -> py::object {
+            if (p.goal_pose) return py::none();
+            return JointsArray(p.goal);
+          },
+          "Goal configuration [rad], ndarray (6,); None when the goal is a pose (goal_pose).")
+      .def_property_readonly(
+          "goal_pose",
+          [](const PyProblem& p) -> py::object {
+            if (!p.goal_pose) return py::none();
+            py::dict d;
+            d["pose"] = py::cast(std::vector<double>(p.goal_pose->pose.begin(),
+                                                     p.goal_pose->pose.end()));
+            d["frame"] = ToString(p.goal_pose->frame);
+            d["site"] = p.goal_pose->site.empty() ? py::object(py::none())
+                                                  : py::object(py::str(p.goal_pose->site));
+            d["branch"] = p.goal_branch;
+            return std::move(d);
+          },
+          "The goal as a pose, {'pose': [x, y, z, rx, ry, rz] (metres), 'frame', 'site',\n"
+          "'branch'}, which plan() takes as its goal; None when the goal is joint values.")
       .def("__repr__", [](const PyProblem& p) {
         return "Problem(" + py::repr(py::str(p.path)).cast<std::string>() + ")";
       });
@@ -1078,7 +1216,12 @@ void InitModule(py::module_& m) {
         "step, goal_tolerance, goal_bias, max_extend_steps; rrt-connect step; pf zeta, eta,\n"
         "rho0, d_star, step, window, walk_length, joint_weight), and smooth, keep_trees. A start\n"
         "or goal outside the limits or in collision raises InputError; a search that fails\n"
-        "returns a Trajectory whose status says why. Ctrl-C stops it (KeyboardInterrupt).");
+        "returns a Trajectory whose status says why. Ctrl-C stops it (KeyboardInterrupt).\n"
+        "goal may be a TCP pose instead: \"p[x,y,z,rx,ry,rz]\" (the arm's base frame, metres,\n"
+        "rotation vector in radians), or a Problem's goal_pose dict; goal_frame='world',\n"
+        "goal_mm=True, goal_site='flange' and goal_branch='any' (rrt-connect: toward every\n"
+        "collision-free solution at once) say more; the path ends on the collision-free\n"
+        "inverse-kinematics solution nearest the start.");
   m.def(
       "planner_settings",
       [](py::handle planner_arg) {

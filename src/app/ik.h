@@ -16,13 +16,6 @@
 
 namespace urplan {
 
-// A pose target as the user gave it.
-struct PoseTarget {
-  PendantPose pose{};                // metres and a rotation vector
-  PoseFrame frame = PoseFrame::kBase;
-  std::string site;                  // empty: the scene's TCP; else a site ("flange") or BODY:X,Y,Z
-};
-
 // The frame the target places: the TCP, or the site/body the target names. Throws InputError
 // naming the site and listing the candidates when it does not exist.
 Tcp TargetFrame(const Scene& scene, const std::string& site);

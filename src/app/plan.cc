@@ -1,8 +1,10 @@
 #include "src/app/plan.h"
 
 #include <chrono>
+#include <set>
 
 #include "planners/ompl_planner.h"
+#include "src/app/ik.h"
 
 namespace urplan {
 
@@ -62,12 +64,76 @@ nlohmann::ordered_json ToJson(const PlanResult& r) {
   return out;
 }
 
+namespace {
+
+// The goals a pose goal gives: its collision-free solutions (with the planning padding), nearest
+// the start first; for "any" each branch's nearest copy. Empty, with `why`, when there is none.
+std::vector<JointVector> PoseGoals(const std::shared_ptr<const Scene>& scene,
+                                   const JointVector& start, const GoalPoseRequest& request,
+                                   const PlannerOptions& options, IkReport* report,
+                                   std::vector<int>* branches, std::string* why) {
+  CheckerOptions checker_options;
+  checker_options.padding = options.padding;
+  CollisionChecker checker(scene, checker_options);
+  IkOptions ik;
+  ik.near = start;
+  ik.seed = options.seed;
+  *report = SolvePose(scene, request.target, checker, ik);
+  std::vector<JointVector> goals;
+  std::set<int> seen;
+  for (const IkCandidate& c : report->candidates) {
+    if (!c.valid) continue;
+    if (request.branch == "nearest" ? goals.empty() : seen.insert(c.branch).second) {
+      goals.push_back(c.q);
+      branches->push_back(c.branch);
+    }
+  }
+  if (goals.empty()) {
+    if (report->candidates.empty()) {
+      *why = "goal pose: no inverse-kinematics solution: " + report->outcome.message;
+    } else {
+      const IkCandidate& c = report->candidates.front();
+      *why = "goal pose: all " + std::to_string(report->candidates.size()) +
+             " inverse-kinematics solutions within the limits collide or come within the " +
+             "padding; the nearest the start has clearance " +
+             std::to_string(c.clearance * 1000.0) + " mm" +
+             (c.contacts.empty() ? std::string()
+                                 : " (" + scene->GeomName(c.contacts[0].geom1) + " vs " +
+                                       scene->GeomName(c.contacts[0].geom2) + ")");
+    }
+  }
+  return goals;
+}
+
+}  // namespace
+
 PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& start,
                  const JointVector& goal, const PlanRequest& request) {
-  MakeSearchAlgorithm(request.planner);  // an unknown name is bad input, before any work
+  // An unknown name is bad input, before any work.
+  const bool multiple_goals = MakeSearchAlgorithm(request.planner)->MultipleGoals();
   PlanOutcome out;
-  out.result = PlanPath(request.planner, scene, start, goal, request.options);
   out.trajectory = MakeTrajectoryFile(*scene, {});
+  std::vector<JointVector> goals = {goal};
+  std::vector<int> branches;
+  IkReport report;
+  if (request.goal_pose) {
+    const GoalPoseRequest& pose = *request.goal_pose;
+    if (pose.branch != "nearest" && pose.branch != "any") {
+      throw InputError("--goal-branch '" + pose.branch + "': give nearest or any");
+    }
+    if (pose.branch == "any" && !multiple_goals) {
+      throw InputError("--goal-branch any: " + request.planner +
+                       " plans to one goal; use --planner rrt-connect, or --goal-branch nearest");
+    }
+    std::string why;
+    goals = PoseGoals(scene, start, pose, request.options, &report, &branches, &why);
+    if (goals.empty()) {
+      out.result.status = PlanStatus::kInvalidGoal;
+      out.result.message = why;
+      return out;
+    }
+  }
+  out.result = PlanPath(request.planner, scene, start, goals, request.options);
   if (out.result.status != PlanStatus::kSolved) return out;
 
   const PlanResult& r = out.result;
@@ -87,7 +153,21 @@ PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& s
   if (!request.problem_path.empty()) t.problem["problem"] = request.problem_path;
   t.problem["scene"] = scene->path();
   t.problem["start"] = JointsJson(start);
-  t.problem["goal"] = JointsJson(goal);
+  const JointVector& reached = r.path.back();
+  t.problem["goal"] = JointsJson(request.goal_pose ? reached : goal);
+  if (request.goal_pose) {
+    std::size_t k = 0;
+    while (k + 1 < goals.size() && goals[k] != reached) ++k;
+    const PoseTarget& target = request.goal_pose->target;
+    t.problem["goal_pose"] = {{"pose", target.pose},
+                              {"frame", ToString(target.frame)},
+                              {"site", report.frame_name},
+                              {"branch", request.goal_pose->branch},
+                              {"method", report.outcome.closed_form ? "closed-form" : "numeric"},
+                              {"solution_branch", branches[k]},
+                              {"valid_solutions", report.valid_count()},
+                              {"solutions", report.candidates.size()}};
+  }
   t.raw_path = r.raw_path;
   t.trees = r.trees;
   return out;

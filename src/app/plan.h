@@ -5,10 +5,12 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "planners/registry.h"
 #include "src/io/trajectory_file.h"
+#include "src/kinematics/pose.h"
 
 namespace urplan {
 
@@ -22,10 +24,20 @@ nlohmann::ordered_json ToJson(const PlannerStats& stats, bool times);
 // same file: the trajectory file's "stats".
 nlohmann::ordered_json ToJson(const PlanResult& result);
 
+// A goal given as a pose of the TCP (or another frame) instead of joint values.
+struct GoalPoseRequest {
+  PoseTarget target;
+  // "nearest": plan to the collision-free inverse-kinematics solution nearest the start (joint
+  // space); "any": toward every collision-free branch at once (its copy nearest the start), for
+  // searches that can (RRT-Connect), ending on whichever is reached.
+  std::string branch = "nearest";
+};
+
 struct PlanRequest {
   std::string planner = "rrt-connect";
   PlannerOptions options;
   std::string problem_path;  // recorded in the file's "problem" when not empty
+  std::optional<GoalPoseRequest> goal_pose;  // when set, Plan's `goal` is not used
 };
 
 struct PlanOutcome {
@@ -35,8 +47,9 @@ struct PlanOutcome {
   TrajectoryFile trajectory;
 };
 
-// Plans from start to goal and makes the trajectory file. Throws InputError for an unknown
-// planner before any work; a start or goal that cannot be planned from is a status.
+// Plans from start to goal (or to request.goal_pose) and makes the trajectory file. Throws
+// InputError for an unknown planner, an unknown goal site or branch, before any work; a start or
+// goal that cannot be planned from (a pose without a collision-free solution) is a status.
 PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& start,
                  const JointVector& goal, const PlanRequest& request);
 

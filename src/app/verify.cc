@@ -1,5 +1,7 @@
 #include "src/app/verify.h"
 
+#include "src/app/ik.h"
+
 #include <filesystem>
 
 #include "src/io/atomic_file.h"
@@ -15,6 +17,18 @@ VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions bas
   base.hold_s = motion.sleep_s;
   base.goal_anywhere = true;
   return base;
+}
+
+void ApplyProblem(const Problem& problem, const Scene& scene, VerifyOptions* options) {
+  options->start = problem.start;
+  if (problem.goal_pose) {
+    options->goal.reset();
+    options->goal_pose =
+        VerifyOptions::GoalPose{TargetInBase(scene, *problem.goal_pose),
+                                TargetFrame(scene, problem.goal_pose->site)};
+  } else {
+    options->goal = problem.goal;
+  }
 }
 
 bool IsScriptPath(const std::string& path) {

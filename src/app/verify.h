@@ -10,12 +10,16 @@
 
 #include "src/certify/verifier.h"
 #include "src/io/urscript.h"
+#include "src/scene/problem.h"
 
 namespace urplan {
 
 // `base` for the motion a program encodes: its own movej parameters, blends and sleeps, and the
 // goal anywhere along it (a program returns to its start).
 VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base);
+
+// The problem's start and goal (joints or a pose) for the verifier to hold a motion to.
+void ApplyProblem(const Problem& problem, const Scene& scene, VerifyOptions* options);
 
 // Whether a path names a URScript program (.script, .urscript) rather than a trajectory JSON.
 bool IsScriptPath(const std::string& path);

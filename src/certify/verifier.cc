@@ -110,6 +110,21 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
   if (options.goal && options.goal_anywhere && std::none_of(path.begin(), path.end(), is_goal)) {
     add("goal", "no waypoint is the problem's goal");
   }
+  if (options.goal_pose) {
+    Kinematics kinematics(scene);
+    const auto& g = *options.goal_pose;
+    const Pose base_inv = scene->base_pose().Inverse();
+    auto at_pose = [&](const JointVector& q) {
+      const Pose p = base_inv * kinematics.FramePose(q, g.frame);
+      return (p.pos - g.pose.pos).norm() <= 1e-6 && RotationDistance(p.rot, g.pose.rot) <= 1e-6;
+    };
+    if (!options.goal_anywhere && !at_pose(path.back())) {
+      add("goal", "the last waypoint does not put " + g.frame.name + " at the problem's goal pose");
+    }
+    if (options.goal_anywhere && std::none_of(path.begin(), path.end(), at_pose)) {
+      add("goal", "no waypoint puts " + g.frame.name + " at the problem's goal pose");
+    }
+  }
   if (!options.segment_moves.empty() &&
       options.segment_moves.size() != static_cast<std::size_t>(report.segments)) {
     throw std::invalid_argument("VerifyOptions::segment_moves needs one move per segment");

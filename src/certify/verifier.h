@@ -21,6 +21,13 @@ struct VerifyOptions {
   double max_accel = 15.0;                 // rad/s^2, the limit we check against (an option)
   std::optional<JointVector> start, goal;  // must match when given (1e-9 rad)
   bool goal_anywhere = false;              // the goal may be any waypoint (a program that returns)
+  // A goal given as a pose: the waypoint (the last, or any with goal_anywhere) must put `frame`
+  // at `pose` (the arm's base frame) within 1e-6 m and 1e-6 rad.
+  struct GoalPose {
+    Pose pose;
+    Tcp frame;
+  };
+  std::optional<GoalPose> goal_pose;
   // One movej per segment (a program's own parameters); when empty, `move` runs every segment.
   std::vector<MoveParameters> segment_moves;
   // The blend radius at each waypoint (metres); when empty, move.r at every interior waypoint.

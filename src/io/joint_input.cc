@@ -83,7 +83,10 @@ PendantPose ParsePendantPose(const std::string& text, bool mm, const std::string
              (!body.empty() && std::isalpha(static_cast<unsigned char>(body[0])))) {
     throw InputError(what + " ('" + text + "'): expected p[x, y, z, rx, ry, rz]");
   }
-  const std::vector<double> v = ParseNumbers(body, what);
+  return ToPendantPose(ParseNumbers(body, what), mm, what);
+}
+
+PendantPose ToPendantPose(const std::vector<double>& v, bool mm, const std::string& what) {
   if (v.size() != 6) {
     throw InputError(what + " has " + std::to_string(v.size()) +
                      " values; expected 6: p[x, y, z, rx, ry, rz] (position" +

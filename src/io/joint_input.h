@@ -27,10 +27,9 @@ JointVector ToJointVector(const std::vector<double>& values, bool degrees, const
 // `what` for anything else: a count other than six, a value that is not a finite number, a
 // rotation vector longer than 20 pi.
 PendantPose ParsePendantPose(const std::string& text, bool mm, const std::string& what);
+// The same checks on six numbers already read (a JSON array).
+PendantPose ToPendantPose(const std::vector<double>& values, bool mm, const std::string& what);
 
-// The frame a pose is given in: the arm's base (the body that carries the first joint) or the
-// world.
-enum class PoseFrame { kBase, kWorld };
 // "base" or "world"; throws InputError naming `what`.
 PoseFrame ParsePoseFrame(const std::string& text, const std::string& what);
 const char* ToString(PoseFrame frame);

@@ -17,11 +17,12 @@ Pose Kinematics::SitePose(const JointVector& q, int site) {
   return pose;
 }
 
-Pose Kinematics::TcpPose(const JointVector& q) {
-  const Tcp& tcp = scene_->tcp();
+Pose Kinematics::TcpPose(const JointVector& q) { return FramePose(q, scene_->tcp()); }
+
+Pose Kinematics::FramePose(const JointVector& q, const Tcp& frame) {
   scene_->SetArmQpos(q, data_->qpos);
   mj_kinematics(scene_->query_model(), data_.get());
-  return tcp.WorldPose(data_.get());
+  return frame.WorldPose(data_.get());
 }
 
 }  // namespace urplan

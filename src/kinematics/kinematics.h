@@ -23,6 +23,8 @@ class Kinematics {
   Pose SitePose(const JointVector& q, int site);
   // The TCP's world pose; throws InputError when the scene has no TCP (Scene::tcp()).
   Pose TcpPose(const JointVector& q);
+  // The world pose of any frame fixed to a body (a Tcp from ResolveTcp).
+  Pose FramePose(const JointVector& q, const Tcp& frame);
 
  private:
   std::shared_ptr<const Scene> scene_;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <string>
 
 namespace urplan {
 
@@ -28,6 +29,17 @@ Eigen::Vector3d RotationVector(const Eigen::Matrix3d& rot);
 using PendantPose = std::array<double, 6>;
 Pose FromPendant(const PendantPose& p);
 PendantPose ToPendant(const Pose& pose);
+
+// The frame a pose is given in: the arm's base (the body that carries the first joint) or the
+// world.
+enum class PoseFrame { kBase, kWorld };
+
+// A pose target as the user gave it: where to put the TCP or another frame.
+struct PoseTarget {
+  PendantPose pose{};  // metres and a rotation vector
+  PoseFrame frame = PoseFrame::kBase;
+  std::string site;  // empty: the scene's TCP; else a site ("flange") or BODY:X,Y,Z
+};
 
 // The angle of the rotation that takes a to b (radians, in [0, pi]).
 double RotationDistance(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);

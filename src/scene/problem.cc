@@ -32,6 +32,55 @@ JointVector ReadConfiguration(const json& doc, const std::string& name, const st
   return ToJointVector(values, has_deg, what);
 }
 
+// "goal_pose": the pose text or six numbers, or an object with the pose and its settings.
+void ReadPoseGoal(const json& value, const std::string& file, Problem* problem) {
+  const std::string what = file + ": field 'goal_pose'";
+  const json* pose = &value;
+  bool mm = false;
+  PoseTarget target;
+  if (value.is_object()) {
+    for (const auto& [key, item] : value.items()) {
+      if (key != "pose" && key != "frame" && key != "mm" && key != "site" && key != "branch") {
+        throw InputError(what + ": unknown field '" + key +
+                         "' (known: pose, frame, mm, site, branch)");
+      }
+      if (key != "pose" && key != "mm" && !item.is_string()) {
+        throw InputError(what + ": '" + key + "' must be a string");
+      }
+    }
+    if (!value.contains("pose")) throw InputError(what + ": 'pose' is missing");
+    pose = &value.at("pose");
+    if (value.contains("mm")) {
+      if (!value["mm"].is_boolean()) throw InputError(what + ": 'mm' must be true or false");
+      mm = value["mm"].get<bool>();
+    }
+    if (value.contains("frame")) {
+      target.frame = ParsePoseFrame(value["frame"].get<std::string>(), what + ": 'frame'");
+    }
+    if (value.contains("site")) target.site = value["site"].get<std::string>();
+    if (value.contains("branch")) {
+      problem->goal_branch = value["branch"].get<std::string>();
+      if (problem->goal_branch != "nearest" && problem->goal_branch != "any") {
+        throw InputError(what + ": 'branch' is '" + problem->goal_branch +
+                         "'; give nearest or any");
+      }
+    }
+  }
+  if (pose->is_string()) {
+    target.pose = ParsePendantPose(pose->get<std::string>(), mm, what);
+  } else if (pose->is_array()) {
+    std::vector<double> values;
+    for (const json& v : *pose) {
+      if (!v.is_number()) throw InputError(what + " must hold numbers only");
+      values.push_back(v.get<double>());
+    }
+    target.pose = ToPendantPose(values, mm, what);
+  } else {
+    throw InputError(what + " must be \"p[x, y, z, rx, ry, rz]\", six numbers or an object");
+  }
+  problem->goal_pose = target;
+}
+
 }  // namespace
 
 Problem LoadProblem(const std::string& path) { return ParseProblem(ReadFileBytes(path), path); }
@@ -57,7 +106,14 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
   problem.scene_path = scene.lexically_normal().string();
   bool start_deg = false, goal_deg = false;
   problem.start = ReadConfiguration(doc, "start", path, &start_deg);
-  problem.goal = ReadConfiguration(doc, "goal", path, &goal_deg);
+  if (doc.contains("goal_pose")) {
+    if (doc.contains("goal") || doc.contains("goal_deg")) {
+      throw InputError(path + ": give one goal: 'goal_pose' or 'goal_deg' or 'goal', not two");
+    }
+    ReadPoseGoal(doc.at("goal_pose"), path, &problem);
+  } else {
+    problem.goal = ReadConfiguration(doc, "goal", path, &goal_deg);
+  }
   problem.degrees = start_deg || goal_deg;
   if (doc.contains("joints")) {
     const json& joints = doc["joints"];

@@ -1,7 +1,10 @@
 // A planning problem as a JSON file: the scene, and start and goal configurations.
 //   {"scene": "../scenes/seed_workspace.xml", "start_deg": [6], "goal_deg": [6]}
 // ("start"/"goal" in radians instead; optional "joints": [6 names], "tcp_site": the TCP as --tcp
-// takes it, a site name or "BODY:X,Y,Z").
+// takes it, a site name or "BODY:X,Y,Z"). The goal may be a TCP pose instead:
+//   "goal_pose": "p[x, y, z, rx, ry, rz]" (or six numbers), in the arm's base frame, or
+//   "goal_pose": {"pose": "p[...]" or [6], "frame": "base"|"world", "mm": false,
+//                 "site": "flange" (default: the TCP), "branch": "nearest"|"any"}.
 #pragma once
 
 #include <memory>
@@ -19,7 +22,9 @@ struct Problem {
   std::string scene_path;  // resolved relative to the problem file
   SceneOptions scene_options;
   JointVector start = JointVector::Zero();
-  JointVector goal = JointVector::Zero();
+  JointVector goal = JointVector::Zero();  // zero when the goal is a pose
+  std::optional<PoseTarget> goal_pose;
+  std::string goal_branch = "nearest";  // with goal_pose: "nearest" or "any"
   bool degrees = false;  // whether the file gave degrees (for messages)
 };
 
