@@ -41,6 +41,7 @@ void RegisterScene(CLI::App& root, Commands& commands);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);
+void RegisterBenchIk(CLI::App& bench, Commands& commands);
 void RegisterBenchPlay(CLI::App& bench, Commands& commands);
 void RegisterBenchGenerate(CLI::App& bench, Commands& commands);
 void RegisterBenchSuite(CLI::App& bench, Commands& commands);

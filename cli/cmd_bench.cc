@@ -189,6 +189,7 @@ void RegisterBench(CLI::App& root, Commands& commands) {
   commands.push_back({app, [options] { return RunBenchChecker(*options); }});
   RegisterBenchPlan(*bench, commands);
   RegisterBenchVerify(*bench, commands);
+  RegisterBenchIk(*bench, commands);
   RegisterBenchGenerate(*bench, commands);
 #ifdef URPLAN_HAVE_RENDER
   RegisterBenchPlay(*bench, commands);

@@ -1091,7 +1091,7 @@ void InitModule(py::module_& m) {
             d["site"] = p.goal_pose->site.empty() ? py::object(py::none())
                                                   : py::object(py::str(p.goal_pose->site));
             d["branch"] = p.goal_branch;
-            return std::move(d);
+            return d;
           },
           "The goal as a pose, {'pose': [x, y, z, rx, ry, rz] (metres), 'frame', 'site',\n"
           "'branch'}, which plan() takes as its goal; None when the goal is joint values.")

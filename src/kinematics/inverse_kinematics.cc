@@ -18,6 +18,7 @@ constexpr double kStructureTolerance = 1e-6;
 constexpr double kSingularTolerance = 1e-9;
 
 double Wrap(double a) {
+  if (a > -kPi && a <= kPi) return a;  // most values: atan2's, and their sums of two
   a = std::remainder(a, kTwoPi);  // in [-pi, pi]
   return a <= -kPi ? a + kTwoPi : a;
 }
@@ -27,14 +28,6 @@ double Angle2(const Eigen::Vector2d& v) { return std::atan2(v[1], v[0]); }
 Eigen::Vector2d Rot2(double a, const Eigen::Vector2d& v) {
   const double c = std::cos(a), s = std::sin(a);
   return {c * v[0] - s * v[1], s * v[0] + c * v[1]};
-}
-
-// The rigid motion of a turn by `angle` about the axis (w, through p).
-Pose Screw(const Eigen::Vector3d& w, const Eigen::Vector3d& p, double angle) {
-  Pose out;
-  out.rot = RotationFromVector(w * angle);
-  out.pos = p - out.rot * p;
-  return out;
 }
 
 bool InSubtree(const mjModel* m, int body, int root) {
@@ -51,18 +44,33 @@ std::string Num(double v) {
   return s.str();
 }
 
+// Whether two poses agree within the tolerances. For small angles |R - R*|_F = sqrt(2) * angle
+// (to third order): a cheaper test than the angle itself, held slightly tighter.
+bool Close(const Pose& p, const Pose& target) {
+  return (p.pos - target.pos).squaredNorm() <= kIkPositionTolerance * kIkPositionTolerance &&
+         (p.rot - target.rot).squaredNorm() <= 1.9 * kIkRotationTolerance * kIkRotationTolerance;
+}
+
 bool Residual(const InverseKinematics& ik, const Pose& target, const JointVector& q) {
-  const Pose p = ik.Forward(q);
-  return (p.pos - target.pos).norm() <= kIkPositionTolerance &&
-         RotationDistance(p.rot, target.rot) <= kIkRotationTolerance;
+  return Close(ik.Forward(q), target);
 }
 
 // Largest per-joint difference modulo 2 pi.
 double CircularGap(const JointVector& a, const JointVector& b) {
   double gap = 0;
-  for (int i = 0; i < kArmJoints; ++i) gap = std::max(gap, std::abs(Wrap(a[i] - b[i])));
+  for (int i = 0; i < kArmJoints; ++i) {
+    double d = std::abs(a[i] - b[i]);
+    if (d > kPi) d = std::abs(Wrap(d));
+    gap = std::max(gap, d);
+  }
   return gap;
 }
+
+// A joint's values within its limits: the value and its 2 pi copies.
+struct Copies {
+  std::array<double, 8> v{};
+  int n = 0;
+};
 
 }  // namespace
 
@@ -94,6 +102,11 @@ void InverseKinematics::ReadChain() {
     p_[i] = base_inv.rot * Eigen::Vector3d(d->xanchor + 3 * j) + base_inv.pos;
   }
   m_ = base_inv * frame_.WorldPose(d);
+  for (int i = 0; i < kArmJoints; ++i) {
+    const Eigen::Vector3d& w = w_[i];
+    k_[i] << 0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0;
+    k2_[i] = k_[i] * k_[i];
+  }
 }
 
 void InverseKinematics::CheckStructure() {
@@ -127,6 +140,12 @@ void InverseKinematics::CheckStructure() {
   if ((planar(p_[2]) - planar(p_[1])).norm() < 1e-6 || (planar(p_[3]) - planar(p_[2])).norm() < 1e-6) {
     return fail("joints 2, 3 and 4 do not span two links");
   }
+  a2_ = planar(p_[1]);
+  v_ = planar(p_[2]) - a2_;
+  w2_ = planar(p_[3]) - planar(p_[2]);
+  l1_ = v_.norm();
+  l2_ = w2_.norm();
+  angle_vw_ = Angle2(v_) - Angle2(w2_);
   d_ = u_.dot(c - p_[0]);
   c_t_ = m_.rot.transpose() * (c - m_.pos);
   w6_t_ = m_.rot.transpose() * w_[5];
@@ -137,15 +156,31 @@ void InverseKinematics::CheckStructure() {
   closed_form_ = true;
 }
 
+Pose InverseKinematics::Turn(int i, double angle) const {
+  const double s = std::sin(angle), c = std::cos(angle);
+  Pose out;
+  out.rot = Eigen::Matrix3d::Identity() + s * k_[i] + (1.0 - c) * k2_[i];
+  out.pos = p_[i] - out.rot * p_[i];
+  return out;
+}
+
 Pose InverseKinematics::Forward(const JointVector& q) const {
-  Pose t;
-  for (int i = 0; i < kArmJoints; ++i) t = t * Screw(w_[i], p_[i], q[i]);
-  return t * m_;
+  // Rodrigues with each axis's cross-product matrix K and K^2 computed once: R = I + s K +
+  // (1 - c) K^2, and the turn about an axis through p moves p - R p.
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kArmJoints; ++i) {
+    const Pose e = Turn(i, q[i]);
+    pos += rot * e.pos;
+    rot = rot * e.rot;
+  }
+  return {pos + rot * m_.pos, rot * m_.rot};
 }
 
 int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector& near,
                                           std::array<JointVector, 8>* out,
                                           std::array<int, 8>* branches,
+                                          std::array<bool, 8>* reproduces,
                                           std::vector<std::string>* singular,
                                           std::string* message) const {
   auto mark = [&](const char* what) {
@@ -153,6 +188,8 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
       singular->push_back(what);
     }
   };
+  const Eigen::Matrix3d rm_rt = m_.rot * target.rot.transpose();
+  const Pose tm_inv = target * m_.Inverse();
   // The wrist centre and joint 6's axis where the target puts them.
   const Eigen::Vector3d c = target.rot * c_t_ + target.pos;
   const Eigen::Vector3d w6 = target.rot * w6_t_;
@@ -197,33 +234,31 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
     const double spread5 = std::acos(std::clamp(x, -1.0, 1.0));
     const bool wrist_singular = 1.0 - std::abs(x) < kSingularTolerance;
     if (wrist_singular) mark("wrist");
-    const Pose e1_inv = Screw(w_[0], p_[0], q1).Inverse();
+    const Pose e1_inv = Turn(0, -q1), e1 = e1_inv.Inverse();
+    const Eigen::Vector3d z = rm_rt * u1;
     for (int i5 = 0; i5 < 2; ++i5) {
       const double q5 = phi5_ + (i5 == 0 ? spread5 : -spread5);
+      const Pose e5_inv = Turn(4, -q5);
+      Pose b;  // E5 E6 M, once joint 6 is known
       // Joint 6: Rot(w6, q6) z = t, z = R_M R^T u1, t = Rot(w5, -q5) u.
-      const Eigen::Vector3d z = m_.rot * target.rot.transpose() * u1;
-      const Eigen::Vector3d tv = RotationFromVector(-q5 * w_[4]) * u_;
+      const Eigen::Vector3d tv = e5_inv.rot * u_;
       const Eigen::Vector3d zp = z - z.dot(w_[5]) * w_[5], tp = tv - tv.dot(w_[5]) * w_[5];
       double q6 = near[5];
       if (!wrist_singular && zp.norm() > 1e-12 && tp.norm() > 1e-12) {
         q6 = std::atan2(w_[5].dot(zp.cross(tp)), zp.dot(tp));
       }
-      // Joints 2-4 together: Rot(u, theta234) = Rot(w1, -q1) R R_M^T Rot(w6, -q6) Rot(w5, -q5).
-      const Eigen::Matrix3d g_rot = e1_inv.rot * target.rot * m_.rot.transpose() *
-                                    RotationFromVector(-q6 * w_[5]) *
-                                    RotationFromVector(-q5 * w_[4]);
-      const Eigen::Vector3d ge = g_rot * e2_;
+      // Joints 2-4: G = E2 E3 E4 = E1^-1 T M^-1 E6^-1 E5^-1; its rotation is Rot(u, theta234).
+      const Pose e6_inv = Turn(5, -q6);
+      const Pose g = e1_inv * tm_inv * e6_inv * e5_inv;
+      b = e5_inv.Inverse() * e6_inv.Inverse() * m_;
+      const Eigen::Vector3d ge = g.rot * e2_;
       const double theta234 = std::atan2(u_.dot(e2_.cross(ge)), e2_.dot(ge));
-      // Joints 2 and 3: E2 E3 p4 = G p4, G = E1^-1 T M^-1 E6^-1 E5^-1, in the plane across u.
-      const Pose g = e1_inv * target * m_.Inverse() * Screw(w_[5], p_[5], -q6) *
-                     Screw(w_[4], p_[4], -q5);
+      // Joints 2 and 3: E2 E3 p4 = G p4, in the plane across u.
       const Eigen::Vector3d qpt = g.pos + g.rot * p_[3];
-      auto planar = [&](const Eigen::Vector3d& v) {
-        return Eigen::Vector2d(v.dot(e2_), v.dot(eb_));
-      };
-      const Eigen::Vector2d a2 = planar(p_[1]), a3 = planar(p_[2]), pw = planar(p_[3]);
-      const Eigen::Vector2d v = a3 - a2, w = pw - a3, dv = planar(qpt) - a2;
-      const double l1 = v.norm(), l2 = w.norm(), dist = dv.norm();
+      const Eigen::Vector2d dv = Eigen::Vector2d(qpt.dot(e2_), qpt.dot(eb_)) - a2_;
+      const Eigen::Vector2d& v = v_;
+      const Eigen::Vector2d& w = w2_;
+      const double l1 = l1_, l2 = l2_, dist = dv.norm();
       const double cos3 = (dist * dist - l1 * l1 - l2 * l2) / (2 * l1 * l2);
       if (std::abs(cos3) > 1.0 + kSingularTolerance) {
         why = cos3 > 0 ? "out of reach: the wrist is " + Num(dist) +
@@ -236,12 +271,15 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
       if (1.0 - std::abs(cos3) < kSingularTolerance) mark("elbow");
       const double spread3 = std::acos(std::clamp(cos3, -1.0, 1.0));
       for (int i3 = 0; i3 < 2; ++i3) {
-        const double phi3 = Angle2(v) - Angle2(w) + (i3 == 0 ? spread3 : -spread3);
+        const double phi3 = angle_vw_ + (i3 == 0 ? spread3 : -spread3);
         const double phi2 = Angle2(dv) - Angle2(v + Rot2(phi3, w));
         const double phi4 = theta234 - phi2 - phi3;
         JointVector q;
         q << q1, s_[0] * phi2, s_[1] * phi3, s_[2] * phi4, q5, q6;
         for (int k = 0; k < kArmJoints; ++k) q[k] = Wrap(q[k]);
+        // The forward kinematics of q, its shared factors computed once per shoulder and wrist.
+        const Pose t = e1 * (Turn(1, q[1]) * Turn(2, q[2]) * Turn(3, q[3])) * b;
+        (*reproduces)[count] = Close(t, target);
         (*out)[count] = q;
         (*branches)[count] = i1 | (i5 << 1) | (i3 << 2);
         ++count;
@@ -296,6 +334,7 @@ bool InverseKinematics::Newton(const Pose& target, JointVector* q, std::int64_t*
 IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options) {
   IkOutcome out;
   std::vector<IkSolution> roots;
+  roots.reserve(8);
   auto finish = [&](JointVector q, int branch) {
     for (int k = 0; k < kArmJoints; ++k) q[k] = Wrap(q[k]);
     roots.push_back({q, branch});
@@ -304,18 +343,22 @@ IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options)
     out.closed_form = true;
     std::array<JointVector, 8> qs;
     std::array<int, 8> branches;
-    const int n = ClosedFormBranches(target, options.near, &qs, &branches, &out.singular,
-                                     &out.message);
+    std::array<bool, 8> reproduces;
+    const int n = ClosedFormBranches(target, options.near, &qs, &branches, &reproduces,
+                                     &out.singular, &out.message);
     for (int i = 0; i < n; ++i) {
       JointVector q = qs[i];
       // A model that is UR-like only within kStructureTolerance, or a nearly singular pose,
       // leaves residuals the Newton steps remove.
-      if (!Residual(*this, target, q) &&
+      if (!reproduces[i] &&
           !(Newton(target, &q, &out.iterations, 20) && Residual(*this, target, q))) {
         continue;
       }
+      // Branches coincide only at a singularity (a spread of 0).
       bool seen = false;
-      for (const IkSolution& r : roots) seen = seen || CircularGap(r.q, q) < 1e-9;
+      if (!out.singular.empty()) {
+        for (const IkSolution& r : roots) seen = seen || CircularGap(r.q, q) < 1e-9;
+      }
       if (!seen) finish(q, branches[i]);
     }
     if (n > 0 && roots.empty()) out.message = "no branch of the closed form converged";
@@ -345,40 +388,34 @@ IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options)
   const JointVector& hi = scene_->upper();
   int outside = 0;
   for (const IkSolution& root : roots) {
-    std::array<std::vector<double>, kArmJoints> values;
+    std::array<Copies, kArmJoints> values;
     bool fits = true;
     for (int k = 0; k < kArmJoints; ++k) {
+      Copies& c = values[k];
       for (int turns = -3; turns <= 3; ++turns) {
         const double v = root.q[k] + turns * kTwoPi;
-        if (v >= lo[k] && v <= hi[k] && (options.copies || values[k].empty())) {
-          values[k].push_back(v);
+        if (v < lo[k] || v > hi[k]) continue;
+        if (options.copies) {
+          c.v[c.n++] = v;
+        } else if (c.n == 0 || std::abs(v - options.near[k]) < std::abs(c.v[0] - options.near[k])) {
+          // Without copies, the value nearest `near`.
+          c.v[0] = v;
+          c.n = 1;
         }
       }
-      // Without copies, the value nearest `near`.
-      if (!options.copies && !values[k].empty()) {
-        double best = values[k][0];
-        for (int turns = -3; turns <= 3; ++turns) {
-          const double v = root.q[k] + turns * kTwoPi;
-          if (v >= lo[k] && v <= hi[k] &&
-              std::abs(v - options.near[k]) < std::abs(best - options.near[k])) {
-            best = v;
-          }
-        }
-        values[k] = {best};
-      }
-      fits = fits && !values[k].empty();
+      fits = fits && c.n > 0;
     }
     if (!fits) {
       ++outside;
       continue;
     }
-    std::array<std::size_t, kArmJoints> index{};
+    std::array<int, kArmJoints> index{};
     while (true) {
       IkSolution s{JointVector::Zero(), root.branch};
-      for (int k = 0; k < kArmJoints; ++k) s.q[k] = values[k][index[k]];
+      for (int k = 0; k < kArmJoints; ++k) s.q[k] = values[k].v[index[k]];
       out.solutions.push_back(s);
       int k = kArmJoints - 1;
-      while (k >= 0 && ++index[k] == values[k].size()) index[k--] = 0;
+      while (k >= 0 && ++index[k] == values[k].n) index[k--] = 0;
       if (k < 0) break;
     }
   }

@@ -80,10 +80,12 @@ class InverseKinematics {
   IkOutcome Solve(const Pose& target, const IkOptions& options = {});
 
   // The branches of the closed form before limits and copies (for benchmarks and tests); their
-  // count is returned, the solutions in `out` (at most 8). Requires closed_form().
+  // count is returned, the solutions in `out` (at most 8), and for each whether its forward
+  // kinematics reproduces the target within the tolerances. Requires closed_form().
   int ClosedFormBranches(const Pose& target, const JointVector& near,
                          std::array<JointVector, 8>* out, std::array<int, 8>* branches,
-                         std::vector<std::string>* singular, std::string* message) const;
+                         std::array<bool, 8>* reproduces, std::vector<std::string>* singular,
+                         std::string* message) const;
 
   // Damped least squares from q toward the target on MuJoCo's kinematics and mj_jac; true when
   // it converged within the tolerances (q is then the solution).
@@ -91,6 +93,8 @@ class InverseKinematics {
 
  private:
   void ReadChain();
+  // The motion of joint i turned by `angle` (from the reference configuration).
+  Pose Turn(int i, double angle) const;
   void CheckStructure();
 
   std::shared_ptr<const Scene> scene_;
@@ -99,6 +103,7 @@ class InverseKinematics {
   // In the base frame at q = 0: joint axes (unit), a point on each, the frame's pose.
   std::array<Eigen::Vector3d, kArmJoints> w_, p_;
   Pose m_;
+  std::array<Eigen::Matrix3d, kArmJoints> k_, k2_;  // each axis's cross-product matrix, squared
   bool closed_form_ = false;
   std::string structure_note_;
   // Closed-form constants (CheckStructure).
@@ -107,6 +112,10 @@ class InverseKinematics {
   double d_ = 0;                       // u-offset of joint 5's axis from joint 1's
   Eigen::Vector3d c_t_, w6_t_;         // the wrist centre and joint 6's axis in the frame
   double phi5_ = 0, h5_ = 1;           // joint 5: u . w6(theta5) = h5 cos(theta5 - phi5)
+  // The plane across u: joint 2's axis, the links from it to joint 3's and from there to joint
+  // 4's, their lengths, and the angle between them.
+  Eigen::Vector2d a2_, v_, w2_;
+  double l1_ = 0, l2_ = 0, angle_vw_ = 0;
 };
 
 }  // namespace urplan
