@@ -234,12 +234,11 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
     const double spread5 = std::acos(std::clamp(x, -1.0, 1.0));
     const bool wrist_singular = 1.0 - std::abs(x) < kSingularTolerance;
     if (wrist_singular) mark("wrist");
-    const Pose e1_inv = Turn(0, -q1), e1 = e1_inv.Inverse();
+    const Pose e1_inv = Turn(0, -q1);
     const Eigen::Vector3d z = rm_rt * u1;
     for (int i5 = 0; i5 < 2; ++i5) {
       const double q5 = phi5_ + (i5 == 0 ? spread5 : -spread5);
       const Pose e5_inv = Turn(4, -q5);
-      Pose b;  // E5 E6 M, once joint 6 is known
       // Joint 6: Rot(w6, q6) z = t, z = R_M R^T u1, t = Rot(w5, -q5) u.
       const Eigen::Vector3d tv = e5_inv.rot * u_;
       const Eigen::Vector3d zp = z - z.dot(w_[5]) * w_[5], tp = tv - tv.dot(w_[5]) * w_[5];
@@ -250,7 +249,7 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
       // Joints 2-4: G = E2 E3 E4 = E1^-1 T M^-1 E6^-1 E5^-1; its rotation is Rot(u, theta234).
       const Pose e6_inv = Turn(5, -q6);
       const Pose g = e1_inv * tm_inv * e6_inv * e5_inv;
-      b = e5_inv.Inverse() * e6_inv.Inverse() * m_;
+      const double lever = (e5_inv.Inverse() * e6_inv.Inverse() * m_).pos.norm();
       const Eigen::Vector3d ge = g.rot * e2_;
       const double theta234 = std::atan2(u_.dot(e2_.cross(ge)), e2_.dot(ge));
       // Joints 2 and 3: E2 E3 p4 = G p4, in the plane across u.
@@ -277,9 +276,14 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
         JointVector q;
         q << q1, s_[0] * phi2, s_[1] * phi3, s_[2] * phi4, q5, q6;
         for (int k = 0; k < kArmJoints; ++k) q[k] = Wrap(q[k]);
-        // The forward kinematics of q, its shared factors computed once per shoulder and wrist.
-        const Pose t = e1 * (Turn(1, q[1]) * Turn(2, q[2]) * Turn(3, q[3])) * b;
-        (*reproduces)[count] = Close(t, target);
+        // The forward kinematics of q is E1 H B with H = E2 E3 E4 from q's values; the target is
+        // E1 G B. Orthogonal factors keep |R - R*|_F, and a position moves by at most the
+        // rotation's error times |B.pos| more than H's: H against G bounds T against the target.
+        const Pose h = Turn(1, q[1]) * Turn(2, q[2]) * Turn(3, q[3]);
+        const double dp = (h.pos - g.pos).norm(), dr = (h.rot - g.rot).norm();
+        const double pos_err = dp + dr * lever;
+        (*reproduces)[count] = pos_err <= kIkPositionTolerance &&
+                               dr * dr <= 1.9 * kIkRotationTolerance * kIkRotationTolerance;
         (*out)[count] = q;
         (*branches)[count] = i1 | (i5 << 1) | (i3 << 2);
         ++count;
@@ -387,12 +391,16 @@ IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options)
   const JointVector& lo = scene_->lower();
   const JointVector& hi = scene_->upper();
   int outside = 0;
+  out.solutions.reserve(options.copies ? 32 * roots.size() : roots.size());
   for (const IkSolution& root : roots) {
     std::array<Copies, kArmJoints> values;
     bool fits = true;
     for (int k = 0; k < kArmJoints; ++k) {
       Copies& c = values[k];
-      for (int turns = -3; turns <= 3; ++turns) {
+      // The turns that land within the limits (at most 7: limits of +-20 pi would need more).
+      const int first = std::max(-3, static_cast<int>(std::ceil((lo[k] - root.q[k]) / kTwoPi)) - 1);
+      const int last = std::min(3, static_cast<int>(std::floor((hi[k] - root.q[k]) / kTwoPi)) + 1);
+      for (int turns = first; turns <= last; ++turns) {
         const double v = root.q[k] + turns * kTwoPi;
         if (v < lo[k] || v > hi[k]) continue;
         if (options.copies) {
