@@ -56,6 +56,13 @@ def test_ik_matches_the_cli(scene, problem):
     assert result["solutions"][0]["valid"]
 
 
+def test_numeric_solver_on_request(scene, problem):
+    pose = scene.pose(problem.goal)
+    result = scene.ik(pose, numeric=True, near=problem.goal)
+    assert result["method"] == "numeric"
+    np.testing.assert_allclose(result["solutions"][0]["q"], problem.goal, atol=1e-8)
+
+
 def test_ik_in_the_world_frame_and_millimetres(scene, problem):
     base = scene.pose(problem.goal)
     mm = list(base)
@@ -98,6 +105,8 @@ def test_a_pose_problem(tmp_path, scene, problem):
 
 @pytest.mark.parametrize("call, message", [
     (lambda s, p: s.ik("p[0.4,0.2,0.3,0,3.14]"), "pose has 5 values; expected 6"),
+    (lambda s, p: s.pose([0, 0, 0, 0, 0]), r"q must have shape \(6,\)"),
+    (lambda s, p: s.pose([0, 0, 9, 0, 0, 0]), "outside"),
     (lambda s, p: s.ik([0.4, float("nan"), 0.3, 0, 3.14, 0]), "value 2 is not a finite number"),
     (lambda s, p: s.ik("p[0.4,0.2,0.3,0,70,0]"), "rad long"),
     (lambda s, p: s.ik("p[0.4,0.2,0.3,0,3.14,0]", frame="tool"), "'tool' is not a frame"),

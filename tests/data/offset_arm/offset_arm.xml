@@ -1,6 +1,7 @@
 <!-- A six-joint arm without the UR structure, written for the tests of the numeric inverse
      kinematics: joint 3 is tilted 10 degrees against joint 2, and joint 6's axis passes 3 cm
-     beside joint 5's (no wrist centre). Capsules and one box obstacle. -->
+     beside joint 5's (no wrist centre); joint 2 has a reference angle (ref: MuJoCo turns it by
+     qpos - ref). Capsules and one box obstacle. -->
 <mujoco model="offset_arm">
   <compiler angle="radian" autolimits="true"/>
   <default>
@@ -17,7 +18,7 @@
         <joint name="j1" axis="0 0 1" range="-6.28319 6.28319"/>
         <geom fromto="0 0 0 0 0 0.3"/>
         <body name="link2" pos="0 0 0.3">
-          <joint name="j2" axis="0 1 0"/>
+          <joint name="j2" axis="0 1 0" ref="0.3"/>
           <geom fromto="0 0 0 0.4 0 0"/>
           <body name="link3" pos="0.4 0 0">
             <joint name="j3" axis="0 0.9848077530122080 0.1736481776669303"/>
