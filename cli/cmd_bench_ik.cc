@@ -36,11 +36,7 @@ int RunBenchIk(const BenchIkOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::vector<Pose> poses;
   for (int n = 0; n < o.poses; ++n) {
-    JointVector q;
-    for (int i = 0; i < kArmJoints; ++i) {
-      q[i] = std::uniform_real_distribution<double>(scene->lower()[i], scene->upper()[i])(rng);
-    }
-    poses.push_back(ik.Forward(q));
+    poses.push_back(ik.Forward(SampleUniform(*scene, rng)));
   }
   nlohmann::ordered_json out = {{"scene", scene->path()},
                                 {"site", frame.name},

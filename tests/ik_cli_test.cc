@@ -331,3 +331,26 @@ TEST(CliPlanToPose, ProblemFilesGoalPoseFields) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(CliBenchIk, PrintsFiguresForBothSolvers) {
+  const auto r = testing::RunCli({"bench", "ik", "--scene", kSeedScene, "--poses", "200",
+                                  "--numeric-poses", "3", "--restarts", "4", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["closed_form"].get<bool>());
+  EXPECT_GT(doc["closed_form_us_per_pose"].get<double>(), 0.0);
+  EXPECT_GT(doc["solutions_per_pose"].get<double>(), 2.0);
+  EXPECT_GT(doc["numeric_solutions_per_pose"].get<double>(), 0.0);
+  EXPECT_GT(doc["numeric_ms_per_solution"].get<double>(), 0.0);
+  const auto offset = testing::RunCli({"bench", "ik", "--scene",
+                                       SourcePath("tests/data/offset_arm/offset_arm.xml"),
+                                       "--numeric-poses", "2", "--restarts", "4"});
+  ASSERT_EQ(offset.exit_code, 0) << offset.err;
+  EXPECT_THAT(offset.out, HasSubstr("closed form: not this arm (joints 2, 3 and 4 are not parallel)"));
+}
+
+}  // namespace
+}  // namespace urplan

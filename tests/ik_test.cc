@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "planners/planner.h"
 #include "src/app/ik.h"
 #include "src/io/joint_input.h"
 #include "src/kinematics/kinematics.h"
@@ -18,13 +19,7 @@ namespace {
 
 using testing::SourcePath;
 
-JointVector Random(const Scene& scene, std::mt19937_64& rng) {
-  JointVector q;
-  for (int i = 0; i < kArmJoints; ++i) {
-    q[i] = std::uniform_real_distribution<double>(scene.lower()[i], scene.upper()[i])(rng);
-  }
-  return q;
-}
+JointVector Random(const Scene& scene, std::mt19937_64& rng) { return SampleUniform(scene, rng); }
 
 double Gap(const JointVector& a, const JointVector& b) {
   double gap = 0;
