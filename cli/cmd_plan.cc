@@ -57,6 +57,9 @@ int RunPlan(PlanOptions options) {
     if (!goal_pose) goal = ParseJointList(options.goal, options.degrees, "--goal");
     scene = Scene::Load(options.scene, options.scene_flags.options());
   }
+  if (!goal_pose && options.goal_branch_option->count() > 0) {
+    throw InputError("--goal-branch is for a goal pose (--goal-pose, or a problem's goal_pose)");
+  }
   request.goal_pose = goal_pose;
   request.planner = options.planner;
   request.options = options.planner_options;

@@ -169,7 +169,7 @@ std::vector<BadIk> BadIks() {
       {"long_rotation", ik({"--pose", "p[0.4,0.2,0.3,0,70,0]"}), "rad long"},
       {"bracket", ik({"--pose", "p[0.4,0.2,0.3,0,3.14,0"}), "without its ']'"},
       {"unknown_site", ik({"--pose", "p[0.4,0.2,0.3,0,3.14,0]", "--site", "nose"}),
-       "--site 'nose' is neither a site nor a body"},
+       "the frame 'nose' is neither a site nor a body"},
       {"frame", ik({"--pose", "p[0.4,0.2,0.3,0,3.14,0]", "--frame", "tool"}),
        "--frame 'tool' is not a frame: give base"},
       {"near_five", ik({"--pose", "p[0.4,0.2,0.3,0,3.14,0]", "--near", "0,0,0,0,0"}),
@@ -195,6 +195,10 @@ std::vector<BadIk> BadIks() {
        {"plan", "--problem", kSeedProblem, "--goal-pose", "p[0.4,0,-0.05,0,3.14159,0]", "--out",
         "/tmp/x.json"},
        "goal pose: all 256 inverse-kinematics solutions within the limits collide"},
+      {"pose_nan_bare", ik({"--pose", "nan,0,0,0,0,0"}), "--pose: value 1 is not a finite number"},
+      {"plan_branch_without_pose",
+       {"plan", "--problem", kSeedProblem, "--goal-branch", "any", "--out", "/tmp/x.json"},
+       "--goal-branch is for a goal pose"},
       {"plan_scene_without_goal",
        {"plan", "--scene", kSeedScene, "--start", "0,0,0,0,0,0", "--out", "/tmp/x.json"},
        "--scene needs a goal"},
@@ -309,6 +313,24 @@ TEST(CliPlanToPose, ProblemFilesGoalPoseFields) {
   const auto doc = nlohmann::json::parse(testing::ReadFile(out));
   EXPECT_EQ(doc["problem"]["goal_pose"]["site"], "flange");
   EXPECT_EQ(doc["problem"]["goal_pose"]["branch"], "any");
+  // The problem's TCP (tcp_site) is the frame its goal pose places, for plan and for verify.
+  const std::string with_tcp = dir.Write(
+      "tcp.json", "{\"scene\": \"" + kSeedScene +
+                      "\", \"tcp_site\": \"flange\", \"start_deg\": [-150,-80,75,-85,-90,0], "
+                      "\"goal_pose\": " + flange.dump() + "}");
+  const std::string out_tcp = (dir.path() / "tcp_t.json").string();
+  const auto planned = RunCli({"plan", "--problem", with_tcp, "--out", out_tcp});
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  const auto verified = RunCli({"verify", out_tcp, "--scene", kSeedScene, "--problem", with_tcp});
+  EXPECT_EQ(verified.exit_code, 0) << verified.err;
+  // The seed goal puts the flange there; the TCP (0.15 m on) is elsewhere: the default problem
+  // frame would refuse it.
+  const std::string with_tcp_site = dir.Write(
+      "tcp_site.json", "{\"scene\": \"" + kSeedScene +
+                           "\", \"start_deg\": [-150,-80,75,-85,-90,0], \"goal_pose\": " +
+                           flange.dump() + "}");
+  const auto refused = RunCli({"verify", out_tcp, "--scene", kSeedScene, "--problem", with_tcp_site});
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
   const auto bad = [&](const std::string& goal_pose, const std::string& message) {
     const auto b = RunCli({"plan", "--problem", write(goal_pose), "--out", out});
     EXPECT_EQ(b.exit_code, 2) << goal_pose;

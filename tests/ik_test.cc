@@ -285,6 +285,36 @@ TEST(InverseKinematics, WristSingularPosesGiveFiniteSolutionsThatReproduceThePos
   EXPECT_TRUE(found);
 }
 
+// Near (not at) the wrist singularity every branch is still there, and the pose is not called
+// singular: joint 6 comes from vectors of length ~|sin(q5)|, not from `near`.
+TEST(InverseKinematics, NearlySingularWristsKeepEveryBranch) {
+  auto scene = Scene::Load(SourcePath("mjcf/ur5.xml"));
+  Kinematics k(scene);
+  InverseKinematics ik(scene, scene->tcp());
+  const JointVector regular = (JointVector() << 0.3, -1.2, 1.0, -0.5, 0.4, 0.7).finished();
+  IkOptions o;
+  o.copies = false;
+  const std::size_t branches = ik.Solve(MujocoPose(scene, k, scene->tcp(), regular), o).solutions.size();
+  for (const double q5 : {1e-6, 3e-5, 1e-4, kPi - 1e-6, -2e-6}) {
+    JointVector q = regular;
+    q[4] = q5;
+    const Pose target = MujocoPose(scene, k, scene->tcp(), q);
+    const IkOutcome out = ik.Solve(target, o);
+    EXPECT_TRUE(out.singular.empty()) << q5;
+    EXPECT_EQ(out.solutions.size(), branches) << q5;
+    std::set<int> seen;
+    bool found = false;
+    for (const IkSolution& s : out.solutions) {
+      EXPECT_TRUE(seen.insert(s.branch).second) << q5;
+      const Pose got = MujocoPose(scene, k, scene->tcp(), s.q);
+      EXPECT_LT((got.pos - target.pos).norm(), 1e-9) << q5;
+      EXPECT_LT(RotationDistance(got.rot, target.rot), 1e-9) << q5;
+      found = found || Gap(s.q, q) < 1e-7;
+    }
+    EXPECT_TRUE(found) << q5;
+  }
+}
+
 TEST(InverseKinematics, ElbowAndShoulderSingularitiesAreNamed) {
   auto scene = Scene::Load(SourcePath("mjcf/ur5.xml"));
   Kinematics k(scene);

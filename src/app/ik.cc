@@ -12,7 +12,7 @@ Tcp TargetFrame(const Scene& scene, const std::string& site) {
   if (site.empty()) return scene.tcp();
   const std::optional<Tcp> tcp = ResolveTcp(scene.model(), site);
   if (!tcp) {
-    throw InputError("--site '" + site + "' is neither a site nor a body of " + scene.path() +
+    throw InputError("the frame '" + site + "' is neither a site nor a body of " + scene.path() +
                      "; " + TcpCandidates(scene.model()));
   }
   return *tcp;

@@ -156,8 +156,11 @@ PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& s
   const JointVector& reached = r.path.back();
   t.problem["goal"] = JointsJson(request.goal_pose ? reached : goal);
   if (request.goal_pose) {
+    // The goal reached (the path ends on one exactly; the nearest, to be safe).
     std::size_t k = 0;
-    while (k + 1 < goals.size() && goals[k] != reached) ++k;
+    for (std::size_t i = 1; i < goals.size(); ++i) {
+      if ((goals[i] - reached).norm() < (goals[k] - reached).norm()) k = i;
+    }
     const PoseTarget& target = request.goal_pose->target;
     t.problem["goal_pose"] = {{"pose", target.pose},
                               {"frame", ToString(target.frame)},

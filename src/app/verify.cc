@@ -23,9 +23,11 @@ void ApplyProblem(const Problem& problem, const Scene& scene, VerifyOptions* opt
   options->start = problem.start;
   if (problem.goal_pose) {
     options->goal.reset();
-    options->goal_pose =
-        VerifyOptions::GoalPose{TargetInBase(scene, *problem.goal_pose),
-                                TargetFrame(scene, problem.goal_pose->site)};
+    // The frame the problem names: its goal's site, else its TCP (tcp_site), as plan places it.
+    const std::string& site = problem.goal_pose->site;
+    options->goal_pose = VerifyOptions::GoalPose{
+        TargetInBase(scene, *problem.goal_pose),
+        TargetFrame(scene, site.empty() ? problem.scene_options.tcp : site)};
   } else {
     options->goal = problem.goal;
   }

@@ -2,7 +2,6 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cctype>
 #include <cstdlib>
 
 namespace urplan {
@@ -79,8 +78,7 @@ PendantPose ParsePendantPose(const std::string& text, bool mm, const std::string
       throw InputError(what + " ('" + text + "'): a '[' without its ']'; write p[x, y, z, rx, ry, rz]");
     }
     body = body.substr(1, body.size() - 2);
-  } else if (body != trim(text) || body.find_first_of("[]") != std::string::npos ||
-             (!body.empty() && std::isalpha(static_cast<unsigned char>(body[0])))) {
+  } else if (body != trim(text) || body.find_first_of("[]") != std::string::npos) {
     throw InputError(what + " ('" + text + "'): expected p[x, y, z, rx, ry, rz]");
   }
   return ToPendantPose(ParseNumbers(body, what), mm, what);

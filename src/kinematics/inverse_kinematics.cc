@@ -14,8 +14,14 @@ constexpr double kTwoPi = 2.0 * kPi;
 // How far from exact the UR structure may be (unit vectors; the closed form's answers are then
 // polished by Newton steps to the tolerances).
 constexpr double kStructureTolerance = 1e-6;
-// Inside this of a branch point (cosines of +-1) the pose counts as singular there.
+// A cosine this far past +-1 is rounding (clamped), farther is out of reach.
 constexpr double kSingularTolerance = 1e-9;
+// Two branches closer than this (the half-angle between them, radians) meet at a singularity.
+// acos near +-1 turns a rounding error of 1e-16 into 1.4e-8, so an exact singularity lands
+// below it; a pose 1e-6 rad from one does not, and gets both branches.
+constexpr double kSingularSpread = 1e-7;
+
+bool Merged(double spread) { return spread < kSingularSpread || kPi - spread < kSingularSpread; }
 
 double Wrap(double a) {
   if (a > -kPi && a <= kPi) return a;  // most values: atan2's, and their sums of two
@@ -218,7 +224,7 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
     }
     const double base = std::atan2(B, A), spread = std::acos(std::clamp(ratio, -1.0, 1.0));
     q1s = {base + spread, base - spread};
-    if (1.0 - std::abs(ratio) < kSingularTolerance) mark("shoulder");
+    if (Merged(spread)) mark("shoulder");
   }
   int count = 0;
   std::string why;
@@ -232,7 +238,9 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
       continue;
     }
     const double spread5 = std::acos(std::clamp(x, -1.0, 1.0));
-    const bool wrist_singular = 1.0 - std::abs(x) < kSingularTolerance;
+    // At the singularity joint 6 turns about u's direction: its angle and joints 2-4's are
+    // one sum, and joint 6 is held at near's value.
+    const bool wrist_singular = Merged(spread5);
     if (wrist_singular) mark("wrist");
     const Pose e1_inv = Turn(0, -q1);
     const Eigen::Vector3d z = rm_rt * u1;
@@ -267,8 +275,8 @@ int InverseKinematics::ClosedFormBranches(const Pose& target, const JointVector&
                              Num(std::abs(l1 - l2)) + " m";
         continue;
       }
-      if (1.0 - std::abs(cos3) < kSingularTolerance) mark("elbow");
       const double spread3 = std::acos(std::clamp(cos3, -1.0, 1.0));
+      if (Merged(spread3)) mark("elbow");
       for (int i3 = 0; i3 < 2; ++i3) {
         const double phi3 = angle_vw_ + (i3 == 0 ? spread3 : -spread3);
         const double phi2 = Angle2(dv) - Angle2(v + Rot2(phi3, w));
@@ -361,7 +369,7 @@ IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options)
       // Branches coincide only at a singularity (a spread of 0).
       bool seen = false;
       if (!out.singular.empty()) {
-        for (const IkSolution& r : roots) seen = seen || CircularGap(r.q, q) < 1e-9;
+        for (const IkSolution& r : roots) seen = seen || CircularGap(r.q, q) < 1e-6;
       }
       if (!seen) finish(q, branches[i]);
     }
@@ -398,8 +406,8 @@ IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options)
     for (int k = 0; k < kArmJoints; ++k) {
       Copies& c = values[k];
       // The turns that land within the limits (at most 7: limits of +-20 pi would need more).
-      const int first = std::max(-3, static_cast<int>(std::ceil((lo[k] - root.q[k]) / kTwoPi)) - 1);
-      const int last = std::min(3, static_cast<int>(std::floor((hi[k] - root.q[k]) / kTwoPi)) + 1);
+      const int first = static_cast<int>(std::clamp(std::ceil((lo[k] - root.q[k]) / kTwoPi) - 1, -3.0, 3.0));
+      const int last = static_cast<int>(std::clamp(std::floor((hi[k] - root.q[k]) / kTwoPi) + 1, -3.0, 3.0));
       for (int turns = first; turns <= last; ++turns) {
         const double v = root.q[k] + turns * kTwoPi;
         if (v < lo[k] || v > hi[k]) continue;

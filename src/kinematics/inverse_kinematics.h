@@ -30,14 +30,14 @@ struct IkSolution {
   JointVector q = JointVector::Zero();
   // Closed form: bit 0 the shoulder (0: the first root of joint 1), bit 1 the wrist flip, bit 2
   // the elbow; numeric: the index of the distinct solution in the order found. 2 pi copies share
-  // their branch.
+  // their branch. Copies more than 3 turns away (limits wider than +-6 pi) are not returned.
   int branch = 0;
 };
 
 struct IkOutcome {
   std::vector<IkSolution> solutions;  // within the limits, by branch, then copies
   bool closed_form = false;
-  // "shoulder", "elbow", "wrist" when the pose is at (within 1e-9 of) such a singularity. At a
+  // "shoulder", "elbow", "wrist" when the pose is at (within 1e-7 rad of) such a singularity. At a
   // wrist singularity joint 6 and joints 2-4 turn about parallel axes, and one of infinitely many
   // solutions per branch is returned (joint 6 held at the --near value).
   std::vector<std::string> singular;
