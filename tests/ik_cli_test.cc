@@ -292,6 +292,20 @@ TEST(CliPlanToPose, AnyBranchAndEveryPlanner) {
   }
 }
 
+// A model nobody on the team tuned for this: the mesh arm's cell, its problem's goal as a pose.
+TEST(CliPlanToPose, TheMeshCellsGoalPose) {
+  testing::TempDir dir;
+  const std::string problem = SourcePath("tests/data/mesh_arm/mesh_cell_a.json");
+  const auto fk = RunCli({"fk", "--problem", problem});
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
+  const std::string pose = PoseText(nlohmann::json::parse(fk.out)["goal"]["pose"]);
+  const std::string out = (dir.path() / "mesh.json").string();
+  const auto plan = RunCli({"plan", "--problem", problem, "--goal-pose", pose, "--out", out});
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const auto verify = RunCli({"verify", out, "--scene", SourcePath("tests/data/mesh_arm/mesh_cell.xml")});
+  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+}
+
 TEST(CliPlanToPose, ProblemFilesGoalPoseFields) {
   testing::TempDir dir;
   auto write = [&](const std::string& goal_pose) {

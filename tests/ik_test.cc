@@ -192,6 +192,16 @@ TEST(InverseKinematics, ClosedFormRoundTripsOnTheUrdfArmAndTheFlange) {
   EXPECT_LT(flange.worst_rot, 1e-9);
 }
 
+// The mesh arm (inline mesh hulls) among boxes, cylinders, an ellipsoid and a mesh post.
+TEST(InverseKinematics, ClosedFormRoundTripsOnTheMeshArm) {
+  const Hunt h =
+      RoundTrip(SourcePath("tests/data/mesh_arm/mesh_cell.xml"), "tcp", Poses(2000), false);
+  EXPECT_EQ(h.closed_form_poses, h.poses);
+  EXPECT_EQ(h.original_found, h.poses);
+  EXPECT_LT(h.worst_pos, 1e-9);
+  EXPECT_LT(h.worst_rot, 1e-9);
+}
+
 TEST(InverseKinematics, ClosedFormRoundTripsOnMenageriesUr5e) {
   const std::string path = testing::SharedModel("menagerie_ur5e/scene_capsules.xml");
   URPLAN_REQUIRE_SHARED(path);
