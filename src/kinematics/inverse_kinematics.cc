@@ -36,13 +36,6 @@ Eigen::Vector2d Rot2(double a, const Eigen::Vector2d& v) {
   return {c * v[0] - s * v[1], s * v[0] + c * v[1]};
 }
 
-bool InSubtree(const mjModel* m, int body, int root) {
-  for (int b = body; b > 0; b = m->body_parentid[b]) {
-    if (b == root) return true;
-  }
-  return root == 0;
-}
-
 std::string Num(double v) {
   std::ostringstream s;
   s.precision(4);
@@ -85,7 +78,7 @@ InverseKinematics::InverseKinematics(std::shared_ptr<const Scene> scene, const T
   const mjModel* m = scene_->query_model();
   for (int i = 0; i < kArmJoints; ++i) {
     const int body = m->jnt_bodyid[scene_->joint_ids()[i]];
-    if (!InSubtree(m, frame_.body, body)) {
+    if (!IsInSubtree(m, frame_.body, body)) {
       throw InputError("'" + frame_.name + "' (on body '" + scene_->BodyName(frame_.body) +
                        "') is not moved by the arm joint '" + scene_->joint_names()[i] +
                        "': inverse kinematics needs a frame beyond the sixth joint");

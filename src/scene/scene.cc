@@ -37,12 +37,6 @@ int HingeParent(const mjModel* m, int j) {
   return -1;
 }
 
-bool IsInSubtree(const mjModel* m, int body, int root) {
-  for (int b = body; b > 0; b = m->body_parentid[b]) {
-    if (b == root) return true;
-  }
-  return root == 0;
-}
 
 std::string JointName(const mjModel* m, int j) {
   const char* name = mj_id2name(m, mjOBJ_JOINT, j);
@@ -50,6 +44,13 @@ std::string JointName(const mjModel* m, int j) {
 }
 
 }  // namespace
+
+bool IsInSubtree(const mjModel* m, int body, int root) {
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    if (b == root) return true;
+  }
+  return root == 0;
+}
 
 std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOptions& options) {
   InstallMujocoHandlers();

@@ -54,6 +54,9 @@ struct LimitViolation {
   double value = 0.0;
 };
 
+// Whether `body` is `root` or below it in m's kinematic tree (every body is below the world, 0).
+bool IsInSubtree(const mjModel* m, int body, int root);
+
 // The most geoms a model may have (every check considers each arm geom against all of them).
 inline constexpr int kMaxGeoms = 50000;
 
