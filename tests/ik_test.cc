@@ -78,6 +78,14 @@ Hunt RoundTrip(const std::string& path, const std::string& tcp, int count, bool 
   return h;
 }
 
+// The closed form on every pose, the original among the solutions, all within 1e-9.
+void ExpectClosedFormRoundTrips(const Hunt& h, const std::string& what) {
+  EXPECT_EQ(h.closed_form_poses, h.poses) << what;
+  EXPECT_EQ(h.original_found, h.poses) << what;
+  EXPECT_LT(h.worst_pos, 1e-9) << what;
+  EXPECT_LT(h.worst_rot, 1e-9) << what;
+}
+
 int Poses(int plain) { return testing::CaseCount("URPLAN_IK_POSES", plain, plain / 20); }
 
 TEST(PendantPose, ParsesThePendantsFormAndMillimetres) {
@@ -171,10 +179,7 @@ TEST(InverseKinematics, ClosedFormRoundTripsOnTheSeedWorkspace) {
   // The seed workspace mounts the UR5 at 22.5 degrees on the table: the base frame is not the
   // world's.
   const Hunt h = RoundTrip(SourcePath("mjcf/scenes/seed_workspace.xml"), "tcp", Poses(10000), false);
-  EXPECT_EQ(h.closed_form_poses, h.poses);
-  EXPECT_EQ(h.original_found, h.poses);
-  EXPECT_LT(h.worst_pos, 1e-9);
-  EXPECT_LT(h.worst_rot, 1e-9);
+  ExpectClosedFormRoundTrips(h, "");
   EXPECT_GE(h.solutions, 4 * h.poses);  // most poses have all 8 branches
   std::printf("seed workspace: %d poses, %d solutions, worst %.2e m %.2e rad\n", h.poses,
               h.solutions, h.worst_pos, h.worst_rot);
@@ -183,33 +188,23 @@ TEST(InverseKinematics, ClosedFormRoundTripsOnTheSeedWorkspace) {
 TEST(InverseKinematics, ClosedFormRoundTripsOnTheUrdfArmAndTheFlange) {
   const Hunt urdf = RoundTrip(SourcePath("tests/data/urdf_arm/arm6.urdf"), "wrist_3_link:0,0,0.15",
                               Poses(5000), false);
-  EXPECT_EQ(urdf.original_found, urdf.poses);
-  EXPECT_LT(urdf.worst_pos, 1e-9);
-  EXPECT_LT(urdf.worst_rot, 1e-9);
+  ExpectClosedFormRoundTrips(urdf, "urdf arm");
   const Hunt flange = RoundTrip(SourcePath("mjcf/ur5.xml"), "flange", Poses(5000), false);
-  EXPECT_EQ(flange.original_found, flange.poses);
-  EXPECT_LT(flange.worst_pos, 1e-9);
-  EXPECT_LT(flange.worst_rot, 1e-9);
+  ExpectClosedFormRoundTrips(flange, "flange");
 }
 
 // The mesh arm (inline mesh hulls) among boxes, cylinders, an ellipsoid and a mesh post.
 TEST(InverseKinematics, ClosedFormRoundTripsOnTheMeshArm) {
   const Hunt h =
       RoundTrip(SourcePath("tests/data/mesh_arm/mesh_cell.xml"), "tcp", Poses(2000), false);
-  EXPECT_EQ(h.closed_form_poses, h.poses);
-  EXPECT_EQ(h.original_found, h.poses);
-  EXPECT_LT(h.worst_pos, 1e-9);
-  EXPECT_LT(h.worst_rot, 1e-9);
+  ExpectClosedFormRoundTrips(h, "");
 }
 
 TEST(InverseKinematics, ClosedFormRoundTripsOnMenageriesUr5e) {
   const std::string path = testing::SharedModel("menagerie_ur5e/scene_capsules.xml");
   URPLAN_REQUIRE_SHARED(path);
   const Hunt h = RoundTrip(path, "attachment_site", Poses(10000), false);
-  EXPECT_EQ(h.closed_form_poses, h.poses);
-  EXPECT_EQ(h.original_found, h.poses);
-  EXPECT_LT(h.worst_pos, 1e-9);
-  EXPECT_LT(h.worst_rot, 1e-9);
+  ExpectClosedFormRoundTrips(h, "");
 }
 
 TEST(InverseKinematics, NumericSolverOnAnArmWithoutTheUrStructure) {
