@@ -45,9 +45,10 @@ IkReport SolvePose(const std::shared_ptr<const Scene>& scene, const PoseTarget& 
     IkCandidate c;
     auto known = by_branch.find(s.branch);
     if (known == by_branch.end()) {
-      c.valid = checker.IsValid(s.q);
-      c.clearance = checker.Clearance(s.q);
-      c.contacts = checker.Contacts(s.q);
+      ConfigurationCheck check = CheckConfiguration(checker, s.q);
+      c.valid = check.valid;
+      c.clearance = check.clearance;
+      c.contacts = std::move(check.contacts);
       by_branch[s.branch] = c;
     } else {
       c = known->second;

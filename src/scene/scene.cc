@@ -90,22 +90,25 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
     throw InputError(path + ": " + e.what());
   }
   scene->ClassifyGeoms();
-  scene->ComputeMotionWeights();
-  scene->FindBase();
+  {
+    // The model at qpos0, placed once for the motion weights and the base frame.
+    const DataPtr data = MakeData(scene->query_model_.get());
+    mj_kinematics(scene->query_model_.get(), data.get());
+    scene->ComputeMotionWeights(data.get());
+    scene->FindBase(data.get());
+  }
   scene->arm_kinematics_ = std::make_unique<ArmKinematics>(scene->query_model_.get(),
                                                            model->jnt_bodyid[scene->joint_ids_[0]]);
   scene->BuildPairs();
   return scene;
 }
 
-void Scene::FindBase() {
+void Scene::FindBase(const mjData* d) {
   const mjModel* m = query_model_.get();
   base_body_ = m->body_parentid[m->jnt_bodyid[joint_ids_[0]]];
-  const DataPtr data = MakeData(m);
-  mj_kinematics(m, data.get());
   for (int r = 0; r < 3; ++r) {
-    base_pose_.pos[r] = data->xpos[3 * base_body_ + r];
-    for (int c = 0; c < 3; ++c) base_pose_.rot(r, c) = data->xmat[9 * base_body_ + 3 * r + c];
+    base_pose_.pos[r] = d->xpos[3 * base_body_ + r];
+    for (int c = 0; c < 3; ++c) base_pose_.rot(r, c) = d->xmat[9 * base_body_ + 3 * r + c];
   }
 }
 
@@ -203,13 +206,10 @@ void Scene::ClassifyGeoms() {
   }
 }
 
-void Scene::ComputeMotionWeights() {
+void Scene::ComputeMotionWeights(const mjData* d) {
   // Distances between consecutive joint anchors, and from each geom to the anchor of the last arm
   // joint that moves it, are the same in every configuration; chaining them bounds the reach.
   const mjModel* m = query_model_.get();
-  const DataPtr data = MakeData(m);
-  mjData* d = data.get();
-  mj_kinematics(m, d);
   auto anchor = [&](int i) {
     return Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint_ids_[i]);
   };

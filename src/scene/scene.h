@@ -137,8 +137,9 @@ class Scene {
   void FindArm(const SceneOptions& options);
   void ClassifyGeoms();
   void BuildPairs();
-  void ComputeMotionWeights();
-  void FindBase();
+  // Both read the model placed at qpos0 (mj_kinematics).
+  void ComputeMotionWeights(const mjData* d);
+  void FindBase(const mjData* d);
   std::string SiteList() const;
 
   ModelPtr model_;
