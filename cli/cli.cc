@@ -19,16 +19,25 @@ void SceneFlags::Add(CLI::App* app) {
                   "The tool centre point: a site, or a body with an optional offset in its "
                   "frame, BODY:X,Y,Z in metres (URDF has no sites: --tcp wrist_3_link:0,0,0.15)")
       ->capture_default_str();
+  app->add_option("--exclude", exclude,
+                  "BODY:BODY: a body pair urplan does not check although MuJoCo collides it "
+                  "(repeatable; for URDF, which cannot say <contact><exclude>: --exclude "
+                  "base_link:shoulder_link); added to a problem's \"exclude\"");
 }
 
 SceneOverrides SceneFlags::overrides() const {
   SceneOverrides out;
   out.joints = joints;
   if (tcp_option && tcp_option->count() > 0) out.tcp = tcp;
+  for (const std::string& pair : exclude) out.exclude.push_back(ParseBodyPair(pair, "--exclude"));
   return out;
 }
 
-SceneOptions SceneFlags::options() const { return overrides().Apply(SceneOptions()); }
+SceneOptions SceneFlags::options(const std::optional<Problem>& problem) const {
+  SceneOptions base;
+  if (problem) base.exclude = problem->scene_options.exclude;
+  return overrides().Apply(base);
+}
 
 void ConfigurationInput::Add(CLI::App* app) {
   auto* scene_opt = app->add_option("--scene", scene, "MJCF scene file");

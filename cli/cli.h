@@ -53,16 +53,18 @@ inline constexpr int kExitNo = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInternal = 3;
 
-// --joints and --tcp, which every command that loads a scene accepts.
+// --joints, --tcp and --exclude, which every command that loads a scene accepts.
 struct SceneFlags {
   std::vector<std::string> joints;
   std::string tcp = "tcp";
   CLI::Option* tcp_option = nullptr;
+  std::vector<std::string> exclude;  // BODY:BODY each
   void Add(CLI::App* app);
   // What the user gave: joints when given, the TCP when given.
   SceneOverrides overrides() const;
-  // The overrides over the defaults (a scene given directly).
-  SceneOptions options() const;
+  // The overrides over the defaults (a scene given directly); with a problem (verify and export
+  // --problem), its exclusions are added too.
+  SceneOptions options(const std::optional<Problem>& problem = std::nullopt) const;
 };
 
 // The scene, a configuration (or a problem's start and goal) as the user gave them.

@@ -21,11 +21,11 @@ int RunExport(ExportCliOptions o) {
     throw InputError("--name '" + o.program.name +
                      "' must be [A-Za-z_][A-Za-z0-9_]* of at most 31 characters");
   }
-  const auto scene = Scene::Load(o.scene, o.scene_flags.options());
+  std::optional<Problem> problem;
+  if (!o.problem.empty()) problem = LoadProblem(o.problem);
+  const auto scene = Scene::Load(o.scene, o.scene_flags.options(problem));
   const TrajectoryFile trajectory = ReadTrajectoryFile(o.trajectory, *scene);
-  if (!o.problem.empty()) {
-    ApplyProblem(LoadProblem(o.problem), *scene, &o.program.verify);
-  }
+  if (problem) ApplyProblem(*problem, *scene, &o.program.verify);
   if (o.program.bare && (o.no_start_guard || o.tolerance_given)) {
     throw InputError(std::string(o.no_start_guard ? "--no-start-guard" : "--start-tolerance") +
                      " with --bare: a bare program has no start guard");

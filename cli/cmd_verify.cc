@@ -15,10 +15,10 @@ struct VerifyCliOptions {
 };
 
 int RunVerify(VerifyCliOptions options) {
-  const auto scene = Scene::Load(options.scene, options.scene_flags.options());
-  if (!options.problem.empty()) {
-    ApplyProblem(LoadProblem(options.problem), *scene, &options.verify);
-  }
+  std::optional<Problem> problem;
+  if (!options.problem.empty()) problem = LoadProblem(options.problem);
+  const auto scene = Scene::Load(options.scene, options.scene_flags.options(problem));
+  if (problem) ApplyProblem(*problem, *scene, &options.verify);
   const MotionToVerify motion =
       ReadMotionToVerify(options.trajectory, *scene, options.verify);
   for (const std::string& note : motion.notes) std::cerr << "urplan verify: note: " << note << "\n";

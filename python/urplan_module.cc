@@ -327,11 +327,35 @@ std::optional<std::vector<std::string>> NamesArg(py::handle obj, const std::stri
   return names;
 }
 
+// Body pairs: None, or a sequence of "A:B" strings or (A, B) pairs of str.
+std::vector<std::pair<std::string, std::string>> ExcludeArg(py::handle obj) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (obj.is_none()) return out;
+  if (!IsSequence(obj)) {
+    throw InputError("exclude must be a list of body pairs ('A:B' or (A, B)), got " +
+                     TypeName(obj));
+  }
+  for (py::handle item : py::reinterpret_borrow<py::sequence>(obj)) {
+    const std::string at = "exclude[" + std::to_string(out.size()) + "]";
+    if (py::isinstance<py::str>(item)) {
+      out.push_back(ParseBodyPair(item.cast<std::string>(), at));
+    } else if (IsSequence(item) && py::len(item) == 2) {
+      auto seq = py::reinterpret_borrow<py::sequence>(item);
+      out.emplace_back(StringArg(seq[0], at + "[0]"), StringArg(seq[1], at + "[1]"));
+    } else {
+      throw InputError(at + " must be 'A:B' or a pair of body names, got " + TypeName(item));
+    }
+  }
+  return out;
+}
+
 SceneOptions SceneOptionsArg(const std::optional<std::string>& tcp,
-                             const std::optional<std::vector<std::string>>& joints) {
+                             const std::optional<std::vector<std::string>>& joints,
+                             py::handle exclude = py::none()) {
   SceneOptions options;
   if (tcp) options.tcp = *tcp;
   if (joints) options.joint_names = *joints;
+  options.exclude = ExcludeArg(exclude);
   return options;
 }
 
@@ -463,9 +487,11 @@ struct PyProblem {
 };
 
 PyProblem LoadProblemArg(const std::string& path, const std::optional<std::string>& tcp,
-                         const std::optional<std::vector<std::string>>& joints) {
+                         const std::optional<std::vector<std::string>>& joints,
+                         py::handle exclude = py::none()) {
   SceneOverrides overrides;
   if (joints) overrides.joints = *joints;
+  overrides.exclude = ExcludeArg(exclude);
   overrides.tcp = tcp;
   ProblemScene loaded;
   {
@@ -1031,16 +1057,20 @@ void InitModule(py::module_& m) {
 
   py::class_<PyScene, std::shared_ptr<PyScene>>(
       m, "Scene",
-      "Scene(path, tcp=None, joints=None): an MJCF or URDF model and its six-joint arm.\n\n"
+      "Scene(path, tcp=None, joints=None, exclude=None): an MJCF or URDF model and its six-joint\n"
+      "arm.\n\n"
+      "exclude: body pairs ('A:B' or (A, B)) urplan does not check although MuJoCo collides them\n"
+      "(URDF cannot say <contact><exclude>).\n"
       "tcp: the tool centre point, a site or BODY[:X,Y,Z] (default 'tcp'); joints: the arm's six\n"
       "hinge joints, base to tip (default: auto-detected). Raises urplan.InputError naming what\n"
       "is wrong with the file.")
-      .def(py::init([](py::handle path, py::handle tcp, py::handle joints) {
-             return PyScene::Load(
-                 FileArg(path, "path"),
-                 SceneOptionsArg(OptionalStringArg(tcp, "tcp"), NamesArg(joints, "joints")));
+      .def(py::init([](py::handle path, py::handle tcp, py::handle joints, py::handle exclude) {
+             return PyScene::Load(FileArg(path, "path"),
+                                  SceneOptionsArg(OptionalStringArg(tcp, "tcp"),
+                                                  NamesArg(joints, "joints"), exclude));
            }),
-           py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none())
+           py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
+           py::arg("exclude") = py::none())
       .def_property_readonly("path", [](const PyScene& s) { return s.scene()->path(); })
       .def_property_readonly(
           "joint_names",
@@ -1119,13 +1149,14 @@ void InitModule(py::module_& m) {
 
   m.def(
       "load_problem",
-      [](py::handle path, py::handle tcp, py::handle joints) {
+      [](py::handle path, py::handle tcp, py::handle joints, py::handle exclude) {
         return LoadProblemArg(FileArg(path, "path"), OptionalStringArg(tcp, "tcp"),
-                              NamesArg(joints, "joints"));
+                              NamesArg(joints, "joints"), exclude);
       },
       py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
-      "load_problem(path, tcp=None, joints=None) -> Problem: a problem JSON file (scene, start,\n"
-      "goal); tcp and joints override the file's.");
+      py::arg("exclude") = py::none(),
+      "load_problem(path, tcp=None, joints=None, exclude=None) -> Problem: a problem JSON file\n"
+      "(scene, start, goal); tcp and joints override the file's, exclude adds body pairs.");
 
   py::class_<PyTrajectory>(
       m, "Trajectory",

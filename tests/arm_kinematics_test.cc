@@ -81,6 +81,9 @@ TEST(ArmKinematics, ArmWithJointOffsetsAndSlides) {
       </body>
     </body>
   </worldbody>
+  <!-- The wrist's geoms overlap in every pose. -->
+  <contact><exclude body1="b3" body2="b5"/><exclude body1="b3" body2="b6"/>
+    <exclude body1="b4" body2="b6"/></contact>
 </mujoco>)"));
 }
 

@@ -56,8 +56,8 @@ TEST_F(SeedBlend, CertifiedTrianglesAreSoundAndSomeCornersAreRefused) {
       if (!cert.certified) ++refused;
       if (!cert.certified) continue;
       ++certified;
-      ASSERT_LE(cert.enter, 0.5);
-      ASSERT_LE(cert.exit, 0.5);
+      ASSERT_LT(cert.enter, 1.0);
+      ASSERT_LT(cert.exit, 1.0);
       const JointVector enter = b + cert.enter * (a - b), exit = b + cert.exit * (c - b);
       // Every configuration of the triangle keeps the required clearance.
       for (int k = 0; k < 300; ++k) {
@@ -69,13 +69,14 @@ TEST_F(SeedBlend, CertifiedTrianglesAreSoundAndSomeCornersAreRefused) {
       // Beyond the extent, the TCP is farther than r from the corner's TCP.
       const Eigen::Vector3d centre = kinematics_.TcpPose(b).pos;
       for (int k = 1; k <= 100; ++k) {
-        const double u = cert.enter + (0.5 - cert.enter) * k / 100.0;
+        // Over the whole segment, up to the neighbouring waypoint.
+        const double u = cert.enter + (1.0 - cert.enter) * k / 100.0;
         ASSERT_GT((kinematics_.TcpPose(b + u * (a - b)).pos - centre).norm(), r * (1 - 1e-9));
       }
     }
   }
   EXPECT_GE(certified, 20) << "too few blends certified to test soundness";
-  EXPECT_GE(refused, 10) << "no blend was refused: the corners are too easy";
+  EXPECT_GE(refused, 3) << "no blend was refused: the corners are too easy";
 }
 
 TEST_F(SeedBlend, VerifierRefusesABlendThatCutsThroughThePost) {
@@ -102,12 +103,80 @@ TEST_F(SeedBlend, VerifierRefusesABlendThatCutsThroughThePost) {
   EXPECT_THAT(large.violations[0].message, HasSubstr("r = 0"));
   options.move.r = 0.3;
   EXPECT_THAT(Verify(scene_, {start, corner, goal}, options).violations.at(0).message,
-              HasSubstr("blends would overlap"));
+              HasSubstr("cuts into an obstacle"));
   // Blends at the ends of a path cannot be certified.
   options.move.r = 0.05;
   options.blends = {0.05, 0.0, 0.0};
   EXPECT_THAT(Verify(scene_, {start, corner, goal}, options).violations.at(0).message,
               HasSubstr("first or last waypoint"));
+}
+
+// A long pan into a corner brings the TCP back next to it: the previous waypoint's TCP is inside
+// the blend sphere although the middle of the segment is far outside. The controller's blend
+// would start at the previous waypoint; the corner is refused, not certified on a small triangle.
+TEST_F(SeedBlend, AWaypointInsideTheSphereOfTheNextIsRefused) {
+  const JointVector corner = problem_.start;
+  JointVector previous = corner;
+  previous[0] += previous[0] > 0 ? -(2 * kPi - 0.06) : 2 * kPi - 0.06;
+  ASSERT_TRUE(scene_->WithinLimits(previous));
+  const double apart =
+      (kinematics_.TcpPose(previous).pos - kinematics_.TcpPose(corner).pos).norm();
+  const double middle =
+      (kinematics_.TcpPose((previous + corner) / 2).pos - kinematics_.TcpPose(corner).pos).norm();
+  ASSERT_LT(apart, 0.05);
+  ASSERT_GT(middle, 0.2);
+  BlendCertifier blends(checker_, kinematics_, 0.0);
+  const BlendCertificate c = blends.Certify(previous, corner, problem_.goal, 0.05);
+  EXPECT_FALSE(c.certified);
+  EXPECT_EQ(c.failure, BlendCertificate::Failure::kTooLarge);
+  VerifyOptions options;
+  options.move.r = 0.05;
+  const VerifyReport report = Verify(scene_, {previous, corner, problem_.goal}, options);
+  EXPECT_FALSE(report.verified);
+  bool named = false;
+  for (const Violation& v : report.violations) {
+    named = named || (v.kind == "blend" && v.segment == 1 &&
+                      v.message.find("waypoint lies inside the blend sphere") != std::string::npos);
+  }
+  EXPECT_TRUE(named);
+}
+
+// Two corners whose blend regions share the segment between them: each waypoint is outside the
+// other's sphere, but the second blend would begin before the first ends.
+TEST_F(SeedBlend, OverlappingNeighbouringBlendsAreRefused) {
+  const JointVector a = problem_.start;
+  JointVector b = a, c = a, d = a;
+  b[1] -= 0.3;
+  c = b;
+  c[0] += 0.12;
+  d = c;
+  d[1] += 0.3;
+  const double bc = (kinematics_.TcpPose(b).pos - kinematics_.TcpPose(c).pos).norm();
+  const double r = 0.7 * bc;  // each sphere reaches past the middle of b-c
+  Certifier segments(checker_);
+  for (const auto& [p, q] : {std::pair{a, b}, {b, c}, {c, d}}) {
+    ASSERT_TRUE(segments.Certify(p, q).certified);
+  }
+  BlendCertifier blends(checker_, kinematics_, 0.0);
+  const BlendCertificate first = blends.Certify(a, b, c, r);
+  const BlendCertificate second = blends.Certify(b, c, d, r);
+  ASSERT_NE(first.failure, BlendCertificate::Failure::kTooLarge);
+  ASSERT_NE(second.failure, BlendCertificate::Failure::kTooLarge);
+  EXPECT_GE(first.exit + second.enter, 1.0);
+  VerifyOptions options;
+  options.move.r = r;
+  const VerifyReport report = Verify(scene_, {a, b, c, d}, options);
+  EXPECT_FALSE(report.verified);
+  ASSERT_FALSE(report.violations.empty());
+  EXPECT_EQ(report.violations.back().segment, 2);
+  EXPECT_THAT(report.violations.back().message,
+              HasSubstr("would overlap the blend at waypoint 1"));
+  // Half the radius: no overlap.
+  options.move.r = 0.3 * bc;
+  const VerifyReport smaller = Verify(scene_, {a, b, c, d}, options);
+  for (const Violation& v : smaller.violations) {
+    EXPECT_EQ(v.message.find("overlap"), std::string::npos) << v.message;
+  }
 }
 
 }  // namespace

@@ -47,7 +47,9 @@ struct Hunt {
 // FK -> IK -> FK on random configurations within the limits.
 Hunt RoundTrip(const std::string& path, const std::string& tcp, int count, bool numeric,
                std::uint64_t seed = 7) {
-  SceneOptions options;
+  SceneOptions options = path.find("arm6.urdf") != std::string::npos
+                             ? testing::UrdfArmOptions(tcp)
+                             : SceneOptions{};
   options.tcp = tcp;
   auto scene = Scene::Load(path, options);
   Kinematics kinematics(scene);
@@ -154,7 +156,7 @@ TEST(InverseKinematics, OurUr5HasTheClosedFormAndTheOffsetArmHasNot) {
   EXPECT_FALSE(ik.closed_form());
   EXPECT_EQ(ik.structure_note(), "joints 2, 3 and 4 are not parallel");
   auto urdf = Scene::Load(SourcePath("tests/data/urdf_arm/arm6.urdf"),
-                          SceneOptions{{}, "wrist_3_link:0,0,0.15"});
+                          testing::UrdfArmOptions("wrist_3_link:0,0,0.15"));
   EXPECT_TRUE(InverseKinematics(urdf, urdf->tcp()).closed_form());
 }
 

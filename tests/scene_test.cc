@@ -146,6 +146,8 @@ const char kSmallArm[] = R"(<mujoco model="small arm">
       </body>
     </body>
   </worldbody>
+  <!-- The wrist sphere and the forearm's end overlap in every pose (b4 and b5 have no geoms). -->
+  <contact><exclude body1="b3" body2="b6"/></contact>
 </mujoco>)";
 
 TEST(Scene, LoadsASmallArmItDidNotWrite) {

@@ -66,7 +66,8 @@ Eigen::Vector4d Positive(const mjtNum* q) {
 }
 
 TEST(Tcp, FkOfABodyTcpIsTheBodyPosePlusTheOffset) {
-  const auto r = RunCli({"fk", "--scene", kUrdfArm, "--tcp", "wrist_3_link:0,0,0.1", "--q", kQ});
+  const auto r = RunCli({"fk", "--scene", kUrdfArm, "--exclude", testing::kUrdfArmExclude, "--tcp",
+                         "wrist_3_link:0,0,0.1", "--q", kQ});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["site"], "wrist_3_link:0,0,0.1");
@@ -84,9 +85,8 @@ TEST(Tcp, FkOfABodyTcpIsTheBodyPosePlusTheOffset) {
 }
 
 TEST(Tcp, ABodyWithoutOffsetIsItsOrigin) {
-  SceneOptions options;
-  options.tcp = "tool0";  // a URDF link fixed to wrist_3_link, kept as a body (fusestatic off)
-  const auto scene = Scene::Load(kUrdfArm, options);
+  // tool0: a URDF link fixed to wrist_3_link, kept as a body (fusestatic off)
+  const auto scene = Scene::Load(kUrdfArm, testing::UrdfArmOptions("tool0"));
   ASSERT_TRUE(scene->has_tcp());
   EXPECT_EQ(scene->tcp().site, -1);
   EXPECT_EQ(scene->tcp().pos, Eigen::Vector3d::Zero());
@@ -155,7 +155,10 @@ TEST(Tcp, BadSpecsAreBadInputNamingTheText) {
       {{"--tcp", "wrist_3_link:0,0,x"}, "value 3 ('x') is not a number"},
   };
   for (const auto& c : cases) {
-    std::vector<std::string> args = {"fk", "--scene", kUrdfArm, "--q", "0,0,0,0,0,0"};
+    std::vector<std::string> args = {"fk",        "--scene",
+                                     kUrdfArm,    "--exclude",
+                                     testing::kUrdfArmExclude, "--q",
+                                     "0,0,0,0,0,0"};
     args.insert(args.end(), c.args.begin(), c.args.end());
     const auto r = RunCli(args);
     EXPECT_EQ(r.exit_code, 2) << c.args[1];
@@ -165,7 +168,8 @@ TEST(Tcp, BadSpecsAreBadInputNamingTheText) {
   }
   // A malformed offset is refused even by commands that do not need the TCP.
   const auto check = RunCli(
-      {"check", "--scene", kUrdfArm, "--q", "0,-90,90,0,0,0", "--deg", "--tcp", "wrist_3_link:1"});
+      {"check", "--scene", kUrdfArm, "--exclude", testing::kUrdfArmExclude, "--q",
+       "0,-90,90,0,0,0", "--deg", "--tcp", "wrist_3_link:1"});
   EXPECT_EQ(check.exit_code, 2);
   EXPECT_THAT(check.err, HasSubstr("has 1 values; expected X,Y,Z"));
 }
@@ -175,7 +179,7 @@ TEST(Tcp, ProblemFieldTakesABodyAndOffset) {
   const std::string good = dir.Write(
       "good.json", "{\"scene\": \"" + kUrdfArm +
                        "\", \"start_deg\": [0, -90, 90, -90, -90, 0], \"goal_deg\": [0, -90, 90, "
-                       "-90, -90, 0], \"tcp_site\": \"wrist_3_link:0,0,0.1\"}");
+                       "-90, -90, 0], \"tcp_site\": \"wrist_3_link:0,0,0.1\", \"exclude\": [\"base_link:shoulder_link\"]}");
   const auto r = RunCli({"check", "--problem", good});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
@@ -183,7 +187,7 @@ TEST(Tcp, ProblemFieldTakesABodyAndOffset) {
   const std::string bad = dir.Write(
       "bad.json", "{\"scene\": \"" + kUrdfArm +
                       "\", \"start_deg\": [0, -90, 90, -90, -90, 0], \"goal_deg\": [0, -90, 90, "
-                      "-90, -90, 0], \"tcp_site\": \"wrist_3_link:1,2\"}");
+                      "-90, -90, 0], \"tcp_site\": \"wrist_3_link:1,2\", \"exclude\": [[\"base_link\", \"shoulder_link\"]]}");
   const auto b = RunCli({"check", "--problem", bad});
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_THAT(b.err, HasSubstr("TCP 'wrist_3_link:1,2'"));

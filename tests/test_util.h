@@ -11,7 +11,20 @@
 #include <string>
 #include <vector>
 
+#include "src/scene/scene.h"
+
 namespace urplan::testing {
+
+// tests/data/urdf_arm/arm6.urdf's base and shoulder overlap at the first joint in every pose and
+// MuJoCo collides them (the base is welded to the world); URDF cannot say <contact><exclude>, so
+// every use names the exclusion: --exclude for the CLI, SceneOptions here.
+inline constexpr char kUrdfArmExclude[] = "base_link:shoulder_link";
+inline SceneOptions UrdfArmOptions(const std::string& tcp = "tcp") {
+  SceneOptions options;
+  options.tcp = tcp;
+  options.exclude = {{"base_link", "shoulder_link"}};
+  return options;
+}
 
 // Wall-time limits in tests are multiplied by this: sanitizer builds run several times slower.
 #ifdef URPLAN_SANITIZED

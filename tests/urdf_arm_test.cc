@@ -27,7 +27,7 @@ int Body(const Scene& scene, const char* name) {
 }
 
 TEST(UrdfArm, LoadsTheChainBaseAndObstacles) {
-  const auto scene = Scene::Load(kArm);
+  const auto scene = Scene::Load(kArm, testing::UrdfArmOptions());
   const std::array<std::string, kArmJoints> joints = {"shoulder_pan_joint", "shoulder_lift_joint",
                                                       "elbow_joint",        "wrist_1_joint",
                                                       "wrist_2_joint",      "wrist_3_joint"};
@@ -148,7 +148,8 @@ TEST_P(UrdfPlanning, SolvesNineteenOfTwentySeedsAndEveryPathHolds) {
     const auto verify =
         RunCli({"verify", "--scene", problem.scene_path, out, "--problem", problem_path});
     EXPECT_EQ(verify.exit_code, 0) << "seed " << seed << ": " << verify.err;
-    const auto exported = RunCli({"export", "--scene", problem.scene_path, out, "--out",
+    const auto exported = RunCli({"export", "--scene", problem.scene_path, out, "--exclude",
+                                  testing::kUrdfArmExclude, "--out",
                                   (dir.path() / "p.script").string()});
     EXPECT_EQ(exported.exit_code, 0) << "seed " << seed << ": " << exported.err;
   }

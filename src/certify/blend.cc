@@ -33,10 +33,12 @@ double BlendCertifier::Extent(const JointVector& corner, const JointVector& towa
     ++out->checks;
     return (kinematics_.TcpPose(corner + u * delta).pos - centre).norm();
   };
-  // Walk in from the middle: every fraction passed over is proven outside the sphere.
-  double u = 0.5;
+  // Walk in from the far waypoint over the whole segment (the TCP's path is no straight line: a
+  // long pan can bring it back near the corner): every fraction passed over is proven outside
+  // the sphere, so the walk stops at or beyond the farthest point the TCP can be within r.
+  double u = 1.0;
   double d = distance(u);
-  if (d <= r) return 1.0;
+  if (!(d > r)) return 1.0;  // the neighbouring waypoint itself is inside the sphere
   while (lipschitz > 0) {
     const double step = (d - r) / lipschitz;
     if (step < kMinStep || u - step <= 0) break;
@@ -61,7 +63,7 @@ bool BlendCertifier::Triangle(const JointVector& a, const JointVector& b, const 
       out->geom1 = pairs[p].geom1;
       out->geom2 = pairs[p].geom2;
     }
-    if (d < required_) {
+    if (!(d >= required_)) {  // NaN never certifies
       out->failure = BlendCertificate::Failure::kTooClose;
       return false;
     }
@@ -104,7 +106,7 @@ BlendCertificate BlendCertifier::Certify(const JointVector& previous, const Join
   out.min_clearance = std::numeric_limits<double>::infinity();
   out.enter = Extent(corner, previous, r, &out);
   out.exit = Extent(corner, next, r, &out);
-  if (out.enter > 0.5 || out.exit > 0.5) {
+  if (out.enter >= 1.0 || out.exit >= 1.0) {
     out.failure = BlendCertificate::Failure::kTooLarge;
     return out;
   }

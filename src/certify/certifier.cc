@@ -41,7 +41,7 @@ SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b
         out.geom2 = pairs[p].geom2;
       }
       const double speed = pairs[p].motion_weight.dot(abs_delta);
-      if (d < required_) {
+      if (!(d >= required_)) {  // NaN never certifies
         out.s = s;
         out.failure = SegmentCertificate::Failure::kTooClose;
         out.geom1 = pairs[p].geom1;
@@ -107,7 +107,7 @@ BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre, 
     std::size_t worst_pair = 0;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       const double d = distances[p];
-      if (d < required) {
+      if (!(d >= required)) {  // NaN never certifies
         out.too_close = true;
         out.geom1 = pairs[p].geom1;
         out.geom2 = pairs[p].geom2;

@@ -112,7 +112,8 @@ const EdgeCertifier::Node& EdgeCertifier::NodeFor(const JointVector& q) {
   double* d = distances_.data() + node.offset;
   for (std::size_t p = 0; p < pairs_; ++p) {
     d[p] = checker_.PairDistance(p, required_ + kMeasureBeyond);
-    if (d[p] < node.min) {
+    // A NaN distance becomes the minimum and refuses every segment from here.
+    if (!(d[p] >= node.min)) {
       node.min = d[p];
       node.closest = static_cast<int>(p);
     }
@@ -177,12 +178,12 @@ void EdgeCertifier::TightenSpeeds(const JointVector& a, const JointVector& abs_d
   checker_.Place(a);
   const mjData* d = checker_.data();
   Eigen::Vector3d anchors[kArmJoints], axes[kArmJoints];
+  // Each joint's axis as MuJoCo places it (xanchor, xaxis: the body's frame after its earlier
+  // joints), not from the body's final frame, which a later joint on the same body has turned.
   for (int i = 0; i < kArmJoints; ++i) {
-    const int j = scene.joint_ids()[i], body = m->jnt_bodyid[j];
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rot(d->xmat + 9 * body);
-    anchors[i] = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * body) +
-                 rot * Eigen::Map<const Eigen::Vector3d>(m->jnt_pos + 3 * j);
-    axes[i] = (rot * Eigen::Map<const Eigen::Vector3d>(m->jnt_axis + 3 * j)).normalized();
+    const int j = scene.joint_ids()[i];
+    anchors[i] = Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * j);
+    axes[i] = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * j).normalized();
   }
   for (const int g : arm_geoms_) {
     const JointVector& reach = scene.geom_reach(g);
@@ -210,7 +211,7 @@ SegmentCertificate EdgeCertifier::Walk(const JointVector& a, const Node& na, con
   SegmentCertificate out;
   out.failure = SegmentCertificate::Failure::kTooClose;
   auto closest = [&](double d, std::size_t p, double s) {
-    if (d < out.min_clearance) {
+    if (!(d >= out.min_clearance)) {
       out.min_clearance = d;
       out.min_clearance_s = s;
       out.geom1 = pairs[p].geom1;
@@ -232,7 +233,7 @@ SegmentCertificate EdgeCertifier::Walk(const JointVector& a, const Node& na, con
       return out;
     }
     if (node->closest >= 0) closest(node->min, node->closest, s);
-    if (node->min < required_) {
+    if (!(node->min >= required_)) {
       out.s = s;
       return out;
     }
@@ -291,9 +292,10 @@ SegmentCertificate EdgeCertifier::Walk(const JointVector& a, const Node& na, con
         }
         const double d = checker_.PairDistance(p, required_ + kMeasureBeyond);
         closest(d, p, s);
+        // NaN never certifies, binding or not.
+        if (!(d >= required_)) return too_close(d, p, s);
         const double reach = (d - required_) / speed_[p];
         if (binding) {
-          if (d < required_) return too_close(d, p, s);
           if (reach < kMinStretch) {
             out.s = s;
             out.failure = SegmentCertificate::Failure::kStalled;

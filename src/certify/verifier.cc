@@ -32,6 +32,9 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
   };
   std::unique_ptr<Kinematics> kinematics;
   std::unique_ptr<BlendCertifier> certifier;
+  // The previous blended corner: its index and how far its region reaches onto the next segment.
+  int previous_corner = -1;
+  double previous_exit = 0.0;
   for (std::size_t i = 0; i < path.size(); ++i) {
     const double r = radius(i);
     if (!(r > 0)) continue;
@@ -51,6 +54,21 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
       certifier = std::make_unique<BlendCertifier>(checker, *kinematics, options.clearance);
     }
     const BlendCertificate c = certifier->Certify(path[i - 1], path[i], path[i + 1], r);
+    // Neighbouring blends on one segment: the controller would skip or refuse them.
+    const bool overlaps = c.failure != BlendCertificate::Failure::kTooLarge &&
+                          previous_corner == static_cast<int>(i) - 1 &&
+                          !(previous_exit + c.enter < 1.0);
+    const int overlapped = previous_corner;
+    previous_corner = c.failure == BlendCertificate::Failure::kTooLarge ? -1 : static_cast<int>(i);
+    previous_exit = c.exit;
+    if (overlaps) {
+      add("blend",
+          at + "its blend would overlap the blend at waypoint " + std::to_string(overlapped) +
+              " on the segment between them (the controller skips or refuses overlapping "
+              "blends); export with a smaller r",
+          static_cast<int>(i));
+      continue;
+    }
     if (c.min_clearance < report->min_clearance) {
       report->min_clearance = c.min_clearance;
       report->min_clearance_segment = static_cast<int>(i);
@@ -68,8 +86,8 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
     switch (c.failure) {
       case BlendCertificate::Failure::kTooLarge:
         why =
-            "the blend sphere reaches the middle of a neighbouring segment (blends would "
-            "overlap)";
+            "a neighbouring waypoint lies inside the blend sphere (the controller cannot "
+            "blend there)";
         break;
       case BlendCertificate::Failure::kTooClose:
         why = c.min_clearance < 0 ? "the blend cuts into an obstacle: " + pair +

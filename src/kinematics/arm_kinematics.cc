@@ -33,6 +33,7 @@ ArmKinematics::ArmKinematics(const mjModel* m, int arm_root) {
       if (type != mjJNT_HINGE && type != mjJNT_SLIDE) supported_ = false;
       Joint joint;
       joint.hinge = type == mjJNT_HINGE;
+      joint.id = j;
       joint.qpos = m->jnt_qposadr[j];
       joint.qpos0 = m->qpos0[joint.qpos];
       joint.axis = Eigen::Vector3d(m->jnt_axis + 3 * j).normalized();
@@ -64,9 +65,11 @@ void ArmKinematics::Update(const mjModel*, mjData* d) const {
     Eigen::Matrix3d rot = parent_rot * body.rot;
     for (const Joint& joint : body.joints) {
       const double value = d->qpos[joint.qpos] - joint.qpos0;
+      const Eigen::Vector3d anchor = pos + rot * joint.pos;
+      Eigen::Map<Eigen::Vector3d>(d->xanchor + 3 * joint.id) = anchor;
+      Eigen::Map<Eigen::Vector3d>(d->xaxis + 3 * joint.id) = rot * joint.axis;
       if (joint.hinge) {
         // Rotation about the joint's axis through its anchor.
-        const Eigen::Vector3d anchor = pos + rot * joint.pos;
         if (joint.coordinate_axis >= 0) {
           // About a coordinate axis (+-x, y or z, as most arms' joints): two columns turn.
           const double c = std::cos(value), s = std::sin(value) * joint.axis_sign;

@@ -18,13 +18,16 @@ class ArmKinematics {
   ArmKinematics(const mjModel* m, int arm_root);
 
   bool supported() const { return supported_; }
-  // Updates xpos/xmat of the arm's bodies and geom_xpos/geom_xmat of their geoms from d->qpos.
+  // Updates xpos/xmat of the arm's bodies, xanchor/xaxis of their joints (as mj_kinematics
+  // places them: each joint's frame after the body's earlier joints) and geom_xpos/geom_xmat of
+  // their geoms from d->qpos.
   // The rest of d must hold mj_kinematics results (for any configuration).
   void Update(const mjModel* m, mjData* d) const;
 
  private:
   struct Joint {
     bool hinge = true;
+    int id = 0;
     int qpos = 0;
     double qpos0 = 0;
     Eigen::Vector3d axis, pos;

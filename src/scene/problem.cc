@@ -132,12 +132,33 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
     }
     problem.scene_options.tcp = doc["tcp_site"].get<std::string>();
   }
+  if (doc.contains("exclude")) {
+    const json& exclude = doc["exclude"];
+    const std::string what = path + ": field 'exclude'";
+    if (!exclude.is_array()) {
+      throw InputError(what + " must be an array of body pairs, [[\"BODY\", \"BODY\"], ...]");
+    }
+    for (std::size_t i = 0; i < exclude.size(); ++i) {
+      const json& item = exclude[i];
+      const std::string at = what + "[" + std::to_string(i) + "]";
+      if (item.is_string()) {
+        problem.scene_options.exclude.push_back(ParseBodyPair(item.get<std::string>(), at));
+      } else if (item.is_array() && item.size() == 2 && item[0].is_string() &&
+                 item[1].is_string()) {
+        problem.scene_options.exclude.emplace_back(item[0].get<std::string>(),
+                                                   item[1].get<std::string>());
+      } else {
+        throw InputError(at + " must be two body names, [\"BODY\", \"BODY\"] or \"BODY:BODY\"");
+      }
+    }
+  }
   return problem;
 }
 
 SceneOptions SceneOverrides::Apply(SceneOptions options) const {
   if (!joints.empty()) options.joint_names = joints;
   if (tcp) options.tcp = *tcp;
+  options.exclude.insert(options.exclude.end(), exclude.begin(), exclude.end());
   return options;
 }
 

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <utility>
 
+#include "src/scene/collision_rules.h"
 #include "src/scene/mujoco_handlers.h"
 
 namespace urplan {
@@ -68,6 +71,11 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   std::shared_ptr<Scene> scene(new Scene());
   scene->model_ = std::move(loaded);
   const mjModel* model = scene->model_.get();
+  if (const std::string flag = CollisionRules::ContactsDisabled(model); !flag.empty()) {
+    throw InputError(path + ": " + flag +
+                     " turns MuJoCo's collision detection off in this model, so nothing could be "
+                     "checked against it; remove the flag (urplan judges contacts as MuJoCo does)");
+  }
   if (model->ngeom > kMaxGeoms) {
     throw InputError(path + ": " + std::to_string(model->ngeom) + " geoms, more than the " +
                      std::to_string(kMaxGeoms) + " urplan takes in one model");
@@ -99,7 +107,14 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   }
   scene->arm_kinematics_ = std::make_unique<ArmKinematics>(scene->query_model_.get(),
                                                            model->jnt_bodyid[scene->joint_ids_[0]]);
-  scene->BuildPairs();
+  try {
+    scene->CheckArmJoints();
+    scene->BuildPairs(options);
+  } catch (const InputError& e) {
+    const std::string text = e.what();
+    throw InputError(text.rfind(path, 0) == 0 ? text : path + ": " + text);
+  }
+  scene->CheckPermanentOverlaps();
   return scene;
 }
 
@@ -237,35 +252,35 @@ void Scene::ComputeMotionWeights(const mjData* d) {
   if (tcp_) tcp_reach_ = reach_of(tcp_->body, tcp_->WorldPoint(d), 0.0);
 }
 
-void Scene::BuildPairs() {
+void Scene::BuildPairs(const SceneOptions& options) {
   const mjModel* m = model_.get();
-  std::set<std::pair<int, int>> excluded_bodies;
-  for (int i = 0; i < m->nexclude; ++i) {
-    // MuJoCo 2.2 stores ((body1 + 1) << 16) + body2 + 1 (other versions differ).
-    static_assert(mjVERSION_HEADER >= 220 && mjVERSION_HEADER < 230,
-                  "exclude_signature is decoded as MuJoCo 2.2 writes it");
-    const int sig = m->exclude_signature[i];
-    const int b1 = (sig >> 16) - 1, b2 = (sig & 0xFFFF) - 1;
-    excluded_bodies.insert({std::min(b1, b2), std::max(b1, b2)});
+  const CollisionRules rules(m);
+  // The user's exclusions, by body.
+  std::set<std::pair<int, int>> user_excluded;
+  user_excluded_names_.clear();
+  for (const auto& [name1, name2] : options.exclude) {
+    int ids[2];
+    const std::string names[2] = {name1, name2};
+    for (int k = 0; k < 2; ++k) {
+      ids[k] = mj_name2id(m, mjOBJ_BODY, names[k].c_str());
+      if (ids[k] < 0) {
+        std::vector<std::string> bodies;
+        for (int b = 1; b < m->nbody; ++b) bodies.push_back(BodyName(b));
+        throw InputError("exclude " + name1 + ":" + name2 + ": no body named '" + names[k] +
+                         "'; bodies are: " + JoinNames(bodies));
+      }
+    }
+    if (ids[0] == ids[1]) {
+      throw InputError("exclude " + name1 + ":" + name2 + ": a body with itself (name two bodies)");
+    }
+    user_excluded.insert({std::min(ids[0], ids[1]), std::max(ids[0], ids[1])});
+    user_excluded_names_.push_back(name1 + ":" + name2);
   }
-  auto weld = [m](int body) { return m->body_weldid[body]; };
-  // Bodies that are parent and child (as rigid groups) are adjacent: their geoms meet at a joint.
-  // The world's group (the fixed base and all welded to it) is adjacent only to the moving
-  // bodies it carries directly, through the body that carries them: a guard welded elsewhere on
-  // the base still meets the shoulder.
-  auto adjacent = [&](int b1, int b2) {
-    const int w1 = weld(b1), w2 = weld(b2);
-    if (w1 == 0) return m->body_parentid[w2] == b1;
-    if (w2 == 0) return m->body_parentid[w1] == b2;
-    return weld(m->body_parentid[w1]) == w2 || weld(m->body_parentid[w2]) == w1;
-  };
 
   geom_shapes_.clear();
   for (int g = 0; g < m->ngeom; ++g) geom_shapes_.push_back(ShapeOf(m, g));
-  std::set<std::pair<int, int>> added;
   auto add = [&](int g1, int g2) {
     if (m->geom_type[g1] > m->geom_type[g2]) std::swap(g1, g2);
-    if (!added.insert({std::min(g1, g2), std::max(g1, g2)}).second) return;
     mjfCollision collide = mjCOLLISIONFUNC[m->geom_type[g1]][m->geom_type[g2]];
     if (!collide) return;  // MuJoCo has no test for these two types (e.g. plane-plane)
     for (int g : {g1, g2}) {
@@ -295,26 +310,98 @@ void Scene::BuildPairs() {
     pairs_.push_back(pair);
   };
 
-  // Explicit <pair> elements: MuJoCo collides them whatever the filters say.
-  for (int i = 0; i < m->npair; ++i) {
-    const int g1 = m->pair_geom1[i], g2 = m->pair_geom2[i];
-    if (geom_roles_[g1] == GeomRole::kArm || geom_roles_[g2] == GeomRole::kArm) add(g1, g2);
-  }
+  pairs_.clear();
   for (int g1 = 0; g1 < m->ngeom; ++g1) {
     for (int g2 = g1 + 1; g2 < m->ngeom; ++g2) {
-      const GeomRole r1 = geom_roles_[g1], r2 = geom_roles_[g2];
-      if (r1 != GeomRole::kArm && r2 != GeomRole::kArm) continue;
-      const bool compatible = (m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
-                              (m->geom_contype[g2] & m->geom_conaffinity[g1]);
-      if (!compatible) continue;
+      if (geom_roles_[g1] != GeomRole::kArm && geom_roles_[g2] != GeomRole::kArm) continue;
+      if (!CollisionRules::Collides(rules.Judge(g1, g2))) continue;
       const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-      if (weld(b1) == weld(b2)) continue;
-      if (excluded_bodies.count({std::min(b1, b2), std::max(b1, b2)})) continue;
-      const bool self = r1 != GeomRole::kEnvironment && r2 != GeomRole::kEnvironment;
-      if (self && adjacent(b1, b2)) continue;
+      if (user_excluded.count({std::min(b1, b2), std::max(b1, b2)})) continue;
       add(g1, g2);
     }
   }
+}
+
+void Scene::CheckArmJoints() const {
+  const mjModel* m = model_.get();
+  const int arm_root = m->jnt_bodyid[joint_ids_[0]];
+  for (int j = 0; j < m->njnt; ++j) {
+    const int type = m->jnt_type[j];
+    if (type == mjJNT_HINGE || type == mjJNT_SLIDE) continue;
+    if (!IsInSubtree(m, m->jnt_bodyid[j], arm_root)) continue;
+    throw InputError(path_ + ": joint '" + JointName(m, j) + "' on body '" +
+                     BodyName(m->jnt_bodyid[j]) + "' is a " +
+                     (type == mjJNT_BALL ? "ball" : "free") +
+                     " joint inside the arm (below '" + joint_names_[0] +
+                     "'); urplan bounds the motion of hinge and slide joints only: make it a "
+                     "hinge, or remove it to weld the body to its parent");
+  }
+}
+
+void Scene::CheckPermanentOverlaps() const {
+  const mjModel* m = query_model_.get();
+  // The robot's own body pairs (arm-arm, arm-base), which an exclusion can take out; an obstacle
+  // the arm touches everywhere is the scene's to fix, and every check reports it.
+  std::map<std::pair<int, int>, std::vector<std::size_t>> by_bodies;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (!pairs_[p].self) continue;
+    const int b1 = m->geom_bodyid[pairs_[p].geom1], b2 = m->geom_bodyid[pairs_[p].geom2];
+    by_bodies[{std::min(b1, b2), std::max(b1, b2)}].push_back(p);
+  }
+  if (by_bodies.empty()) return;
+  // Configurations: qpos0 (clamped into the limits) and uniform samples, from a fixed seed.
+  std::mt19937_64 rng(20261218);
+  const DataPtr data = MakeData(m);
+  std::map<std::pair<int, int>, std::pair<int, int>> always;  // body pair -> a touching geom pair
+  for (const auto& entry : by_bodies) always[entry.first] = {-1, -1};
+  std::array<mjContact, mjMAXCONPAIR> contacts;
+  for (int sample = 0; sample < kOverlapSamples && !always.empty(); ++sample) {
+    JointVector q;
+    for (int i = 0; i < kArmJoints; ++i) {
+      if (sample == 0) {
+        q[i] = std::clamp(m->qpos0[qpos_addresses_[i]], lower_[i], upper_[i]);
+      } else {
+        q[i] = std::uniform_real_distribution<double>(lower_[i], upper_[i])(rng);
+      }
+    }
+    mju_copy(data->qpos, m->qpos0, m->nq);
+    SetArmQpos(q, data->qpos);
+    mj_kinematics(m, data.get());
+    for (auto it = always.begin(); it != always.end();) {
+      bool touching = false;
+      for (const std::size_t p : by_bodies[it->first]) {
+        const GeomPair& pair = pairs_[p];
+        if (pair.collide(m, data.get(), contacts.data(), pair.geom1, pair.geom2, 0) > 0) {
+          touching = true;
+          it->second = {pair.geom1, pair.geom2};
+          break;
+        }
+      }
+      it = touching ? std::next(it) : always.erase(it);
+    }
+  }
+  if (always.empty()) return;
+  const auto& [bodies, geoms] = *always.begin();
+  const std::string b1 = BodyName(bodies.first), b2 = BodyName(bodies.second);
+  throw InputError(path_ + ": bodies '" + b1 + "' and '" + b2 + "' are in contact in every one of " +
+                   std::to_string(kOverlapSamples) + " configurations sampled (geoms '" +
+                   GeomName(geoms.first) + "' and '" + GeomName(geoms.second) +
+                   "'), so no configuration would be valid: MuJoCo collides them (" +
+                   (m->body_weldid[bodies.first] == 0 || m->body_weldid[bodies.second] == 0
+                        ? "its parent filter does not apply to a body welded to the world"
+                        : "they are not parent and child, or the parent filter is disabled") +
+                   "); add <contact><exclude body1=\"" + b1 + "\" body2=\"" + b2 +
+                   "\"/> to the model, or exclude the pair for urplan: --exclude " + b1 + ":" + b2 +
+                   " (a problem's \"exclude\": [[\"" + b1 + "\", \"" + b2 + "\"]])");
+}
+
+std::pair<std::string, std::string> ParseBodyPair(const std::string& text, const std::string& what) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size() ||
+      text.find(':', colon + 1) != std::string::npos) {
+    throw InputError(what + ": '" + text + "' is not BODY:BODY (two body names)");
+  }
+  return {text.substr(0, colon), text.substr(colon + 1)};
 }
 
 bool Scene::WithinLimits(const JointVector& q) const {

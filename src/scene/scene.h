@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "src/kinematics/arm_kinematics.h"
@@ -25,7 +26,14 @@ struct SceneOptions {
   // The tool centre point: a site's name, or a body's name with an optional offset in its frame,
   // "BODY:X,Y,Z" (metres; src/scene/tcp.h). When a plain name matches nothing the scene has no TCP.
   std::string tcp = "tcp";
+  // Body pairs urplan does not check although MuJoCo collides them (names, either order): for
+  // models that cannot say <contact><exclude> (URDF), e.g. a base and shoulder that overlap at
+  // the joint. Each is recorded in the scene (Scene::user_excluded) and in what it certifies.
+  std::vector<std::pair<std::string, std::string>> exclude;
 };
+
+// "BODY:BODY" as --exclude and a problem's "exclude" take it; throws InputError naming `what`.
+std::pair<std::string, std::string> ParseBodyPair(const std::string& text, const std::string& what);
 
 // Where a geom sits relative to the arm.
 enum class GeomRole {
@@ -127,16 +135,27 @@ class Scene {
   // a TCP).
   const JointVector& tcp_reach() const { return tcp_reach_; }
 
-  // The geom pairs a validity check must look at: arm vs environment, and arm vs robot (arm or
-  // base) for bodies that are not parent and child, honouring contype/conaffinity, <exclude> and
-  // <pair>. Pairs whose distance no arm motion changes (base vs environment) are left out.
+  // The geom pairs a validity check must look at: every pair with a geom on the arm that
+  // MuJoCo 2.2.2's mj_collision tests (src/scene/collision_rules.h: explicit <pair>s, welds, the
+  // parent filter as <option><flag filterparent> sets it, <exclude>, contype/conaffinity), less
+  // the user's SceneOptions::exclude. Pairs whose distance no arm motion changes (base vs
+  // environment) are left out. Every user of pairs (checker, certifiers, blends, the start box,
+  // the potential field) takes this list.
   const std::vector<GeomPair>& collision_pairs() const { return pairs_; }
+  // The body pairs of SceneOptions::exclude, as "A:B" with the model's names, in the order given.
+  const std::vector<std::string>& user_excluded() const { return user_excluded_names_; }
+  // Configurations sampled at load for body pairs in contact in all of them (refused).
+  static constexpr int kOverlapSamples = 32;
 
  private:
   Scene() = default;
   void FindArm(const SceneOptions& options);
   void ClassifyGeoms();
-  void BuildPairs();
+  void BuildPairs(const SceneOptions& options);
+  // Refuses arm joints that are not hinges or slides below the arm's first joint (ball, free).
+  void CheckArmJoints() const;
+  // Refuses a body pair of the arm that is in contact at every sampled configuration.
+  void CheckPermanentOverlaps() const;
   // Both read the model placed at qpos0 (mj_kinematics).
   void ComputeMotionWeights(const mjData* d);
   void FindBase(const mjData* d);
@@ -157,6 +176,7 @@ class Scene {
   std::vector<GeomRole> geom_roles_;
   std::vector<GeomShape> geom_shapes_;
   std::vector<GeomPair> pairs_;
+  std::vector<std::string> user_excluded_names_;
   std::vector<JointVector> geom_reach_;
   JointVector tcp_reach_ = JointVector::Zero();
   std::unique_ptr<ArmKinematics> arm_kinematics_;

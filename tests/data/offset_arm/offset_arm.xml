@@ -41,4 +41,7 @@
       </body>
     </body>
   </worldbody>
+  <!-- The base and the first link overlap at the first joint in every pose (MuJoCo collides
+       them: the base is welded to the world, so its parent filter does not apply). -->
+  <contact><exclude body1="base" body2="link1"/></contact>
 </mujoco>
