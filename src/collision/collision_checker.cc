@@ -17,6 +17,7 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOp
 
 void CollisionChecker::SetConfiguration(const JointVector& q) {
   ++checks_;
+  finite_ = q.allFinite();
   scene_->SetArmQpos(q, data_->qpos);
   const ArmKinematics& arm = scene_->arm_kinematics();
   if (arm.supported()) {
@@ -142,6 +143,7 @@ bool CollisionChecker::IsValid(const JointVector& q) {
 
 double CollisionChecker::Clearance(const JointVector& q, double max_distance, Contact* nearest) {
   SetConfiguration(q);
+  if (!finite_) return std::numeric_limits<double>::quiet_NaN();
   double best = max_distance;
   Contact contact;
   if (nearest) *nearest = Contact{};
@@ -156,6 +158,8 @@ double CollisionChecker::Clearance(const JointVector& q, double max_distance, Co
 }
 
 double CollisionChecker::PairDistance(std::size_t index, double cap) {
+  // A configuration that is not a number has no distances: NaN, which no certificate takes.
+  if (!finite_) return std::numeric_limits<double>::quiet_NaN();
   const GeomPair& pair = scene_->collision_pairs()[index];
   if (pair.rbound > 0) {
     // Each geom lies inside its bounding sphere, so the spheres' distance is a bound too.

@@ -56,6 +56,7 @@ class CollisionChecker {
                    Contact* nearest = nullptr);
   // The distance of every pair of Scene::collision_pairs() (same order), measured up to
   // max_distance; a pair beyond it gets a lower bound of at least max_distance (PairDistance).
+  // A configuration with NaN or infinity gives NaN for every pair (and Clearance NaN).
   void PairDistances(const JointVector& q, double max_distance, std::vector<double>* out);
   // Places the geoms for q (one check); PairDistance then measures pairs there.
   void Place(const JointVector& q) { SetConfiguration(q); }
@@ -100,6 +101,7 @@ class CollisionChecker {
   DataPtr data_;
   std::int64_t checks_ = 0;
   std::int64_t distance_queries_ = 0;
+  bool finite_ = true;        // the last configuration placed is finite
   std::size_t last_hit_ = 0;  // the pair that failed the last check is tried first next time
   std::array<mjContact, mjMAXCONPAIR> buffer_;
 };

@@ -14,7 +14,6 @@ CollisionRules::CollisionRules(const mjModel* m) : m_(m) {
   for (int i = 0; i < m->npair; ++i) {
     const int g1 = m->pair_geom1[i], g2 = m->pair_geom2[i];
     explicit_geoms_.insert(Ordered(g1, g2));
-    explicit_bodies_.insert(Ordered(m->geom_bodyid[g1], m->geom_bodyid[g2]));
   }
   for (int i = 0; i < m->nexclude; ++i) {
     // MuJoCo 2.2 stores ((body1 + 1) << 16) + body2 + 1 (other versions differ).
@@ -38,9 +37,9 @@ CollisionRules::Verdict CollisionRules::Judge(int g1, int g2) const {
       (w1 == m->body_weldid[m->body_parentid[w2]] || w2 == m->body_weldid[m->body_parentid[w1]])) {
     return Verdict::kParent;
   }
-  // mj_collision merges the explicit pairs into the body pairs: a body pair with explicit pairs
-  // is collided through those alone.
-  if (explicit_bodies_.count(Ordered(b1, b2))) return Verdict::kPairedBodies;
+  // An explicit <pair> adds to its bodies' dynamic pairs: MuJoCo 2.2.2 still collides the
+  // other geoms of the two bodies (measured: tests/soundness_harness_test.cc found the contrary
+  // assumption false).
   if (excluded_bodies_.count(Ordered(b1, b2))) return Verdict::kExcluded;
   const bool compatible = (m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
                           (m->geom_contype[g2] & m->geom_conaffinity[g1]);
@@ -58,8 +57,6 @@ const char* CollisionRules::Describe(Verdict v) {
       return "one rigid body (same weld)";
     case Verdict::kParent:
       return "parent and child (MuJoCo's parent filter)";
-    case Verdict::kPairedBodies:
-      return "the bodies' explicit <pair>s replace their other pairs";
     case Verdict::kExcluded:
       return "a <contact><exclude> of the bodies";
     case Verdict::kMasks:

@@ -3,7 +3,7 @@
 // pair. Everything that decides whether urplan checks a pair starts here, so that "verified"
 // means what MuJoCo would say, whatever the model: a base welded to the world collides with the
 // first link, <flag filterparent="disable"/> makes parents and children collide, an explicit
-// <pair> between two bodies replaces their other pairs.
+// <pair> is collided whatever the filters say (and the two bodies' other geoms as usual).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -22,7 +22,6 @@ class CollisionRules {
     kCollides,     // a dynamic pair that passes every filter
     kSameWeld,     // both geoms on one rigid group (the same weld body; world-static with world)
     kParent,       // the parent filter: neither welded to the world, one group the other's parent
-    kPairedBodies, // the two bodies have explicit <pair>s, which replace their dynamic pairs
     kExcluded,     // a <contact><exclude> of the two bodies
     kMasks,        // contype/conaffinity incompatible
   };
@@ -42,7 +41,6 @@ class CollisionRules {
   const mjModel* m_;
   bool filterparent_ = true;
   std::set<std::pair<int, int>> explicit_geoms_;   // (min, max) geom ids
-  std::set<std::pair<int, int>> explicit_bodies_;  // (min, max) body ids of explicit pairs
   std::set<std::pair<int, int>> excluded_bodies_;  // (min, max) body ids
 };
 
