@@ -249,7 +249,7 @@ if(URPLAN_BUILD_TESTS)
   if(URPLAN_SANITIZE OR URPLAN_TSAN)
     target_compile_definitions(urplan_tests PRIVATE URPLAN_SANITIZED=1)
   endif()
-  gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 600)
   if(URPLAN_PYTHON)
     execute_process(COMMAND "${Python_EXECUTABLE}" -c "import pytest, numpy"
                     RESULT_VARIABLE _urplan_pytest_missing OUTPUT_QUIET ERROR_QUIET)
@@ -268,7 +268,7 @@ if(URPLAN_BUILD_TESTS)
                WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
       set_tests_properties(python.${test_name} PROPERTIES
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;URPLAN_BINARY=$<TARGET_FILE:urplan>;URPLAN_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
-        TIMEOUT 120)
+        TIMEOUT 1500)
     endforeach()
   endif()
 endif()

@@ -83,7 +83,7 @@ TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
   const auto r =
       RunCli({"bench", "--problem", SourcePath("mjcf/problems/seed.json"), "--problem",
               SourcePath("mjcf/problems/seed_moved.json"), "--planners", "rrt-connect,pf", "--runs",
-              "3", "--time-limit", "2", "--out", out, "--no-plots"});
+              "3", "--time-limit", "900", "--out", out, "--no-plots"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("12/12 runs"));
   std::ifstream in(out + "/results.json");
@@ -116,7 +116,7 @@ TEST(Bench, TwoThreadsGiveTheSamePerSeedResultsAsOne) {
     const auto r = RunCli({"bench", "--problem", SourcePath("mjcf/problems/seed.json"), "--problem",
                            SourcePath("mjcf/problems/shelf.json"), "--problem",
                            SourcePath("mjcf/problems/cluttered.json"), "--planners",
-                           "rrt-connect,pf", "--runs", runs, "--time-limit", "5", "--threads",
+                           "rrt-connect,pf", "--runs", runs, "--time-limit", "900", "--threads",
                            threads, "--out", out, "--no-plots"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     std::ifstream in(out + "/results.json");

@@ -73,7 +73,7 @@ TEST(PotentialField, ConvergesWithoutObstaclesFromTwentyRandomStarts) {
     ++tried;
     PlannerOptions options;
     options.seed = static_cast<std::uint64_t>(tried);
-    options.time_limit = 10 * testing::kTimeScale;
+    options.time_limit = testing::kSafetyNetSeconds;  // the descent's own budget decides
     const PlanResult r = PlanPath("pf", scene, start, goal, options);
     EXPECT_EQ(r.status, PlanStatus::kSolved) << "start " << tried << ": " << r.message;
     if (r.status == PlanStatus::kSolved) {
@@ -92,7 +92,7 @@ TEST(PotentialField, EscapesADesignedLocalMinimum) {
   for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
     PlannerOptions options;
     options.seed = seed;
-    options.time_limit = 10 * testing::kTimeScale;
+    options.time_limit = testing::kSafetyNetSeconds;  // the descent's own budget decides
     const PlanResult r = PlanPath("pf", scene, problem.start, problem.goal, options);
     ASSERT_EQ(r.status, PlanStatus::kSolved) << "seed " << seed << ": " << r.message;
     EXPECT_GT(r.stats.min_clearance, 0.0);

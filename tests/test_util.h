@@ -26,6 +26,11 @@ inline SceneOptions UrdfArmOptions(const std::string& tcp = "tcp") {
   return options;
 }
 
+// A planner's wall-time limit in a test whose verdict must not depend on the clock: a safety net
+// far above the quiet time (the budget that decides is the planner's iterations, which are
+// deterministic), so that a slow or busy machine gives the same verdict.
+inline constexpr double kSafetyNetSeconds = 900.0;
+
 // Wall-time limits in tests are multiplied by this: sanitizer builds run several times slower.
 #ifdef URPLAN_SANITIZED
 inline constexpr double kTimeScale = 6.0;

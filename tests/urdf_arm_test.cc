@@ -152,6 +152,9 @@ TEST_P(UrdfPlanning, SolvesNineteenOfTwentySeedsAndEveryPathHolds) {
                                   testing::kUrdfArmExclude, "--out",
                                   (dir.path() / "p.script").string()});
     EXPECT_EQ(exported.exit_code, 0) << "seed " << seed << ": " << exported.err;
+    // The program says what was not checked.
+    EXPECT_THAT(testing::ReadFile((dir.path() / "p.script").string()),
+                HasSubstr("not checked (--exclude): the body pairs base_link:shoulder_link"));
   }
   EXPECT_GE(solved, 19) << GetParam().problem;
   std::printf("[ urdf     ] %s: solved %d/20\n", GetParam().problem, solved);

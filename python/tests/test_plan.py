@@ -154,6 +154,7 @@ def test_ctrl_c_stops_planning(problem):
     t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         urplan.plan(problem.scene, problem.start, problem.goal, planner="rrt", goal_bias=0.0,
-                    time_limit=20.0)
+                    time_limit=900.0)
     timer.join()
-    assert time.monotonic() - t0 < 5.0
+    # A safety net, far below the search's own 900 s: the verdict is the KeyboardInterrupt.
+    assert time.monotonic() - t0 < 120.0

@@ -19,7 +19,7 @@ def test_readme_example_runs(tmp_path):
     assert 8 <= len(code.strip().splitlines()) <= 12
     (tmp_path / "mjcf").symlink_to(SOURCE_DIR / "mjcf")
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=120, env=os.environ)
+                          text=True, timeout=1200, env=os.environ)
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.splitlines()
     assert lines[0].startswith("CheckResult(valid=True")

@@ -181,3 +181,19 @@ def test_wrong_types_are_input_errors(problem):
     for call, message in cases:
         with pytest.raises(urplan.InputError, match=message):
             call()
+
+
+def test_exclude_lets_a_urdf_arm_load_and_is_recorded():
+    urdf = str(SOURCE_DIR / "tests" / "data" / "urdf_arm" / "arm6.urdf")
+    # MuJoCo collides the base (welded to the world) with the shoulder, in every pose.
+    with pytest.raises(urplan.InputError, match=r"--exclude base_link:shoulder_link"):
+        urplan.Scene(urdf)
+    for exclude in (["base_link:shoulder_link"], [("shoulder_link", "base_link")]):
+        scene = urplan.Scene(urdf, exclude=exclude, tcp="wrist_3_link:0,0,0.1823")
+        assert scene.check([0, -1.57, 1.57, -1.57, -1.57, 0]).valid
+    with pytest.raises(urplan.InputError, match=r"no body named 'nope'"):
+        urplan.Scene(urdf, exclude=["base_link:nope"])
+    with pytest.raises(urplan.InputError, match=r"exclude\[0\] must be"):
+        urplan.Scene(urdf, exclude=[3])
+    problem = urplan.load_problem(SOURCE_DIR / "tests" / "data" / "urdf_arm" / "around_post.json")
+    assert problem.scene.path.endswith("arm6.urdf")

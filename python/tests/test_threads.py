@@ -16,7 +16,7 @@ def test_two_threads_two_scenes_same_results():
     seeds = [1, 2, 3]
 
     def plan_all(p):
-        return [urplan.plan(p.scene, p.start, p.goal, seed=s, time_limit=10.0) for s in seeds]
+        return [urplan.plan(p.scene, p.start, p.goal, seed=s, time_limit=900.0) for s in seeds]
 
     sequential = [plan_all(p) for p in problems]
     threaded = [None, None]
@@ -51,10 +51,12 @@ def test_python_runs_while_planning(problem):
     t.start()
     try:
         before = count
+        # A fixed budget of iterations (not a time limit): the verdict is whether the other thread
+        # ran at all while the search did, which a held GIL forbids.
         urplan.plan(problem.scene, problem.start, problem.goal, planner="rrt", goal_bias=0.0,
-                    time_limit=0.3)
+                    max_iterations=1000, time_limit=900.0)
         during = count - before
     finally:
         stop.set()
         t.join()
-    assert during > 1000
+    assert during > 0

@@ -15,7 +15,7 @@ def cli_file(tmp_path_factory, problem):
     status, _, err = run_cli("plan", "--scene", problem.scene.path,
                              "--start", ",".join(map(repr, problem.start.tolist())),
                              "--goal", ",".join(map(repr, problem.goal.tolist())),
-                             "--seed", 1, "--out", out, "--csv", csv)
+                             "--seed", 1, "--time-limit", 900, "--out", out, "--csv", csv)
     assert status == 0, err
     return out, csv
 

@@ -62,7 +62,7 @@ std::vector<std::string> Header(const ProgramOptions& o, const Scene& scene,
   const MoveParameters& m = o.verify.move;
   std::string closest =
       r.geom1 >= 0 ? " (" + scene.GeomName(r.geom1) + " vs " + scene.GeomName(r.geom2) + ")" : "";
-  return {
+  std::vector<std::string> lines = {
       "urplan export: the motion below was verified before it was written (urplan verify)",
       "scene: " + FileName(scene.path(), "(none)"),
       std::string(kSceneShaComment.substr(2)) + scene_sha,
@@ -91,6 +91,13 @@ std::vector<std::string> Header(const ProgramOptions& o, const Scene& scene,
       "the TCP of the controller must match the model's TCP '" + scene.tcp_name() +
           "' for the blend radius to mean what was verified",
   };
+  if (!scene.user_excluded().empty()) {
+    std::string pairs;
+    for (const std::string& p : scene.user_excluded()) pairs += (pairs.empty() ? "" : ", ") + p;
+    lines.push_back("not checked (--exclude): the body pairs " + pairs +
+                    ", which MuJoCo collides; every other pair MuJoCo collides was");
+  }
+  return lines;
 }
 
 bool SameMotion(const ScriptMotion& a, const ScriptMotion& b) {

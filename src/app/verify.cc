@@ -115,6 +115,7 @@ nlohmann::ordered_json VerifyReportJson(const Scene& scene, const VerifyReport& 
       {"blends", r.blends},
       {"duration_s", r.duration},
       {"clearance_required", options.clearance},
+      {"excluded_pairs", scene.user_excluded()},
       {"violations", violations}};
   if (r.start_box) {
     const BoxCertificate& b = *r.start_box;
