@@ -241,7 +241,8 @@ constexpr double kTolerance = 1e-7;
 struct Tally {
   int models = 0, refused_models = 0, excluded_by_refusal = 0;
   std::int64_t points = 0, segments = 0, certified = 0, edge_certified = 0, padded_certified = 0,
-               blends = 0, blends_certified = 0, boxes = 0, boxes_certified = 0, samples = 0;
+               blends = 0, blends_certified = 0, boxes = 0, boxes_certified = 0, samples = 0,
+               speed_samples = 0;
   std::int64_t false_certificates = 0;
   std::vector<std::string> failures;
 };
@@ -291,6 +292,49 @@ void RunModel(Rng& rng, int points, Tally* t) {
                             " mm deep; model:\n" + testing::ReadFile(path));
     }
   };
+  // The motion bound every certifier rests on: no point of an arm geom (points of its bounding
+  // sphere, rigid with it) moves faster than geom_reach . |dq|, measured by finite differences
+  // along random segments.
+  for (int k = 0; k < 4; ++k) {
+    const JointVector a = random_q(), b = random_q();
+    const int steps = 64;
+    std::vector<Eigen::Vector3d> before;
+    for (int i = 0; i <= steps; ++i) {
+      checker.Place(a + (b - a) * (double(i) / steps));
+      const mjData* d = checker.data();
+      std::vector<Eigen::Vector3d> now;
+      Rng points_rng(k);  // the same points of each geom at every step
+      for (int g = 0; g < scene->model()->ngeom; ++g) {
+        if (scene->geom_role(g) != GeomRole::kArm) continue;
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rot(d->geom_xmat + 9 * g);
+        const Eigen::Vector3d centre(d->geom_xpos + 3 * g);
+        for (int p = 0; p < 4; ++p) {
+          Eigen::Vector3d local(Uniform(points_rng, -1, 1), Uniform(points_rng, -1, 1),
+                                Uniform(points_rng, -1, 1));
+          local *= scene->model()->geom_rbound[g] / std::max(1.0, local.norm());
+          now.push_back(centre + rot * local);
+        }
+      }
+      if (i > 0) {
+        std::size_t n = 0;
+        for (int g = 0; g < scene->model()->ngeom; ++g) {
+          if (scene->geom_role(g) != GeomRole::kArm) continue;
+          const double bound = scene->geom_reach(g).dot((b - a).cwiseAbs()) / steps;
+          for (int p = 0; p < 4; ++p, ++n) {
+            ++t->speed_samples;
+            // A chord is no longer than the arc it spans.
+            if ((now[n] - before[n]).norm() > bound * (1 + 1e-9) + 1e-12) {
+              ++t->false_certificates;
+              t->failures.push_back("geom " + scene->GeomName(g) + " moves " +
+                                    Num((now[n] - before[n]).norm()) + " m in a step bounded by " +
+                                    Num(bound) + " m");
+            }
+          }
+        }
+      }
+      before = now;
+    }
+  }
   for (int point = 0; point < points; ++point) {
     // A grazing point: bisect between a free configuration and one in contact to within a random
     // 0-2 mm of contact (a checker padded by that much is the test).
@@ -422,11 +466,12 @@ TEST(SoundnessHarness, NoCertificateMuJoCoContradictsOnRandomModels) {
   std::printf(
       "[ soundness] %d models (%d refused, %d exclusions after a refusal), %lld grazing points, "
       "%lld segments: verify certified %lld, edge %lld, padded %lld; blends %lld/%lld; boxes "
-      "%lld/%lld; %lld MuJoCo samples; false certificates: %lld\n",
+      "%lld/%lld; %lld MuJoCo samples; %lld speed samples; false certificates: %lld\n",
       t.models, t.refused_models, t.excluded_by_refusal, (long long)t.points,
       (long long)t.segments, (long long)t.certified, (long long)t.edge_certified,
       (long long)t.padded_certified, (long long)t.blends_certified, (long long)t.blends,
       (long long)t.boxes_certified, (long long)t.boxes, (long long)t.samples,
+      (long long)t.speed_samples,
       (long long)t.false_certificates);
   for (const std::string& f : t.failures) ADD_FAILURE() << f;
   EXPECT_EQ(t.false_certificates, 0);
