@@ -21,7 +21,7 @@ if(URPLAN_FUZZ)
     message(FATAL_ERROR "URPLAN_FUZZ needs clang (CXX=clang++; Debian's clang and libclang-rt-14-dev)")
   endif()
   set(URPLAN_SANITIZE ON)
-  # Coverage instrumentation only where the fuzz targets reach: urplan_core (the parsers and what
+  # Coverage instrumentation only where the fuzz targets reach: the layer libraries (the parsers and what
   # they call) and the targets themselves. It costs about half again the compile time of a file,
   # and the CLI, renderer and test files need none of it.
   set(URPLAN_FUZZ_FLAGS -fsanitize=fuzzer-no-link)
@@ -142,44 +142,65 @@ else()
   message(STATUS "Python: bindings off: ${_urplan_python_why}")
 endif()
 
-# --- the library ---------------------------------------------------------------------------------
-# src/<concept>/*.cc and planners/*.cc; src/render/ is a library of its own (EGL, OpenGL, libpng).
-file(GLOB URPLAN_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cc)
-file(GLOB URPLAN_SOURCES CONFIGURE_DEPENDS src/*/*.cc planners/*.cc)
-list(REMOVE_ITEM URPLAN_SOURCES ${URPLAN_RENDER_SOURCES})
+# --- the libraries: one per layer ----------------------------------------------------------------
+# Bottom to top (docs/DESIGN.md): each folder is a static library that links only the layers below
+# it, so an include that points up fails to link as well as tools/check_layers.py.
+#   core -> platform -> model -> kinematics, collision -> certify -> planning (planners/)
+#   -> io, edit -> render -> app -> cli/, python/
+set(URPLAN_LAYER_LIBRARIES "")
+function(urplan_layer name folder)
+  file(GLOB _sources CONFIGURE_DEPENDS ${folder}/*.cc)
+  add_library(urplan_${name} STATIC ${_sources})
+  target_include_directories(urplan_${name} PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
+  target_link_libraries(urplan_${name} PUBLIC ${ARGN})
+  set(URPLAN_LAYER_LIBRARIES ${URPLAN_LAYER_LIBRARIES} urplan_${name} PARENT_SCOPE)
+endfunction()
+urplan_layer(core src/core urplan_mujoco Eigen3::Eigen)
+# The one version (project() above), for `urplan --version` and Python's urplan.__version__.
+target_compile_definitions(urplan_core PUBLIC URPLAN_VERSION="${PROJECT_VERSION}")
+urplan_layer(platform src/platform urplan_core OpenSSL::Crypto Threads::Threads)
+urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json)
+urplan_layer(kinematics src/kinematics urplan_model)
+urplan_layer(collision src/collision urplan_model)
+urplan_layer(certify src/certify urplan_kinematics urplan_collision)
+urplan_layer(planning planners urplan_certify)
+# ompl_planner.cc with OMPL, ompl_none.cc without.
+get_target_property(_planning_sources urplan_planning SOURCES)
 if(URPLAN_HAVE_OMPL)
-  list(REMOVE_ITEM URPLAN_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/planners/ompl_none.cc")
+  list(FILTER _planning_sources EXCLUDE REGEX "ompl_none\\.cc$")
+  target_include_directories(urplan_planning SYSTEM PRIVATE "${OMPL_INCLUDE_DIR}")
+  target_link_libraries(urplan_planning PRIVATE "${OMPL_LIBRARY}")
+  target_compile_definitions(urplan_planning PUBLIC URPLAN_HAVE_OMPL=1)
 else()
-  list(REMOVE_ITEM URPLAN_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/planners/ompl_planner.cc")
+  list(FILTER _planning_sources EXCLUDE REGEX "ompl_planner\\.cc$")
 endif()
-add_library(urplan_core STATIC ${URPLAN_SOURCES})
-target_compile_options(urplan_core PRIVATE ${URPLAN_FUZZ_FLAGS})
-target_include_directories(urplan_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_include_directories(urplan_core SYSTEM PRIVATE "${NANOFLANN_INCLUDE_DIR}")
-target_link_libraries(urplan_core PUBLIC urplan_mujoco Eigen3::Eigen nlohmann_json::nlohmann_json
-                                         Threads::Threads OpenSSL::Crypto "${TINYXML2_LIBRARY}")
-target_include_directories(urplan_core SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
-if(URPLAN_HAVE_OMPL)
-  target_include_directories(urplan_core SYSTEM PRIVATE "${OMPL_INCLUDE_DIR}")
-  target_link_libraries(urplan_core PRIVATE "${OMPL_LIBRARY}")
-  target_compile_definitions(urplan_core PUBLIC URPLAN_HAVE_OMPL=1)
-endif()
-
+set_property(TARGET urplan_planning PROPERTY SOURCES ${_planning_sources})
+target_include_directories(urplan_planning SYSTEM PRIVATE "${NANOFLANN_INCLUDE_DIR}")
+urplan_layer(io src/io urplan_planning)
+urplan_layer(edit src/edit urplan_model "${TINYXML2_LIBRARY}")
+target_include_directories(urplan_edit SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 if(URPLAN_RENDER)
-  add_library(urplan_render STATIC ${URPLAN_RENDER_SOURCES})
-  target_link_libraries(urplan_render PUBLIC urplan_core OpenGL::EGL OpenGL::OpenGL PNG::PNG)
+  urplan_layer(render src/render urplan_io OpenGL::EGL OpenGL::OpenGL PNG::PNG)
   target_compile_definitions(urplan_render PUBLIC URPLAN_HAVE_RENDER=1)
+  urplan_layer(app src/app urplan_io urplan_edit urplan_render)
+else()
+  urplan_layer(app src/app urplan_io urplan_edit)
 endif()
+# Everything a front end or a test links.
+add_library(urplan_library INTERFACE)
+target_link_libraries(urplan_library INTERFACE urplan_app)
+foreach(library ${URPLAN_LAYER_LIBRARIES})
+  if(NOT library STREQUAL "urplan_render")
+    # Coverage instrumentation only where the fuzz targets reach (the parsers and what they call).
+    target_compile_options(${library} PRIVATE ${URPLAN_FUZZ_FLAGS})
+  endif()
+endforeach()
 # The Python module links these static libraries into a shared object: position-independent code.
 # -fno-semantic-interposition keeps -fPIC from stopping inlining and direct calls between the
 # library's own functions (nothing interposes them: they are linked statically, and hidden in
 # the module), so that the CLI runs at the speed of a build without the module.
 if(URPLAN_PYTHON)
-  set(_urplan_pic_libraries urplan_core)
-  if(URPLAN_RENDER)
-    list(APPEND _urplan_pic_libraries urplan_render)
-  endif()
-  foreach(library ${_urplan_pic_libraries})
+  foreach(library ${URPLAN_LAYER_LIBRARIES})
     set_target_properties(${library} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
       target_compile_options(${library} PRIVATE -fno-semantic-interposition)
@@ -195,10 +216,7 @@ if(NOT URPLAN_RENDER)
   list(REMOVE_ITEM URPLAN_TOOL_SOURCES ${URPLAN_RENDER_TOOLS})
 endif()
 add_executable(urplan ${URPLAN_TOOL_SOURCES})
-target_link_libraries(urplan PRIVATE urplan_core CLI11::CLI11)
-if(URPLAN_RENDER)
-  target_link_libraries(urplan PRIVATE urplan_render)
-endif()
+target_link_libraries(urplan PRIVATE urplan_library CLI11::CLI11)
 
 # --- the Python module ---------------------------------------------------------------------------
 # build/python/urplan/: the compiled _urplan and a copy of __init__.py, so that build/python on
@@ -206,10 +224,7 @@ endif()
 if(URPLAN_PYTHON)
   set(URPLAN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/urplan")
   pybind11_add_module(_urplan MODULE python/urplan_module.cc)
-  target_link_libraries(_urplan PRIVATE urplan_core)
-  if(URPLAN_RENDER)
-    target_link_libraries(_urplan PRIVATE urplan_render)
-  endif()
+  target_link_libraries(_urplan PRIVATE urplan_library)
   # The libraries' symbols stay inside the module (no clash with another module's Eigen or
   # MuJoCo wrappers), which also lets the linker bind their calls directly.
   target_link_options(_urplan PRIVATE -Wl,--exclude-libs,ALL)
@@ -238,10 +253,7 @@ if(URPLAN_BUILD_TESTS)
     list(REMOVE_ITEM URPLAN_TEST_SOURCES ${URPLAN_RENDER_TESTS})
   endif()
   add_executable(urplan_tests ${URPLAN_TEST_SOURCES})
-  target_link_libraries(urplan_tests PRIVATE urplan_core GTest::gmock GTest::gtest GTest::gtest_main)
-  if(URPLAN_RENDER)
-    target_link_libraries(urplan_tests PRIVATE urplan_render)
-  endif()
+  target_link_libraries(urplan_tests PRIVATE urplan_library GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(urplan_tests PRIVATE
     URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     URPLAN_BINARY="$<TARGET_FILE:urplan>")
@@ -250,6 +262,10 @@ if(URPLAN_BUILD_TESTS)
     target_compile_definitions(urplan_tests PRIVATE URPLAN_SANITIZED=1)
   endif()
   gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 600)
+  # The layers: no include points up (tools/check_layers.py).
+  add_test(NAME layers.includes_point_down
+           COMMAND "${CMAKE_COMMAND}" -E env python3 "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py"
+                   "${CMAKE_CURRENT_SOURCE_DIR}")
   if(URPLAN_PYTHON)
     execute_process(COMMAND "${Python_EXECUTABLE}" -c "import pytest, numpy"
                     RESULT_VARIABLE _urplan_pytest_missing OUTPUT_QUIET ERROR_QUIET)
@@ -276,9 +292,45 @@ endif()
 if(URPLAN_FUZZ)
   foreach(target problem trajectory urscript obstacles scene rtde)
     add_executable(fuzz_${target} tests/fuzz/fuzz_${target}.cc)
-    target_link_libraries(fuzz_${target} PRIVATE urplan_core)
+    target_link_libraries(fuzz_${target} PRIVATE urplan_library)
     target_compile_options(fuzz_${target} PRIVATE ${URPLAN_FUZZ_FLAGS})
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
     target_compile_definitions(fuzz_${target} PRIVATE URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
+endif()
+
+# --- installing: the CLI, the libraries and their headers as a CMake package, the Python module ----
+# Headers install under include/urplan/LAYER/ and are included as <urplan/LAYER/NAME.h>: the tree's
+# "src/..." includes are rewritten on the way (cmake/install_headers.cmake), so that a consumer
+# never sees the source layout. find_package(urplan) then gives urplan::library (everything) and
+# urplan::LAYER for each layer.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(URPLAN_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/urplan")
+foreach(library ${URPLAN_LAYER_LIBRARIES})
+  target_include_directories(${library} INTERFACE "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+  string(REPLACE "urplan_" "" _layer_name "${library}")
+  set_target_properties(${library} PROPERTIES EXPORT_NAME ${_layer_name})
+endforeach()
+set_target_properties(urplan_library PROPERTIES EXPORT_NAME library)
+set_target_properties(urplan_mujoco PROPERTIES EXPORT_NAME mujoco)
+install(TARGETS ${URPLAN_LAYER_LIBRARIES} urplan_library urplan_mujoco EXPORT urplanTargets
+        ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(EXPORT urplanTargets NAMESPACE urplan:: DESTINATION "${URPLAN_INSTALL_CMAKEDIR}")
+configure_package_config_file(cmake/urplanConfig.cmake.in "${CMAKE_BINARY_DIR}/urplanConfig.cmake"
+                              INSTALL_DESTINATION "${URPLAN_INSTALL_CMAKEDIR}")
+write_basic_package_version_file("${CMAKE_BINARY_DIR}/urplanConfigVersion.cmake"
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_BINARY_DIR}/urplanConfig.cmake" "${CMAKE_BINARY_DIR}/urplanConfigVersion.cmake"
+        DESTINATION "${URPLAN_INSTALL_CMAKEDIR}")
+install(CODE "set(URPLAN_SOURCE_DIR \"${CMAKE_CURRENT_SOURCE_DIR}\")
+              set(URPLAN_HEADER_DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_INCLUDEDIR}/urplan\")")
+install(SCRIPT cmake/install_headers.cmake)
+install(TARGETS urplan RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+if(URPLAN_PYTHON)
+  # The module where Debian's python3 looks for packages of the prefix (dist-packages).
+  set(URPLAN_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/urplan"
+      CACHE STRING "Where `cmake --install` puts the Python package urplan (relative to the prefix)")
+  install(TARGETS _urplan LIBRARY DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}")
+  install(FILES python/urplan/__init__.py DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}")
 endif()

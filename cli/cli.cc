@@ -1,12 +1,11 @@
 #include "cli/cli.h"
 
 #include <iostream>
-
 #include <type_traits>
 
 #include "planners/registry.h"
 #include "src/app/ik.h"
-#include "src/io/joint_input.h"
+#include "src/core/joint_input.h"
 
 namespace urplan::cli {
 
@@ -15,10 +14,12 @@ void SceneFlags::Add(CLI::App* app) {
                   "The arm's six hinge joints, base to tip (default: auto-detect)")
       ->delimiter(',')
       ->expected(kArmJoints);
-  tcp_option = app->add_option("--tcp", tcp,
-                  "The tool centre point: a site, or a body with an optional offset in its "
-                  "frame, BODY:X,Y,Z in metres (URDF has no sites: --tcp wrist_3_link:0,0,0.15)")
-      ->capture_default_str();
+  tcp_option =
+      app->add_option(
+             "--tcp", tcp,
+             "The tool centre point: a site, or a body with an optional offset in its "
+             "frame, BODY:X,Y,Z in metres (URDF has no sites: --tcp wrist_3_link:0,0,0.15)")
+          ->capture_default_str();
   app->add_option("--exclude", exclude,
                   "BODY:BODY: a body pair urplan does not check although MuJoCo collides it "
                   "(repeatable; for URDF, which cannot say <contact><exclude>: --exclude "
@@ -73,7 +74,6 @@ ConfigurationInput::Loaded ConfigurationInput::Load() const {
   return out;
 }
 
-
 nlohmann::ordered_json PoseJson(const Scene& scene, const std::string& site, const Pose& pose) {
   const Eigen::Vector4d quat = pose.quat();
   return {{"site", site},
@@ -81,7 +81,6 @@ nlohmann::ordered_json PoseJson(const Scene& scene, const std::string& site, con
           {"quat", {quat[0], quat[1], quat[2], quat[3]}},
           {"pose", ToPendant(WorldToBase(scene, pose))}};
 }
-
 
 namespace {
 

@@ -8,16 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "src/collision/collision_checker.h"
-#include "src/kinematics/kinematics.h"
-#include "src/scene/problem.h"
-#include "src/scene/scene.h"
-#include "src/io/trajectory_file.h"
-#include "src/io/urscript.h"
 #include "planners/planner.h"
 #include "src/app/check.h"
 #include "src/app/verify.h"
 #include "src/certify/verifier.h"
+#include "src/collision/collision_checker.h"
+#include "src/io/trajectory_file.h"
+#include "src/io/urscript.h"
+#include "src/kinematics/kinematics.h"
+#include "src/model/problem.h"
+#include "src/model/scene.h"
 
 namespace urplan::cli {
 
@@ -47,7 +47,7 @@ void RegisterBenchPlay(CLI::App& bench, Commands& commands);
 void RegisterBenchGenerate(CLI::App& bench, Commands& commands);
 void RegisterBenchSuite(CLI::App& bench, Commands& commands);
 
-// Exit statuses (DESIGN.md): done/yes, a negative answer, bad input, internal error.
+// Exit statuses (docs/DESIGN.md): done/yes, a negative answer, bad input, internal error.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNo = 1;
 inline constexpr int kExitBadInput = 2;
@@ -86,7 +86,6 @@ struct ConfigurationInput {
   // Loads the scene and the configurations; limits are the caller's to check.
   Loaded Load() const;
 };
-
 
 // {"site", "pos" [m], "quat" [w,x,y,z] (world), "pose": [x,y,z,rx,ry,rz] (the arm's base frame,
 // metres and a rotation vector, as the pendant)}.

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "cli/cli.h"
-#include "src/scene/mujoco_ptr.h"
+#include "src/model/mujoco_ptr.h"
 
 namespace urplan::cli {
 namespace {
@@ -44,7 +44,7 @@ struct Rates {
   double floor = 0.0;  // mj_kinematics + mj_collision, checks per second
   // Distances of every pair up to kDistanceCap, as the certifier asks for them: urplan's sound
   // bounds, and MuJoCo's narrow phase at that margin (what urplan used before: not a distance
-  // for most pair types, PITFALLS.md), configurations per second.
+  // for most pair types, docs/PITFALLS.md), configurations per second.
   double distances = 0.0;
   double margin_floor = 0.0;
   bool buffer_full = false;

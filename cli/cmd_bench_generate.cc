@@ -6,14 +6,14 @@
 #include <filesystem>
 #include <random>
 
-#include "planners/planner.h"
-#include "src/io/atomic_file.h"
-#include "src/collision/collision_checker.h"
-#include "src/io/joint_input.h"
-#include "src/kinematics/kinematics.h"
-#include "src/certify/motion_validator.h"
-#include "src/scene/new_scene.h"
 #include "cli/cli.h"
+#include "planners/planner.h"
+#include "src/certify/motion_validator.h"
+#include "src/collision/collision_checker.h"
+#include "src/core/joint_input.h"
+#include "src/edit/new_scene.h"
+#include "src/kinematics/kinematics.h"
+#include "src/platform/atomic_file.h"
 
 namespace urplan::cli {
 namespace {

@@ -38,9 +38,8 @@ int RunBenchIk(const BenchIkOptions& o) {
   for (int n = 0; n < o.poses; ++n) {
     poses.push_back(ik.Forward(SampleUniform(*scene, rng)));
   }
-  nlohmann::ordered_json out = {{"scene", scene->path()},
-                                {"site", frame.name},
-                                {"closed_form", ik.closed_form()}};
+  nlohmann::ordered_json out = {
+      {"scene", scene->path()}, {"site", frame.name}, {"closed_form", ik.closed_form()}};
   long sink = 0;
   if (ik.closed_form()) {
     // Best of three passes each: the raw branches (each checked against the forward kinematics),
@@ -60,7 +59,7 @@ int RunBenchIk(const BenchIkOptions& o) {
       for (const Pose& p : poses) {
         singular.clear();
         sink += ik.ClosedFormBranches(p, JointVector::Zero(), &qs, &branches, &reproduces,
-                                     &singular, &message);
+                                      &singular, &message);
       }
       raw = std::min(raw, MicrosecondsSince(t0) / poses.size());
       t0 = Clock::now();
@@ -113,8 +112,8 @@ int RunBenchIk(const BenchIkOptions& o) {
           out["closed_form_us_per_pose"].get<double>(),
           out["closed_form_branches_us_per_pose"].get<double>(),
           out["closed_form_with_copies_us_per_pose"].get<double>(),
-          out["solutions_per_pose"].get<double>(), out["solutions_with_copies_per_pose"].get<double>(),
-          poses.size());
+          out["solutions_per_pose"].get<double>(),
+          out["solutions_with_copies_per_pose"].get<double>(), poses.size());
     } else {
       std::printf("  closed form: not this arm (%s)\n", ik.structure_note().c_str());
     }
@@ -134,8 +133,9 @@ int RunBenchIk(const BenchIkOptions& o) {
 void RegisterBenchIk(CLI::App& bench, Commands& commands) {
   auto o = std::make_shared<BenchIkOptions>();
   CLI::App* app = bench.add_subcommand(
-      "ik", "Inverse kinematics: microseconds per pose (closed form), milliseconds per solution "
-            "(numeric)");
+      "ik",
+      "Inverse kinematics: microseconds per pose (closed form), milliseconds per solution "
+      "(numeric)");
   app->add_option("--scene", o->scene, "MJCF or URDF scene file")->required();
   app->add_option("--site", o->site, "The frame to place (default: --tcp)");
   app->add_option("--poses", o->poses, "Random poses for the closed form")

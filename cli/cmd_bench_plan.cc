@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "cli/bench_runs.h"
 #include "cli/cli.h"
 #include "planners/registry.h"
+#include "src/app/bench_runs.h"
 
 namespace urplan::cli {
 namespace {

@@ -7,12 +7,12 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli/cli.h"
 #include "planners/planner.h"
+#include "src/io/trajectory_file.h"
 #include "src/render/frame_sink.h"
 #include "src/render/playback.h"
 #include "src/render/renderer.h"
-#include "src/io/trajectory_file.h"
-#include "cli/cli.h"
 
 namespace urplan::cli {
 namespace {

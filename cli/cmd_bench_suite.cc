@@ -7,13 +7,14 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
-#include "cli/bench_runs.h"
-#include "cli/bench_suite.h"
 #include "cli/cli.h"
 #include "planners/ompl_planner.h"
+#include "src/app/bench_runs.h"
+#include "src/app/bench_suite.h"
 #include "src/app/plan.h"
-#include "src/io/atomic_file.h"
+#include "src/platform/atomic_file.h"
 
 namespace urplan::cli {
 namespace {
@@ -116,7 +117,10 @@ int RunSuite(SuiteOptions o) {
     WriteFileAtomically((fs::path(o.out) / "ompl" / (ShortName(p) + ".log")).string(),
                         OmplLog(p, planners, records, o, seconds, started));
   }
-  if (!o.no_plots) Plots(o.out, records, results, problem_paths, planners);
+  if (!o.no_plots) {
+    const std::string note = Plots(o.out, records, results, problem_paths, planners);
+    if (!note.empty()) std::cerr << "urplan bench: " << note << "\n";
+  }
   PrintJson({{"out", o.out},
              {"problems", problem_paths.size()},
              {"planners", planners},
@@ -126,35 +130,6 @@ int RunSuite(SuiteOptions o) {
 }
 
 }  // namespace
-
-nlohmann::ordered_json ReadBaseline(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read the baseline");
-  nlohmann::ordered_json doc;
-  try {
-    doc = nlohmann::ordered_json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not JSON (" + e.what() + ")");
-  }
-  if (!doc.is_object() || doc.value("format", "") != "urplan-bench" || !doc.contains("results") ||
-      !doc["results"].is_array()) {
-    throw InputError(path + ": not a results.json of urplan bench");
-  }
-  for (const auto& r : doc["results"]) {
-    for (const char* key : {"problem", "planner"}) {
-      if (!r.is_object() || !r.contains(key) || !r[key].is_string()) {
-        throw InputError(path + ": a result without \"" + key + "\"");
-      }
-    }
-    for (const char* key :
-         {"median_ms", "median_plan_ms", "median_checks", "median_length", "success_rate"}) {
-      if (!r.contains(key) || !r[key].is_number()) {
-        throw InputError(path + ": a result without a number \"" + key + "\"");
-      }
-    }
-  }
-  return doc["results"];
-}
 
 void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
   auto o = std::make_shared<SuiteOptions>();

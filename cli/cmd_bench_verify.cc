@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cstdio>
 
+#include "cli/cli.h"
 #include "planners/planner.h"
 #include "src/certify/verifier.h"
-#include "cli/cli.h"
 
 namespace urplan::cli {
 namespace {

@@ -2,9 +2,9 @@
 // program (src/app/export.h: the header, the stamp and the read-back check live there).
 #include <iostream>
 
-#include "src/app/export.h"
-#include "src/io/atomic_file.h"
 #include "cli/cli.h"
+#include "src/app/export.h"
+#include "src/platform/atomic_file.h"
 
 namespace urplan::cli {
 namespace {
@@ -68,7 +68,8 @@ void RegisterExport(CLI::App& root, Commands& commands) {
   app->add_option("--problem", o->problem, "Problem JSON whose start and goal must match");
   VerifyOptions& v = o->program.verify;
   AddVerifyOptions(app, v, "blend radius [m] at intermediate waypoints (certified)");
-  app->add_option("--sleep", o->program.sleep_s, "seconds to hold at the goal and back at the start")
+  app->add_option("--sleep", o->program.sleep_s,
+                  "seconds to hold at the goal and back at the start")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   app->add_flag("--one-way", o->program.one_way, "Start to goal only (no return to the start)");

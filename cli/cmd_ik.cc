@@ -4,7 +4,7 @@
 
 #include "cli/cli.h"
 #include "src/app/ik.h"
-#include "src/io/joint_input.h"
+#include "src/core/joint_input.h"
 
 namespace urplan::cli {
 namespace {

@@ -5,7 +5,7 @@
 #include "cli/cli.h"
 #include "planners/registry.h"
 #include "src/app/plan.h"
-#include "src/io/joint_input.h"
+#include "src/core/joint_input.h"
 
 namespace urplan::cli {
 namespace {

@@ -6,16 +6,16 @@
 #include <iostream>
 #include <sstream>
 
-#include "src/io/atomic_file.h"
-#include "src/render/frame_sink.h"
-#include "src/io/interrupt.h"
-#include "src/io/joint_input.h"
-#include "src/kinematics/kinematics.h"
-#include "src/render/playback.h"
-#include "src/render/renderer.h"
+#include "cli/cli.h"
+#include "src/core/joint_input.h"
 #include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
-#include "cli/cli.h"
+#include "src/kinematics/kinematics.h"
+#include "src/platform/atomic_file.h"
+#include "src/platform/interrupt.h"
+#include "src/render/frame_sink.h"
+#include "src/render/playback.h"
+#include "src/render/renderer.h"
 
 namespace urplan::cli {
 namespace {

@@ -1,15 +1,15 @@
 // urplan scene: edit a scene's obstacles (capsules, the report's N x 7 matrix, and boxes,
 // cylinders, spheres), the robot's mount and the obstacles' safety margin, as MJCF text
-// (src/scene/scene_edit.h).
+// (src/edit/scene_edit.h).
 #include <algorithm>
 #include <iostream>
 
-#include "src/io/atomic_file.h"
-#include "src/io/joint_input.h"
-#include "src/scene/new_scene.h"
-#include "src/scene/obstacle_io.h"
-#include "src/scene/scene_edit.h"
 #include "cli/cli.h"
+#include "src/core/joint_input.h"
+#include "src/edit/new_scene.h"
+#include "src/edit/obstacle_io.h"
+#include "src/edit/scene_edit.h"
+#include "src/platform/atomic_file.h"
 
 namespace urplan::cli {
 namespace {

@@ -1,9 +1,9 @@
 // urplan verify: certifies a trajectory as the controller will run it (see src/certify/verifier.h).
 #include <iostream>
 
-#include "src/app/verify.h"
-#include "src/scene/problem.h"
 #include "cli/cli.h"
+#include "src/app/verify.h"
+#include "src/model/problem.h"
 
 namespace urplan::cli {
 namespace {
@@ -19,8 +19,7 @@ int RunVerify(VerifyCliOptions options) {
   if (!options.problem.empty()) problem = LoadProblem(options.problem);
   const auto scene = Scene::Load(options.scene, options.scene_flags.options(problem));
   if (problem) ApplyProblem(*problem, *scene, &options.verify);
-  const MotionToVerify motion =
-      ReadMotionToVerify(options.trajectory, *scene, options.verify);
+  const MotionToVerify motion = ReadMotionToVerify(options.trajectory, *scene, options.verify);
   for (const std::string& note : motion.notes) std::cerr << "urplan verify: note: " << note << "\n";
   const VerifyReport r = Verify(scene, motion.path, motion.options);
   for (const Violation& v : r.violations) std::cerr << "urplan verify: " << v.message << "\n";

@@ -3,13 +3,13 @@
 #include <cmath>
 #include <csignal>
 #include <exception>
-#include <functional>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
-#include "src/io/interrupt.h"
-#include "src/scene/mujoco_handlers.h"
 #include "cli/cli.h"
+#include "src/model/mujoco_handlers.h"
+#include "src/platform/interrupt.h"
 
 int main(int argc, char** argv) {
   using namespace urplan::cli;
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
       "Angles are radians unless --deg is given; results are JSON on stdout, messages on stderr.\n"
       "Exit status: 0 done/yes, 1 a negative answer, 2 bad input or usage, 3 internal error."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "urplan 0.1.0");
+  app.set_version_flag("--version", std::string("urplan ") + URPLAN_VERSION);
   Commands commands;
   RegisterFk(app, commands);
   RegisterCheck(app, commands);
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
                 << "'\n";
       return kExitBadInput;
     } catch (const urplan::MujocoError& e) {
-      // MuJoCo raised an error (src/scene/mujoco_handlers.h); unwinding removed partial outputs.
+      // MuJoCo raised an error (src/model/mujoco_handlers.h); unwinding removed partial outputs.
       std::cerr << "urplan: internal error in MuJoCo: " << e.what() << "\n";
       return kExitInternal;
     } catch (const std::exception& e) {

@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "src/types.h"
+#include "src/core/types.h"
 
 namespace urplan {
 

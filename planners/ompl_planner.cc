@@ -69,9 +69,8 @@ class OmplSearch : public SearchAlgorithm {
     // OMPL's generator is process-global and takes a seed only before its first use: the first
     // OMPL search of a process seeds it, and later ones continue its sequence.
     static std::once_flag seeded;
-    std::call_once(seeded, [&] {
-      ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(context.options.seed));
-    });
+    std::call_once(
+        seeded, [&] { ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(context.options.seed)); });
     const Scene& scene = context.motion.checker().scene();
     auto space = std::make_shared<ob::RealVectorStateSpace>(kArmJoints);
     ob::RealVectorBounds bounds(kArmJoints);
@@ -172,8 +171,7 @@ std::vector<PlannerEntry> OmplPlannerEntries() {
     return [name] { return std::unique_ptr<SearchAlgorithm>(std::make_unique<OmplSearch>(name)); };
   };
   return {
-      {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"),
-       DescribeStepSetting},
+      {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"), DescribeStepSetting},
       {"ompl:RRT", "OMPL's RRT", false, make("ompl:RRT"), DescribeGoalBiasSetting},
       {"ompl:RRTstar", "OMPL's RRT* (asymptotically optimal)", false, make("ompl:RRTstar"), {}},
       {"ompl:BITstar", "OMPL's BIT* (asymptotically optimal)", false, make("ompl:BITstar"), {}},

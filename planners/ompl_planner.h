@@ -3,7 +3,8 @@
 // resolution, the same padding) for edges, so that the comparison measures planning, not
 // checking. OMPL's own simplifySolution post-processes; PlanPath certifies the result as it does
 // for every planner. OMPL's random generator is process-global: the first OMPL search of a
-// process seeds it with its seed, so an OMPL run is reproducible only as a process's first. Names: "ompl:RRTConnect", "ompl:RRT", "ompl:RRTstar", "ompl:BITstar".
+// process seeds it with its seed, so an OMPL run is reproducible only as a process's first. Names:
+// "ompl:RRTConnect", "ompl:RRT", "ompl:RRTstar", "ompl:BITstar".
 #pragma once
 
 #include <cstdint>

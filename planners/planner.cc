@@ -5,9 +5,9 @@
 #include <stdexcept>
 
 #include "planners/registry.h"
+#include "planners/smoother.h"
 #include "src/certify/certifier.h"
 #include "src/certify/edge_certifier.h"
-#include "src/motion/smoother.h"
 
 namespace urplan {
 namespace {

@@ -15,7 +15,7 @@
 
 #include "src/certify/motion_validator.h"
 #include "src/collision/collision_checker.h"
-#include "src/motion/path.h"
+#include "src/core/path.h"
 
 namespace urplan {
 

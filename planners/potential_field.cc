@@ -273,13 +273,12 @@ void DescribePotentialFieldSettings(PlannerOptions& o, SettingsVisitor& v) {
   v.Real({"zeta", "--pf-zeta", "pf: attractive gain", 0.0, 1e12, true}, pf.zeta);
   v.Real({"eta", "--pf-eta", "pf: repulsive gain", 0.0, 1e12}, pf.eta);
   v.Real({"rho0", "--pf-rho0", "pf: influence distance of obstacles [m]", 1e-4, 2.0}, pf.rho0);
-  v.Real({"d_star", "--pf-dstar", "pf: parabolic-to-conic switch distance [m]", 0.0, 1e3,
-          true},
+  v.Real({"d_star", "--pf-dstar", "pf: parabolic-to-conic switch distance [m]", 0.0, 1e3, true},
          pf.d_star);
   v.Real({"step", "--pf-step", "pf: largest step [rad]", 1e-5, 1.0}, pf.step);
-  v.Integer({"window", "--pf-window", "pf: steps without progress that mean a local minimum", 1,
-             1000000},
-            pf.window);
+  v.Integer(
+      {"window", "--pf-window", "pf: steps without progress that mean a local minimum", 1, 1000000},
+      pf.window);
   v.Integer({"walk_length", "--pf-walk", "pf: random steps of an escape", 1, 1000000},
             pf.walk_length);
   v.Real({"joint_weight", "--pf-joint-weight", "pf: share of joint-space attraction before arrival",

@@ -90,14 +90,13 @@ std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
 void DescribeSharedSettings(PlannerOptions& o, SettingsVisitor& v) {
   v.Integer64({"max_iterations", "--max-iterations", "Iterations of the search", 1, 1e15},
               o.max_iterations);
-  v.Real({"padding", "--padding", "Clearance [m] planned around every geom", 0.0, 1.0},
-         o.padding);
+  v.Real({"padding", "--padding", "Clearance [m] planned around every geom", 0.0, 1.0}, o.padding);
   v.Real({"resolution", nullptr,
           "Edge resolution [rad]: of the fastest-moving joint between checks", 1e-6, kPi / 2},
          o.resolution);
-  v.Integer({"shortcut_attempts", "--shortcut-attempts", "Post-processing shortcut attempts", 0,
-             1e9},
-            o.shortcut_attempts);
+  v.Integer(
+      {"shortcut_attempts", "--shortcut-attempts", "Post-processing shortcut attempts", 0, 1e9},
+      o.shortcut_attempts);
 }
 
 void DescribeStepSetting(PlannerOptions& o, SettingsVisitor& v) {
@@ -174,8 +173,8 @@ void SetPlannerSetting(const std::string& planner, PlannerOptions& options, cons
     if (item.integer64) *item.integer64 = static_cast<std::int64_t>(value);
     return;
   }
-  throw InputError("planner '" + planner + "' has no setting '" + key + "'; its settings are: " +
-                   JoinNames(keys));
+  throw InputError("planner '" + planner + "' has no setting '" + key +
+                   "'; its settings are: " + JoinNames(keys));
 }
 
 }  // namespace urplan

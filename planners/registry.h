@@ -16,8 +16,8 @@ namespace urplan {
 
 struct PlannerEntry {
   std::string name;
-  std::string summary;     // one line, for help texts
-  bool in_default_set;     // compared by default (bench plan, bench)
+  std::string summary;  // one line, for help texts
+  bool in_default_set;  // compared by default (bench plan, bench)
   std::function<std::unique_ptr<SearchAlgorithm>()> make;
   // The planner's own settings (the shared ones are DescribeSharedSettings').
   std::function<void(PlannerOptions&, SettingsVisitor&)> describe;

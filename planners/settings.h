@@ -13,7 +13,7 @@ struct SettingInfo {
   const char* key;   // "goal_bias"; potential-field settings "zeta", ... (the planner's own)
   const char* flag;  // "--goal-bias", "--pf-zeta"
   const char* help;
-  double min, max;      // the accepted range
+  double min, max;         // the accepted range
   bool above_min = false;  // min itself excluded (a positive gain: min 0, above_min)
 };
 

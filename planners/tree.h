@@ -5,7 +5,7 @@
 
 #include "planners/nearest_neighbors.h"
 #include "planners/planner.h"
-#include "src/motion/path.h"
+#include "src/core/path.h"
 
 namespace urplan {
 

@@ -34,16 +34,16 @@
 #include "src/app/verify.h"
 #include "src/certify/verifier.h"
 #include "src/collision/collision_checker.h"
-#include "src/io/atomic_file.h"
-#include "src/io/joint_input.h"
+#include "src/core/joint_input.h"
+#include "src/core/timing.h"
+#include "src/core/types.h"
 #include "src/io/rtde.h"
 #include "src/io/trajectory_file.h"
 #include "src/kinematics/kinematics.h"
-#include "src/motion/timing.h"
-#include "src/scene/mujoco_handlers.h"
-#include "src/scene/problem.h"
-#include "src/scene/scene.h"
-#include "src/types.h"
+#include "src/model/mujoco_handlers.h"
+#include "src/model/problem.h"
+#include "src/model/scene.h"
+#include "src/platform/atomic_file.h"
 
 #ifdef URPLAN_HAVE_RENDER
 #include "src/render/egl_context.h"
@@ -58,11 +58,11 @@ namespace urplan::python {
 namespace {
 
 // The Python exception classes, made in the module's init.
-PyObject* g_error = nullptr;         // urplan.Error(Exception)
-PyObject* g_input_error = nullptr;   // urplan.InputError(Error)
-PyObject* g_render_error = nullptr;  // urplan.RenderError(InputError)
+PyObject* g_error = nullptr;             // urplan.Error(Exception)
+PyObject* g_input_error = nullptr;       // urplan.InputError(Error)
+PyObject* g_render_error = nullptr;      // urplan.RenderError(InputError)
 PyObject* g_controller_error = nullptr;  // urplan.ControllerError(Error)
-PyObject* g_not_verified = nullptr;  // urplan.NotVerified(Error)
+PyObject* g_not_verified = nullptr;      // urplan.NotVerified(Error)
 
 // ---- arguments in ------------------------------------------------------------------------------
 
@@ -409,7 +409,7 @@ py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
   const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
   const Scene& scene = *py_scene.scene();
   const int site_id = site ? scene.FindSite(*site) : -1;
-  if (!site) scene.tcp();  // no TCP: the message lists the sites and bodies
+  if (!site) scene.tcp();                    // no TCP: the message lists the sites and bodies
   scene.RequireWithinLimits(q, "q", false);  // as `urplan fk`
   Kinematics& kinematics = py_scene.kinematics();
   const Pose p = site ? kinematics.SitePose(q, site_id) : kinematics.TcpPose(q);
@@ -692,16 +692,20 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
   JointVector goal = JointVector::Zero();
   // A str is a pose ("p[...]"); a dict is a problem's goal_pose; a sequence of six is joints
   // unless goal_frame/goal_mm/goal_site say it is a pose.
-  const bool pose_keywords = kwargs.contains("goal_frame") || kwargs.contains("goal_mm") ||
-                             kwargs.contains("goal_site");
+  const bool pose_keywords =
+      kwargs.contains("goal_frame") || kwargs.contains("goal_mm") || kwargs.contains("goal_site");
   if (py::isinstance<py::dict>(goal_arg)) {
     const py::dict d = py::reinterpret_borrow<py::dict>(goal_arg);
     for (const auto& [k, v] : d) {
       const std::string key = py::str(k);
-      if (key == "frame") goal_frame = py::reinterpret_borrow<py::object>(v);
-      else if (key == "mm") goal_mm = py::reinterpret_borrow<py::object>(v);
-      else if (key == "site") goal_site = py::reinterpret_borrow<py::object>(v);
-      else if (key == "branch" && !kwargs.contains("goal_branch")) goal_branch = StringArg(v, "branch");
+      if (key == "frame")
+        goal_frame = py::reinterpret_borrow<py::object>(v);
+      else if (key == "mm")
+        goal_mm = py::reinterpret_borrow<py::object>(v);
+      else if (key == "site")
+        goal_site = py::reinterpret_borrow<py::object>(v);
+      else if (key == "branch" && !kwargs.contains("goal_branch"))
+        goal_branch = StringArg(v, "branch");
       else if (key != "pose" && key != "branch") {
         throw InputError("goal: unknown key '" + key + "' (known: pose, frame, mm, site, branch)");
       }
@@ -710,9 +714,8 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
     request.goal_pose = GoalPoseRequest{
         PoseTargetArg(d["pose"], goal_frame, goal_mm, goal_site, "goal"), goal_branch};
   } else if (py::isinstance<py::str>(goal_arg) || pose_keywords) {
-    request.goal_pose =
-        GoalPoseRequest{PoseTargetArg(goal_arg, goal_frame, goal_mm, goal_site, "goal"),
-                        goal_branch};
+    request.goal_pose = GoalPoseRequest{
+        PoseTargetArg(goal_arg, goal_frame, goal_mm, goal_site, "goal"), goal_branch};
   } else {
     goal = JointsArg(goal_arg, "goal");
     if (kwargs.contains("goal_branch")) {
@@ -764,9 +767,7 @@ void AddVerifySetters(const Scene& scene, VerifyOptions& v, OptionSetters* sette
        {"max_speed", [&](py::handle x) { v.max_speed = RangeArg(x, "max_speed", 0.0, 1e6, true); }},
        {"max_accel", [&](py::handle x) { v.max_accel = RangeArg(x, "max_accel", 0.0, 1e6, true); }},
        {"problem",
-        [&](py::handle x) {
-          ApplyProblem(LoadProblem(FileArg(x, "problem")), scene, &v);
-        }},
+        [&](py::handle x) { ApplyProblem(LoadProblem(FileArg(x, "problem")), scene, &v); }},
        {"start", [&](py::handle x) { v.start = JointsArg(x, "start"); }},
        {"goal", [&](py::handle x) { v.goal = JointsArg(x, "goal"); }}});
 }
@@ -938,8 +939,9 @@ py::array_t<std::uint8_t> RenderArg(py::handle scene_arg, py::handle what, py::h
       move.t = t.file.timing->move.t;
     }
   } else if (py::isinstance<py::str>(what) || py::hasattr(what, "__fspath__")) {
-    throw InputError("render takes a configuration or a Trajectory; read a file with "
-                     "load_trajectory(path, scene)");
+    throw InputError(
+        "render takes a configuration or a Trajectory; read a file with "
+        "load_trajectory(path, scene)");
   } else {
     q = JointsArg(what, "q");
   }
@@ -1008,6 +1010,7 @@ PyObject* NewException(py::module_& m, const char* name, PyObject* base, const c
 
 void InitModule(py::module_& m) {
   m.doc() = "urplan's C++ library for Python; import urplan, not this module.";
+  m.attr("__version__") = URPLAN_VERSION;
   // Arguments are taken as Python objects and converted here (so that a wrong type is
   // urplan.InputError): pybind11's signatures would read "handle"; each docstring's first
   // line gives the call instead.
@@ -1103,9 +1106,9 @@ void InitModule(py::module_& m) {
            "pose(q, site=None) -> ndarray (6,): the TCP's (or a site's) pose at q as the pendant\n"
            "writes it, [x, y, z, rx, ry, rz] in the arm's base frame (metres, rotation vector in\n"
            "radians), as `urplan fk`'s \"pose\".")
-      .def("ik", &IkQuery, py::arg("pose"), py::arg("site") = py::none(),
-           py::arg("frame") = "base", py::arg("mm") = false, py::arg("near") = py::none(),
-           py::arg("padding") = 0.0, py::arg("numeric") = false,
+      .def("ik", &IkQuery, py::arg("pose"), py::arg("site") = py::none(), py::arg("frame") = "base",
+           py::arg("mm") = false, py::arg("near") = py::none(), py::arg("padding") = 0.0,
+           py::arg("numeric") = false,
            "ik(pose, site=None, frame='base', mm=False, near=None, padding=0.0, numeric=False)\n"
            "-> dict: every joint configuration within the limits that puts the TCP (or a site) at\n"
            "pose (\"p[x,y,z,rx,ry,rz]\" or six numbers; frame 'base' or 'world'), as `urplan ik`:\n"
@@ -1133,8 +1136,8 @@ void InitModule(py::module_& m) {
           [](const PyProblem& p) -> py::object {
             if (!p.goal_pose) return py::none();
             py::dict d;
-            d["pose"] = py::cast(std::vector<double>(p.goal_pose->pose.begin(),
-                                                     p.goal_pose->pose.end()));
+            d["pose"] =
+                py::cast(std::vector<double>(p.goal_pose->pose.begin(), p.goal_pose->pose.end()));
             d["frame"] = ToString(p.goal_pose->frame);
             d["site"] = p.goal_pose->site.empty() ? py::object(py::none())
                                                   : py::object(py::str(p.goal_pose->site));

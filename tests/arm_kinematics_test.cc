@@ -1,13 +1,13 @@
 // The checker's arm-only kinematics must place every geom where mj_kinematics does.
-#include "src/kinematics/arm_kinematics.h"
+#include "src/model/arm_kinematics.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "planners/planner.h"
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/scene.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/scene.h"
 #include "tests/test_util.h"
 
 namespace urplan {

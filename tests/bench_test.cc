@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "src/app/bench_runs.h"
+#include "src/app/bench_suite.h"
 #include "src/collision/collision_checker.h"
-#include "src/scene/problem.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -20,8 +22,10 @@ using testing::RunCli;
 using testing::SourcePath;
 
 // Reads an OMPL benchmark log by the rules of its format (as ompl_benchmark_statistics.py
-// does); fails the test on any deviation. Returns planner name -> number of runs.
-std::map<std::string, int> ParseOmplLog(const std::string& text) {
+// does); fails the test on any deviation. Returns planner name -> number of runs; `statuses`
+// receives each planner's runs' values of the "status ENUM" property.
+std::map<std::string, int> ParseOmplLog(
+    const std::string& text, std::map<std::string, std::vector<int>>* statuses = nullptr) {
   std::istringstream in(text);
   std::string line;
   auto next = [&] {
@@ -58,8 +62,10 @@ std::map<std::string, int> ParseOmplLog(const std::string& text) {
     const int common = static_cast<int>(number_before(next(), " common properties"));
     for (int i = 0; i < common; ++i) EXPECT_THAT(next(), HasSubstr(" = "));
     const int properties = static_cast<int>(number_before(next(), " properties for each run"));
+    int status_index = -1;
     for (int i = 0; i < properties; ++i) {
       const std::string prop = next();
+      if (prop == "status ENUM") status_index = i;
       const std::string type = prop.substr(prop.rfind(' ') + 1);
       EXPECT_TRUE(type == "REAL" || type == "INTEGER" || type == "BOOLEAN" || type == "ENUM")
           << prop;
@@ -70,11 +76,54 @@ std::map<std::string, int> ParseOmplLog(const std::string& text) {
       const std::string values = next();
       EXPECT_EQ(static_cast<int>(std::count(values.begin(), values.end(), ';')), properties)
           << values;
+      if (statuses && status_index >= 0) {
+        std::istringstream fields(values);
+        std::string field;
+        for (int i = 0; i <= status_index; ++i) std::getline(fields, field, ';');
+        (*statuses)[name].push_back(std::stoi(field));
+      }
     }
     EXPECT_EQ(next(), ".");
     out[name] = runs;
   }
   return out;
+}
+
+// The benchmark through the application layer (src/app/bench_runs.h, bench_suite.h): runs on two
+// threads come back in the jobs' order, verified, aggregated, and as an OMPL log.
+TEST(Bench, TheApplicationLayerRunsAggregatesAndLogs) {
+  const std::string path = SourcePath("mjcf/problems/seed.json");
+  const Problem problem = LoadProblem(path);
+  const auto scene = Scene::Load(problem.scene_path, problem.scene_options);
+  std::vector<BenchJob> jobs;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    jobs.push_back({"rrt-connect", path, &problem, scene, seed});
+  }
+  int progress = 0;
+  const std::vector<RunRecord> records =
+      RunJobs(jobs, testing::kSafetyNetSeconds, 2, true, [&](int done, int total) {
+        EXPECT_EQ(total, 4);
+        progress = std::max(progress, done);
+      });
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_EQ(progress, 4);
+  std::vector<const RunRecord*> runs;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(records[i].seed, i + 1);
+    EXPECT_EQ(records[i].status, PlanStatus::kSolved);
+    EXPECT_TRUE(records[i].verified);
+    runs.push_back(&records[i]);
+  }
+  const auto aggregate = Aggregate(runs, testing::kSafetyNetSeconds);
+  EXPECT_EQ(aggregate["success_rate"].get<double>(), 1.0);
+  EXPECT_EQ(aggregate["verified_rate"].get<double>(), 1.0);
+  SuiteOptions options;
+  options.runs = 4;
+  std::map<std::string, std::vector<int>> statuses;
+  const auto planners = ParseOmplLog(
+      OmplLog(path, {"rrt-connect"}, records, options, 1.0, "2026-12-18 00:00:00"), &statuses);
+  EXPECT_EQ(planners.at("rrt-connect"), 4);
+  EXPECT_EQ(statuses["rrt-connect"], (std::vector<int>{6, 6, 6, 6}));
 }
 
 TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
@@ -101,9 +150,17 @@ TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
   const std::string report = testing::ReadFile(out + "/report.md");
   EXPECT_THAT(report, HasSubstr("## seed_moved"));
   EXPECT_THAT(report, HasSubstr("## Comparison"));
-  const auto planners = ParseOmplLog(testing::ReadFile(out + "/ompl/seed.log"));
+  std::map<std::string, std::vector<int>> statuses;
+  const auto planners = ParseOmplLog(testing::ReadFile(out + "/ompl/seed.log"), &statuses);
   EXPECT_EQ(planners.size(), 2u);
   EXPECT_EQ(planners.at("rrt-connect"), 3);
+  // Every run solved: OMPL's PlannerStatus::EXACT_SOLUTION, the 7th name of the enum line
+  // (index 6), not APPROXIMATE_SOLUTION (5).
+  ASSERT_EQ(statuses["rrt-connect"].size(), 3u);
+  for (const int s : statuses["rrt-connect"]) EXPECT_EQ(s, 6);
+  const std::string log = testing::ReadFile(out + "/ompl/seed.log");
+  EXPECT_THAT(log, HasSubstr("status|Unknown status|Invalid start|Invalid goal|Unrecognized goal "
+                             "type|Timeout|Approximate solution|Exact solution|Crash|Abort"));
 }
 
 TEST(Bench, TwoThreadsGiveTheSamePerSeedResultsAsOne) {

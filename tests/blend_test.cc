@@ -8,8 +8,8 @@
 #include <random>
 
 #include "src/certify/certifier.h"
-#include "src/scene/problem.h"
 #include "src/certify/verifier.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -119,8 +119,7 @@ TEST_F(SeedBlend, AWaypointInsideTheSphereOfTheNextIsRefused) {
   JointVector previous = corner;
   previous[0] += previous[0] > 0 ? -(2 * kPi - 0.06) : 2 * kPi - 0.06;
   ASSERT_TRUE(scene_->WithinLimits(previous));
-  const double apart =
-      (kinematics_.TcpPose(previous).pos - kinematics_.TcpPose(corner).pos).norm();
+  const double apart = (kinematics_.TcpPose(previous).pos - kinematics_.TcpPose(corner).pos).norm();
   const double middle =
       (kinematics_.TcpPose((previous + corner) / 2).pos - kinematics_.TcpPose(corner).pos).norm();
   ASSERT_LT(apart, 0.05);
@@ -169,8 +168,7 @@ TEST_F(SeedBlend, OverlappingNeighbouringBlendsAreRefused) {
   EXPECT_FALSE(report.verified);
   ASSERT_FALSE(report.violations.empty());
   EXPECT_EQ(report.violations.back().segment, 2);
-  EXPECT_THAT(report.violations.back().message,
-              HasSubstr("would overlap the blend at waypoint 1"));
+  EXPECT_THAT(report.violations.back().message, HasSubstr("would overlap the blend at waypoint 1"));
   // Half the radius: no overlap.
   options.move.r = 0.3 * bc;
   const VerifyReport smaller = Verify(scene_, {a, b, c, d}, options);

@@ -293,7 +293,8 @@ TEST(CliPlan, ProblemTakesTcpAndJointsFromTheCommandLine) {
   const std::string out = (dir.path() / "t.json").string();
   const std::string problem = SourcePath("mjcf/problems/seed.json");
   for (const char* command : {"plan", "check"}) {
-    std::vector<std::string> args = {command, "--problem", problem, "--tcp", "no_such_body:0,0,0.1"};
+    std::vector<std::string> args = {command, "--problem", problem, "--tcp",
+                                     "no_such_body:0,0,0.1"};
     if (std::string(command) == "plan") args.insert(args.end(), {"--out", out});
     auto r = RunCli(args);
     EXPECT_EQ(r.exit_code, 2) << command;
@@ -309,6 +310,17 @@ TEST(CliPlan, ProblemTakesTcpAndJointsFromTheCommandLine) {
   // A TCP that exists is taken: the plan succeeds with it.
   auto r = RunCli({"plan", "--problem", problem, "--tcp", "wrist_3_link:0,0,0.1", "--out", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// One version, CMakeLists.txt's project(), reaches --version.
+TEST(Cli, VersionIsTheProjects) {
+  const std::string cmake = testing::ReadSource("CMakeLists.txt");
+  const auto at = cmake.find("project(urplan VERSION ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string version = cmake.substr(at + 23, cmake.find(' ', at + 23) - at - 23);
+  const auto r = RunCli({"--version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, "urplan " + version + "\n");
 }
 
 TEST(CliPlan, FailuresWriteNothing) {

@@ -12,8 +12,8 @@
 #include <sstream>
 #include <thread>
 
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/problem.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -220,7 +220,8 @@ TEST(Clearance, MatchesAnalyticCapsuleDistance) {
         SegmentDistance(centre - half * axis, centre + half * axis,
                         Eigen::Vector3d(0.35, -0.4, 0.1), Eigen::Vector3d(0.25, 0.5, 0.3)) -
         0.04 - 0.05;
-    // A bound: never above, and exact but for its 1e-9 m rounding slack (src/collision/geom_distance.cc).
+    // A bound: never above, and exact but for its 1e-9 m rounding slack
+    // (src/core/geom_distance.cc).
     EXPECT_LE(clearance, expected + 1e-12) << "configuration " << n;
     EXPECT_NEAR(clearance, expected, 2e-9) << "configuration " << n;
     near += clearance < 0.05;

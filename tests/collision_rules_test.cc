@@ -2,7 +2,7 @@
 // base welded to the world, <flag filterparent="disable"/>, two hinges on one body, NaN. Each
 // model here is judged by MuJoCo itself (mj_kinematics + mj_collision at margin 0), and the pair
 // list of every model the tests load is compared with the pairs mj_collision returns.
-#include "src/scene/collision_rules.h"
+#include "src/model/collision_rules.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,8 +16,8 @@
 #include "src/certify/edge_certifier.h"
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/kinematics.h"
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/problem.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -57,7 +57,8 @@ std::string Arm(const std::string& base_extra, const std::string& options = "",
   return R"(<mujoco model="rules">
   <compiler angle="radian"/>)" +
          options + R"(
-  <worldbody>)" + world_extra + R"(
+  <worldbody>)" +
+         world_extra + R"(
     <body name="base">
       <geom name="base_col" type="cylinder" size="0.07 0.02" pos="0 0 0.02"/>)" +
          base_extra + R"(
@@ -96,8 +97,9 @@ std::string Arm(const std::string& base_extra, const std::string& options = "",
 // the base (welded to the world) with the shoulder; so must urplan.
 TEST(CollisionRules, AGeomOnAWorldWeldedBaseMeetsTheFirstLink) {
   testing::TempDir dir;
-  const std::string path = dir.Write(
-      "bracket.xml", Arm(R"(<geom name="bracket" type="box" size="0.02 0.02 0.05" pos="0.12 0 0.1"/>)"));
+  const std::string path =
+      dir.Write("bracket.xml",
+                Arm(R"(<geom name="bracket" type="box" size="0.02 0.02 0.05" pos="0.12 0 0.1"/>)"));
   const auto scene = Scene::Load(path);
   const int bracket = Geom(*scene, "bracket"), shoulder = Geom(*scene, "shoulder_col");
   bool paired = false;
@@ -108,8 +110,8 @@ TEST(CollisionRules, AGeomOnAWorldWeldedBaseMeetsTheFirstLink) {
   EXPECT_TRUE(paired) << "the base's bracket is not checked against the shoulder";
   JointVector clear = JointVector::Zero(), pan = clear;
   pan[0] = kPi / 2;  // the shoulder capsule swings into the bracket
-  EXPECT_TRUE(MujocoContacts(*scene, pan).count({std::min(bracket, shoulder),
-                                                 std::max(bracket, shoulder)}))
+  EXPECT_TRUE(
+      MujocoContacts(*scene, pan).count({std::min(bracket, shoulder), std::max(bracket, shoulder)}))
       << "the model does not show the case: MuJoCo sees no contact";
   CollisionChecker checker(scene);
   EXPECT_TRUE(checker.IsValid(clear));
@@ -159,7 +161,8 @@ TEST(CollisionRules, FilterParentDisabledCollidesParentAndChild) {
 std::string TwoHingeArm(const std::string& obstacle) {
   return R"(<mujoco model="two hinges">
   <compiler angle="radian"/>
-  <worldbody>)" + obstacle + R"(
+  <worldbody>)" +
+         obstacle + R"(
     <body name="base">
       <body name="l1">
         <joint name="j1" axis="0 0 1" limited="true" range="-3 3"/>
@@ -236,9 +239,9 @@ TEST(CollisionRules, TwoHingesOnOneBodyBoundTheTrueSpeed) {
 TEST(CollisionRules, BodiesInContactEverywhereAreRefusedUntilExcluded) {
   testing::TempDir dir;
   // The base's cylinder reaches up into the shoulder's capsule at every pan angle.
-  const std::string path = dir.Write(
-      "overlap.xml",
-      Arm(R"(<geom name="housing" type="cylinder" size="0.03 0.06" pos="0 0 0.06"/>)"));
+  const std::string path =
+      dir.Write("overlap.xml",
+                Arm(R"(<geom name="housing" type="cylinder" size="0.03 0.06" pos="0 0 0.06"/>)"));
   try {
     Scene::Load(path);
     ADD_FAILURE() << "loaded";
@@ -254,13 +257,14 @@ TEST(CollisionRules, BodiesInContactEverywhereAreRefusedUntilExcluded) {
   options.exclude = {{"shoulder", "base"}};
   const auto scene = Scene::Load(path, options);
   EXPECT_EQ(scene->user_excluded(), std::vector<std::string>{"shoulder:base"});
-  const auto ok = RunCli({"check", "--scene", path, "--q", "0,0,0,0,0,0", "--exclude", "base:shoulder"});
+  const auto ok =
+      RunCli({"check", "--scene", path, "--q", "0,0,0,0,0,0", "--exclude", "base:shoulder"});
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   // Bad exclusions: unknown body, a body with itself, not two names.
-  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
-           {"base:nope", "no body named 'nope'"},
-           {"base:base", "a body with itself"},
-           {"base", "is not BODY:BODY"}}) {
+  for (const auto& [text, message] :
+       std::vector<std::pair<std::string, std::string>>{{"base:nope", "no body named 'nope'"},
+                                                        {"base:base", "a body with itself"},
+                                                        {"base", "is not BODY:BODY"}}) {
     const auto bad = RunCli({"check", "--scene", path, "--q", "0,0,0,0,0,0", "--exclude", text});
     EXPECT_EQ(bad.exit_code, 2) << text;
     EXPECT_THAT(bad.err, HasSubstr(message)) << text;

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "src/collision/geom_distance.h"
+#include "src/core/geom_distance.h"
 
 namespace urplan::testing {
 

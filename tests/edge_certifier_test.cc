@@ -63,9 +63,9 @@ struct Tally {
 // configuration in collision, kept when they pass within 3 cm of something at their middle or
 // collide there; each certificate (required 0 and the padding) re-checked.
 Tally Hunt(const std::string& path, std::uint64_t seed, int count) {
-  auto scene = Scene::Load(path, path.find("arm6.urdf") != std::string::npos
-                                     ? testing::UrdfArmOptions()
-                                     : SceneOptions{});
+  auto scene =
+      Scene::Load(path, path.find("arm6.urdf") != std::string::npos ? testing::UrdfArmOptions()
+                                                                    : SceneOptions{});
   CollisionChecker checker(scene), bare(scene);
   EdgeCertifier edges(checker, 0.0), padded_edges(checker, kPadding);
   std::mt19937_64 rng(seed);

@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "src/scene/scene.h"
 #include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
+#include "src/model/scene.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -163,14 +163,14 @@ TEST_F(Export, TheStartGuardComesBeforeAnyMotionAndItsBoxIsCertified) {
 
   // A wider tolerance than the start's clearance certifies is refused, naming what would do.
   const std::string wide = Out("wide.script");
-  r = RunCli({"export", "--scene", kSeedScene, trajectory_, "--out", wide, "--start-tolerance",
-              "0.3"});
+  r = RunCli(
+      {"export", "--scene", kSeedScene, trajectory_, "--out", wide, "--start-tolerance", "0.3"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("the start guard lets the arm begin up to 0.3 rad from the start"));
   EXPECT_THAT(r.err, HasSubstr("(export --start-tolerance)"));
   EXPECT_FALSE(std::filesystem::exists(wide));
-  r = RunCli({"export", "--scene", kSeedScene, trajectory_, "--out", wide, "--start-tolerance",
-              "0.015"});
+  r = RunCli(
+      {"export", "--scene", kSeedScene, trajectory_, "--out", wide, "--start-tolerance", "0.015"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(testing::ReadFile(wide), HasSubstr("\n  urplan_tolerance = 0.015\n"));
   v = RunCli({"verify", "--scene", kSeedScene, wide});
@@ -196,8 +196,8 @@ TEST_F(Export, TheStartGuardComesBeforeAnyMotionAndItsBoxIsCertified) {
         std::vector<std::string>{"--no-start-guard", "--start-tolerance", "0.02"},
         std::vector<std::string>{"--start-tolerance", "0"},
         std::vector<std::string>{"--start-tolerance", "0.6"}}) {
-    std::vector<std::string> args = {"export", "--scene", kSeedScene, trajectory_, "--out",
-                                     Out("bad.script")};
+    std::vector<std::string> args = {"export",    "--scene", kSeedScene,
+                                     trajectory_, "--out",   Out("bad.script")};
     args.insert(args.end(), bad.begin(), bad.end());
     r = RunCli(args);
     EXPECT_EQ(r.exit_code, 2) << bad[0] << " " << bad[1];
@@ -208,9 +208,8 @@ TEST_F(Export, TheStartGuardComesBeforeAnyMotionAndItsBoxIsCertified) {
   const std::string start_line = text.substr(guard + 1, text.find('\n', guard + 1) - guard - 1);
   const std::string guard_block =
       text.substr(guard + 1, text.find("\n  end\n", guard) + 7 - guard - 1);
-  const std::string first_movej = text.substr(text.find("  movej("),
-                                              text.find('\n', text.find("  movej(")) + 1 -
-                                                  text.find("  movej("));
+  const std::string first_movej = text.substr(
+      text.find("  movej("), text.find('\n', text.find("  movej(")) + 1 - text.find("  movej("));
   struct Case {
     const char* name;
     std::string text;
@@ -219,23 +218,26 @@ TEST_F(Export, TheStartGuardComesBeforeAnyMotionAndItsBoxIsCertified) {
   const std::vector<Case> cases = {
       {"start", Edited(text, "urplan_start = [-2.6179938779914944", "urplan_start = [-2.6"),
        "the start guard's start is not the first movej's target"},
-      {"tolerance line only", Edited(text, "urplan_tolerance = 0.01\n", "urplan_tolerance = 0.05\n"),
+      {"tolerance line only",
+       Edited(text, "urplan_tolerance = 0.01\n", "urplan_tolerance = 0.05\n"),
        "the start guard was edited: expected 'popup("},
-      {"tolerance", Edited(Edited(text, "urplan_tolerance = 0.01\n", "urplan_tolerance = 0.05\n"),
-                           "(tolerance 0.01 rad)", "(tolerance 0.05 rad)"),
+      {"tolerance",
+       Edited(Edited(text, "urplan_tolerance = 0.01\n", "urplan_tolerance = 0.05\n"),
+              "(tolerance 0.01 rad)", "(tolerance 0.05 rad)"),
        "the start guard's tolerance 0.05 rad is not the 0.01 rad its header was exported with"},
       {"popup", Edited(text, "error=True, blocking=True", "error=False, blocking=True"),
        "the start guard was edited: expected 'popup("},
       {"halt", Edited(text, "      halt\n", ""), "the start guard was edited: expected 'halt'"},
       {"removed", Edited(text, guard_block, ""), "the guard was removed"},
-      {"after a movej", Edited(Edited(text, guard_block, first_movej), first_movej + first_movej,
-                               first_movej + guard_block),
+      {"after a movej",
+       Edited(Edited(text, guard_block, first_movej), first_movej + first_movej,
+              first_movej + guard_block),
        "the start guard comes after a movej"},
-      {"twice", Edited(text, guard_block, guard_block + guard_block),
-       "a second start guard"},
+      {"twice", Edited(text, guard_block, guard_block + guard_block), "a second start guard"},
       {"incomplete", text.substr(0, actual + 1), "the start guard is incomplete"},
       {"outside def", guard_block + first_movej, "a start guard outside 'def NAME():'"},
-      {"two header lines", Edited(text, "  # start_guard: ", "  # start_guard: none\n  # start_guard: "),
+      {"two header lines",
+       Edited(text, "  # start_guard: ", "  # start_guard: none\n  # start_guard: "),
        "the header has more than one start_guard line"},
   };
   for (const Case& c : cases) {
@@ -306,9 +308,9 @@ TEST_F(Export, SendDeliversTheExactBytesAndRefusesAnEditedProgram) {
   {
     testing::LoopbackListener controller;
     auto received = controller.Receive();
-    const auto r = RunCli({"send", out, "--host", "127.0.0.1", "--port",
-                           std::to_string(controller.port()), "--scene", kSeedScene,
-                           "--no-pose-check"});
+    const auto r =
+        RunCli({"send", out, "--host", "127.0.0.1", "--port", std::to_string(controller.port()),
+                "--scene", kSeedScene, "--no-pose-check"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(received.get().value_or("<no connection>"), text);
     EXPECT_THAT(r.err, HasSubstr("--no-pose-check: the arm's pose was not read; the program's "
@@ -341,7 +343,8 @@ TEST_F(Export, SendSaysWhenTheControllerCannotBeReached) {
   ASSERT_EQ(RunCli({"export", "--scene", kSeedScene, trajectory_, "--out", out}).exit_code, 0);
   int port;
   {
-    testing::LoopbackListener closed;  // a port that was free a moment ago, now with nobody listening
+    testing::LoopbackListener
+        closed;  // a port that was free a moment ago, now with nobody listening
     port = closed.port();
   }
   auto r = RunCli(

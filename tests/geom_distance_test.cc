@@ -1,8 +1,8 @@
-// urplan's distance bounds (src/collision/geom_distance.h) against an independent reference
+// urplan's distance bounds (src/core/geom_distance.h) against an independent reference
 // (tests/distance_reference.h: alternating exact projections) on random pairs of every pair of
 // geom types MuJoCo collides: never above the true distance, and tight. Also the cases that broke
 // MuJoCo's narrow phase at a margin: exactly parallel capsules, capsule beside a box face.
-#include "src/collision/geom_distance.h"
+#include "src/core/geom_distance.h"
 
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@
 #include <random>
 #include <sstream>
 
-#include "src/scene/mujoco_handlers.h"
-#include "src/scene/mujoco_ptr.h"
+#include "src/model/mujoco_handlers.h"
+#include "src/model/mujoco_ptr.h"
 #include "tests/distance_reference.h"
 #include "tests/test_util.h"
 
@@ -294,7 +294,7 @@ INSTANTIATE_TEST_SUITE_P(Types, GeomDistance, ::testing::ValuesIn(kConvexTypes),
                          [](const auto& info) { return GeomTypeName(info.param); });
 
 // The case MuJoCo 2.2.2's capsule-capsule routine gets wrong at a margin: exactly parallel axes,
-// the shorter capsule second (PITFALLS.md). Exact distances, overlapping or apart.
+// the shorter capsule second (docs/PITFALLS.md). Exact distances, overlapping or apart.
 TEST(GeomDistanceCases, ParallelCapsulesAreExact) {
   GeomShape post, link;
   post.core = link.core = CoreKind::kSegment;

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "src/kinematics/kinematics.h"
 #include "src/app/ik.h"
+#include "src/kinematics/kinematics.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -129,7 +129,8 @@ TEST(CliIk, NumericSolverOnRequestAndOnArmsWithoutTheUrStructure) {
   const std::string offset = SourcePath("tests/data/offset_arm/offset_arm.xml");
   const auto fk = RunCli({"fk", "--scene", offset, "--q", "0.3,-0.5,0.8,0.2,0.6,0.4"});
   const auto pose = PoseText(nlohmann::json::parse(fk.out)["pose"]);
-  const auto r = RunCli({"ik", "--scene", offset, "--pose", pose, "--near", "0.3,-0.5,0.8,0.2,0.6,0.4"});
+  const auto r =
+      RunCli({"ik", "--scene", offset, "--pose", pose, "--near", "0.3,-0.5,0.8,0.2,0.6,0.4"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["method"], "numeric");
@@ -177,7 +178,8 @@ std::vector<BadIk> BadIks() {
       {"site_not_moved", ik({"--pose", "p[0.4,0.2,0.3,0,3.14,0]", "--site", "wrist_2_link"}),
        "is not moved by the arm joint 'wrist_3_joint'"},
       {"plan_pose_nan",
-       {"plan", "--problem", kSeedProblem, "--goal-pose", "p[0,nan,0,0,0,0]", "--out", "/tmp/x.json"},
+       {"plan", "--problem", kSeedProblem, "--goal-pose", "p[0,nan,0,0,0,0]", "--out",
+        "/tmp/x.json"},
        "--goal-pose: value 2 is not a finite number"},
       {"plan_branch",
        {"plan", "--problem", kSeedProblem, "--goal-pose", "p[0.06,-0.57,0.31,0.14,3.14,0]",
@@ -232,9 +234,9 @@ TEST(CliPlanToPose, SeedGoalPosePlannedVerifiedAndExported) {
 
   // A problem file whose goal is that pose: verify and export hold the path to the pose.
   const std::string problem = dir.Write(
-      "pose_problem.json", "{\"scene\": \"" + kSeedScene +
-                               "\", \"start_deg\": [-150, -80, 75, -85, -90, 0], \"goal_pose\": \"" +
-                               pose + "\"}");
+      "pose_problem.json",
+      "{\"scene\": \"" + kSeedScene +
+          "\", \"start_deg\": [-150, -80, 75, -85, -90, 0], \"goal_pose\": \"" + pose + "\"}");
   const auto verify = RunCli({"verify", out, "--scene", kSeedScene, "--problem", problem});
   EXPECT_EQ(verify.exit_code, 0) << verify.err;
   const std::string script = (dir.path() / "pose.script").string();
@@ -272,8 +274,8 @@ TEST(CliPlanToPose, AnyBranchAndEveryPlanner) {
                                              {"--planner", "pf"},
                                              {"--planner", "ompl:RRTConnect"}}) {
     const std::string out = (dir.path() / "t.json").string();
-    std::vector<std::string> args = {"plan", "--problem", kSeedProblem, "--goal-pose", pose,
-                                     "--out", out};
+    std::vector<std::string> args = {"plan", "--problem", kSeedProblem, "--goal-pose",
+                                     pose,   "--out",     out};
     args.insert(args.end(), extra.begin(), extra.end());
     const auto r = RunCli(args);
     if (extra[1] == "ompl:RRTConnect" && r.exit_code == 2 &&
@@ -302,7 +304,8 @@ TEST(CliPlanToPose, TheMeshCellsGoalPose) {
   const std::string out = (dir.path() / "mesh.json").string();
   const auto plan = RunCli({"plan", "--problem", problem, "--goal-pose", pose, "--out", out});
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
-  const auto verify = RunCli({"verify", out, "--scene", SourcePath("tests/data/mesh_arm/mesh_cell.xml")});
+  const auto verify =
+      RunCli({"verify", out, "--scene", SourcePath("tests/data/mesh_arm/mesh_cell.xml")});
   EXPECT_EQ(verify.exit_code, 0) << verify.err;
 }
 
@@ -331,7 +334,8 @@ TEST(CliPlanToPose, ProblemFilesGoalPoseFields) {
   const std::string with_tcp = dir.Write(
       "tcp.json", "{\"scene\": \"" + kSeedScene +
                       "\", \"tcp_site\": \"flange\", \"start_deg\": [-150,-80,75,-85,-90,0], "
-                      "\"goal_pose\": " + flange.dump() + "}");
+                      "\"goal_pose\": " +
+                      flange.dump() + "}");
   const std::string out_tcp = (dir.path() / "tcp_t.json").string();
   const auto planned = RunCli({"plan", "--problem", with_tcp, "--out", out_tcp});
   ASSERT_EQ(planned.exit_code, 0) << planned.err;
@@ -340,10 +344,11 @@ TEST(CliPlanToPose, ProblemFilesGoalPoseFields) {
   // The seed goal puts the flange there; the TCP (0.15 m on) is elsewhere: the default problem
   // frame would refuse it.
   const std::string with_tcp_site = dir.Write(
-      "tcp_site.json", "{\"scene\": \"" + kSeedScene +
-                           "\", \"start_deg\": [-150,-80,75,-85,-90,0], \"goal_pose\": " +
-                           flange.dump() + "}");
-  const auto refused = RunCli({"verify", out_tcp, "--scene", kSeedScene, "--problem", with_tcp_site});
+      "tcp_site.json",
+      "{\"scene\": \"" + kSeedScene +
+          "\", \"start_deg\": [-150,-80,75,-85,-90,0], \"goal_pose\": " + flange.dump() + "}");
+  const auto refused =
+      RunCli({"verify", out_tcp, "--scene", kSeedScene, "--problem", with_tcp_site});
   EXPECT_EQ(refused.exit_code, 1) << refused.err;
   const auto bad = [&](const std::string& goal_pose, const std::string& message) {
     const auto b = RunCli({"plan", "--problem", write(goal_pose), "--out", out});
@@ -381,11 +386,12 @@ TEST(CliBenchIk, PrintsFiguresForBothSolvers) {
   EXPECT_GT(doc["solutions_per_pose"].get<double>(), 2.0);
   EXPECT_GT(doc["numeric_solutions_per_pose"].get<double>(), 0.0);
   EXPECT_GT(doc["numeric_ms_per_solution"].get<double>(), 0.0);
-  const auto offset = testing::RunCli({"bench", "ik", "--scene",
-                                       SourcePath("tests/data/offset_arm/offset_arm.xml"),
-                                       "--numeric-poses", "2", "--restarts", "4"});
+  const auto offset =
+      testing::RunCli({"bench", "ik", "--scene", SourcePath("tests/data/offset_arm/offset_arm.xml"),
+                       "--numeric-poses", "2", "--restarts", "4"});
   ASSERT_EQ(offset.exit_code, 0) << offset.err;
-  EXPECT_THAT(offset.out, HasSubstr("closed form: not this arm (joints 2, 3 and 4 are not parallel)"));
+  EXPECT_THAT(offset.out,
+              HasSubstr("closed form: not this arm (joints 2, 3 and 4 are not parallel)"));
 }
 
 }  // namespace

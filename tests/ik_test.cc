@@ -1,6 +1,6 @@
 // Inverse kinematics: poses as the pendant writes them, the closed form on every arm with the UR
 // structure, the numeric solver on one without, singular and unreachable poses.
-#include "src/kinematics/inverse_kinematics.h"
+#include "src/app/ik.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <set>
 
 #include "planners/planner.h"
-#include "src/app/ik.h"
-#include "src/io/joint_input.h"
+#include "src/core/joint_input.h"
+#include "src/kinematics/inverse_kinematics.h"
 #include "src/kinematics/kinematics.h"
 #include "tests/test_util.h"
 
@@ -47,9 +47,8 @@ struct Hunt {
 // FK -> IK -> FK on random configurations within the limits.
 Hunt RoundTrip(const std::string& path, const std::string& tcp, int count, bool numeric,
                std::uint64_t seed = 7) {
-  SceneOptions options = path.find("arm6.urdf") != std::string::npos
-                             ? testing::UrdfArmOptions(tcp)
-                             : SceneOptions{};
+  SceneOptions options =
+      path.find("arm6.urdf") != std::string::npos ? testing::UrdfArmOptions(tcp) : SceneOptions{};
   options.tcp = tcp;
   auto scene = Scene::Load(path, options);
   Kinematics kinematics(scene);
@@ -144,8 +143,9 @@ TEST(PendantPose, RotationVectorsRoundTripAtEveryAngle) {
   }
   // Longer vectors are the same rotations as their shorter equivalents.
   const Eigen::Vector3d r(0, 0, 2 * kPi + 0.5);
-  EXPECT_NEAR(RotationDistance(RotationFromVector(r), RotationFromVector(Eigen::Vector3d(0, 0, 0.5))), 0,
-              1e-12);
+  EXPECT_NEAR(
+      RotationDistance(RotationFromVector(r), RotationFromVector(Eigen::Vector3d(0, 0, 0.5))), 0,
+      1e-12);
 }
 
 TEST(InverseKinematics, OurUr5HasTheClosedFormAndTheOffsetArmHasNot) {
@@ -162,8 +162,8 @@ TEST(InverseKinematics, OurUr5HasTheClosedFormAndTheOffsetArmHasNot) {
 
 // The product of exponentials read from the model is MuJoCo's kinematics.
 TEST(InverseKinematics, ForwardIsMujocosKinematics) {
-  for (const char* path : {"mjcf/ur5.xml", "mjcf/scenes/seed_workspace.xml",
-                           "tests/data/offset_arm/offset_arm.xml"}) {
+  for (const char* path :
+       {"mjcf/ur5.xml", "mjcf/scenes/seed_workspace.xml", "tests/data/offset_arm/offset_arm.xml"}) {
     auto scene = Scene::Load(SourcePath(path));
     Kinematics k(scene);
     InverseKinematics ik(scene, scene->tcp());
@@ -180,7 +180,8 @@ TEST(InverseKinematics, ForwardIsMujocosKinematics) {
 TEST(InverseKinematics, ClosedFormRoundTripsOnTheSeedWorkspace) {
   // The seed workspace mounts the UR5 at 22.5 degrees on the table: the base frame is not the
   // world's.
-  const Hunt h = RoundTrip(SourcePath("mjcf/scenes/seed_workspace.xml"), "tcp", Poses(10000), false);
+  const Hunt h =
+      RoundTrip(SourcePath("mjcf/scenes/seed_workspace.xml"), "tcp", Poses(10000), false);
   ExpectClosedFormRoundTrips(h, "");
   EXPECT_GE(h.solutions, 4 * h.poses);  // most poses have all 8 branches
   std::printf("seed workspace: %d poses, %d solutions, worst %.2e m %.2e rad\n", h.poses,
@@ -301,7 +302,8 @@ TEST(InverseKinematics, NearlySingularWristsKeepEveryBranch) {
   const JointVector regular = (JointVector() << 0.3, -1.2, 1.0, -0.5, 0.4, 0.7).finished();
   IkOptions o;
   o.copies = false;
-  const std::size_t branches = ik.Solve(MujocoPose(scene, k, scene->tcp(), regular), o).solutions.size();
+  const std::size_t branches =
+      ik.Solve(MujocoPose(scene, k, scene->tcp(), regular), o).solutions.size();
   for (const double q5 : {1e-6, 3e-5, 1e-4, kPi - 1e-6, -2e-6}) {
     JointVector q = regular;
     q[4] = q5;

@@ -1,7 +1,7 @@
-// MuJoCo's errors as exceptions (src/scene/mujoco_handlers.h): thrown through MuJoCo's C frames,
+// MuJoCo's errors as exceptions (src/model/mujoco_handlers.h): thrown through MuJoCo's C frames,
 // caught by the caller on its own thread, the mjData usable again after mj_resetData; the command
 // line reports them with exit status 3 and leaves no partial output.
-#include "src/scene/mujoco_handlers.h"
+#include "src/model/mujoco_handlers.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "src/scene/mujoco_ptr.h"
+#include "src/model/mujoco_ptr.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -32,7 +32,7 @@ using testing::SourcePath;
 constexpr int kSmallStack = 4500;
 
 std::string WriteCrowdedScene(const testing::TempDir& dir) {
-  // Include paths are relative to the scene's folder (absolute ones break, PITFALLS.md).
+  // Include paths are relative to the scene's folder (absolute ones break, docs/PITFALLS.md).
   const std::string ur5 = fs::relative(SourcePath("mjcf/ur5"), dir.path()).string();
   std::ostringstream xml;
   xml << "<mujoco model=\"crowded\">\n  <include file=\"" << ur5 << "/ur5_common.xml\"/>\n"

@@ -8,7 +8,7 @@
 #include <set>
 #include <thread>
 
-#include "src/scene/problem.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

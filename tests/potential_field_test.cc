@@ -7,8 +7,8 @@
 #include <random>
 
 #include "src/kinematics/jacobian.h"
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/problem.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

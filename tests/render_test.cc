@@ -4,8 +4,8 @@
 
 #include <set>
 
-#include "src/io/atomic_file.h"
-#include "src/scene/problem.h"
+#include "src/model/problem.h"
+#include "src/platform/atomic_file.h"
 #include "src/render/renderer.h"
 #include "tests/test_util.h"
 

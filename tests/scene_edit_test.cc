@@ -1,5 +1,5 @@
 // urplan scene: editing obstacles, the mount and the margin as MJCF text, end to end.
-#include "src/scene/scene_edit.h"
+#include "src/edit/scene_edit.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/obstacle_io.h"
-#include "src/types.h"
+#include "src/core/types.h"
+#include "src/edit/obstacle_io.h"
+#include "src/model/mujoco_ptr.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -508,7 +508,8 @@ TEST_F(SceneTypes, BadInputIsRefusedAndTheFileIsUntouched) {
        "obstacle 'drum' is a cylinder: move it with --from and --to [--radius]"},
       {{"scene", "move", scene_, "crate"}, "obstacle 'crate' is a box: move it with --pos"},
       {{"scene", "move", scene_, "crate", "--size", "0,1,1"}, "the half extents must be > 0 m"},
-      {{"scene", "move", scene_, "ball", "--radius", "nan"}, "--radius: 'nan' is not a finite number"},
+      {{"scene", "move", scene_, "ball", "--radius", "nan"},
+       "--radius: 'nan' is not a finite number"},
       {{"scene", "move", scene_, "crate", "--euler", "0,0,inf"},
        "--euler: value 3 is not a finite number"},
       {{"scene", "move", scene_, "nope", "--pos", "0,0,0"}, "no obstacle named 'nope'"},

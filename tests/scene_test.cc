@@ -1,6 +1,6 @@
 // Scene loading: the project's UR5, a model it did not write (Menagerie's UR5e), a small arm
 // written here, and broken models with the messages they must produce.
-#include "src/scene/scene.h"
+#include "src/model/scene.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -2,6 +2,8 @@
 // encoding of the protocol, not urplan's) and a secondary-interface listener. The program is sent
 // byte for byte when the arm is at its start and nothing reaches the secondary interface
 // otherwise; every fault of the RTDE session is exit 1 with a message.
+#include "src/app/send.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/socket.h>
@@ -9,6 +11,7 @@
 
 #include <array>
 #include <cstring>
+#include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -58,7 +61,7 @@ struct FakeOptions {
   JointVector q = JointVector::Zero();
   std::array<double, 6> tcp{0.1, -0.2, 0.3, 0.0, 3.14, 0.0};
   bool accept_version = true;
-  bool text_messages = false;     // an M before every reply and between data packages
+  bool text_messages = false;  // an M before every reply and between data packages
   std::string types = "VECTOR6D,VECTOR6D";
   enum class Fault { kNone, kTruncatedData, kSilentAfterStart, kCloseAfterVersion, kBadSize };
   Fault fault = Fault::kNone;
@@ -104,8 +107,8 @@ class FakeRtde {
         }
         in.append(buf, static_cast<std::size_t>(n));
       }
-      const std::size_t size = (static_cast<unsigned char>(in[0]) << 8) |
-                               static_cast<unsigned char>(in[1]);
+      const std::size_t size =
+          (static_cast<unsigned char>(in[0]) << 8) | static_cast<unsigned char>(in[1]);
       const char type = in[2];
       const std::string payload = in.substr(3, size - 3);
       in.erase(0, size);
@@ -176,9 +179,10 @@ class Send : public ::testing::Test {
                             std::vector<std::string> extra = {}, std::string* requests = nullptr) {
     FakeRtde rtde(std::move(o));
     testing::LoopbackListener secondary;
-    std::vector<std::string> args = {"send", program_, "--host", "127.0.0.1", "--port",
-                                     std::to_string(secondary.port()), "--rtde-port",
-                                     std::to_string(rtde.port())};
+    std::vector<std::string> args = {"send",        program_,
+                                     "--host",      "127.0.0.1",
+                                     "--port",      std::to_string(secondary.port()),
+                                     "--rtde-port", std::to_string(rtde.port())};
     args.insert(args.end(), extra.begin(), extra.end());
     const testing::CliResult r = RunCli(args);
     *received = secondary.Receive(0).get();
@@ -238,6 +242,49 @@ TEST_F(Send, OneJointTwoHundredthsOffIsRefusedAndNothingIsSent) {
   EXPECT_EQ(received.value_or(""), text_);
 }
 
+// The decisions through the application layer (src/app/send.h), without the command line.
+TEST_F(Send, TheApplicationLayerDecidesAndReturnsData) {
+  FakeOptions at;
+  at.q = start_;
+  SendRequest request;
+  request.program = program_;
+  request.host = "127.0.0.1";
+  {
+    FakeRtde rtde(at);
+    testing::LoopbackListener secondary;
+    request.port = secondary.port();
+    request.rtde_port = rtde.port();
+    const SendOutcome sent = SendProgram(request);
+    EXPECT_TRUE(sent.sent) << sent.refusal;
+    EXPECT_TRUE(sent.refusal.empty());
+    EXPECT_EQ(sent.report["bytes"].get<std::size_t>(), text_.size());
+    EXPECT_EQ(sent.report["pose_check"]["max_joint_offset"].get<double>(), 0.0);
+    EXPECT_EQ(secondary.Receive(0).get().value_or(""), text_);
+  }
+  FakeOptions off = at;
+  off.q[3] += 0.05;
+  {
+    FakeRtde rtde(off);
+    testing::LoopbackListener secondary;
+    request.port = secondary.port();
+    request.rtde_port = rtde.port();
+    const SendOutcome refused = SendProgram(request);
+    EXPECT_FALSE(refused.sent);
+    EXPECT_THAT(refused.refusal, HasSubstr("joint 4 (wrist 1) is 0.0500 rad"));
+    EXPECT_TRUE(refused.report.is_null());
+    EXPECT_FALSE(secondary.Receive(0).get().has_value());
+  }
+  // An edited program is refused before the arm is read.
+  const std::string edited = (dir_.path() / "edited.script").string();
+  std::string text = text_;
+  text.replace(text.find("sleep(2.0)"), 10, "sleep(2.5)");
+  { std::ofstream(edited) << text; }
+  request.program = edited;
+  const SendOutcome stale = SendProgram(request);
+  EXPECT_FALSE(stale.sent);
+  EXPECT_THAT(stale.refusal, HasSubstr("was edited after urplan export verified it"));
+}
+
 TEST_F(Send, TextMessagesInterleavedAreToleratedAndShown) {
   FakeOptions o;
   o.q = start_;
@@ -265,22 +312,28 @@ TEST_F(Send, EveryFaultOfTheSessionIsExitOneWithNothingSent) {
     set(o);
     cases.push_back({name, o, extra, message});
   };
-  add("version refused", [](FakeOptions& o) { o.accept_version = false; },
+  add(
+      "version refused", [](FakeOptions& o) { o.accept_version = false; },
       "the controller refused RTDE protocol version 2");
-  add("NOT_FOUND", [](FakeOptions& o) { o.types = "VECTOR6D,NOT_FOUND"; },
+  add(
+      "NOT_FOUND", [](FakeOptions& o) { o.types = "VECTOR6D,NOT_FOUND"; },
       "the controller has no output 'actual_TCP_pose' (NOT_FOUND)");
-  add("wrong type", [](FakeOptions& o) { o.types = "VECTOR6D,DOUBLE"; },
+  add(
+      "wrong type", [](FakeOptions& o) { o.types = "VECTOR6D,DOUBLE"; },
       "gives output 'actual_TCP_pose' as 'DOUBLE'");
-  add("truncated", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kTruncatedData; },
+  add(
+      "truncated", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kTruncatedData; },
       "closed the connection inside a package (truncated: 50 bytes of it arrived), waiting for "
       "a data package (U)");
-  add("closes early", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kCloseAfterVersion; },
+  add(
+      "closes early", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kCloseAfterVersion; },
       "the controller closed the connection, waiting for the reply to the controller version "
       "request (v)");
-  add("size below the header", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kBadSize; },
+  add(
+      "size below the header", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kBadSize; },
       "malformed package: its size field says 1 bytes");
-  add("non-finite joint", [](FakeOptions& o) { o.q[3] = std::nan(""); },
-      "not a finite number");
+  add(
+      "non-finite joint", [](FakeOptions& o) { o.q[3] = std::nan(""); }, "not a finite number");
   add("silent", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kSilentAfterStart; },
       "within 0.5 s (--timeout), waiting for a data package (U)", {"--timeout", "0.5"});
   for (const Case& c : cases) {
@@ -298,8 +351,8 @@ TEST_F(Send, EveryFaultOfTheSessionIsExitOneWithNothingSent) {
     testing::LoopbackListener closed;
     port = closed.port();
   }
-  const auto r = RunCli({"send", program_, "--host", "127.0.0.1", "--rtde-port",
-                         std::to_string(port)});
+  const auto r =
+      RunCli({"send", program_, "--host", "127.0.0.1", "--rtde-port", std::to_string(port)});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("cannot connect to 127.0.0.1:" + std::to_string(port)));
 }
@@ -382,7 +435,9 @@ TEST(Rtde, PackagesSplitAnywhereAndEncodeBigEndian) {
   EXPECT_EQ(got[0].type, 'v');
   EXPECT_EQ(got[0].payload, std::string(16, '\x01'));
   EXPECT_EQ(rtde::DescribeTextMessage(got[1].payload), "[fake controller, level 1] hi");
-  EXPECT_EQ(rtde::DescribeTextMessage("\x05" "ab"), "(a text message of another layout) ?ab");
+  EXPECT_EQ(rtde::DescribeTextMessage("\x05"
+                                      "ab"),
+            "(a text message of another layout) ?ab");
   std::string bad("\x00\x02X", 3);
   EXPECT_THROW(rtde::TakePackage(&bad), rtde::RtdeError);
   std::string d;

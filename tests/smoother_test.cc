@@ -1,5 +1,5 @@
 // Post-processing and certification on the seed workspace.
-#include "src/motion/smoother.h"
+#include "planners/smoother.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "planners/planner.h"
 #include "src/certify/certifier.h"
-#include "src/scene/problem.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

@@ -22,7 +22,7 @@
 #include "src/certify/edge_certifier.h"
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/kinematics.h"
-#include "src/scene/mujoco_ptr.h"
+#include "src/model/mujoco_ptr.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -66,8 +66,8 @@ std::string RandomGeom(Rng& rng, const Eigen::Vector3d& from, const Eigen::Vecto
            "\" pos=\"" + Vec(mid[0], mid[1], mid[2]) + "\"" + euler;
       break;
     case 3:
-      g += " type=\"cylinder\" size=\"" + Num(r) + "\" fromto=\"" +
-           Vec(from[0], from[1], from[2]) + " " + Vec(to[0], to[1], to[2]) + "\"";
+      g += " type=\"cylinder\" size=\"" + Num(r) + "\" fromto=\"" + Vec(from[0], from[1], from[2]) +
+           " " + Vec(to[0], to[1], to[2]) + "\"";
       break;
     default:
       g += " type=\"ellipsoid\" size=\"" +
@@ -127,9 +127,9 @@ std::string GenerateModel(Rng& rng) {
     const bool same_body = j > 0 && Chance(rng, 0.25);
     if (!same_body) {
       const double length = Uniform(rng, 0.05, 0.35);
-      const Eigen::Vector3d pos = j == 0 ? Eigen::Vector3d(0, 0, Uniform(rng, 0.05, 0.15))
-                                         : Eigen::Vector3d(Uniform(rng, -0.05, 0.05),
-                                                           Uniform(rng, -0.05, 0.05), length);
+      const Eigen::Vector3d pos =
+          j == 0 ? Eigen::Vector3d(0, 0, Uniform(rng, 0.05, 0.15))
+                 : Eigen::Vector3d(Uniform(rng, -0.05, 0.05), Uniform(rng, -0.05, 0.05), length);
       const std::string name = "l" + std::to_string(j + 1);
       x << "      <body name=\"" << name << "\" pos=\"" << Vec(pos[0], pos[1], pos[2]) << "\"";
       if (Chance(rng, 0.5)) {
@@ -151,7 +151,8 @@ std::string GenerateModel(Rng& rng) {
     }
     const Eigen::Vector3d axis = RandomAxis(rng);
     x << "        <joint name=\"j" << j + 1 << "\" axis=\"" << Vec(axis[0], axis[1], axis[2])
-      << "\" pos=\"" << Vec(Uniform(rng, -0.03, 0.03), Uniform(rng, -0.03, 0.03), Uniform(rng, -0.03, 0.03))
+      << "\" pos=\""
+      << Vec(Uniform(rng, -0.03, 0.03), Uniform(rng, -0.03, 0.03), Uniform(rng, -0.03, 0.03))
       << "\" limited=\"true\" range=\"" << Num(Uniform(rng, -3.1, -1)) << " "
       << Num(Uniform(rng, 1, 3.1)) << "\"";
     if (Chance(rng, 0.2)) x << " ref=\"" << Num(Uniform(rng, -0.5, 0.5)) << "\"";
@@ -159,8 +160,8 @@ std::string GenerateModel(Rng& rng) {
   }
   // The tool: a box or another shape, and the TCP.
   const Eigen::Vector3d tool(0, 0, Uniform(rng, 0.05, 0.2));
-  x << "        "
-    << RandomGeom(rng, Eigen::Vector3d(0, 0, 0.02), tool, "tool", Filter(rng)) << "\n";
+  x << "        " << RandomGeom(rng, Eigen::Vector3d(0, 0, 0.02), tool, "tool", Filter(rng))
+    << "\n";
   x << "        <site name=\"tcp\" pos=\"" << Vec(tool[0], tool[1], tool[2]) << "\"/>\n";
   for (int i = 0; i < open; ++i) x << "      </body>\n";
   x << "    </body>\n  </worldbody>\n";
@@ -306,7 +307,8 @@ void RunModel(Rng& rng, int points, Tally* t) {
       Rng points_rng(k);  // the same points of each geom at every step
       for (int g = 0; g < scene->model()->ngeom; ++g) {
         if (scene->geom_role(g) != GeomRole::kArm) continue;
-        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rot(d->geom_xmat + 9 * g);
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rot(d->geom_xmat +
+                                                                                 9 * g);
         const Eigen::Vector3d centre(d->geom_xpos + 3 * g);
         for (int p = 0; p < 4; ++p) {
           Eigen::Vector3d local(Uniform(points_rng, -1, 1), Uniform(points_rng, -1, 1),
@@ -409,15 +411,17 @@ void RunModel(Rng& rng, int points, Tally* t) {
           ++t->blends_certified;
           const JointVector enter = centre + c.enter * (previous - centre);
           const JointVector exit = centre + c.exit * (next - centre);
-          double depth = std::min(judge.SegmentDepth(enter, exit),
-                                  std::min(judge.SegmentDepth(centre, enter),
-                                           judge.SegmentDepth(centre, exit)));
+          double depth = std::min(
+              judge.SegmentDepth(enter, exit),
+              std::min(judge.SegmentDepth(centre, enter), judge.SegmentDepth(centre, exit)));
           for (int k = 0; k < 300; ++k) {
             double u = Uniform(rng, 0, 1), v = Uniform(rng, 0, 1);
             if (u + v > 1) u = 1 - u, v = 1 - v;
-            depth = std::min(depth, judge.Depth(centre + u * (enter - centre) + v * (exit - centre)));
+            depth =
+                std::min(depth, judge.Depth(centre + u * (enter - centre) + v * (exit - centre)));
           }
-          if (depth < -kTolerance) report("blend certified at a grazing corner, r = " + Num(r), depth);
+          if (depth < -kTolerance)
+            report("blend certified at a grazing corner, r = " + Num(r), depth);
           // Beyond the extents, over the whole segments, the TCP is outside the sphere.
           const Eigen::Vector3d tcp = kinematics.TcpPose(centre).pos;
           for (int k = 1; k <= 200; ++k) {
@@ -467,11 +471,10 @@ TEST(SoundnessHarness, NoCertificateMuJoCoContradictsOnRandomModels) {
       "[ soundness] %d models (%d refused, %d exclusions after a refusal), %lld grazing points, "
       "%lld segments: verify certified %lld, edge %lld, padded %lld; blends %lld/%lld; boxes "
       "%lld/%lld; %lld MuJoCo samples; %lld speed samples; false certificates: %lld\n",
-      t.models, t.refused_models, t.excluded_by_refusal, (long long)t.points,
-      (long long)t.segments, (long long)t.certified, (long long)t.edge_certified,
-      (long long)t.padded_certified, (long long)t.blends_certified, (long long)t.blends,
-      (long long)t.boxes_certified, (long long)t.boxes, (long long)t.samples,
-      (long long)t.speed_samples,
+      t.models, t.refused_models, t.excluded_by_refusal, (long long)t.points, (long long)t.segments,
+      (long long)t.certified, (long long)t.edge_certified, (long long)t.padded_certified,
+      (long long)t.blends_certified, (long long)t.blends, (long long)t.boxes_certified,
+      (long long)t.boxes, (long long)t.samples, (long long)t.speed_samples,
       (long long)t.false_certificates);
   for (const std::string& f : t.failures) ADD_FAILURE() << f;
   EXPECT_EQ(t.false_certificates, 0);

@@ -8,7 +8,7 @@
 
 #include "src/certify/certifier.h"
 #include "src/collision/collision_checker.h"
-#include "src/scene/problem.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -56,7 +56,8 @@ TEST(StartBox, TheSeedStartsBoxAtTheDefaultToleranceHoldsAtEverySample) {
   EXPECT_EQ(box.checks, 1);  // the start's distances alone
   EXPECT_GT(box.certifiable_half_width, 0.01);
   EXPECT_LT(box.clearance_bound, box.centre_clearance);
-  ExpectBoundHolds(checker, box, problem.start, testing::CaseCount("URPLAN_BOX_SAMPLES", 3000, 300));
+  ExpectBoundHolds(checker, box, problem.start,
+                   testing::CaseCount("URPLAN_BOX_SAMPLES", 3000, 300));
   // With a required clearance the box is held to it too.
   const BoxCertificate padded = CertifyBox(checker, problem.start, 0.01, 0.005);
   EXPECT_TRUE(padded.certified);

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "src/kinematics/kinematics.h"
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/scene.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/scene.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -155,10 +155,8 @@ TEST(Tcp, BadSpecsAreBadInputNamingTheText) {
       {{"--tcp", "wrist_3_link:0,0,x"}, "value 3 ('x') is not a number"},
   };
   for (const auto& c : cases) {
-    std::vector<std::string> args = {"fk",        "--scene",
-                                     kUrdfArm,    "--exclude",
-                                     testing::kUrdfArmExclude, "--q",
-                                     "0,0,0,0,0,0"};
+    std::vector<std::string> args = {
+        "fk", "--scene", kUrdfArm, "--exclude", testing::kUrdfArmExclude, "--q", "0,0,0,0,0,0"};
     args.insert(args.end(), c.args.begin(), c.args.end());
     const auto r = RunCli(args);
     EXPECT_EQ(r.exit_code, 2) << c.args[1];
@@ -167,9 +165,8 @@ TEST(Tcp, BadSpecsAreBadInputNamingTheText) {
     EXPECT_TRUE(r.out.empty()) << c.args[1];
   }
   // A malformed offset is refused even by commands that do not need the TCP.
-  const auto check = RunCli(
-      {"check", "--scene", kUrdfArm, "--exclude", testing::kUrdfArmExclude, "--q",
-       "0,-90,90,0,0,0", "--deg", "--tcp", "wrist_3_link:1"});
+  const auto check = RunCli({"check", "--scene", kUrdfArm, "--exclude", testing::kUrdfArmExclude,
+                             "--q", "0,-90,90,0,0,0", "--deg", "--tcp", "wrist_3_link:1"});
   EXPECT_EQ(check.exit_code, 2);
   EXPECT_THAT(check.err, HasSubstr("has 1 values; expected X,Y,Z"));
 }
@@ -179,7 +176,8 @@ TEST(Tcp, ProblemFieldTakesABodyAndOffset) {
   const std::string good = dir.Write(
       "good.json", "{\"scene\": \"" + kUrdfArm +
                        "\", \"start_deg\": [0, -90, 90, -90, -90, 0], \"goal_deg\": [0, -90, 90, "
-                       "-90, -90, 0], \"tcp_site\": \"wrist_3_link:0,0,0.1\", \"exclude\": [\"base_link:shoulder_link\"]}");
+                       "-90, -90, 0], \"tcp_site\": \"wrist_3_link:0,0,0.1\", \"exclude\": "
+                       "[\"base_link:shoulder_link\"]}");
   const auto r = RunCli({"check", "--problem", good});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
@@ -187,7 +185,8 @@ TEST(Tcp, ProblemFieldTakesABodyAndOffset) {
   const std::string bad = dir.Write(
       "bad.json", "{\"scene\": \"" + kUrdfArm +
                       "\", \"start_deg\": [0, -90, 90, -90, -90, 0], \"goal_deg\": [0, -90, 90, "
-                      "-90, -90, 0], \"tcp_site\": \"wrist_3_link:1,2\", \"exclude\": [[\"base_link\", \"shoulder_link\"]]}");
+                      "-90, -90, 0], \"tcp_site\": \"wrist_3_link:1,2\", \"exclude\": "
+                      "[[\"base_link\", \"shoulder_link\"]]}");
   const auto b = RunCli({"check", "--problem", bad});
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_THAT(b.err, HasSubstr("TCP 'wrist_3_link:1,2'"));

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "src/scene/scene.h"
+#include "src/model/scene.h"
 
 namespace urplan::testing {
 

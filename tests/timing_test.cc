@@ -1,5 +1,5 @@
 // The movej timing model: trapezoid and triangle profiles, given durations, synchronisation.
-#include "src/motion/timing.h"
+#include "src/core/timing.h"
 
 #include <gtest/gtest.h>
 

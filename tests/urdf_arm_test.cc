@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "src/collision/collision_checker.h"
-#include "src/scene/problem.h"
-#include "src/scene/scene.h"
 #include "src/io/trajectory_file.h"
+#include "src/model/problem.h"
+#include "src/model/scene.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -75,7 +75,7 @@ TEST(UrdfArm, LoadsTheChainBaseAndObstacles) {
 TEST(UrdfArm, FusedStaticLinksPutTheBaseOnTheWorld) {
   // Without the <mujoco><compiler fusestatic="false"/> extension MuJoCo fuses base_link into
   // the world: its geom becomes an obstacle like any other, touching the shoulder in every pose.
-  // This is why the shipped URDF keeps it (README: the URDF route).
+  // This is why the shipped URDF keeps it (docs/MANUAL.md: the URDF route).
   std::string text = testing::ReadFile(kArm);
   const std::string keep = "<compiler fusestatic=\"false\" ";
   ASSERT_NE(text.find(keep), std::string::npos);
@@ -148,9 +148,9 @@ TEST_P(UrdfPlanning, SolvesNineteenOfTwentySeedsAndEveryPathHolds) {
     const auto verify =
         RunCli({"verify", "--scene", problem.scene_path, out, "--problem", problem_path});
     EXPECT_EQ(verify.exit_code, 0) << "seed " << seed << ": " << verify.err;
-    const auto exported = RunCli({"export", "--scene", problem.scene_path, out, "--exclude",
-                                  testing::kUrdfArmExclude, "--out",
-                                  (dir.path() / "p.script").string()});
+    const auto exported =
+        RunCli({"export", "--scene", problem.scene_path, out, "--exclude", testing::kUrdfArmExclude,
+                "--out", (dir.path() / "p.script").string()});
     EXPECT_EQ(exported.exit_code, 0) << "seed " << seed << ": " << exported.err;
     // The program says what was not checked.
     EXPECT_THAT(testing::ReadFile((dir.path() / "p.script").string()),

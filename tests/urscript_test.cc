@@ -7,8 +7,8 @@
 
 #include <random>
 
+#include "src/core/types.h"
 #include "src/io/script_stamp.h"
-#include "src/types.h"
 
 namespace urplan {
 namespace {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "src/types.h"
+#include "src/core/types.h"
 #include "tests/test_util.h"
 
 namespace urplan::testing {

@@ -19,11 +19,11 @@
 #include <string>
 #include <vector>
 
-#include "src/collision/collision_checker.h"
 #include "src/certify/motion_validator.h"
-#include "src/scene/problem.h"
-#include "src/scene/scene.h"
+#include "src/collision/collision_checker.h"
 #include "src/io/trajectory_file.h"
+#include "src/model/problem.h"
+#include "src/model/scene.h"
 #include "tests/test_util.h"
 #include "tests/user_arm_problems.h"
 

@@ -7,7 +7,7 @@
 
 #include "planners/planner.h"
 #include "src/collision/collision_checker.h"
-#include "src/scene/problem.h"
+#include "src/model/problem.h"
 #include "tests/test_util.h"
 
 namespace urplan {

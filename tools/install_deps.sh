@@ -27,6 +27,7 @@ packages=(
 if [ "${1:-}" = "--dev" ]; then
   packages+=(
     clang libclang-rt-14-dev  # ASan, UBSan, TSan and libFuzzer runtimes
+    clang-format              # tools/check_format.sh (.clang-format)
     time bc                   # peak memory in tools/bench_limits.sh
   )
 elif [ -n "${1:-}" ]; then

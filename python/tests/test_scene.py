@@ -197,3 +197,8 @@ def test_exclude_lets_a_urdf_arm_load_and_is_recorded():
         urplan.Scene(urdf, exclude=[3])
     problem = urplan.load_problem(SOURCE_DIR / "tests" / "data" / "urdf_arm" / "around_post.json")
     assert problem.scene.path.endswith("arm6.urdf")
+
+
+def test_version_is_the_projects():
+    cmake = (SOURCE_DIR / "CMakeLists.txt").read_text()
+    assert f"project(urplan VERSION {urplan.__version__} " in cmake

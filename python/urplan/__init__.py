@@ -65,4 +65,4 @@ if have_render:
 
     __all__ += ["encode_png", "render", "write_png"]
 
-__version__ = "0.1.0"
+from ._urplan import __version__  # noqa: E402  (the one version, CMakeLists.txt)

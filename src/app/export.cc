@@ -7,7 +7,7 @@
 
 #include "src/app/verify.h"
 #include "src/io/script_stamp.h"
-#include "src/io/sha256.h"
+#include "src/platform/sha256.h"
 
 namespace urplan {
 namespace {

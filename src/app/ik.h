@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "src/collision/collision_checker.h"
-#include "src/io/joint_input.h"
+#include "src/core/joint_input.h"
 #include "src/kinematics/inverse_kinematics.h"
 
 namespace urplan {

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "planners/registry.h"
+#include "src/core/pose.h"
 #include "src/io/trajectory_file.h"
-#include "src/kinematics/pose.h"
 
 namespace urplan {
 
@@ -36,7 +36,7 @@ struct GoalPoseRequest {
 struct PlanRequest {
   std::string planner = "rrt-connect";
   PlannerOptions options;
-  std::string problem_path;  // recorded in the file's "problem" when not empty
+  std::string problem_path;                  // recorded in the file's "problem" when not empty
   std::optional<GoalPoseRequest> goal_pose;  // when set, Plan's `goal` is not used
 };
 

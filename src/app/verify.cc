@@ -1,15 +1,14 @@
 #include "src/app/verify.h"
 
-#include "src/app/ik.h"
-
 #include <cmath>
 #include <filesystem>
 #include <optional>
 
-#include "src/io/atomic_file.h"
+#include "src/app/ik.h"
 #include "src/io/script_stamp.h"
-#include "src/io/sha256.h"
 #include "src/io/trajectory_file.h"
+#include "src/platform/atomic_file.h"
+#include "src/platform/sha256.h"
 
 namespace urplan {
 
@@ -42,8 +41,7 @@ bool IsScriptPath(const std::string& path) {
   return ext == ".script" || ext == ".urscript";
 }
 
-MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene,
-                                  VerifyOptions base) {
+MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene, VerifyOptions base) {
   MotionToVerify out;
   if (!IsScriptPath(file)) {
     out.path = LoadTrajectory(file, scene);

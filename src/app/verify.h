@@ -10,7 +10,7 @@
 
 #include "src/certify/verifier.h"
 #include "src/io/urscript.h"
-#include "src/scene/problem.h"
+#include "src/model/problem.h"
 
 namespace urplan {
 

@@ -44,7 +44,8 @@ struct BoxCertificate {
   double clearance_bound = 0.0;  // certified: a lower bound on the clearance over the box
   int geom1 = -1, geom2 = -1;    // the pair that bounds certifiable_half_width
   std::int64_t checks = 0;
-  bool too_close = false;  // a configuration in the box is closer than required (not only the bound)
+  bool too_close =
+      false;  // a configuration in the box is closer than required (not only the bound)
 };
 BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre, double half_width,
                           double required, std::int64_t max_checks = 4096);

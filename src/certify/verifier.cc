@@ -45,8 +45,7 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
       continue;
     }
     if (!scene->has_tcp()) {
-      add("blend", at + "blends need a TCP to know where the blend starts",
-          static_cast<int>(i));
+      add("blend", at + "blends need a TCP to know where the blend starts", static_cast<int>(i));
       continue;
     }
     if (!certifier) {
@@ -194,9 +193,9 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
     const BoxCertificate& box = report.start_box.emplace(CertifyBox(
         checker, path.front(), options.start_tolerance + kStartGuardMargin, options.clearance));
     if (!box.certified) {
-      const std::string pair = box.geom1 >= 0 ? scene->GeomName(box.geom1) + " vs " +
-                                                    scene->GeomName(box.geom2)
-                                              : std::string("?");
+      const std::string pair =
+          box.geom1 >= 0 ? scene->GeomName(box.geom1) + " vs " + scene->GeomName(box.geom2)
+                         : std::string("?");
       const double largest = std::max(0.0, box.certifiable_half_width - kStartGuardMargin);
       add("start_guard",
           Format("the start guard lets the arm begin up to %g rad from the start on each joint, "
@@ -205,11 +204,10 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
               (box.too_close ? "a configuration that close comes within the required clearance ("
                              : "the bound on its clearance falls short (limited by ") +
               pair + Format("; the start's clearance is %.3f mm); ", box.centre_clearance * 1e3) +
-              (largest > 0
-                   ? Format("the start's clearance certifies a tolerance of %.6f rad "
-                            "(export --start-tolerance)",
-                            std::floor(largest * 1e6) / 1e6)
-                   : std::string("the start leaves no room for a tolerance")),
+              (largest > 0 ? Format("the start's clearance certifies a tolerance of %.6f rad "
+                                    "(export --start-tolerance)",
+                                    std::floor(largest * 1e6) / 1e6)
+                           : std::string("the start leaves no room for a tolerance")),
           0);
     }
   }

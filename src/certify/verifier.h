@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "src/motion/path.h"
 #include "src/certify/certifier.h"
-#include "src/scene/scene.h"
-#include "src/motion/timing.h"
+#include "src/core/path.h"
+#include "src/core/timing.h"
+#include "src/model/scene.h"
 
 namespace urplan {
 
@@ -32,8 +32,8 @@ struct VerifyOptions {
   // One movej per segment (a program's own parameters); when empty, `move` runs every segment.
   std::vector<MoveParameters> segment_moves;
   // The blend radius at each waypoint (metres); when empty, move.r at every interior waypoint.
-  // Every corner with a blend is certified (src/certify/blend.h); a blend at the first or last waypoint
-  // cannot be and is a violation.
+  // Every corner with a blend is certified (src/certify/blend.h); a blend at the first or last
+  // waypoint cannot be and is a violation.
   std::vector<double> blends;
   double hold_s = 0.0;  // time spent holding still (sleep), added to the duration
   // A program's start guard lets the arm begin anywhere within this many radians of the first

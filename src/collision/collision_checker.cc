@@ -90,7 +90,7 @@ bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) 
     if (dist) *dist = contact.dist;
     return true;
   }
-  // A distance: urplan's sound lower bound (src/collision/geom_distance.h), not MuJoCo's contact at
+  // A distance: urplan's sound lower bound (src/core/geom_distance.h), not MuJoCo's contact at
   // a margin. Within kJudgeBand of contact MuJoCo decides as well, and its depth is kept.
   double lower = Bound(pair, margin);
   // Closer than the margin: yes whatever MuJoCo says; it is asked only for a depth wanted.

@@ -2,7 +2,7 @@
 // which geoms touch. Backed by MuJoCo: mj_kinematics places the geoms and MuJoCo's own
 // narrow-phase functions (mjCOLLISIONFUNC, margin 0) decide contact for each pair of
 // Scene::collision_pairs(). Distances are urplan's sound lower bounds
-// (src/collision/geom_distance.h), with MuJoCo's depth for pairs in contact. One mjData per
+// (src/core/geom_distance.h), with MuJoCo's depth for pairs in contact. One mjData per
 // checker: use one checker per thread. Geom poses come from ArmKinematics (the arm's bodies only),
 // which tests hold to mj_kinematics.
 #pragma once
@@ -15,9 +15,9 @@
 #include <memory>
 #include <vector>
 
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/scene.h"
-#include "src/types.h"
+#include "src/core/types.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/scene.h"
 
 namespace urplan {
 

@@ -97,7 +97,8 @@ class TcpStream : public Stream {
 }  // namespace
 
 std::string Encode(std::uint8_t type, std::string_view payload) {
-  if (payload.size() + 3 > 0xffff) throw std::length_error("an RTDE package holds at most 65532 bytes");
+  if (payload.size() + 3 > 0xffff)
+    throw std::length_error("an RTDE package holds at most 65532 bytes");
   std::string out;
   PutU16(&out, static_cast<std::uint16_t>(payload.size() + 3));
   out.push_back(static_cast<char>(type));
@@ -107,8 +108,8 @@ std::string Encode(std::uint8_t type, std::string_view payload) {
 
 std::optional<Package> TakePackage(std::string* buffer) {
   if (buffer->size() < 3) return std::nullopt;
-  const std::size_t size = (static_cast<unsigned char>((*buffer)[0]) << 8) |
-                           static_cast<unsigned char>((*buffer)[1]);
+  const std::size_t size =
+      (static_cast<unsigned char>((*buffer)[0]) << 8) | static_cast<unsigned char>((*buffer)[1]);
   if (size < 3) {
     throw RtdeError("malformed package: its size field says " + std::to_string(size) +
                     " bytes, less than its own 3-byte header");
@@ -232,8 +233,10 @@ ArmState ReadArmState(Stream& stream) {
     nb = ne + 1;
   }
   if (tb <= types.size()) {
-    throw RtdeError("the controller's reply to the output setup names more types than the 2 "
-                    "outputs asked for: '" + types + "'");
+    throw RtdeError(
+        "the controller's reply to the output setup names more types than the 2 "
+        "outputs asked for: '" +
+        types + "'");
   }
 
   session.Send(kStart);

@@ -8,15 +8,15 @@
 #pragma once
 
 #include <array>
-#include <nlohmann/json.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "src/io/tcp.h"
-#include "src/types.h"
+#include "src/core/types.h"
+#include "src/platform/socket.h"
 
 namespace urplan::rtde {
 
@@ -77,9 +77,9 @@ std::string DescribeTextMessage(std::string_view payload);
 
 struct ArmState {
   std::array<std::uint32_t, 4> controller_version{};  // major, minor, bugfix, build
-  JointVector actual_q = JointVector::Zero();          // rad
-  std::array<double, 6> actual_tcp_pose{};             // x, y, z (m), rotation vector (rad)
-  std::vector<std::string> messages;                   // the controller's text messages
+  JointVector actual_q = JointVector::Zero();         // rad
+  std::array<double, 6> actual_tcp_pose{};            // x, y, z (m), rotation vector (rad)
+  std::vector<std::string> messages;                  // the controller's text messages
 };
 
 // controller_version "major.minor.bugfix.build", actual_q (rad), actual_q_deg, actual_TCP_pose,

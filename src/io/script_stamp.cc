@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "src/io/sha256.h"
+#include "src/platform/sha256.h"
 
 namespace urplan {
 namespace {

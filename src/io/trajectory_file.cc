@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "src/io/atomic_file.h"
+#include "src/platform/atomic_file.h"
 
 namespace urplan {
 namespace {

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "src/motion/path.h"
-#include "src/motion/timing.h"
-#include "src/scene/scene.h"
+#include "src/core/path.h"
+#include "src/core/timing.h"
+#include "src/model/scene.h"
 
 namespace urplan {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <optional>
 
-#include "src/io/atomic_file.h"
-#include "src/types.h"
+#include "src/core/types.h"
+#include "src/platform/atomic_file.h"
 
 namespace urplan {
 namespace {
@@ -208,11 +208,12 @@ std::vector<GuardLine> StartGuardLines(const JointVector& start, double toleranc
       {0, "while urplan_joint < 6:"},
       {1, "urplan_off = norm(urplan_actual[urplan_joint] - urplan_start[urplan_joint])"},
       {1, "if urplan_off > urplan_tolerance:"},
-      {2, "popup(str_cat(str_cat(str_cat(\"urplan: the arm is not at the verified start: joint \", "
-          "urplan_joint + 1), str_cat(\" is \", urplan_off)), \" rad from it (tolerance " +
-              tol +
-              " rad); move the arm to the first movej target and run the program again\"), "
-              "title=\"urplan start guard\", warning=False, error=True, blocking=True)"},
+      {2,
+       "popup(str_cat(str_cat(str_cat(\"urplan: the arm is not at the verified start: joint \", "
+       "urplan_joint + 1), str_cat(\" is \", urplan_off)), \" rad from it (tolerance " +
+           tol +
+           " rad); move the arm to the first movej target and run the program again\"), "
+           "title=\"urplan start guard\", warning=False, error=True, blocking=True)"},
       {2, "halt"},
       {1, "end"},
       {1, "urplan_joint = urplan_joint + 1"},
@@ -232,10 +233,13 @@ std::optional<double> HeaderStartTolerance(const std::vector<std::string>& comme
     }
     double value = 0.0;
     const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), value);
-    if (ec != std::errc() || std::string_view(end, rest.data() + rest.size() - end).rfind(" rad", 0) != 0 ||
+    if (ec != std::errc() ||
+        std::string_view(end, rest.data() + rest.size() - end).rfind(" rad", 0) != 0 ||
         !(value > 0)) {
-      throw InputError("the header's start_guard line is neither 'start_guard: T rad' nor "
-                       "'start_guard: none': " + c);
+      throw InputError(
+          "the header's start_guard line is neither 'start_guard: T rad' nor "
+          "'start_guard: none': " +
+          c);
     }
     found = value;
   }
@@ -374,8 +378,9 @@ UrProgram ParseUrScript(std::string_view text, const std::string& source) {
     if (LineReader word(trimmed, where); word.Identifier() == "urplan_start") {
       if (guard != Guard::kNone) in.Fail("a second start guard (a program has one, first)");
       if (state != State::kInside) {
-        in.Fail("a start guard outside 'def NAME():' ... 'end' (the controller would run each of "
-                "its lines on its own, not as one check)");
+        in.Fail(
+            "a start guard outside 'def NAME():' ... 'end' (the controller would run each of "
+            "its lines on its own, not as one check)");
       }
       for (const ScriptStep& s : program.steps) {
         if (s.kind == ScriptStep::Kind::kMovej) {
@@ -447,8 +452,9 @@ ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
       const std::string at = source + ":" + std::to_string(s.line) + ": ";
       if (motion.guard) throw InputError(at + "a second start guard (a program has one, first)");
       if (!motion.path.empty()) {
-        throw InputError(at + "the start guard comes after a movej: it must come before the "
-                              "first motion");
+        throw InputError(at +
+                         "the start guard comes after a movej: it must come before the "
+                         "first motion");
       }
       motion.guard = ScriptMotion::Guard{s.q, s.tolerance, s.line};
       continue;

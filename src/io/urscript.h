@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "src/motion/path.h"
-#include "src/motion/timing.h"
+#include "src/core/path.h"
+#include "src/core/timing.h"
 
 namespace urplan {
 

@@ -25,7 +25,7 @@ bool Merged(double spread) { return spread < kSingularSpread || kPi - spread < k
 
 double Wrap(double a) {
   if (a > -kPi && a <= kPi) return a;  // most values: atan2's, and their sums of two
-  a = std::remainder(a, kTwoPi);  // in [-pi, pi]
+  a = std::remainder(a, kTwoPi);       // in [-pi, pi]
   return a <= -kPi ? a + kTwoPi : a;
 }
 
@@ -127,7 +127,8 @@ void InverseKinematics::CheckStructure() {
   const Eigen::Vector3d n = w_[4].cross(w_[5]);
   if (n.norm() < 0.5) return fail("joints 5 and 6 are (nearly) parallel");
   const Eigen::Vector3d gap = p_[5] - p_[4];
-  if (std::abs(gap.dot(n.normalized())) > tol) return fail("the axes of joints 5 and 6 do not meet");
+  if (std::abs(gap.dot(n.normalized())) > tol)
+    return fail("the axes of joints 5 and 6 do not meet");
   // The point of joint 5's axis closest to joint 6's: p5 + t w5 with (p5 + t w5 - p6) . n' = 0.
   const Eigen::Vector3d n6 = w_[5].cross(n);  // in joint 6's plane, across it
   const double t = gap.dot(n6) / w_[4].dot(n6);
@@ -136,7 +137,8 @@ void InverseKinematics::CheckStructure() {
   e2_ = w_[0].cross(u_).normalized();
   eb_ = u_.cross(e2_);
   auto planar = [&](const Eigen::Vector3d& x) { return Eigen::Vector2d(x.dot(e2_), x.dot(eb_)); };
-  if ((planar(p_[2]) - planar(p_[1])).norm() < 1e-6 || (planar(p_[3]) - planar(p_[2])).norm() < 1e-6) {
+  if ((planar(p_[2]) - planar(p_[1])).norm() < 1e-6 ||
+      (planar(p_[3]) - planar(p_[2])).norm() < 1e-6) {
     return fail("joints 2, 3 and 4 do not span two links");
   }
   a2_ = planar(p_[1]);
@@ -399,8 +401,10 @@ IkOutcome InverseKinematics::Solve(const Pose& target, const IkOptions& options)
     for (int k = 0; k < kArmJoints; ++k) {
       Copies& c = values[k];
       // The turns that land within the limits (at most 7: limits of +-20 pi would need more).
-      const int first = static_cast<int>(std::clamp(std::ceil((lo[k] - root.q[k]) / kTwoPi) - 1, -3.0, 3.0));
-      const int last = static_cast<int>(std::clamp(std::floor((hi[k] - root.q[k]) / kTwoPi) + 1, -3.0, 3.0));
+      const int first =
+          static_cast<int>(std::clamp(std::ceil((lo[k] - root.q[k]) / kTwoPi) - 1, -3.0, 3.0));
+      const int last =
+          static_cast<int>(std::clamp(std::floor((hi[k] - root.q[k]) / kTwoPi) + 1, -3.0, 3.0));
       for (int turns = first; turns <= last; ++turns) {
         const double v = root.q[k] + turns * kTwoPi;
         if (v < lo[k] || v > hi[k]) continue;

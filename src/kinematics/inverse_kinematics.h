@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "src/kinematics/pose.h"
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/scene.h"
-#include "src/scene/tcp.h"
+#include "src/core/pose.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/scene.h"
+#include "src/model/tcp.h"
 
 namespace urplan {
 
@@ -50,9 +50,9 @@ struct IkOutcome {
 struct IkOptions {
   // Where a free joint is held at a singularity, and the numeric solver's first start.
   JointVector near = JointVector::Zero();
-  int restarts = 48;         // numeric: random starts after the first (from `near`)
-  std::uint64_t seed = 1;    // numeric: the restarts' generator
-  bool copies = true;        // add every solution's 2 pi copies within the limits
+  int restarts = 48;       // numeric: random starts after the first (from `near`)
+  std::uint64_t seed = 1;  // numeric: the restarts' generator
+  bool copies = true;      // add every solution's 2 pi copies within the limits
   bool force_numeric = false;
 };
 
@@ -107,11 +107,11 @@ class InverseKinematics {
   bool closed_form_ = false;
   std::string structure_note_;
   // Closed-form constants (CheckStructure).
-  Eigen::Vector3d u_, e2_, eb_;        // joints 2-4's axis; a basis of the plane across it
-  std::array<double, 3> s_{};          // +-1: joints 2, 3, 4 along u or against it
-  double d_ = 0;                       // u-offset of joint 5's axis from joint 1's
-  Eigen::Vector3d c_t_, w6_t_;         // the wrist centre and joint 6's axis in the frame
-  double phi5_ = 0, h5_ = 1;           // joint 5: u . w6(theta5) = h5 cos(theta5 - phi5)
+  Eigen::Vector3d u_, e2_, eb_;  // joints 2-4's axis; a basis of the plane across it
+  std::array<double, 3> s_{};    // +-1: joints 2, 3, 4 along u or against it
+  double d_ = 0;                 // u-offset of joint 5's axis from joint 1's
+  Eigen::Vector3d c_t_, w6_t_;   // the wrist centre and joint 6's axis in the frame
+  double phi5_ = 0, h5_ = 1;     // joint 5: u . w6(theta5) = h5 cos(theta5 - phi5)
   // The plane across u: joint 2's axis, the links from it to joint 3's and from there to joint
   // 4's, their lengths, and the angle between them.
   Eigen::Vector2d a2_, v_, w2_;

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "src/scene/scene.h"
+#include "src/model/scene.h"
 
 namespace urplan {
 

@@ -7,9 +7,9 @@
 #include <Eigen/Geometry>
 #include <memory>
 
-#include "src/kinematics/pose.h"
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/scene.h"
+#include "src/core/pose.h"
+#include "src/model/mujoco_ptr.h"
+#include "src/model/scene.h"
 
 namespace urplan {
 

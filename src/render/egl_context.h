@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "src/types.h"
+#include "src/core/types.h"
 
 namespace urplan {
 

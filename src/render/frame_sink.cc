@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "src/io/atomic_file.h"
+#include "src/core/types.h"
+#include "src/platform/atomic_file.h"
 #include "src/render/egl_context.h"
-#include "src/types.h"
 
 extern char** environ;
 

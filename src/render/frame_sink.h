@@ -13,7 +13,7 @@
 #include <string>
 #include <thread>
 
-#include "src/io/interrupt.h"
+#include "src/platform/interrupt.h"
 #include "src/render/png_io.h"
 
 namespace urplan {

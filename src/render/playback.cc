@@ -7,7 +7,7 @@
 
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/kinematics.h"
-#include "src/scene/mujoco_ptr.h"
+#include "src/model/mujoco_ptr.h"
 
 namespace urplan {
 

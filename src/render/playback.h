@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "src/render/frame_sink.h"
-#include "src/motion/path.h"
-#include "src/render/renderer.h"
-#include "src/scene/scene.h"
-#include "src/motion/timing.h"
+#include "src/core/path.h"
+#include "src/core/timing.h"
 #include "src/io/urscript.h"
+#include "src/model/scene.h"
+#include "src/render/frame_sink.h"
+#include "src/render/renderer.h"
 
 namespace urplan {
 

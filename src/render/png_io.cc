@@ -6,7 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "src/types.h"
+#include "src/core/types.h"
 
 namespace urplan {
 namespace {

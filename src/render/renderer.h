@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "src/model/mujoco_ptr.h"
+#include "src/model/scene.h"
 #include "src/render/egl_context.h"
 #include "src/render/png_io.h"
-#include "src/scene/mujoco_ptr.h"
-#include "src/scene/scene.h"
 
 namespace urplan {
 

@@ -14,15 +14,15 @@
 #include <fstream>
 #include <string>
 
-#include "src/scene/obstacle_io.h"
-#include "src/scene/problem.h"
-#include "src/scene/scene.h"
-#include "src/scene/scene_edit.h"
+#include "src/core/types.h"
+#include "src/edit/obstacle_io.h"
+#include "src/edit/scene_edit.h"
 #include "src/io/rtde.h"
 #include "src/io/script_stamp.h"
 #include "src/io/trajectory_file.h"
-#include "src/types.h"
 #include "src/io/urscript.h"
+#include "src/model/problem.h"
+#include "src/model/scene.h"
 
 namespace urplan::fuzz {
 

@@ -1,0 +1,159 @@
+#include "src/app/bench_runs.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "src/certify/verifier.h"
+#include "src/core/timing.h"
+
+namespace urplan {
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double at = q * (values.size() - 1);
+  const auto lo = static_cast<std::size_t>(at);
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (at - lo) * (values[hi] - values[lo]);
+}
+
+std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_limit, int threads,
+                               bool verify, const std::function<void(int, int)>& progress) {
+  std::vector<RunRecord> records(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    while (true) {
+      const std::size_t i = next++;
+      if (i >= jobs.size()) return;
+      try {
+        const BenchJob& job = jobs[i];
+        PlannerOptions po;
+        po.seed = job.seed;
+        po.time_limit = time_limit;
+        const PlanResult r =
+            PlanPath(job.planner, job.scene, job.problem->start, job.problem->goal, po);
+        if (r.status == PlanStatus::kInvalidStart || r.status == PlanStatus::kInvalidGoal) {
+          throw InputError(job.problem_path + ": " + r.message);
+        }
+        RunRecord& rec = records[i];
+        rec.planner = job.planner;
+        rec.problem = job.problem_path;
+        rec.seed = job.seed;
+        rec.status = r.status;
+        rec.stats = r.stats;
+        if (r.status == PlanStatus::kSolved) {
+          // Timed as `urplan plan` times its result (the report's movej a = v = 1).
+          const auto t0 = std::chrono::steady_clock::now();
+          (void)TimePath(r.path, MoveParameters{});
+          rec.stats.timing_ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
+        }
+        if (verify && r.status == PlanStatus::kSolved) {
+          const auto t0 = std::chrono::steady_clock::now();
+          VerifyOptions vo;
+          vo.start = job.problem->start;
+          vo.goal = job.problem->goal;
+          rec.verified = Verify(job.scene, r.path, vo).verified;
+          rec.verify_ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = jobs.size();
+        return;
+      }
+      const int d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(d, static_cast<int>(jobs.size()));
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(threads, 1); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return records;
+}
+
+nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, double time_limit) {
+  std::vector<double> plan_ms, total_ms, checks, length, waypoints, raw_length, raw_waypoints;
+  std::vector<double> iterations, escapes, clearance, verify_ms, all_ms, queries, timing_ms;
+  // Per phase: ms, checks, distance queries.
+  std::vector<double> phase_values[3][3];
+  int solved = 0, verified = 0;
+  for (const RunRecord* r : runs) {
+    all_ms.push_back(r->stats.total_ms);
+    if (r->status != PlanStatus::kSolved) continue;
+    ++solved;
+    verified += r->verified;
+    plan_ms.push_back(r->stats.plan_ms);
+    total_ms.push_back(r->stats.total_ms);
+    checks.push_back(static_cast<double>(r->stats.checks));
+    length.push_back(r->stats.length);
+    waypoints.push_back(r->stats.waypoints);
+    raw_length.push_back(r->stats.raw_length);
+    raw_waypoints.push_back(r->stats.raw_waypoints);
+    iterations.push_back(static_cast<double>(r->stats.iterations));
+    escapes.push_back(static_cast<double>(r->stats.escapes));
+    clearance.push_back(r->stats.min_clearance);
+    verify_ms.push_back(r->verify_ms);
+    queries.push_back(static_cast<double>(r->stats.distance_queries));
+    timing_ms.push_back(r->stats.timing_ms);
+    const PhaseStats* phases[] = {&r->stats.search, &r->stats.smoothing, &r->stats.certification};
+    for (int p = 0; p < 3; ++p) {
+      phase_values[p][0].push_back(phases[p]->ms);
+      phase_values[p][1].push_back(static_cast<double>(phases[p]->checks));
+      phase_values[p][2].push_back(static_cast<double>(phases[p]->distance_queries));
+    }
+  }
+  nlohmann::ordered_json phases;
+  const char* names[] = {"search", "smoothing", "certification"};
+  for (int p = 0; p < 3; ++p) {
+    phases[names[p]] = {{"median_ms", Quantile(phase_values[p][0], 0.5)},
+                        {"median_checks", Quantile(phase_values[p][1], 0.5)},
+                        {"median_distance_queries", Quantile(phase_values[p][2], 0.5)}};
+  }
+  phases["timing"] = {{"median_ms", Quantile(timing_ms, 0.5)}};
+  const double n = runs.empty() ? 1.0 : static_cast<double>(runs.size());
+  auto max_of = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  };
+  return {{"planner", runs.empty() ? "" : runs[0]->planner},
+          {"problem", runs.empty() ? "" : runs[0]->problem},
+          {"runs", runs.size()},
+          {"success_rate", solved / n},
+          {"median_plan_ms", Quantile(plan_ms, 0.5)},
+          {"median_ms", Quantile(total_ms, 0.5)},
+          {"p90_ms", Quantile(total_ms, 0.9)},
+          {"max_ms", max_of(total_ms)},
+          {"p90_all_runs_ms", Quantile(all_ms, 0.9)},
+          {"median_checks", Quantile(checks, 0.5)},
+          {"median_distance_queries", Quantile(queries, 0.5)},
+          {"phases", phases},
+          {"median_raw_length", Quantile(raw_length, 0.5)},
+          {"median_length", Quantile(length, 0.5)},
+          {"median_raw_waypoints", Quantile(raw_waypoints, 0.5)},
+          {"median_waypoints", Quantile(waypoints, 0.5)},
+          {"max_waypoints", max_of(waypoints)},
+          {"median_iterations", Quantile(iterations, 0.5)},
+          {"median_escapes", Quantile(escapes, 0.5)},
+          {"max_escapes", max_of(escapes)},
+          {"median_min_clearance", Quantile(clearance, 0.5)},
+          {"verified_rate", solved ? static_cast<double>(verified) / solved : 0.0},
+          {"median_verify_ms", Quantile(verify_ms, 0.5)},
+          {"time_limit_s", time_limit}};
+}
+
+}  // namespace urplan

@@ -1,0 +1,172 @@
+#include "src/model/problem.h"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "src/core/joint_input.h"
+#include "src/platform/atomic_file.h"
+
+namespace urplan {
+namespace {
+
+using nlohmann::json;
+
+// Reads "<name>_deg" (degrees) or "<name>" (radians); exactly one must be present.
+JointVector ReadConfiguration(const json& doc, const std::string& name, const std::string& file,
+                              bool* degrees) {
+  const bool has_deg = doc.contains(name + "_deg"), has_rad = doc.contains(name);
+  if (has_deg == has_rad) {
+    throw InputError(file + ": give exactly one of '" + name + "_deg' (degrees) or '" + name +
+                     "' (radians)");
+  }
+  const std::string field = has_deg ? name + "_deg" : name;
+  const json& value = doc.at(field);
+  const std::string what = file + ": field '" + field + "'";
+  if (!value.is_array()) throw InputError(what + " must be an array of 6 numbers");
+  std::vector<double> values;
+  for (const json& v : value) {
+    if (!v.is_number()) throw InputError(what + " must hold numbers only");
+    values.push_back(v.get<double>());
+  }
+  *degrees = has_deg;
+  return ToJointVector(values, has_deg, what);
+}
+
+// "goal_pose": the pose text or six numbers, or an object with the pose and its settings.
+void ReadPoseGoal(const json& value, const std::string& file, Problem* problem) {
+  const std::string what = file + ": field 'goal_pose'";
+  const json* pose = &value;
+  bool mm = false;
+  PoseTarget target;
+  if (value.is_object()) {
+    for (const auto& [key, item] : value.items()) {
+      if (key != "pose" && key != "frame" && key != "mm" && key != "site" && key != "branch") {
+        throw InputError(what + ": unknown field '" + key +
+                         "' (known: pose, frame, mm, site, branch)");
+      }
+      if (key != "pose" && key != "mm" && !item.is_string()) {
+        throw InputError(what + ": '" + key + "' must be a string");
+      }
+    }
+    if (!value.contains("pose")) throw InputError(what + ": 'pose' is missing");
+    pose = &value.at("pose");
+    if (value.contains("mm")) {
+      if (!value["mm"].is_boolean()) throw InputError(what + ": 'mm' must be true or false");
+      mm = value["mm"].get<bool>();
+    }
+    if (value.contains("frame")) {
+      target.frame = ParsePoseFrame(value["frame"].get<std::string>(), what + ": 'frame'");
+    }
+    if (value.contains("site")) target.site = value["site"].get<std::string>();
+    if (value.contains("branch")) {
+      problem->goal_branch = value["branch"].get<std::string>();
+      if (problem->goal_branch != "nearest" && problem->goal_branch != "any") {
+        throw InputError(what + ": 'branch' is '" + problem->goal_branch +
+                         "'; give nearest or any");
+      }
+    }
+  }
+  if (pose->is_string()) {
+    target.pose = ParsePendantPose(pose->get<std::string>(), mm, what);
+  } else if (pose->is_array()) {
+    std::vector<double> values;
+    for (const json& v : *pose) {
+      if (!v.is_number()) throw InputError(what + " must hold numbers only");
+      values.push_back(v.get<double>());
+    }
+    target.pose = ToPendantPose(values, mm, what);
+  } else {
+    throw InputError(what + " must be \"p[x, y, z, rx, ry, rz]\", six numbers or an object");
+  }
+  problem->goal_pose = target;
+}
+
+}  // namespace
+
+Problem LoadProblem(const std::string& path) { return ParseProblem(ReadFileBytes(path), path); }
+
+Problem ParseProblem(const std::string& text, const std::string& path) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(path + ": the file is empty");
+  }
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) throw InputError(path + ": expected a JSON object");
+  if (!doc.contains("scene") || !doc["scene"].is_string()) {
+    throw InputError(path + ": field 'scene' (path of the MJCF scene) is missing or not a string");
+  }
+  Problem problem;
+  problem.path = path;
+  std::filesystem::path scene = doc["scene"].get<std::string>();
+  if (scene.is_relative()) scene = std::filesystem::path(path).parent_path() / scene;
+  problem.scene_path = scene.lexically_normal().string();
+  bool start_deg = false, goal_deg = false;
+  problem.start = ReadConfiguration(doc, "start", path, &start_deg);
+  if (doc.contains("goal_pose")) {
+    if (doc.contains("goal") || doc.contains("goal_deg")) {
+      throw InputError(path + ": give one goal: 'goal_pose' or 'goal_deg' or 'goal', not two");
+    }
+    ReadPoseGoal(doc.at("goal_pose"), path, &problem);
+  } else {
+    problem.goal = ReadConfiguration(doc, "goal", path, &goal_deg);
+  }
+  problem.degrees = start_deg || goal_deg;
+  if (doc.contains("joints")) {
+    const json& joints = doc["joints"];
+    if (!joints.is_array()) throw InputError(path + ": field 'joints' must be an array of names");
+    for (const json& j : joints) {
+      if (!j.is_string()) throw InputError(path + ": field 'joints' must hold joint names");
+      problem.scene_options.joint_names.push_back(j.get<std::string>());
+    }
+  }
+  // "tcp_site" keeps its name from when the TCP could only be a site; it takes what --tcp takes.
+  if (doc.contains("tcp_site")) {
+    if (!doc["tcp_site"].is_string()) {
+      throw InputError(path +
+                       ": field 'tcp_site' must be a site name or BODY[:X,Y,Z] (a body and an "
+                       "offset in its frame, metres)");
+    }
+    problem.scene_options.tcp = doc["tcp_site"].get<std::string>();
+  }
+  if (doc.contains("exclude")) {
+    const json& exclude = doc["exclude"];
+    const std::string what = path + ": field 'exclude'";
+    if (!exclude.is_array()) {
+      throw InputError(what + " must be an array of body pairs, [[\"BODY\", \"BODY\"], ...]");
+    }
+    for (std::size_t i = 0; i < exclude.size(); ++i) {
+      const json& item = exclude[i];
+      const std::string at = what + "[" + std::to_string(i) + "]";
+      if (item.is_string()) {
+        problem.scene_options.exclude.push_back(ParseBodyPair(item.get<std::string>(), at));
+      } else if (item.is_array() && item.size() == 2 && item[0].is_string() &&
+                 item[1].is_string()) {
+        problem.scene_options.exclude.emplace_back(item[0].get<std::string>(),
+                                                   item[1].get<std::string>());
+      } else {
+        throw InputError(at + " must be two body names, [\"BODY\", \"BODY\"] or \"BODY:BODY\"");
+      }
+    }
+  }
+  return problem;
+}
+
+SceneOptions SceneOverrides::Apply(SceneOptions options) const {
+  if (!joints.empty()) options.joint_names = joints;
+  if (tcp) options.tcp = *tcp;
+  options.exclude.insert(options.exclude.end(), exclude.begin(), exclude.end());
+  return options;
+}
+
+ProblemScene LoadProblemScene(const std::string& path, const SceneOverrides& overrides) {
+  ProblemScene out;
+  out.problem = LoadProblem(path);
+  out.scene = Scene::Load(out.problem.scene_path, overrides.Apply(out.problem.scene_options));
+  return out;
+}
+
+}  // namespace urplan

@@ -1,0 +1,53 @@
+// A planning problem as a JSON file: the scene, and start and goal configurations.
+//   {"scene": "../scenes/seed_workspace.xml", "start_deg": [6], "goal_deg": [6]}
+// ("start"/"goal" in radians instead; optional "joints": [6 names], "tcp_site": the TCP as --tcp
+// takes it, a site name or "BODY:X,Y,Z"; "exclude": [["BODY", "BODY"], ...] or ["BODY:BODY"],
+// body pairs urplan does not check, SceneOptions::exclude). The goal may be a TCP pose instead:
+//   "goal_pose": "p[x, y, z, rx, ry, rz]" (or six numbers), in the arm's base frame, or
+//   "goal_pose": {"pose": "p[...]" or [6], "frame": "base"|"world", "mm": false,
+//                 "site": "flange" (default: the TCP), "branch": "nearest"|"any"}.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "src/core/types.h"
+#include "src/model/scene.h"
+
+namespace urplan {
+
+struct Problem {
+  std::string path;        // the problem file
+  std::string scene_path;  // resolved relative to the problem file
+  SceneOptions scene_options;
+  JointVector start = JointVector::Zero();
+  JointVector goal = JointVector::Zero();  // zero when the goal is a pose
+  std::optional<PoseTarget> goal_pose;
+  std::string goal_branch = "nearest";  // with goal_pose: "nearest" or "any"
+  bool degrees = false;                 // whether the file gave degrees (for messages)
+};
+
+// Reads and checks a problem file. Throws InputError naming the file and field.
+Problem LoadProblem(const std::string& path);
+// The same from the file's text; `path` names it in messages and anchors a relative scene path.
+Problem ParseProblem(const std::string& text, const std::string& path);
+
+// What a caller sets over a problem's (or the defaults') scene options: the arm's joints when
+// not empty, the TCP when given.
+struct SceneOverrides {
+  std::vector<std::string> joints;
+  std::optional<std::string> tcp;
+  std::vector<std::pair<std::string, std::string>> exclude;  // added to the problem's
+  SceneOptions Apply(SceneOptions options) const;
+};
+
+// A problem and its scene, loaded with the overrides.
+struct ProblemScene {
+  Problem problem;
+  std::shared_ptr<const Scene> scene;
+};
+ProblemScene LoadProblemScene(const std::string& path, const SceneOverrides& overrides = {});
+
+}  // namespace urplan
