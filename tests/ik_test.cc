@@ -361,7 +361,7 @@ TEST(InverseKinematics, UnreachablePosesSayWhy) {
 }
 
 TEST(InverseKinematics, RefusesAFrameTheArmDoesNotMove) {
-  auto scene = Scene::Load(SourcePath("mjcf/ur5.xml"), SceneOptions{{}, "wrist_2_link"});
+  auto scene = Scene::Load(SourcePath("mjcf/ur5.xml"), SceneOptions{{}, "wrist_2_link", {}});
   try {
     InverseKinematics ik(scene, scene->tcp());
     FAIL() << "accepted";
