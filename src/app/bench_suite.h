@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,6 +23,20 @@ struct SuiteOptions {
   std::string baseline;
   nlohmann::ordered_json baseline_results;  // its "results", read before any run
 };
+
+// What a whole bench run gives the front end to print: the summary ({"out", "problems",
+// "planners", "runs", "seconds"}) and notes for the user (plots that could not be made).
+struct SuiteOutcome {
+  nlohmann::ordered_json summary;
+  std::vector<std::string> notes;
+};
+
+// Runs every planner on every problem of o.suites and o.problems over seeds 1..o.runs on
+// o.threads threads, verifies every solved path, and writes o.out/results.json, report.md,
+// ompl/PROBLEM.log and plots/. `progress` (may be empty) is called after each run with (done,
+// total, seconds so far). InputError for bad options, files or planner names, before any run.
+SuiteOutcome RunBenchSuite(SuiteOptions o,
+                           const std::function<void(int, int, double)>& progress = {});
 
 // A problem's name in tables, plots and logs: its file name without the extension.
 inline std::string ShortName(const std::string& problem) {
