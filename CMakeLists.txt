@@ -103,6 +103,14 @@ endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wpedantic)
 endif()
+# Warnings as errors (CI: .ci/run sets URPLAN_WERROR=ON for tools/run_seed.sh and
+# tools/sanitize.sh). On the project's own targets, not the Python module: pybind11 builds it
+# with -flto, and GCC's LTO link would turn its own notes into errors.
+option(URPLAN_WERROR "Treat compiler warnings as errors in urplan's own code" OFF)
+set(URPLAN_WERROR_FLAGS "")
+if(URPLAN_WERROR)
+  set(URPLAN_WERROR_FLAGS -Werror)
+endif()
 
 # Python bindings (python/, the module urplan): pybind11 against Debian's Python. /usr/bin/python3
 # is preferred when it exists: it is the interpreter that has Debian's numpy and pytest, while a
@@ -153,6 +161,7 @@ function(urplan_layer name folder)
   add_library(urplan_${name} STATIC ${_sources})
   target_include_directories(urplan_${name} PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
   target_link_libraries(urplan_${name} PUBLIC ${ARGN})
+  target_compile_options(urplan_${name} PRIVATE ${URPLAN_WERROR_FLAGS})
   set(URPLAN_LAYER_LIBRARIES ${URPLAN_LAYER_LIBRARIES} urplan_${name} PARENT_SCOPE)
 endfunction()
 urplan_layer(core src/core urplan_mujoco Eigen3::Eigen)
@@ -217,6 +226,7 @@ if(NOT URPLAN_RENDER)
 endif()
 add_executable(urplan ${URPLAN_TOOL_SOURCES})
 target_link_libraries(urplan PRIVATE urplan_library CLI11::CLI11)
+target_compile_options(urplan PRIVATE ${URPLAN_WERROR_FLAGS})
 
 # --- the Python module ---------------------------------------------------------------------------
 # build/python/urplan/: the compiled _urplan and a copy of __init__.py, so that build/python on
@@ -254,6 +264,7 @@ if(URPLAN_BUILD_TESTS)
   endif()
   add_executable(urplan_tests ${URPLAN_TEST_SOURCES})
   target_link_libraries(urplan_tests PRIVATE urplan_library GTest::gmock GTest::gtest GTest::gtest_main)
+  target_compile_options(urplan_tests PRIVATE ${URPLAN_WERROR_FLAGS})
   target_compile_definitions(urplan_tests PRIVATE
     URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     URPLAN_BINARY="$<TARGET_FILE:urplan>")

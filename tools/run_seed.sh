@@ -11,7 +11,9 @@ cd "$(dirname "$0")/.."
 
 bash tools/install_deps.sh
 # Release at -O2 (RelWithDebInfo's code without its debug information, which costs build time).
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" >/dev/null
+# URPLAN_WERROR=ON in the environment (CI) makes warnings errors.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
+  -DURPLAN_WERROR="${URPLAN_WERROR:-OFF}" >/dev/null
 cmake --build build -j"$(nproc)"
 
 # `import urplan` from any folder, without environment variables: a urplan.pth naming
