@@ -65,8 +65,9 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
       "  urplan bench checker --scene mjcf/scenes/seed_workspace.xml");
   commands.push_back({&bench, [o] {
                         if (o->out.empty()) {
-                          throw InputError("urplan bench needs --out DIR (or a subcommand: " +
-                                           std::string("checker, plan, verify, play, generate)"));
+                          throw InputError(
+                              "urplan bench needs --out DIR (or a subcommand: " +
+                              std::string("checker, plan, verify, play, ik, generate)"));
                         }
                         return RunSuite(*o);
                       }});
