@@ -1,7 +1,10 @@
 #include "planners/nearest_neighbors.h"
 
-// nanoflann 1.4's dynamic index trips GCC's -Wmaybe-uninitialized in its own templates.
+// nanoflann 1.4's dynamic index trips GCC's -Wmaybe-uninitialized in its own templates (clang has
+// no such warning, and an unknown one is itself a warning there).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <nanoflann.hpp>
 
 namespace urplan {

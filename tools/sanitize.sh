@@ -15,7 +15,7 @@ case "$mode" in
   asan)
     build=build-asan
     [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON \
-      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" -DURPLAN_WERROR="${URPLAN_WERROR:-OFF}" > /dev/null
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" > /dev/null
     cmake --build "$build" -j"$jobs" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
     export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
     export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
