@@ -18,6 +18,7 @@
 #include "src/kinematics/kinematics.h"
 #include "src/model/mujoco_ptr.h"
 #include "src/model/problem.h"
+#include "tests/mujoco_judge.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -29,21 +30,7 @@ using testing::SourcePath;
 
 // The geom pairs (one on the arm) MuJoCo's mj_collision reports in contact at margin 0 at q.
 std::set<std::pair<int, int>> MujocoContacts(const Scene& scene, const JointVector& q) {
-  ModelPtr m = CopyModel(scene.model());
-  m->nconmax = 2000;
-  for (int g = 0; g < m->ngeom; ++g) m->geom_margin[g] = 0;
-  for (int p = 0; p < m->npair; ++p) m->pair_margin[p] = 0;
-  DataPtr d = MakeData(m.get());
-  scene.SetArmQpos(q, d->qpos);
-  mj_kinematics(m.get(), d.get());
-  mj_collision(m.get(), d.get());
-  std::set<std::pair<int, int>> out;
-  for (int i = 0; i < d->ncon; ++i) {
-    const int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
-    if (scene.geom_role(g1) != GeomRole::kArm && scene.geom_role(g2) != GeomRole::kArm) continue;
-    out.insert({std::min(g1, g2), std::max(g1, g2)});
-  }
-  return out;
+  return testing::MujocoJudge(scene).Contacts(q);
 }
 
 int Geom(const Scene& scene, const char* name) {

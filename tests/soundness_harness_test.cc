@@ -23,6 +23,7 @@
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/kinematics.h"
 #include "src/model/mujoco_ptr.h"
+#include "tests/mujoco_judge.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -184,57 +185,6 @@ std::string GenerateModel(Rng& rng) {
   return x.str();
 }
 
-// MuJoCo's own judgement at margin 0: the deepest contact of a pair urplan is asked about
-// (one geom on the arm, not excluded by the user), or +inf.
-class Judge {
- public:
-  explicit Judge(const Scene& scene) : scene_(scene), m_(CopyModel(scene.model())) {
-    m_->nconmax = 5000;
-    for (int g = 0; g < m_->ngeom; ++g) m_->geom_margin[g] = 0;
-    for (int p = 0; p < m_->npair; ++p) m_->pair_margin[p] = 0;
-    d_ = MakeData(m_.get());
-    for (const std::string& pair : scene.user_excluded()) {
-      const auto [a, b] = ParseBodyPair(pair, "exclude");
-      const int b1 = mj_name2id(m_.get(), mjOBJ_BODY, a.c_str());
-      const int b2 = mj_name2id(m_.get(), mjOBJ_BODY, b.c_str());
-      excluded_.insert({std::min(b1, b2), std::max(b1, b2)});
-    }
-  }
-  double Depth(const JointVector& q) {
-    ++samples;
-    mju_copy(d_->qpos, m_->qpos0, m_->nq);
-    scene_.SetArmQpos(q, d_->qpos);
-    mj_kinematics(m_.get(), d_.get());
-    mj_collision(m_.get(), d_.get());
-    double worst = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < d_->ncon; ++i) {
-      const int g1 = d_->contact[i].geom1, g2 = d_->contact[i].geom2;
-      if (scene_.geom_role(g1) != GeomRole::kArm && scene_.geom_role(g2) != GeomRole::kArm) {
-        continue;
-      }
-      const int b1 = m_->geom_bodyid[g1], b2 = m_->geom_bodyid[g2];
-      if (excluded_.count({std::min(b1, b2), std::max(b1, b2)})) continue;
-      worst = std::min(worst, d_->contact[i].dist);
-    }
-    return worst;
-  }
-  // The deepest contact on the segment a-b, sampled at most kStep radians apart on every joint.
-  double SegmentDepth(const JointVector& a, const JointVector& b) {
-    const int n = 1 + static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / kStep));
-    double worst = std::numeric_limits<double>::infinity();
-    for (int i = 0; i <= n; ++i) worst = std::min(worst, Depth(a + (b - a) * (double(i) / n)));
-    return worst;
-  }
-  static constexpr double kStep = 0.02 * kPi / 180;  // 0.02°
-  std::int64_t samples = 0;
-
- private:
-  const Scene& scene_;
-  ModelPtr m_;
-  DataPtr d_;
-  std::set<std::pair<int, int>> excluded_;
-};
-
 // MuJoCo's convex routines (MPR) report depths of ~1e-9 m for shapes that only touch; a contact
 // deeper than this under a certificate is a false certificate.
 constexpr double kTolerance = 1e-7;
@@ -276,7 +226,7 @@ void RunModel(Rng& rng, int points, Tally* t) {
   }
   ++t->models;
   CollisionChecker checker(scene);
-  Judge judge(*scene);
+  testing::MujocoJudge judge(*scene);
   Certifier certifier(checker, 0.0), padded(checker, 1e-3);
   EdgeCertifier edges(checker, 0.0), padded_edges(checker, 1e-3);
   Kinematics kinematics(scene);
@@ -286,12 +236,14 @@ void RunModel(Rng& rng, int points, Tally* t) {
     for (int i = 0; i < kArmJoints; ++i) q[i] = Uniform(rng, scene->lower()[i], scene->upper()[i]);
     return q;
   };
-  auto report = [&](const std::string& what, double depth) {
+  auto fail = [&](const std::string& what) {
     ++t->false_certificates;
     if (t->failures.size() < 10) {
-      t->failures.push_back(what + ": MuJoCo finds a contact " + Num(-depth * 1e3) +
-                            " mm deep; model:\n" + testing::ReadFile(path));
+      t->failures.push_back(what + "; model:\n" + testing::ReadFile(path));
     }
+  };
+  auto report = [&](const std::string& what, double depth) {
+    fail(what + ": MuJoCo finds a contact " + Num(-depth * 1e3) + " mm deep");
   };
   // The motion bound every certifier rests on: no point of an arm geom (points of its bounding
   // sphere, rigid with it) moves faster than geom_reach . |dq|, measured by finite differences
@@ -326,10 +278,8 @@ void RunModel(Rng& rng, int points, Tally* t) {
             ++t->speed_samples;
             // A chord is no longer than the arc it spans.
             if ((now[n] - before[n]).norm() > bound * (1 + 1e-9) + 1e-12) {
-              ++t->false_certificates;
-              t->failures.push_back("geom " + scene->GeomName(g) + " moves " +
-                                    Num((now[n] - before[n]).norm()) + " m in a step bounded by " +
-                                    Num(bound) + " m");
+              fail("geom " + scene->GeomName(g) + " moves " + Num((now[n] - before[n]).norm()) +
+                   " m in a step bounded by " + Num(bound) + " m");
             }
           }
         }
@@ -428,7 +378,7 @@ void RunModel(Rng& rng, int points, Tally* t) {
             for (const auto& [from, to] : {std::pair{enter, previous}, {exit, next}}) {
               const JointVector q = from + (to - from) * (k / 200.0);
               if (!((kinematics.TcpPose(q).pos - tcp).norm() > r * (1 - 1e-9))) {
-                report("blend extent: the TCP is within r beyond it", 0.0);
+                fail("blend extent: the TCP is within r of the corner's beyond it");
               }
             }
           }
@@ -457,7 +407,7 @@ void RunModel(Rng& rng, int points, Tally* t) {
       }
     }
   }
-  t->samples += judge.samples;
+  t->samples += judge.samples();
 }
 
 TEST(SoundnessHarness, NoCertificateMuJoCoContradictsOnRandomModels) {

@@ -38,13 +38,12 @@ def folder_of(path):
 def main():
     root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".")
     bad, checked = [], 0
-    for path in sorted(root.glob("**/*")):
-        if path.suffix not in (".h", ".cc") or "build" in path.relative_to(root).parts[:1]:
-            continue
+    # Only the ranked folders: build trees and the rest are no layer.
+    paths = sorted(p for folder in RANK for p in (root / folder).glob("**/*")
+                   if p.suffix in (".h", ".cc"))
+    for path in paths:
         rel = path.relative_to(root).as_posix()
         here = folder_of(rel)
-        if here is None:
-            continue
         for include in INCLUDE.findall(path.read_text(encoding="utf-8", errors="replace")):
             there = folder_of(include)
             if there is None or there == here:

@@ -1,7 +1,6 @@
 // urplan bench: the plots through gnuplot, and their data (src/app/bench_suite.h).
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <map>
 #include <sstream>
 

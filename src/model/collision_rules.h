@@ -32,7 +32,6 @@ class CollisionRules {
   static bool Collides(Verdict v) { return v == Verdict::kExplicit || v == Verdict::kCollides; }
   static const char* Describe(Verdict v);
 
-  bool filterparent() const { return filterparent_; }
   // Non-empty when mj_collision never runs for this model (contacts or constraints disabled):
   // which <option><flag> does it.
   static std::string ContactsDisabled(const mjModel* m);

@@ -106,13 +106,8 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   }
   scene->arm_kinematics_ = std::make_unique<ArmKinematics>(scene->query_model_.get(),
                                                            model->jnt_bodyid[scene->joint_ids_[0]]);
-  try {
-    scene->CheckArmJoints();
-    scene->BuildPairs(options);
-  } catch (const InputError& e) {
-    const std::string text = e.what();
-    throw InputError(text.rfind(path, 0) == 0 ? text : path + ": " + text);
-  }
+  scene->CheckArmJoints();
+  scene->BuildPairs(options);
   scene->CheckPermanentOverlaps();
   return scene;
 }
@@ -265,12 +260,13 @@ void Scene::BuildPairs(const SceneOptions& options) {
       if (ids[k] < 0) {
         std::vector<std::string> bodies;
         for (int b = 1; b < m->nbody; ++b) bodies.push_back(BodyName(b));
-        throw InputError("exclude " + name1 + ":" + name2 + ": no body named '" + names[k] +
-                         "'; bodies are: " + JoinNames(bodies));
+        throw InputError(path_ + ": exclude " + name1 + ":" + name2 + ": no body named '" +
+                         names[k] + "'; bodies are: " + JoinNames(bodies));
       }
     }
     if (ids[0] == ids[1]) {
-      throw InputError("exclude " + name1 + ":" + name2 + ": a body with itself (name two bodies)");
+      throw InputError(path_ + ": exclude " + name1 + ":" + name2 +
+                       ": a body with itself (name two bodies)");
     }
     user_excluded.insert({std::min(ids[0], ids[1]), std::max(ids[0], ids[1])});
     user_excluded_names_.push_back(name1 + ":" + name2);
