@@ -84,19 +84,22 @@ nlohmann::ordered_json PoseJson(const Scene& scene, const std::string& site, con
 
 namespace {
 
-// Registers each described setting as a flag with its range.
+// Registers each described setting as a flag with its range; the value goes to the flag's own
+// storage until ApplyTo.
+template <typename Flag>
 class SettingFlags : public SettingsVisitor {
  public:
-  explicit SettingFlags(CLI::App* app) : app_(app) {}
-  void Real(const SettingInfo& i, double& v) override { Add(i, v); }
-  void Integer(const SettingInfo& i, int& v) override { Add(i, v); }
-  void Integer64(const SettingInfo& i, std::int64_t& v) override { Add(i, v); }
+  SettingFlags(CLI::App* app, std::vector<std::unique_ptr<Flag>>& flags)
+      : app_(app), flags_(flags) {}
+  void Real(const SettingInfo& i, double& v) override { Add(i, v, false); }
+  void Integer(const SettingInfo& i, int& v) override { Add(i, v, true); }
+  void Integer64(const SettingInfo& i, std::int64_t& v) override {
+    Add(i, static_cast<double>(v), true);
+  }
 
  private:
-  template <typename T>
-  void Add(const SettingInfo& i, T& v) {
+  void Add(const SettingInfo& i, double default_value, bool integer) {
     if (!i.flag) return;  // not on the command line (a flag of its own gives it)
-    const bool integer = !std::is_floating_point_v<T>;
     CLI::Validator range(
         [i, integer](std::string& text) -> std::string {
           double x = 0;
@@ -109,16 +112,37 @@ class SettingFlags : public SettingsVisitor {
           return error.empty() ? "" : "value " + text + " " + error;
         },
         "");
-    app_->add_option(i.flag, v, i.help)->check(range)->capture_default_str();
+    auto flag = std::make_unique<Flag>();
+    flag->key = i.key;
+    flag->flag = i.flag;
+    flag->value = default_value;
+    flag->option = app_->add_option(i.flag, flag->value, i.help)->check(range);
+    // A setting several planners share has a default for each: its help gives them.
+    const std::string key = i.key;
+    if (key != "step" && key != "goal_bias") flag->option->capture_default_str();
+    flags_.push_back(std::move(flag));
   }
   CLI::App* app_;
+  std::vector<std::unique_ptr<Flag>>& flags_;
 };
 
 }  // namespace
 
-void AddPlannerSettingFlags(CLI::App* app, PlannerOptions& options) {
-  SettingFlags flags(app);
-  DescribeAllSettings(options, flags);
+void PlannerSettingFlags::Add(CLI::App* app) {
+  PlannerOptions defaults;
+  SettingFlags<Flag> visitor(app, flags_);
+  DescribeAllSettings(defaults, visitor);
+}
+
+void PlannerSettingFlags::ApplyTo(const std::string& planner, PlannerOptions& options) const {
+  for (const auto& f : flags_) {
+    if (f->option->count() == 0) continue;
+    try {
+      SetPlannerSetting(planner, options, f->key, f->value);
+    } catch (const InputError& e) {
+      throw InputError(f->flag + ": " + e.what());
+    }
+  }
 }
 
 std::string PlannerHelp() {

@@ -96,8 +96,22 @@ nlohmann::ordered_json PoseJson(const Scene& scene, const std::string& site, con
 void AddVerifyOptions(CLI::App* app, VerifyOptions& v, const std::string& r_help);
 
 // A flag for every planner setting the registry describes (planners/registry.h), with its
-// range checked.
-void AddPlannerSettingFlags(CLI::App* app, PlannerOptions& options);
+// range checked. Flags name settings, not fields: several planners share --step, and each has its
+// own default. ApplyTo sets the given ones on the planner chosen, through the registry, and
+// refuses a flag the planner does not take.
+class PlannerSettingFlags {
+ public:
+  void Add(CLI::App* app);
+  void ApplyTo(const std::string& planner, PlannerOptions& options) const;
+
+ private:
+  struct Flag {
+    std::string key, flag;
+    double value = 0;
+    CLI::Option* option = nullptr;
+  };
+  std::vector<std::unique_ptr<Flag>> flags_;
+};
 // "rrt (the report's RRT ...), rrt-connect (...), ...": the registry's names and summaries.
 std::string PlannerHelp();
 

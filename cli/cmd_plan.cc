@@ -20,12 +20,13 @@ struct PlanOptions {
   SceneFlags scene_flags;
   std::string planner = "rrt-connect";
   PlannerOptions planner_options;
+  PlannerSettingFlags setting_flags;
   double resolution_deg = 1.0;
   bool no_smooth = false;
   bool save_trees = false;
 };
 
-int RunPlan(PlanOptions options) {
+int RunPlan(const PlanOptions& options) {
   std::shared_ptr<const Scene> scene;
   JointVector start, goal;
   PlanRequest request;
@@ -64,6 +65,7 @@ int RunPlan(PlanOptions options) {
   request.planner = options.planner;
   request.options = options.planner_options;
   PlannerOptions& po = request.options;
+  options.setting_flags.ApplyTo(options.planner, po);
   po.resolution = DegToRad(options.resolution_deg);
   po.smooth = !options.no_smooth;
   po.keep_trees = options.save_trees;
@@ -142,7 +144,7 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       ->capture_default_str();
   app->add_flag("--no-smooth", options->no_smooth, "Keep the path as the search found it");
   // Every planner's settings, as the registry describes them (planners/registry.h).
-  AddPlannerSettingFlags(app, po);
+  options->setting_flags.Add(app);
   app->add_option("--out", options->out, "Trajectory JSON to write")->required();
   app->add_option("--csv", options->csv, "Also write the path as an i x 6 CSV matrix [rad]");
   app->add_flag("--save-tree", options->save_trees,

@@ -21,7 +21,7 @@ int RunVerify(VerifyCliOptions options) {
   if (problem) ApplyProblem(*problem, *scene, &options.verify);
   const MotionToVerify motion = ReadMotionToVerify(options.trajectory, *scene, options.verify);
   for (const std::string& note : motion.notes) std::cerr << "urplan verify: note: " << note << "\n";
-  const VerifyReport r = Verify(scene, motion.path, motion.options);
+  const VerifyReport r = Verify(scene, motion.motion, motion.options);
   for (const Violation& v : r.violations) std::cerr << "urplan verify: " << v.message << "\n";
   const nlohmann::ordered_json doc = VerifyReportJson(*scene, r, motion.options, motion.program);
   PrintJson(doc);

@@ -61,7 +61,8 @@ class EdgeValidator : public ob::MotionValidator {
 
 class OmplSearch : public SearchAlgorithm {
  public:
-  explicit OmplSearch(std::string name) : name_(std::move(name)) {}
+  OmplSearch(std::string name, const OmplSettings& settings)
+      : name_(std::move(name)), settings_(settings) {}
 
   SearchOutcome Search(const SearchContext& context) override {
     static std::once_flag quiet;
@@ -94,14 +95,14 @@ class OmplSearch : public SearchAlgorithm {
       goal[i] = context.goal[i];
     }
     setup.setStartAndGoalStates(start, goal);
-    const double step = context.options.step > 0 ? context.options.step : 0.3;
+    const double step = settings_.step;
     if (name_ == "ompl:RRTConnect") {
       auto p = std::make_shared<og::RRTConnect>(si);
       p->setRange(step);
       setup.setPlanner(p);
     } else if (name_ == "ompl:RRT") {
       auto p = std::make_shared<og::RRT>(si);
-      p->setGoalBias(context.options.goal_bias);
+      p->setGoalBias(settings_.goal_bias);
       setup.setPlanner(p);
     } else if (name_ == "ompl:RRTstar") {
       setup.setPlanner(std::make_shared<og::RRTstar>(si));
@@ -112,9 +113,11 @@ class OmplSearch : public SearchAlgorithm {
     SearchOutcome out;
     // Optimising planners (RRT*, BIT*) search until told to stop: stop them at 80 % of the time
     // left, so that simplification and certification fit in the time limit.
-    const double seconds =
-        0.8 *
-        std::chrono::duration<double>(context.deadline - std::chrono::steady_clock::now()).count();
+    const auto deadline = context.stop.deadline();
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = deadline == std::chrono::steady_clock::time_point::max()
+                               ? 86400.0
+                               : 0.8 * std::chrono::duration<double>(deadline - now).count();
     // The deadline, and the (global, shared) time check: OMPL's own is a wall-clock duration.
     const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
         ob::timedPlannerTerminationCondition(std::max(seconds, 0.0)),
@@ -154,6 +157,7 @@ class OmplSearch : public SearchAlgorithm {
   }
 
   std::string name_;
+  OmplSettings settings_;
   std::unique_ptr<og::SimpleSetup> setup_;  // the last Search's, for PostProcess
   std::mutex mutex_;
 };
@@ -168,11 +172,15 @@ std::vector<std::string> OmplPlannerNames() {
 
 std::vector<PlannerEntry> OmplPlannerEntries() {
   auto make = [](const std::string& name) {
-    return [name] { return std::unique_ptr<SearchAlgorithm>(std::make_unique<OmplSearch>(name)); };
+    return [name](const PlannerOptions& o) {
+      return std::unique_ptr<SearchAlgorithm>(std::make_unique<OmplSearch>(name, o.ompl));
+    };
   };
   return {
-      {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"), DescribeStepSetting},
-      {"ompl:RRT", "OMPL's RRT", false, make("ompl:RRT"), DescribeGoalBiasSetting},
+      {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"),
+       [](PlannerOptions& o, SettingsVisitor& v) { DescribeStepSetting(o.ompl.step, v); }},
+      {"ompl:RRT", "OMPL's RRT", false, make("ompl:RRT"),
+       [](PlannerOptions& o, SettingsVisitor& v) { DescribeGoalBiasSetting(o.ompl.goal_bias, v); }},
       {"ompl:RRTstar", "OMPL's RRT* (asymptotically optimal)", false, make("ompl:RRTstar"), {}},
       {"ompl:BITstar", "OMPL's BIT* (asymptotically optimal)", false, make("ompl:BITstar"), {}},
   };

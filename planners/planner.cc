@@ -86,14 +86,22 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
 }
 
 PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
-                    const JointVector& start, const std::vector<JointVector>& all_goals,
+                    const JointVector& start, const std::vector<JointVector>& goals,
                     const PlannerOptions& options) {
-  if (all_goals.empty()) throw std::invalid_argument("PlanPath: no goal");
+  std::unique_ptr<SearchAlgorithm> algorithm = MakeSearchAlgorithm(planner, options);
+  std::mt19937_64 rng(options.seed);
+  return Solve(*algorithm, start, goals, scene, options, rng);
+}
+
+PlanResult Solve(SearchAlgorithm& algorithm_ref, const JointVector& start,
+                 const std::vector<JointVector>& all_goals,
+                 const std::shared_ptr<const Scene>& scene, const PlannerOptions& options,
+                 std::mt19937_64& rng) {
+  if (all_goals.empty()) throw std::invalid_argument("Solve: no goal");
   const JointVector& goal = all_goals.front();
   const auto t0 = Clock::now();
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options.time_limit));
-  auto algorithm = MakeSearchAlgorithm(planner);
+  const StopCondition stop = StopCondition::After(options.time_limit) || options.stop;
+  SearchAlgorithm* const algorithm = &algorithm_ref;
   CheckerOptions padded_options;
   padded_options.padding = options.padding;
   CollisionChecker padded(scene, padded_options);
@@ -154,8 +162,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
     }
   }
 
-  std::mt19937_64 rng(options.seed);
-  SearchContext context{start, goal, options, motion, rng, deadline, goals};
+  SearchContext context{start, goal, options, motion, rng, stop, goals};
   SearchOutcome outcome = algorithm->Search(context);
   end_phase(result.stats.search);
   result.stats.plan_ms = result.stats.search.ms;
@@ -182,7 +189,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   } else {
     // The shared post-processing certifies every segment it makes, whatever the search did.
     motion.set_certifier(&edges);
-    path = Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline);
+    path = Smooth(outcome.path, motion, rng, options.shortcut_attempts, stop);
   }
   end_phase(result.stats.smoothing);
 
@@ -200,9 +207,9 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
       // A segment the search or the post-processing certified (keeping the padding) is not
       // walked again; the others are, on the unpadded geometry.
       std::optional<SegmentCertificate> known = edges.Known(candidate[i - 1], candidate[i]);
-      const SegmentCertificate c =
-          known && known->certified ? *known
-                                    : certifier.Certify(candidate[i - 1], candidate[i], deadline);
+      const SegmentCertificate c = known && known->certified
+                                       ? *known
+                                       : certifier.Certify(candidate[i - 1], candidate[i], stop);
       if (!c.certified) {
         failed = c;
         failed_segment = i - 1;
@@ -217,7 +224,7 @@ PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scen
   for (int repair = 0; !certified && repair < kRepairs && options.smooth; ++repair) {
     if (failed.failure == SegmentCertificate::Failure::kTimeUp) break;
     Path again = repair + 1 < kRepairs
-                     ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, deadline)
+                     ? Smooth(outcome.path, motion, rng, options.shortcut_attempts, stop)
                      : RemoveCollinear(outcome.path);
     if (certify(again)) {
       path = std::move(again);

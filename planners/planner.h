@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "planners/settings.h"
 #include "src/certify/motion_validator.h"
 #include "src/collision/collision_checker.h"
 #include "src/core/path.h"
+#include "src/core/stop_condition.h"
 
 namespace urplan {
 
@@ -29,37 +31,24 @@ enum class PlanStatus {
 };
 const char* ToString(PlanStatus status);
 
+// What every planner takes (the settings its registry entry describes as shared, and the call's
+// own: seed, time, trees), and each planner's own settings, of which a planner reads only its own.
 struct PlannerOptions {
   std::uint64_t seed = 1;
   double time_limit = 5.0;  // seconds, for the whole call, post-processing included
   std::int64_t max_iterations = 1000000;
-  double step = 0.0;             // radians; 0: the planner's default (rrt 0.05, rrt-connect 0.3)
-  double goal_tolerance = 0.05;  // radians (joint-space distance) at which RRT connects to the goal
   double resolution = kPi / 180.0;  // edge resolution: radians of the fastest-moving joint
   double padding = 0.001;           // metres of clearance planned around every geom
-  double goal_bias = 0.3;           // RRT: probability that the sample is the goal
-  int max_extend_steps = 10;        // RRT: steps per extension
   int shortcut_attempts = 100;      // post-processing
   bool smooth = true;
   bool keep_trees = false;  // return the search trees (for pictures of the search)
-  // A caller's stop condition beside the time limit (like OMPL's PlannerTerminationCondition),
-  // polled by the searches at every iteration: a stopped search ends as kTimeout. Must be
-  // safe to call from the planning thread.
-  std::function<bool()> stop;
-  // Potential field (--planner pf).
-  struct PotentialField {
-    double zeta = 1.0;      // attractive gain
-    double eta = 1e-5;      // repulsive gain
-    double rho0 = 0.10;     // influence distance of obstacles [m]
-    double d_star = 0.20;   // attraction: parabolic within, conic beyond [m]
-    double step = 0.03;     // largest joint-space step [rad]
-    int window = 40;        // steps without a drop in potential that mean a local minimum
-    int walk_length = 25;   // random steps of an escape (longer when one does not help)
-    double arrival = 0.03;  // workspace error [m] below which attraction moves to joint space
-    double connect_radius =
-        1.0;                     // joint-space distance [rad] from which the goal is tried directly
-    double joint_weight = 0.05;  // share of joint-space attraction before arrival
-  } pf;
+  // A caller's stop condition beside the time limit (src/core/stop_condition.h), polled by the
+  // searches, the post-processing and the certification: a stopped call ends as kTimeout.
+  StopCondition stop;
+  RrtSettings rrt;
+  RrtConnectSettings rrt_connect;
+  PotentialFieldSettings pf;
+  OmplSettings ompl;
 };
 
 // What one phase of a plan cost.
@@ -104,14 +93,12 @@ struct SearchContext {
   const PlannerOptions& options;
   MotionValidator& motion;
   std::mt19937_64& rng;
-  std::chrono::steady_clock::time_point deadline;
+  // The time limit and the caller's condition together.
+  StopCondition stop;
   // Every acceptable goal, `goal` first (a pose goal's inverse-kinematics solutions); only
   // searches with SearchAlgorithm::MultipleGoals() look past the first.
   std::vector<JointVector> goals;
-  // Past the deadline, or the caller's stop condition holds.
-  bool TimeUp() const {
-    return std::chrono::steady_clock::now() > deadline || (options.stop && options.stop());
-  }
+  bool TimeUp() const { return stop(); }
 };
 
 struct SearchOutcome {
@@ -143,14 +130,22 @@ class SearchAlgorithm {
   }
 };
 
-// Plans from start to goal. The checker's scene gives the limits; its padding is ignored in
-// favour of options.padding.
+// The planning call (VAMP's solve): one algorithm, made with its settings (MakeSearchAlgorithm in
+// planners/registry.h, the one place names are looked up), from start toward any of `goals` (not
+// empty; the path ends exactly on the one reached, the first for searches without
+// SearchAlgorithm::MultipleGoals()), drawing every random choice from `rng`. The scene gives the
+// limits; options give the padding, the limits of the call and the post-processing. Every goal
+// must be a valid endpoint.
+PlanResult Solve(SearchAlgorithm& algorithm, const JointVector& start,
+                 const std::vector<JointVector>& goals, const std::shared_ptr<const Scene>& scene,
+                 const PlannerOptions& options, std::mt19937_64& rng);
+
+// Solve with the named planner (made with options' settings for it) and a generator seeded with
+// options.seed: the same seed, the same result.
 PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
                     const JointVector& start, const JointVector& goal,
                     const PlannerOptions& options);
 
-// The same toward any of `goals` (not empty; the path ends exactly on the one reached, the first
-// for searches without SearchAlgorithm::MultipleGoals()). Every goal must be a valid endpoint.
 PlanResult PlanPath(const std::string& planner, const std::shared_ptr<const Scene>& scene,
                     const JointVector& start, const std::vector<JointVector>& goals,
                     const PlannerOptions& options);

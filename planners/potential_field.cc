@@ -45,10 +45,10 @@ std::vector<ControlPoint> MakeControlPoints(const Scene& scene) {
 
 class Field {
  public:
-  Field(const SearchContext& context)
+  Field(const SearchContext& context, const PotentialFieldSettings& settings)
       : context_(context),
         scene_(context.motion.checker().scene()),
-        p_(context.options.pf),
+        p_(settings),
         points_(MakeControlPoints(scene_)) {
     PrepareJacobians(scene_, context.goal, data_);
     for (ControlPoint& p : points_) p.goal = WorldPoint(data_, p);
@@ -147,7 +147,7 @@ class Field {
 
   const SearchContext& context_;
   const Scene& scene_;
-  const PlannerOptions::PotentialField& p_;
+  const PotentialFieldSettings& p_;
   std::vector<ControlPoint> points_;
   const DataPtr owner_ = MakeData(scene_.query_model());  // made after scene_, freed with Field
   mjData* const data_ = owner_.get();
@@ -180,9 +180,9 @@ std::string Describe(Field& field, const JointVector& q, double potential, std::
 }  // namespace
 
 SearchOutcome PotentialField::Search(const SearchContext& context) {
-  const auto& p = context.options.pf;
+  const auto& p = settings_;
   MotionValidator& motion = context.motion;
-  Field field(context);
+  Field field(context, settings_);
   const Scene& scene = field.scene();
   SearchOutcome out;
   JointVector q = context.start;
@@ -268,8 +268,7 @@ SearchOutcome PotentialField::Search(const SearchContext& context) {
   }
 }
 
-void DescribePotentialFieldSettings(PlannerOptions& o, SettingsVisitor& v) {
-  PlannerOptions::PotentialField& pf = o.pf;
+void DescribePotentialFieldSettings(PotentialFieldSettings& pf, SettingsVisitor& v) {
   v.Real({"zeta", "--pf-zeta", "pf: attractive gain", 0.0, 1e12, true}, pf.zeta);
   v.Real({"eta", "--pf-eta", "pf: repulsive gain", 0.0, 1e12}, pf.eta);
   v.Real({"rho0", "--pf-rho0", "pf: influence distance of obstacles [m]", 1e-4, 2.0}, pf.rho0);

@@ -13,10 +13,14 @@ namespace urplan {
 
 class PotentialField : public SearchAlgorithm {
  public:
+  explicit PotentialField(const PotentialFieldSettings& settings = {}) : settings_(settings) {}
   SearchOutcome Search(const SearchContext& context) override;
+
+ private:
+  PotentialFieldSettings settings_;
 };
 
 // Its own settings (the pf settings), for the registry.
-void DescribePotentialFieldSettings(PlannerOptions& options, SettingsVisitor& visitor);
+void DescribePotentialFieldSettings(PotentialFieldSettings& settings, SettingsVisitor& visitor);
 
 }  // namespace urplan

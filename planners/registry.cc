@@ -19,11 +19,14 @@ std::vector<PlannerEntry> MakeRegistry() {
   std::vector<PlannerEntry> out = {
       // name, summary, in the default set, factory, own settings
       {"rrt", "the report's RRT (30 % goal bias, fixed steps, at most 10 a sample)", true,
-       [] { return std::make_unique<Rrt>(); }, DescribeRrtSettings},
+       [](const PlannerOptions& o) { return std::make_unique<Rrt>(o.rrt); },
+       [](PlannerOptions& o, SettingsVisitor& v) { DescribeRrtSettings(o.rrt, v); }},
       {"rrt-connect", "RRT-Connect with lazy edge checks", true,
-       [] { return std::make_unique<RrtConnect>(); }, DescribeRrtConnectSettings},
+       [](const PlannerOptions& o) { return std::make_unique<RrtConnect>(o.rrt_connect); },
+       [](PlannerOptions& o, SettingsVisitor& v) { DescribeRrtConnectSettings(o.rrt_connect, v); }},
       {"pf", "potential field (J^T forces from mj_jac, random walks out of local minima)", true,
-       [] { return std::make_unique<PotentialField>(); }, DescribePotentialFieldSettings},
+       [](const PlannerOptions& o) { return std::make_unique<PotentialField>(o.pf); },
+       [](PlannerOptions& o, SettingsVisitor& v) { DescribePotentialFieldSettings(o.pf, v); }},
   };
   for (PlannerEntry& e : OmplPlannerEntries()) out.push_back(std::move(e));
   return out;
@@ -76,8 +79,9 @@ std::vector<std::string> DefaultPlannerNames() {
   return names;
 }
 
-std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name) {
-  if (const PlannerEntry* e = FindPlanner(name)) return e->make();
+std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name,
+                                                     const PlannerOptions& options) {
+  if (const PlannerEntry* e = FindPlanner(name)) return e->make(options);
   if (name.rfind("ompl:", 0) == 0 && !HaveOmpl()) {
     throw InputError("planner '" + name +
                      "': this urplan was built without OMPL (install "
@@ -99,15 +103,17 @@ void DescribeSharedSettings(PlannerOptions& o, SettingsVisitor& v) {
       o.shortcut_attempts);
 }
 
-void DescribeStepSetting(PlannerOptions& o, SettingsVisitor& v) {
+void DescribeStepSetting(double& step, SettingsVisitor& v) {
   v.Real({"step", "--step",
-          "Extension step [rad] (0: the planner's default, rrt 0.05, rrt-connect 0.3)", 0.0, 10.0},
-         o.step);
+          "Extension step [rad] (default: rrt 0.05, rrt-connect and ompl:RRTConnect 0.3)", 0.0,
+          10.0, true},
+         step);
 }
 
-void DescribeGoalBiasSetting(PlannerOptions& o, SettingsVisitor& v) {
-  v.Real({"goal_bias", "--goal-bias", "RRT: probability that a sample is the goal", 0.0, 1.0},
-         o.goal_bias);
+void DescribeGoalBiasSetting(double& goal_bias, SettingsVisitor& v) {
+  v.Real({"goal_bias", "--goal-bias", "RRT: probability that a sample is the goal (default 0.3)",
+          0.0, 1.0},
+         goal_bias);
 }
 
 void DescribePlannerSettings(const std::string& planner, PlannerOptions& options,

@@ -18,16 +18,19 @@ struct PlannerEntry {
   std::string name;
   std::string summary;  // one line, for help texts
   bool in_default_set;  // compared by default (bench plan, bench)
-  std::function<std::unique_ptr<SearchAlgorithm>()> make;
-  // The planner's own settings (the shared ones are DescribeSharedSettings').
+  // Makes the algorithm with its own settings (its struct in PlannerOptions).
+  std::function<std::unique_ptr<SearchAlgorithm>(const PlannerOptions&)> make;
+  // Describes the planner's own settings (the shared ones are DescribeSharedSettings').
   std::function<void(PlannerOptions&, SettingsVisitor&)> describe;
 };
 
 // Every planner's name; those compared by default.
 std::vector<std::string> PlannerNames();
 std::vector<std::string> DefaultPlannerNames();
-// Throws InputError for an unknown name, listing the known ones.
-std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name);
+// The named algorithm, made with its settings from `options`. Throws InputError for an unknown
+// name, listing the known ones.
+std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name,
+                                                     const PlannerOptions& options = {});
 
 // Every planner of this build, ours first, then OMPL's.
 const std::vector<PlannerEntry>& Planners();
@@ -38,8 +41,9 @@ const PlannerEntry* FindPlanner(const std::string& name);
 void DescribeSharedSettings(PlannerOptions& options, SettingsVisitor& visitor);
 // Settings that several planners take, described once (one flag, one help, one range): the
 // extension step (rrt, rrt-connect, ompl:RRTConnect) and the goal bias (rrt, ompl:RRT).
-void DescribeStepSetting(PlannerOptions& options, SettingsVisitor& visitor);
-void DescribeGoalBiasSetting(PlannerOptions& options, SettingsVisitor& visitor);
+// Each planner describes its own field.
+void DescribeStepSetting(double& step, SettingsVisitor& visitor);
+void DescribeGoalBiasSetting(double& goal_bias, SettingsVisitor& visitor);
 
 // Shared and own settings of one planner (InputError for an unknown planner).
 void DescribePlannerSettings(const std::string& planner, PlannerOptions& options,

@@ -9,7 +9,7 @@ namespace urplan {
 
 SearchOutcome Rrt::Search(const SearchContext& context) {
   const PlannerOptions& options = context.options;
-  const double step = options.step > 0 ? options.step : kDefaultStep;
+  const RrtSettings& s = settings_;
   const Scene& scene = context.motion.checker().scene();
   Tree tree(context.start);
   SearchOutcome out;
@@ -21,7 +21,7 @@ SearchOutcome Rrt::Search(const SearchContext& context) {
 
   // The goal itself may be within the tolerance of the start.
   auto try_goal = [&](int node) {
-    if ((tree.q(node) - context.goal).norm() > options.goal_tolerance) return false;
+    if ((tree.q(node) - context.goal).norm() > s.goal_tolerance) return false;
     int last = node;
     if (tree.q(node) != context.goal) {
       if (!context.motion.Valid(tree.q(node), context.goal)) return false;
@@ -44,11 +44,11 @@ SearchOutcome Rrt::Search(const SearchContext& context) {
       return done();
     }
     const JointVector sample =
-        unit(context.rng) < options.goal_bias ? context.goal : SampleUniform(scene, context.rng);
+        unit(context.rng) < s.goal_bias ? context.goal : SampleUniform(scene, context.rng);
     int node = tree.Nearest(sample);
-    for (int k = 0; k < options.max_extend_steps; ++k) {
+    for (int k = 0; k < s.max_extend_steps; ++k) {
       bool reached = false;
-      const JointVector next = StepTowards(tree.q(node), sample, step, &reached);
+      const JointVector next = StepTowards(tree.q(node), sample, s.step, &reached);
       if (!context.motion.Valid(tree.q(node), next)) break;
       node = tree.Add(next, node);
       if (try_goal(node)) {
@@ -64,14 +64,14 @@ SearchOutcome Rrt::Search(const SearchContext& context) {
   return done();
 }
 
-void DescribeRrtSettings(PlannerOptions& o, SettingsVisitor& v) {
-  DescribeStepSetting(o, v);
+void DescribeRrtSettings(RrtSettings& s, SettingsVisitor& v) {
+  DescribeStepSetting(s.step, v);
   v.Real({"goal_tolerance", "--goal-tolerance", "RRT: distance [rad] to connect to the goal", 0.0,
           10.0, true},
-         o.goal_tolerance);
-  DescribeGoalBiasSetting(o, v);
+         s.goal_tolerance);
+  DescribeGoalBiasSetting(s.goal_bias, v);
   v.Integer({"max_extend_steps", "--max-extend-steps", "RRT: steps of one extension", 1, 1000},
-            o.max_extend_steps);
+            s.max_extend_steps);
 }
 
 }  // namespace urplan

@@ -10,14 +10,17 @@ namespace urplan {
 
 class Rrt : public SearchAlgorithm {
  public:
-  static constexpr double kDefaultStep = 0.05;
+  explicit Rrt(const RrtSettings& settings = {}) : settings_(settings) {}
   SearchOutcome Search(const SearchContext& context) override;
   // Its edges are short (0.05 rad) and nearly all valid: 1-degree samples cost less than
   // certificates; the post-processed path is certified all the same.
   bool CertifiedEdges() const override { return false; }
+
+ private:
+  RrtSettings settings_;
 };
 
 // Its own settings (step, goal_tolerance, goal_bias, max_extend_steps), for the registry.
-void DescribeRrtSettings(PlannerOptions& options, SettingsVisitor& visitor);
+void DescribeRrtSettings(RrtSettings& settings, SettingsVisitor& visitor);
 
 }  // namespace urplan

@@ -44,7 +44,7 @@ bool CheckBranch(Tree& tree, int node, MotionValidator& motion) {
 
 SearchOutcome RrtConnect::Search(const SearchContext& context) {
   const PlannerOptions& options = context.options;
-  const double step = options.step > 0 ? options.step : kDefaultStep;
+  const double step = settings_.step;
   const Scene& scene = context.motion.checker().scene();
   Tree from_start(context.start);
   Tree from_goal(context.goals.empty() ? std::vector<JointVector>{context.goal} : context.goals);
@@ -104,8 +104,8 @@ SearchOutcome RrtConnect::Search(const SearchContext& context) {
   return done();
 }
 
-void DescribeRrtConnectSettings(PlannerOptions& o, SettingsVisitor& v) {
-  DescribeStepSetting(o, v);
+void DescribeRrtConnectSettings(RrtConnectSettings& s, SettingsVisitor& v) {
+  DescribeStepSetting(s.step, v);
 }
 
 }  // namespace urplan

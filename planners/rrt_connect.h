@@ -13,13 +13,16 @@ namespace urplan {
 
 class RrtConnect : public SearchAlgorithm {
  public:
-  static constexpr double kDefaultStep = 0.3;
+  explicit RrtConnect(const RrtConnectSettings& settings = {}) : settings_(settings) {}
   SearchOutcome Search(const SearchContext& context) override;
   // The goal tree has a root at every goal; the straight line is tried to each, in order.
   bool MultipleGoals() const override { return true; }
+
+ private:
+  RrtConnectSettings settings_;
 };
 
 // Its own settings (step), for the registry.
-void DescribeRrtConnectSettings(PlannerOptions& options, SettingsVisitor& visitor);
+void DescribeRrtConnectSettings(RrtConnectSettings& settings, SettingsVisitor& visitor);
 
 }  // namespace urplan

@@ -3,19 +3,15 @@
 #include <algorithm>
 
 namespace urplan {
-namespace {
+namespace {}  // namespace
 
-bool TimeUp(Deadline deadline) { return std::chrono::steady_clock::now() > deadline; }
-
-}  // namespace
-
-Path RemoveVisibleWaypoints(const Path& path, MotionValidator& motion, Deadline deadline) {
+Path RemoveVisibleWaypoints(const Path& path, MotionValidator& motion, const StopCondition& stop) {
   Path out = path;
   bool changed = true;
   while (changed && out.size() > 2) {
     changed = false;
     for (std::size_t i = 1; i + 1 < out.size();) {
-      if (TimeUp(deadline)) return out;
+      if (stop()) return out;
       if (motion.ValidBetweenValid(out[i - 1], out[i + 1])) {
         out.erase(out.begin() + static_cast<long>(i));
         changed = true;
@@ -27,14 +23,14 @@ Path RemoveVisibleWaypoints(const Path& path, MotionValidator& motion, Deadline 
   return out;
 }
 
-Path PruneToFarthestVisible(const Path& path, MotionValidator& motion, Deadline deadline) {
+Path PruneToFarthestVisible(const Path& path, MotionValidator& motion, const StopCondition& stop) {
   if (path.size() <= 2) return path;
   Path out = {path.front()};
   std::size_t from = 0;
   while (from + 1 < path.size()) {
     std::size_t to = from + 1;  // a path's own segment is already valid
     for (std::size_t j = path.size() - 1; j > from + 1; --j) {
-      if (TimeUp(deadline)) return path;
+      if (stop()) return path;
       if (motion.ValidBetweenValid(path[from], path[j])) {
         to = j;
         break;
@@ -47,13 +43,13 @@ Path PruneToFarthestVisible(const Path& path, MotionValidator& motion, Deadline 
 }
 
 Path Shortcut(const Path& path, MotionValidator& motion, std::mt19937_64& rng, int attempts,
-              Deadline deadline, double min_gain) {
+              const StopCondition& stop, double min_gain) {
   Path out = path;
   double length = PathLength(out);
   const int patience = std::max(1, attempts / 4);
   int idle = 0;
   for (int attempt = 0; attempt < attempts && out.size() > 2 && idle < patience; ++attempt) {
-    if (TimeUp(deadline)) break;
+    if (stop()) break;
     ++idle;
     // Two points on different segments i < j: a = on segment (i, i+1), b = on (j, j+1).
     const int segments = static_cast<int>(out.size()) - 1;
@@ -101,11 +97,11 @@ Path RemoveCollinear(const Path& path, double tolerance) {
 }
 
 Path Smooth(const Path& path, MotionValidator& motion, std::mt19937_64& rng, int attempts,
-            Deadline deadline) {
-  Path out = PruneToFarthestVisible(path, motion, deadline);
-  out = RemoveVisibleWaypoints(out, motion, deadline);
-  out = Shortcut(out, motion, rng, attempts, deadline);
-  out = RemoveVisibleWaypoints(out, motion, deadline);
+            const StopCondition& stop) {
+  Path out = PruneToFarthestVisible(path, motion, stop);
+  out = RemoveVisibleWaypoints(out, motion, stop);
+  out = Shortcut(out, motion, rng, attempts, stop);
+  out = RemoveVisibleWaypoints(out, motion, stop);
   return RemoveCollinear(out);
 }
 

@@ -643,7 +643,7 @@ class SignalWatch {
   explicit SignalWatch(PlannerOptions* options) {
     const py::module_ threading = py::module_::import("threading");
     if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
-    options->stop = [this] { return Poll(); };
+    options->stop = options->stop || StopCondition::When([this] { return Poll(); });
   }
   // Raises the KeyboardInterrupt (or whatever a handler raised); call with the GIL held.
   void RaiseIfInterrupted() {
@@ -784,7 +784,8 @@ py::dict VerifyArg(py::handle scene_arg, py::handle trajectory, py::handle clear
   // A program is verified with its own movej parameters, blends and sleeps (ReadMotionToVerify).
   MotionToVerify motion;
   if (py::isinstance<PyTrajectory>(trajectory)) {
-    motion.path = TrajectoryArg(trajectory, py_scene).file.path;
+    motion.motion =
+        ProgramMotion::Uniform(TrajectoryArg(trajectory, py_scene).file.path, base.move);
     motion.options = base;
   } else if (py::isinstance<py::str>(trajectory) || py::hasattr(trajectory, "__fspath__")) {
     const std::string file = FileArg(trajectory, "trajectory");
@@ -804,7 +805,7 @@ py::dict VerifyArg(py::handle scene_arg, py::handle trajectory, py::handle clear
   nlohmann::ordered_json doc;
   {
     py::gil_scoped_release release;
-    const VerifyReport report = Verify(scene, motion.path, motion.options);
+    const VerifyReport report = Verify(scene, motion.motion, motion.options);
     doc = VerifyReportJson(*scene, report, motion.options, motion.program);
   }
   return ToPython(doc);

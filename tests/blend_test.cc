@@ -106,8 +106,9 @@ TEST_F(SeedBlend, VerifierRefusesABlendThatCutsThroughThePost) {
               HasSubstr("cuts into an obstacle"));
   // Blends at the ends of a path cannot be certified.
   options.move.r = 0.05;
-  options.blends = {0.05, 0.0, 0.0};
-  EXPECT_THAT(Verify(scene_, {start, corner, goal}, options).violations.at(0).message,
+  ProgramMotion motion = ProgramMotion::Uniform({start, corner, goal}, options.move);
+  motion.blend = {0.05, 0.0, 0.0};
+  EXPECT_THAT(Verify(scene_, motion, options).violations.at(0).message,
               HasSubstr("first or last waypoint"));
 }
 

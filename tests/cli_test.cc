@@ -226,6 +226,16 @@ std::vector<BadInput> BadInputs() {
        {"plan", "--problem", goal_limits, "--time-limit", "0", "--out", "x.json"},
        2,
        "--time-limit"},
+      {"plan_setting_of_another_planner",
+       {"plan", "--problem", SourcePath("mjcf/problems/seed.json"), "--goal-bias", "0.5", "--out",
+        Dir().path().string() + "/p.json"},
+       2,
+       "--goal-bias: planner 'rrt-connect' has no setting 'goal_bias'; its settings are: "},
+      {"plan_zero_step",
+       {"plan", "--problem", SourcePath("mjcf/problems/seed.json"), "--step", "0", "--out",
+        Dir().path().string() + "/p.json"},
+       2,
+       "--step: value 0 must be in (0, 10]"},
       {"negative_padding",
        {"check", "--scene", kSeedScene, "--q", "0,0,0,0,0,0", "--padding", "-1"},
        2,
@@ -288,6 +298,29 @@ TEST(CliPlan, WritesTrajectoryAndCsvAndIsDeterministic) {
 
 // --tcp and --joints apply over a problem's scene options in every command, plan included
 // (plan --problem once ignored --tcp).
+// A setting flag reaches the planner chosen, and the file records that planner's settings alone.
+TEST(CliPlan, SettingFlagsGoToThePlannerChosen) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "t.json").string();
+  const std::string problem = SourcePath("mjcf/problems/seed.json");
+  auto r = RunCli({"plan", "--problem", problem, "--planner", "rrt", "--step", "0.1", "--goal-bias",
+                   "0.5", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(doc["planner"]["step"], 0.1);
+  EXPECT_EQ(doc["planner"]["goal_bias"], 0.5);
+  EXPECT_EQ(doc["planner"]["max_extend_steps"], 10);
+  r = RunCli({"plan", "--problem", problem, "--step", "0.2", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  doc = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(doc["planner"]["step"], 0.2);
+  EXPECT_FALSE(doc["planner"].contains("goal_bias"));
+  r = RunCli({"plan", "--problem", problem, "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  doc = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(doc["planner"]["step"], 0.3);  // rrt-connect's own default
+}
+
 TEST(CliPlan, ProblemTakesTcpAndJointsFromTheCommandLine) {
   testing::TempDir dir;
   const std::string out = (dir.path() / "t.json").string();

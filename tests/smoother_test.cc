@@ -21,7 +21,7 @@ class SeedSmoothing : public ::testing::Test {
   std::shared_ptr<const Scene> scene_ = Scene::Load(problem_.scene_path);
   CollisionChecker checker_{scene_};
   MotionValidator motion_{checker_, DegToRad(1.0)};
-  Deadline never_ = Deadline::max();
+  StopCondition never_;
 
   Path RawPath(std::uint64_t seed) {
     PlannerOptions options;

@@ -116,8 +116,11 @@ def test_bad_options(problem, options, message):
 def test_potential_field_settings(problem):
     t = urplan.plan(problem.scene, problem.start, problem.goal, planner="pf", step=0.04,
                     window=30, max_iterations=20)
-    assert t.planner["pf"]["step"] == 0.04 and t.planner["pf"]["window"] == 30
-    assert t.planner["step"] == 0.0  # the search step of the RRTs is another setting
+    # The file records the settings of the planner that ran, by their keys, and no other's.
+    assert t.planner["step"] == 0.04 and t.planner["window"] == 30
+    assert "goal_bias" not in t.planner and "pf" not in t.planner
+    r = urplan.plan(problem.scene, problem.start, problem.goal, planner="rrt")
+    assert r.planner["step"] == 0.05 and r.planner["goal_bias"] == 0.3  # rrt's own defaults
 
 
 def test_bad_start_and_goal(problem):

@@ -100,22 +100,6 @@ std::vector<std::string> Header(const ProgramOptions& o, const Scene& scene,
   return lines;
 }
 
-bool SameMotion(const ScriptMotion& a, const ScriptMotion& b) {
-  if (a.path.size() != b.path.size() || a.moves.size() != b.moves.size()) return false;
-  for (std::size_t i = 0; i < a.path.size(); ++i) {
-    if (a.path[i] != b.path[i] || a.blend[i] != b.blend[i]) return false;
-  }
-  for (std::size_t i = 0; i < a.moves.size(); ++i) {
-    const MoveParameters &x = a.moves[i], &y = b.moves[i];
-    if (x.a != y.a || x.v != y.v || x.t != y.t || x.r != y.r) return false;
-  }
-  if (a.guard.has_value() != b.guard.has_value()) return false;
-  if (a.guard && (a.guard->start != b.guard->start || a.guard->tolerance != b.guard->tolerance)) {
-    return false;
-  }
-  return a.sleep_s == b.sleep_s;
-}
-
 }  // namespace
 
 nlohmann::ordered_json ExportedProgram::ToJson(const std::string& written) const {
@@ -147,7 +131,7 @@ ExportedProgram ExportProgram(const std::shared_ptr<const Scene>& scene,
   UrProgram program = Program(trajectory.path, o);
   const ScriptMotion motion = MotionOf(program, label);
   ExportedProgram out;
-  out.report = Verify(scene, motion.path, ProgramVerifyOptions(motion, o.verify));
+  out.report = Verify(scene, motion, ProgramVerifyOptions(o.verify));
   out.movej = motion.path.size();
   if (!out.report.verified) return out;
   out.scene_sha256 = Sha256OfFile(scene->path());

@@ -9,26 +9,22 @@
 namespace urplan {
 
 nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& o) {
-  return {{"name", name},
-          {"seed", o.seed},
-          {"time_limit_s", o.time_limit},
-          {"max_iterations", o.max_iterations},
-          {"step", o.step},
-          {"goal_tolerance", o.goal_tolerance},
-          {"resolution", o.resolution},
-          {"padding", o.padding},
-          {"goal_bias", o.goal_bias},
-          {"shortcut_attempts", o.shortcut_attempts},
-          {"smooth", o.smooth},
-          {"pf",
-           {{"zeta", o.pf.zeta},
-            {"eta", o.pf.eta},
-            {"rho0", o.pf.rho0},
-            {"d_star", o.pf.d_star},
-            {"step", o.pf.step},
-            {"window", o.pf.window},
-            {"walk_length", o.pf.walk_length},
-            {"joint_weight", o.pf.joint_weight}}}};
+  nlohmann::ordered_json out = {{"name", name}, {"seed", o.seed}, {"time_limit_s", o.time_limit}};
+  // Every setting the planner takes, as its registry entry describes it: its key, its value.
+  class Values : public SettingsVisitor {
+   public:
+    explicit Values(nlohmann::ordered_json& out) : out_(out) {}
+    void Real(const SettingInfo& i, double& v) override { out_[i.key] = v; }
+    void Integer(const SettingInfo& i, int& v) override { out_[i.key] = v; }
+    void Integer64(const SettingInfo& i, std::int64_t& v) override { out_[i.key] = v; }
+
+   private:
+    nlohmann::ordered_json& out_;
+  } values(out);
+  PlannerOptions copy = o;
+  DescribePlannerSettings(name, copy, values);
+  out["smooth"] = o.smooth;
+  return out;
 }
 
 nlohmann::ordered_json ToJson(const PlannerStats& s, bool times) {

@@ -14,7 +14,8 @@
 
 namespace urplan {
 
-// The planner's name, seed and options.
+// The planner's name, seed, time limit, every setting it takes (its registry entry's keys) and
+// whether the path was post-processed.
 nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& options);
 
 // A planner's figures: those that depend on the seed alone, and with `times` the wall times

@@ -12,13 +12,8 @@
 
 namespace urplan {
 
-VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base) {
-  base.segment_moves = motion.moves;
-  base.blends = motion.blend;
-  base.hold_s = motion.sleep_s;
+VerifyOptions ProgramVerifyOptions(VerifyOptions base) {
   base.goal_anywhere = true;
-  base.start_tolerance = motion.guard ? motion.guard->tolerance : 0.0;
-  base.first_move = motion.first_move;
   return base;
 }
 
@@ -44,15 +39,15 @@ bool IsScriptPath(const std::string& path) {
 MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene, VerifyOptions base) {
   MotionToVerify out;
   if (!IsScriptPath(file)) {
-    out.path = LoadTrajectory(file, scene);
+    out.motion = ProgramMotion::Uniform(LoadTrajectory(file, scene), base.move);
     out.options = base;
     return out;
   }
   const std::string text = ReadFileBytes(file);
   const UrProgram program = ParseUrScript(text, file);
   const ScriptMotion motion = MotionOf(program, file);
-  out.path = motion.path;
-  out.options = ProgramVerifyOptions(motion, base);
+  out.motion = motion;
+  out.options = ProgramVerifyOptions(base);
   const StampCheck stamp = CheckStamp(text);
   out.program = {{"name", program.name},
                  {"movej", motion.path.size()},
@@ -66,14 +61,14 @@ MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene, V
   }
   if (motion.guard) {
     out.program["start_guard"] = {{"tolerance", motion.guard->tolerance},
-                                  {"line", motion.guard->line}};
+                                  {"line", motion.guard_line}};
     // The header says what tolerance was exported; a guard that says otherwise was edited.
     if (header && *header == 0) {
-      throw InputError(file + ":" + std::to_string(motion.guard->line) +
+      throw InputError(file + ":" + std::to_string(motion.guard_line) +
                        ": its header says the program has no start guard, and it has one");
     }
     if (header && *header != motion.guard->tolerance) {
-      throw InputError(file + ":" + std::to_string(motion.guard->line) +
+      throw InputError(file + ":" + std::to_string(motion.guard_line) +
                        ": the start guard's tolerance " + ScriptNumber(motion.guard->tolerance) +
                        " rad is not the " + ScriptNumber(*header) +
                        " rad its header was exported with: the guard was edited");
@@ -118,7 +113,7 @@ nlohmann::ordered_json VerifyReportJson(const Scene& scene, const VerifyReport& 
   if (r.start_box) {
     const BoxCertificate& b = *r.start_box;
     auto finite = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nullptr; };
-    doc["start_guard"] = {{"tolerance", options.start_tolerance},
+    doc["start_guard"] = {{"tolerance", r.start_tolerance},
                           {"certified", b.certified},
                           {"clearance_bound", b.certified ? finite(b.clearance_bound) : nullptr},
                           {"start_clearance", finite(b.centre_clearance)},

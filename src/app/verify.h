@@ -14,9 +14,9 @@
 
 namespace urplan {
 
-// `base` for the motion a program encodes: its own movej parameters, blends and sleeps, and the
-// goal anywhere along it (a program returns to its start).
-VerifyOptions ProgramVerifyOptions(const ScriptMotion& motion, VerifyOptions base);
+// `base` for a program's motion: the goal anywhere along it (a program returns to its start).
+// (The program's own movej parameters, blends, sleeps and guard are its ProgramMotion's.)
+VerifyOptions ProgramVerifyOptions(VerifyOptions base);
 
 // The problem's start and goal (joints or a pose) for the verifier to hold a motion to.
 void ApplyProblem(const Problem& problem, const Scene& scene, VerifyOptions* options);
@@ -26,8 +26,9 @@ bool IsScriptPath(const std::string& path);
 
 // What to verify, read from a file.
 struct MotionToVerify {
-  Path path;
-  VerifyOptions options;           // `base`, or the program's own for a program
+  // A program's motion, or a trajectory's path with base.move everywhere.
+  ProgramMotion motion;
+  VerifyOptions options;           // `base`, with the goal anywhere for a program
   nlohmann::ordered_json program;  // a program's name, moves, sleep, stamp; null for a trajectory
   std::vector<std::string> notes;  // for the user (a program verified in another scene)
 };

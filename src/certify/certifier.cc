@@ -20,7 +20,7 @@ Certifier::Certifier(CollisionChecker& checker, double required)
 }
 
 SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b,
-                                      std::chrono::steady_clock::time_point deadline) {
+                                      const StopCondition& stop) {
   const auto& pairs = checker_.scene().collision_pairs();
   const JointVector delta = b - a, abs_delta = delta.cwiseAbs();
   SegmentCertificate out;
@@ -72,7 +72,7 @@ SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b
       }
       return out;
     }
-    if (std::chrono::steady_clock::now() > deadline) {
+    if (stop()) {
       out.s = s;
       out.failure = SegmentCertificate::Failure::kTimeUp;
       return out;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "src/collision/collision_checker.h"
+#include "src/core/stop_condition.h"
 
 namespace urplan {
 
@@ -55,9 +56,9 @@ class Certifier {
   // `required`: the clearance every configuration of the segment must keep (metres, >= 0).
   explicit Certifier(CollisionChecker& checker, double required = 0.0);
 
+  // Stops (Failure::kTimeUp) when `stop` holds.
   SegmentCertificate Certify(const JointVector& a, const JointVector& b,
-                             std::chrono::steady_clock::time_point deadline =
-                                 std::chrono::steady_clock::time_point::max());
+                             const StopCondition& stop = StopCondition::Never());
 
  private:
   CollisionChecker& checker_;

@@ -21,12 +21,10 @@ std::string Format(const char* format, double a, double b = 0, double c = 0) {
   return buf;
 }
 
-void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
+void CertifyBlends(const std::shared_ptr<const Scene>& scene, const ProgramMotion& motion,
                    const VerifyOptions& options, CollisionChecker& checker, VerifyReport* report) {
-  auto radius = [&](std::size_t i) {
-    if (!options.blends.empty()) return options.blends[i];
-    return (i > 0 && i + 1 < path.size()) ? options.move.r : 0.0;
-  };
+  const Path& path = motion.path;
+  auto radius = [&](std::size_t i) { return motion.blend[i]; };
   auto add = [&](std::string kind, std::string message, int segment) {
     report->violations.push_back({std::move(kind), std::move(message), segment});
   };
@@ -107,6 +105,12 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const Path& path,
 
 VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
                     const VerifyOptions& options) {
+  return Verify(scene, ProgramMotion::Uniform(path, options.move), options);
+}
+
+VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const ProgramMotion& motion,
+                    const VerifyOptions& options) {
+  const Path& path = motion.path;
   VerifyReport report;
   auto add = [&](std::string kind, std::string message, int segment = -1) {
     report.violations.push_back({std::move(kind), std::move(message), segment});
@@ -143,13 +147,11 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
       add("goal", "no waypoint puts " + g.frame.name + " at the problem's goal pose");
     }
   }
-  if (!options.segment_moves.empty() &&
-      options.segment_moves.size() != static_cast<std::size_t>(report.segments)) {
-    throw std::invalid_argument("VerifyOptions::segment_moves needs one move per segment");
+  if (const std::string why = motion.Inconsistency(); !why.empty()) {
+    throw std::invalid_argument("Verify: the motion is inconsistent: " + why);
   }
-  if (!options.blends.empty() && options.blends.size() != path.size()) {
-    throw std::invalid_argument("VerifyOptions::blends needs one radius per waypoint");
-  }
+  const double tolerance = motion.guard ? motion.guard->tolerance : 0.0;
+  report.start_tolerance = tolerance;
   for (std::size_t i = 0; i < path.size(); ++i) {
     for (const auto& v : scene->LimitViolations(path[i])) {
       add("limits", "waypoint " + std::to_string(i) + ": " + scene->DescribeViolation(v, true));
@@ -188,10 +190,10 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
       }
     }
   }
-  if (limits_ok) CertifyBlends(scene, path, options, checker, &report);
-  if (limits_ok && options.start_tolerance > 0) {
-    const BoxCertificate& box = report.start_box.emplace(CertifyBox(
-        checker, path.front(), options.start_tolerance + kStartGuardMargin, options.clearance));
+  if (limits_ok) CertifyBlends(scene, motion, options, checker, &report);
+  if (limits_ok && tolerance > 0) {
+    const BoxCertificate& box = report.start_box.emplace(
+        CertifyBox(checker, path.front(), tolerance + kStartGuardMargin, options.clearance));
     if (!box.certified) {
       const std::string pair =
           box.geom1 >= 0 ? scene->GeomName(box.geom1) + " vs " + scene->GeomName(box.geom2)
@@ -200,7 +202,7 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
       add("start_guard",
           Format("the start guard lets the arm begin up to %g rad from the start on each joint, "
                  "and from there the first movej is not certified: ",
-                 options.start_tolerance) +
+                 tolerance) +
               (box.too_close ? "a configuration that close comes within the required clearance ("
                              : "the bound on its clearance falls short (limited by ") +
               pair + Format("; the start's clearance is %.3f mm); ", box.centre_clearance * 1e3) +
@@ -213,15 +215,12 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
   }
   report.checks = checker.checks();
 
-  const Timing timing = options.segment_moves.empty() ? TimePath(path, options.move)
-                                                      : TimePath(path, options.segment_moves);
-  report.duration = timing.duration + options.hold_s;
-  if (options.start_tolerance > 0) {
+  const Timing timing = TimePath(path, motion.moves);
+  report.duration = timing.duration + motion.sleep_s;
+  if (tolerance > 0) {
     // The first movej, from the box's far corner (its longest move: the fastest and hardest).
-    const JointVector corner =
-        path.front() + JointVector::Constant(options.start_tolerance + kStartGuardMargin);
-    const Timing approach =
-        TimePath(Path{corner, path.front()}, options.first_move.value_or(options.move));
+    const JointVector corner = path.front() + JointVector::Constant(tolerance + kStartGuardMargin);
+    const Timing approach = TimePath(Path{corner, path.front()}, motion.first_move);
     for (int i = 0; i < kArmJoints; ++i) {
       if (approach.peak_speed[i] > options.max_speed * (1 + 1e-12) ||
           approach.peak_accel[i] > options.max_accel * (1 + 1e-12)) {

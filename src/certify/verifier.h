@@ -10,6 +10,7 @@
 
 #include "src/certify/certifier.h"
 #include "src/core/path.h"
+#include "src/core/program_motion.h"
 #include "src/core/timing.h"
 #include "src/model/scene.h"
 
@@ -17,7 +18,7 @@ namespace urplan {
 
 struct VerifyOptions {
   double clearance = 0.0;                  // metres every configuration must keep
-  MoveParameters move;                     // how the path will be run
+  MoveParameters move;                     // how a bare path is run (Verify's path overload)
   double max_speed = kPi;                  // rad/s, every UR5 joint
   double max_accel = 15.0;                 // rad/s^2, the limit we check against (an option)
   std::optional<JointVector> start, goal;  // must match when given (1e-9 rad)
@@ -29,21 +30,6 @@ struct VerifyOptions {
     Tcp frame;
   };
   std::optional<GoalPose> goal_pose;
-  // One movej per segment (a program's own parameters); when empty, `move` runs every segment.
-  std::vector<MoveParameters> segment_moves;
-  // The blend radius at each waypoint (metres); when empty, move.r at every interior waypoint.
-  // Every corner with a blend is certified (src/certify/blend.h); a blend at the first or last
-  // waypoint cannot be and is a violation.
-  std::vector<double> blends;
-  double hold_s = 0.0;  // time spent holding still (sleep), added to the duration
-  // A program's start guard lets the arm begin anywhere within this many radians of the first
-  // waypoint on every joint (0: no guard). Every configuration of that box must keep the
-  // clearance (CertifyBox), so the first movej, from wherever the guard lets it begin, is
-  // certified too.
-  double start_tolerance = 0.0;
-  // The movej that goes to the first waypoint (a program's own); when unset, `move`. With a start
-  // tolerance, its speed and acceleration from the far corner of the box are checked too.
-  std::optional<MoveParameters> first_move;
 };
 
 // The box a start guard's tolerance is certified with is this much wider on every joint (rad):
@@ -67,10 +53,20 @@ struct VerifyReport {
   int blends = 0;  // blended corners certified
   std::int64_t checks = 0;
   double duration = 0.0;
-  std::optional<BoxCertificate> start_box;  // with a start tolerance
+  double start_tolerance = 0.0;             // the motion's start guard's (0: none)
+  std::optional<BoxCertificate> start_box;  // with a start guard
   std::vector<Violation> violations;
 };
 
+// Verifies a program's motion as the controller runs it: each segment with its own movej, every
+// corner with a blend certified (src/certify/blend.h; a blend at the first or last waypoint
+// cannot be and is a violation), the sleeps in the duration, and with a start guard every
+// configuration of its box certified to keep the clearance (CertifyBox), so that the first movej,
+// from wherever the guard lets it begin, is certified too, and its speed and acceleration from
+// the box's far corner checked. Throws std::invalid_argument for an inconsistent motion.
+VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const ProgramMotion& motion,
+                    const VerifyOptions& options);
+// A path run with options.move everywhere (ProgramMotion::Uniform).
 VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
                     const VerifyOptions& options);
 

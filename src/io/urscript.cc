@@ -456,7 +456,8 @@ ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
                          "the start guard comes after a movej: it must come before the "
                          "first motion");
       }
-      motion.guard = ScriptMotion::Guard{s.q, s.tolerance, s.line};
+      motion.guard = StartGuard{s.q, s.tolerance};
+      motion.guard_line = s.line;
       continue;
     }
     if (s.kind == ScriptStep::Kind::kSleep) {
@@ -478,7 +479,7 @@ ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
   }
   if (motion.path.empty()) throw InputError(source + ": the program has no movej");
   if (motion.guard && motion.guard->start != motion.path.front()) {
-    throw InputError(source + ":" + std::to_string(motion.guard->line) +
+    throw InputError(source + ":" + std::to_string(motion.guard_line) +
                      ": the start guard's start is not the first movej's target (line " +
                      std::to_string(motion.lines.front()) +
                      "): the guard must check the configuration the program starts from");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "src/core/path.h"
+#include "src/core/program_motion.h"
 #include "src/core/timing.h"
 
 namespace urplan {
@@ -71,23 +72,10 @@ UrProgram ParseUrScript(std::string_view text, const std::string& source);
 UrProgram LoadUrScript(const std::string& path);
 
 // The motion a program encodes: its movej targets in order, joined by straight segments.
-struct ScriptMotion {
-  Path path;                          // the movej targets
-  std::vector<MoveParameters> moves;  // moves[i]: the movej that goes from path[i] to path[i+1]
-  // blend[i]: the blend radius at path[i] (metres); 0 where the arm stops: the last target and
-  // targets followed by a sleep. (A blend at the first target, which the arm reaches from
-  // wherever it is, cannot be certified: the verifier says so.)
-  std::vector<double> blend;
-  std::vector<int> lines;    // the line of each target's movej
-  std::vector<double> hold;  // hold[i]: seconds of sleep at path[i] (before the first movej: at 0)
-  double sleep_s = 0.0;      // total time spent in sleep
-  struct Guard {
-    JointVector start = JointVector::Zero();
-    double tolerance = 0.0;
-    int line = 0;
-  };
-  std::optional<Guard> guard;  // the start guard, when the program has one
-  MoveParameters first_move;   // the movej that goes to path[0] from wherever the arm is
+// A program's motion (src/core/program_motion.h) and where in its text each part is.
+struct ScriptMotion : ProgramMotion {
+  std::vector<int> lines;  // the line of each target's movej
+  int guard_line = 0;      // the start guard's first line, when there is one
 };
 
 // Throws InputError (naming the source) for a program without a movej, a start guard after a

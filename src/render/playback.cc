@@ -24,7 +24,7 @@ Timeline Timeline::OfPath(const Path& path, const MoveParameters& move) {
                std::vector<double>(path.size(), 0.0));
 }
 
-Timeline Timeline::OfProgram(const ScriptMotion& motion) {
+Timeline Timeline::OfProgram(const ProgramMotion& motion) {
   return Build(motion.path, motion.moves, motion.hold);
 }
 

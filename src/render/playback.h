@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "src/core/path.h"
+#include "src/core/program_motion.h"
 #include "src/core/timing.h"
-#include "src/io/urscript.h"
 #include "src/model/scene.h"
 #include "src/render/frame_sink.h"
 #include "src/render/renderer.h"
@@ -23,7 +23,7 @@ class Timeline {
   // Every segment with the same movej parameters, no holds.
   static Timeline OfPath(const Path& path, const MoveParameters& move);
   // A program's motion: its own parameters per move, its sleeps as holds.
-  static Timeline OfProgram(const ScriptMotion& motion);
+  static Timeline OfProgram(const ProgramMotion& motion);
 
   double duration() const { return duration_; }
   JointVector At(double t) const;  // clamped to [0, duration]
