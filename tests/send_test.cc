@@ -61,7 +61,9 @@ struct FakeOptions {
   JointVector q = JointVector::Zero();
   std::array<double, 6> tcp{0.1, -0.2, 0.3, 0.0, 3.14, 0.0};
   bool accept_version = true;
-  bool text_messages = false;  // an M before every reply and between data packages
+  bool only_version_1 = false;     // refuses 2, accepts 1 (no recipe ids, no frequency)
+  bool data_before_start = false;  // a data package before the reply to start
+  bool text_messages = false;      // an M before every reply and between data packages
   std::string types = "VECTOR6D,VECTOR6D";
   enum class Fault { kNone, kTruncatedData, kSilentAfterStart, kCloseAfterVersion, kBadSize };
   Fault fault = Fault::kNone;
@@ -120,7 +122,10 @@ class FakeRtde {
           continue;
         }
         const bool v2 = payload == std::string("\x00\x02", 2);
-        send(Package('V', std::string(1, (o_.accept_version && v2) ? 1 : 0)));
+        const bool v1 = payload == std::string("\x00\x01", 2);
+        version_ = v2 ? 2 : 1;
+        const bool accept = o_.accept_version && (o_.only_version_1 ? v1 : v2);
+        send(Package('V', std::string(1, accept ? 1 : 0)));
         if (o_.fault == FakeOptions::Fault::kCloseAfterVersion) {
           close(c);
           return requests;
@@ -131,11 +136,15 @@ class FakeRtde {
         send(Package('v', p));
       } else if (type == 'O') {
         setup_ = payload;
-        send(Package('O', std::string(1, 1) + o_.types));
+        send(Package('O', (version_ == 2 ? std::string(1, 1) : std::string()) + o_.types));
       } else if (type == 'S') {
+        std::string u = version_ == 2 ? std::string(1, 1) : std::string();
+        for (int i = 0; i < 6; ++i) BeDouble(&u, o_.q[i]);
+        for (double x : o_.tcp) BeDouble(&u, x);
+        if (o_.data_before_start) send(Package('U', u));
         send(Package('S', std::string(1, 1)));
         if (o_.fault == FakeOptions::Fault::kSilentAfterStart) continue;
-        std::string u(1, 1);
+        u = version_ == 2 ? std::string(1, 1) : std::string();
         for (int i = 0; i < 6; ++i) BeDouble(&u, o_.q[i]);
         for (double x : o_.tcp) BeDouble(&u, x);
         if (o_.fault == FakeOptions::Fault::kTruncatedData) {
@@ -158,6 +167,7 @@ class FakeRtde {
   testing::LoopbackListener listener_;
   std::future<std::string> done_;
   std::string requests_, setup_;
+  int version_ = 2;
 };
 
 class Send : public ::testing::Test {
@@ -297,6 +307,25 @@ TEST_F(Send, TextMessagesInterleavedAreToleratedAndShown) {
   EXPECT_THAT(r.err, HasSubstr("controller: [fake controller, level 1] between data packages"));
 }
 
+// As UR's own clients do: protocol version 1 where a controller refuses 2 (no recipe id, no
+// frequency), and a data package that comes before the reply to start is taken, not an error.
+TEST_F(Send, ProtocolOneAndADataPackageBeforeTheStartReplyAreAccepted) {
+  for (const bool v1 : {false, true}) {
+    FakeOptions o;
+    o.q = start_;
+    o.only_version_1 = v1;
+    o.data_before_start = true;
+    std::optional<std::string> received;
+    std::string requests;
+    const auto r = SendTo(o, &received, {}, &requests);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(received.value_or(""), text_);
+    EXPECT_EQ(requests, v1 ? "VVvOSP" : "VvOSP");
+    const auto doc = nlohmann::json::parse(r.out);
+    EXPECT_EQ(doc["pose_check"]["rtde_protocol"], v1 ? 1 : 2);
+  }
+}
+
 TEST_F(Send, EveryFaultOfTheSessionIsExitOneWithNothingSent) {
   struct Case {
     const char* name;
@@ -314,7 +343,7 @@ TEST_F(Send, EveryFaultOfTheSessionIsExitOneWithNothingSent) {
   };
   add(
       "version refused", [](FakeOptions& o) { o.accept_version = false; },
-      "the controller refused RTDE protocol version 2");
+      "the controller refused RTDE protocol versions 2 and 1");
   add(
       "NOT_FOUND", [](FakeOptions& o) { o.types = "VECTOR6D,NOT_FOUND"; },
       "the controller has no output 'actual_TCP_pose' (NOT_FOUND)");
@@ -417,7 +446,7 @@ TEST_F(Send, StatusPrintsTheJointsInRadiansAndDegreesAndTheTcpPose) {
   FakeRtde r2(refused);
   const auto bad = RunCli({"status", "--host", "127.0.0.1", "--port", std::to_string(r2.port())});
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_THAT(bad.err, HasSubstr("refused RTDE protocol version 2"));
+  EXPECT_THAT(bad.err, HasSubstr("refused RTDE protocol versions 2 and 1"));
   EXPECT_EQ(bad.out, "");
 }
 

@@ -101,11 +101,9 @@ SendOutcome SendProgram(const SendRequest& o) {
           ScriptNumber(tolerance) +
           " rad of the start), was not certified (export it without --no-start-guard)");
     }
-    pose_check = {{"rtde_port", o.rtde_port},
-                  {"controller_version", rtde::VersionString(arm)},
-                  {"tolerance", tolerance},
-                  {"max_joint_offset", worst},
-                  {"actual_q", rtde::ToJson(arm)["actual_q"]}};
+    pose_check = {{"rtde_port", o.rtde_port},      {"controller_version", rtde::VersionString(arm)},
+                  {"rtde_protocol", arm.protocol}, {"tolerance", tolerance},
+                  {"max_joint_offset", worst},     {"actual_q", rtde::ToJson(arm)["actual_q"]}};
   }
   try {
     TcpConnection conn(o.host, o.port, DeadlineIn(o.timeout));

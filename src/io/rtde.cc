@@ -15,7 +15,9 @@ std::string Name(std::uint8_t type) {
 // The session's packages in order, text messages set aside.
 class Session {
  public:
-  Session(Stream& stream, ArmState* state) : stream_(stream), state_(state) {}
+  Session(Stream& stream, std::vector<std::string>* messages, std::string buffer = {})
+      : stream_(stream), messages_(messages), buffer_(std::move(buffer)) {}
+  std::string TakeBuffer() { return std::move(buffer_); }
 
   void Send(std::uint8_t type, std::string_view payload = {}) {
     stream_.Write(Encode(type, payload));
@@ -25,7 +27,7 @@ class Session {
     while (true) {
       if (std::optional<Package> p = TakePackage(&buffer_)) {
         if (p->type == kTextMessage) {
-          state_->messages.push_back(DescribeTextMessage(p->payload));
+          messages_->push_back(DescribeTextMessage(p->payload));
           continue;
         }
         return std::move(*p);
@@ -62,7 +64,7 @@ class Session {
 
  private:
   Stream& stream_;
-  ArmState* state_;
+  std::vector<std::string>* messages_;
   std::string buffer_;
 };
 
@@ -73,28 +75,27 @@ void ExpectSize(const Package& p, std::size_t size, const std::string& what) {
   }
 }
 
-class TcpStream : public Stream {
- public:
-  TcpStream(const std::string& host, int port, double timeout_s)
-      : deadline_(DeadlineIn(timeout_s)), timeout_s_(timeout_s), conn_(host, port, deadline_) {}
-  void Write(std::string_view bytes) override { conn_.SendAll(bytes, deadline_); }
-  bool Read(std::string* out) override {
-    try {
-      return conn_.Receive(out, deadline_);
-    } catch (const TimeoutError&) {
-      char s[32];
-      std::snprintf(s, sizeof s, "%g", timeout_s_);
-      throw NetworkError("no reply from " + conn_.peer() + " within " + s + " s (--timeout)");
-    }
-  }
-
- private:
-  TcpConnection::Deadline deadline_;
-  double timeout_s_;
-  TcpConnection conn_;
-};
-
 }  // namespace
+
+TcpStream::TcpStream(const std::string& host, int port, double timeout_s)
+    : deadline_(DeadlineIn(timeout_s)), timeout_s_(timeout_s), conn_(host, port, deadline_) {}
+
+void TcpStream::Write(std::string_view bytes) { conn_.SendAll(bytes, deadline_); }
+
+bool TcpStream::Read(std::string* out) {
+  try {
+    return conn_.Receive(out, deadline_);
+  } catch (const TimeoutError&) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%g", timeout_s_);
+    throw NetworkError("no reply from " + conn_.peer() + " within " + s + " s (--timeout)");
+  }
+}
+
+void TcpStream::Renew(double timeout_s) {
+  timeout_s_ = timeout_s;
+  deadline_ = DeadlineIn(timeout_s);
+}
 
 std::string Encode(std::uint8_t type, std::string_view payload) {
   if (payload.size() + 3 > 0xffff)
@@ -182,91 +183,187 @@ std::string DescribeTextMessage(std::string_view payload) {
   return "(a text message of another layout) " + printable(payload);
 }
 
-ArmState ReadArmState(Stream& stream) {
-  ArmState state;
-  Session session(stream, &state);
-
-  std::string version;
-  PutU16(&version, kProtocolVersion);
-  session.Send(kRequestProtocolVersion, version);
-  const std::string v_what = "the reply to the protocol version request (V)";
-  const Package v = session.Expect(kRequestProtocolVersion, v_what);
-  ExpectSize(v, 1, v_what);
-  if (v.payload[0] != 1) {
-    throw RtdeError("the controller refused RTDE protocol version " +
-                    std::to_string(kProtocolVersion) +
-                    " (urplan needs a controller with RTDE version 2: CB3 3.4 or later, "
-                    "e-Series)");
+Client::Client(Stream& stream) : stream_(stream) {
+  Session session(stream_, &messages_);
+  // Version 2 first; UR's own clients fall back to version 1 where a controller refuses 2.
+  for (const std::uint16_t version : {kProtocolVersion, std::uint16_t{1}}) {
+    std::string payload;
+    PutU16(&payload, version);
+    session.Send(kRequestProtocolVersion, payload);
+    const std::string v_what = "the reply to the protocol version request (V)";
+    const Package v = session.Expect(kRequestProtocolVersion, v_what);
+    ExpectSize(v, 1, v_what);
+    if (v.payload[0] == 1) {
+      protocol_ = version;
+      break;
+    }
   }
-
+  if (protocol_ == 0) {
+    throw RtdeError(
+        "the controller refused RTDE protocol versions 2 and 1 (urplan needs a controller "
+        "with RTDE: CB3 3.3 or later, e-Series)");
+  }
   session.Send(kGetControllerVersion);
   const std::string cv_what = "the reply to the controller version request (v)";
   const Package cv = session.Expect(kGetControllerVersion, cv_what);
   ExpectSize(cv, 16, cv_what);
   PayloadReader cvr(cv.payload, cv_what);
-  for (std::uint32_t& x : state.controller_version) x = cvr.U32();
+  for (std::uint32_t& x : version_) x = cvr.U32();
+  buffer_ = session.TakeBuffer();
+}
 
-  std::string setup;
-  PutF64(&setup, kOutputFrequency);
-  setup += kOutputs;
+void Client::SetupOutputs(const std::vector<std::string>& names, double frequency) {
+  Session session(stream_, &messages_, std::move(buffer_));
+  std::string setup, joined;
+  for (const std::string& n : names) joined += (joined.empty() ? "" : ",") + n;
+  if (protocol_ >= 2) PutF64(&setup, frequency);
+  setup += joined;
   session.Send(kSetupOutputs, setup);
   const std::string o_what = "the reply to the output setup (O)";
   const Package o = session.Expect(kSetupOutputs, o_what);
   PayloadReader orr(o.payload, o_what);
-  const std::uint8_t recipe = orr.U8();
+  recipe_ = protocol_ >= 2 ? orr.U8() : 0;
   const std::string types(orr.Rest());
-  const std::string names = kOutputs;
-  std::size_t tb = 0, nb = 0;
-  for (int i = 0; i < 2; ++i) {
+  types_.clear();
+  std::size_t tb = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
     const std::size_t te = std::min(types.find(',', tb), types.size());
-    const std::size_t ne = std::min(names.find(',', nb), names.size());
     const std::string type = tb <= types.size() ? types.substr(tb, te - tb) : "";
-    const std::string name = names.substr(nb, ne - nb);
     if (type == "NOT_FOUND") {
-      throw RtdeError("the controller has no output '" + name + "' (NOT_FOUND)");
+      throw RtdeError("the controller has no output '" + names[i] + "' (NOT_FOUND)");
     }
-    if (type != "VECTOR6D") {
-      throw RtdeError("the controller gives output '" + name + "' as '" + type +
-                      "', not VECTOR6D (its reply to the output setup: '" + types + "')");
+    const int width = FieldWidth(type);
+    if (width == 0) {
+      throw RtdeError("the controller gives output '" + names[i] + "' as '" + type +
+                      "', a type urplan does not read (its reply to the output setup: '" + types +
+                      "')");
     }
+    types_.push_back(type);
     tb = te + 1;
-    nb = ne + 1;
   }
   if (tb <= types.size()) {
-    throw RtdeError(
-        "the controller's reply to the output setup names more types than the 2 "
-        "outputs asked for: '" +
-        types + "'");
+    throw RtdeError("the controller's reply to the output setup names more types than the " +
+                    std::to_string(names.size()) + " outputs asked for: '" + types + "'");
   }
+  names_ = names;
+  buffer_ = session.TakeBuffer();
+}
 
+int Client::FieldWidth(const std::string& type) {
+  if (type == "VECTOR6D") return 48;
+  if (type == "VECTOR3D") return 24;
+  if (type == "DOUBLE" || type == "UINT64") return 8;
+  if (type == "UINT32" || type == "INT32") return 4;
+  if (type == "UINT8" || type == "BOOL") return 1;
+  return 0;
+}
+
+void Client::Start() {
+  Session session(stream_, &messages_, std::move(buffer_));
   session.Send(kStart);
   const std::string s_what = "the reply to start (S)";
-  const Package s = session.Expect(kStart, s_what);
+  // A data package may come before the reply (UR's C++ client says so and accepts it): keep it.
+  Package s;
+  while (true) {
+    s = session.Next(s_what);
+    if (s.type == kDataPackage) {
+      early_.push_back(std::move(s.payload));
+      continue;
+    }
+    if (s.type != kStart) {
+      throw RtdeError("unexpected package " + Name(s.type) + ", waiting for " + s_what);
+    }
+    break;
+  }
   ExpectSize(s, 1, s_what);
   if (s.payload[0] != 1) throw RtdeError("the controller refused to start the data stream");
+  buffer_ = session.TakeBuffer();
+}
 
-  const std::string u_what = "a data package (U)";
-  const Package u = session.Expect(kDataPackage, u_what);
-  ExpectSize(u, 1 + 12 * 8, u_what);
-  PayloadReader ur(u.payload, u_what);
-  const std::uint8_t id = ur.U8();
-  if (id != recipe) {
-    throw RtdeError("a data package of recipe " + std::to_string(id) + ", not the " +
-                    std::to_string(recipe) + " the output setup gave");
+std::vector<std::vector<double>> Client::Next() {
+  std::string payload;
+  if (!early_.empty()) {
+    payload = std::move(early_.front());
+    early_.erase(early_.begin());
+  } else {
+    Session session(stream_, &messages_, std::move(buffer_));
+    payload = session.Expect(kDataPackage, "a data package (U)").payload;
+    buffer_ = session.TakeBuffer();
   }
-  for (int i = 0; i < 6; ++i) state.actual_q[i] = ur.F64();
-  for (double& x : state.actual_tcp_pose) x = ur.F64();
-  for (int i = 0; i < 6; ++i) {
-    if (!std::isfinite(state.actual_q[i]) || !std::isfinite(state.actual_tcp_pose[i])) {
-      throw RtdeError("the data package holds a value that is not a finite number");
+  const std::string u_what = "a data package (U)";
+  std::size_t size = protocol_ >= 2 ? 1 : 0;
+  for (const std::string& t : types_) size += FieldWidth(t);
+  if (payload.size() != size) {
+    throw RtdeError("malformed " + u_what + ": " + std::to_string(payload.size()) +
+                    " bytes of payload, expected " + std::to_string(size));
+  }
+  PayloadReader ur(payload, u_what);
+  if (protocol_ >= 2) {
+    const std::uint8_t id = ur.U8();
+    if (id != recipe_) {
+      throw RtdeError("a data package of recipe " + std::to_string(id) + ", not the " +
+                      std::to_string(recipe_) + " the output setup gave");
     }
   }
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 0; i < types_.size(); ++i) {
+    const std::string& t = types_[i];
+    std::vector<double> v;
+    if (t == "VECTOR6D" || t == "VECTOR3D") {
+      for (int k = 0; k < (t == "VECTOR6D" ? 6 : 3); ++k) v.push_back(ur.F64());
+    } else if (t == "DOUBLE") {
+      v.push_back(ur.F64());
+    } else if (t == "UINT64") {
+      const std::uint64_t hi = ur.U32();
+      v.push_back(static_cast<double>((hi << 32) | ur.U32()));
+    } else if (t == "UINT32") {
+      v.push_back(ur.U32());
+    } else if (t == "INT32") {
+      v.push_back(static_cast<std::int32_t>(ur.U32()));
+    } else {
+      v.push_back(ur.U8());
+    }
+    for (const double x : v) {
+      if (!std::isfinite(x)) {
+        throw RtdeError("the data package holds a value of '" + names_[i] +
+                        "' that is not a finite number");
+      }
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
 
+void Client::Pause() {
+  Session session(stream_, &messages_, std::move(buffer_));
   session.Send(kPause);
   const std::string p_what = "the reply to pause (P)";
   const Package p = session.Expect(kPause, p_what, /*skip_data=*/true);
   ExpectSize(p, 1, p_what);
   if (p.payload[0] != 1) throw RtdeError("the controller refused to pause the data stream");
+  buffer_ = session.TakeBuffer();
+}
+
+ArmState ReadArmState(Stream& stream) {
+  Client client(stream);
+  ArmState state;
+  state.controller_version = client.controller_version();
+  state.protocol = client.protocol();
+  client.SetupOutputs({"actual_q", "actual_TCP_pose"}, kOutputFrequency);
+  const char* names[] = {"actual_q", "actual_TCP_pose"};
+  for (int i = 0; i < 2; ++i) {
+    const std::string& t = client.types()[i];
+    if (t != "VECTOR6D") {
+      throw RtdeError(std::string("the controller gives output '") + names[i] + "' as '" + t +
+                      "', not VECTOR6D");
+    }
+  }
+  client.Start();
+  const auto values = client.Next();
+  for (int i = 0; i < 6; ++i) state.actual_q[i] = values[0][i];
+  for (int i = 0; i < 6; ++i) state.actual_tcp_pose[i] = values[1][i];
+  client.Pause();
+  state.messages = client.messages();
   return state;
 }
 

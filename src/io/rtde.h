@@ -77,6 +77,7 @@ std::string DescribeTextMessage(std::string_view payload);
 
 struct ArmState {
   std::array<std::uint32_t, 4> controller_version{};  // major, minor, bugfix, build
+  std::uint16_t protocol = kProtocolVersion;          // the RTDE protocol version agreed
   JointVector actual_q = JointVector::Zero();         // rad
   std::array<double, 6> actual_tcp_pose{};            // x, y, z (m), rotation vector (rad)
   std::vector<std::string> messages;                  // the controller's text messages
@@ -94,6 +95,54 @@ class Stream {
   virtual void Write(std::string_view bytes) = 0;
   // Appends what arrives; false when the peer closed. Throws NetworkError on a timeout.
   virtual bool Read(std::string* out) = 0;
+};
+
+// A TCP connection as a Stream: every read and write within a deadline, `timeout_s` from the
+// connection or the last Renew.
+class TcpStream : public Stream {
+ public:
+  TcpStream(const std::string& host, int port, double timeout_s);
+  void Write(std::string_view bytes) override;
+  bool Read(std::string* out) override;
+  void Renew(double timeout_s);
+
+ private:
+  TcpConnection::Deadline deadline_;
+  double timeout_s_;
+  TcpConnection conn_;
+};
+
+// An RTDE session: the protocol version agreed (2, else 1, as UR's own clients fall back), the
+// controller's version, then outputs set up, started, read and paused. Text messages (M) are kept
+// whenever they come; a data package that arrives before the reply to start is kept, not an
+// error (UR's C++ client accepts it too).
+class Client {
+ public:
+  // Agrees the protocol version and reads the controller version.
+  explicit Client(Stream& stream);
+  std::uint16_t protocol() const { return protocol_; }
+  const std::array<std::uint32_t, 4>& controller_version() const { return version_; }
+  // Sets up the outputs by name at `frequency` Hz (protocol 2; protocol 1 takes no frequency).
+  // RtdeError for an output the controller does not have or gives in a type urplan does not read.
+  void SetupOutputs(const std::vector<std::string>& names, double frequency);
+  const std::vector<std::string>& types() const { return types_; }
+  void Start();
+  // The next data package: one vector per output in the setup's order (VECTOR6D 6 values, DOUBLE,
+  // UINT32, INT32, ... one).
+  std::vector<std::vector<double>> Next();
+  void Pause();
+  const std::vector<std::string>& messages() const { return messages_; }
+
+ private:
+  static int FieldWidth(const std::string& type);  // bytes; 0 for a type urplan does not read
+  Stream& stream_;
+  std::uint16_t protocol_ = 0;
+  std::array<std::uint32_t, 4> version_{};
+  std::uint8_t recipe_ = 0;
+  std::vector<std::string> names_, types_;
+  std::vector<std::string> messages_;
+  std::vector<std::string> early_;  // data packages that came before the reply to start
+  std::string buffer_;              // bytes read past the last package
 };
 
 // The session on a stream.
