@@ -301,7 +301,7 @@ if(URPLAN_BUILD_TESTS)
 endif()
 
 if(URPLAN_FUZZ)
-  foreach(target problem trajectory urscript obstacles scene rtde)
+  foreach(target problem trajectory urscript obstacles scene rtde secondary)
     add_executable(fuzz_${target} tests/fuzz/fuzz_${target}.cc)
     target_link_libraries(fuzz_${target} PRIVATE urplan_library)
     target_compile_options(fuzz_${target} PRIVATE ${URPLAN_FUZZ_FLAGS})

@@ -8,19 +8,26 @@
 #include "src/app/send.h"
 #include "src/io/rtde.h"
 #include "src/io/urscript.h"
+#include "src/platform/atomic_file.h"
 
 namespace urplan::cli {
 namespace {
 
 // The decisions are src/app/send's; this prints them.
 int RunSend(const SendRequest& o) {
+  if (!o.log.empty() && !o.wait) throw InputError("--log records a followed run: drop --no-wait");
   const SendOutcome r = SendProgram(o);
   for (const std::string& note : r.notes) std::cerr << "urplan send: " << note << "\n";
   if (!r.sent) {
     std::cerr << "urplan send: " << r.refusal << "\n";
     return kExitNo;
   }
+  if (!o.log.empty()) WriteFileAtomically(o.log, RunLogJson(o, r).dump(1) + "\n");
   PrintJson(r.report);
+  if (o.wait && !r.completed) {
+    std::cerr << "urplan send: " << r.failure << "\n";
+    return kExitNo;
+  }
   return kExitOk;
 }
 
@@ -62,6 +69,31 @@ void RegisterSend(CLI::App& root, Commands& commands) {
   app->add_option("--rtde-port", o->rtde_port, "RTDE port (the arm's pose is read there first)")
       ->check(CLI::Range(1, 65535))
       ->capture_default_str();
+  app->add_flag(
+      "--no-wait", [o](std::int64_t) { o->wait = false; },
+      "Send and return: do not follow what the controller does with the program");
+  app->add_flag("--follow", o->follow,
+                "Watch actual_q against the certified path at 125 Hz; stop the program (the "
+                "dashboard's stop, else a stopj program) when it leaves the tube");
+  app->add_option("--log", o->log, "Write the run's log (JSON: states, messages, samples)");
+  app->add_option("--tube", o->tube,
+                  "The tube around the certified path [rad, every joint] (default: the start "
+                  "tolerance)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--tcp-tolerance", o->tcp_tolerance,
+                  "How far [m] the robot's TCP may be from the model's (with --scene)")
+      ->capture_default_str();
+  app->add_option("--tcp-tolerance-rad", o->tcp_tolerance_rad,
+                  "How far [rad] the robot's TCP orientation may be from the model's")
+      ->capture_default_str();
+  app->add_flag("--allow-old-controller", o->allow_old_controller,
+                "Send a guarded program to controller software its guard is not confirmed on");
+  app->add_option("--dashboard-port", o->dashboard_port, "Dashboard server port")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
+  app->add_option("--start-timeout", o->start_timeout,
+                  "Controller seconds the program may take to start (default: --timeout)")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--timeout", o->timeout, "Timeout of the pose read and of the send [s]")
       ->check(CLI::Range(0.001, 600.0))
       ->capture_default_str();

@@ -310,11 +310,12 @@ TEST_F(Export, SendDeliversTheExactBytesAndRefusesAnEditedProgram) {
     auto received = controller.Receive();
     const auto r =
         RunCli({"send", out, "--host", "127.0.0.1", "--port", std::to_string(controller.port()),
-                "--scene", kSeedScene, "--no-pose-check"});
+                "--scene", kSeedScene, "--no-pose-check", "--no-wait"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(received.get().value_or("<no connection>"), text);
-    EXPECT_THAT(r.err, HasSubstr("--no-pose-check: the arm's pose was not read; the program's "
-                                 "start guard still checks it"));
+    EXPECT_THAT(r.err, HasSubstr("--no-pose-check: the arm's pose, the controller's version and "
+                                 "its TCP were not read; the program's start guard still checks "
+                                 "the pose"));
     EXPECT_EQ(nlohmann::json::parse(r.out)["bytes"].get<std::size_t>(), text.size());
   }
   // One joint value changed by hand: the stamp no longer matches, nothing is sent.
@@ -347,8 +348,8 @@ TEST_F(Export, SendSaysWhenTheControllerCannotBeReached) {
         closed;  // a port that was free a moment ago, now with nobody listening
     port = closed.port();
   }
-  auto r = RunCli(
-      {"send", out, "--host", "127.0.0.1", "--port", std::to_string(port), "--no-pose-check"});
+  auto r = RunCli({"send", out, "--host", "127.0.0.1", "--port", std::to_string(port),
+                   "--no-pose-check", "--no-wait"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("cannot connect to 127.0.0.1:" + std::to_string(port)));
   r = RunCli({"send", out, "--host", "no-such-host.invalid"});

@@ -15,9 +15,10 @@ namespace fs = std::filesystem;
 
 const std::map<std::string, std::function<int(const std::uint8_t*, std::size_t)>>& Targets() {
   static const std::map<std::string, std::function<int(const std::uint8_t*, std::size_t)>> t = {
-      {"problem", fuzz::FuzzProblem},   {"trajectory", fuzz::FuzzTrajectory},
-      {"urscript", fuzz::FuzzUrScript}, {"obstacles", fuzz::FuzzObstacles},
-      {"scene", fuzz::FuzzSceneEditor}, {"rtde", fuzz::FuzzRtde}};
+      {"problem", fuzz::FuzzProblem},    {"trajectory", fuzz::FuzzTrajectory},
+      {"urscript", fuzz::FuzzUrScript},  {"obstacles", fuzz::FuzzObstacles},
+      {"scene", fuzz::FuzzSceneEditor},  {"rtde", fuzz::FuzzRtde},
+      {"secondary", fuzz::FuzzSecondary}};
   return t;
 }
 

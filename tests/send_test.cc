@@ -189,10 +189,13 @@ class Send : public ::testing::Test {
                             std::vector<std::string> extra = {}, std::string* requests = nullptr) {
     FakeRtde rtde(std::move(o));
     testing::LoopbackListener secondary;
+    // The fake serves one RTDE session (the pose check): these tests do not follow the run
+    // (tests/send_follow_test.cc does, against a fake that plays the program).
     std::vector<std::string> args = {"send",        program_,
                                      "--host",      "127.0.0.1",
                                      "--port",      std::to_string(secondary.port()),
-                                     "--rtde-port", std::to_string(rtde.port())};
+                                     "--rtde-port", std::to_string(rtde.port()),
+                                     "--no-wait"};
     args.insert(args.end(), extra.begin(), extra.end());
     const testing::CliResult r = RunCli(args);
     *received = secondary.Receive(0).get();
@@ -259,6 +262,7 @@ TEST_F(Send, TheApplicationLayerDecidesAndReturnsData) {
   SendRequest request;
   request.program = program_;
   request.host = "127.0.0.1";
+  request.wait = false;
   {
     FakeRtde rtde(at);
     testing::LoopbackListener secondary;
@@ -414,10 +418,13 @@ TEST_F(Send, NoPoseCheckSaysSoOnStderr) {
   testing::LoopbackListener secondary;
   auto got = secondary.Receive();
   const auto r = RunCli({"send", program_, "--host", "127.0.0.1", "--port",
-                         std::to_string(secondary.port()), "--no-pose-check"});
+                         std::to_string(secondary.port()), "--no-pose-check", "--no-wait"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(got.get().value_or(""), text_);
-  EXPECT_THAT(r.err, HasSubstr("--no-pose-check: the arm's pose was not read"));
+  EXPECT_THAT(r.err, HasSubstr("--no-pose-check: the arm's pose, the controller's version and "
+                               "its TCP were not read"));
+  EXPECT_THAT(r.err, HasSubstr("--no-wait: what the controller did with the program was not "
+                               "followed"));
   EXPECT_TRUE(nlohmann::json::parse(r.out)["pose_check"].is_null());
 }
 

@@ -4,13 +4,13 @@
 # as CSV and JSON, the MJCF scenes. Builds build-asan (clang, ASan + UBSan, -DURPLAN_FUZZ=ON)
 # first. Two targets run at a time (FUZZ_JOBS=N for another number). Fails, naming the crashing input, when a target finds one:
 # copy it into tests/fuzz/regressions/TARGET/ once fixed.
-#   tools/fuzz.sh [SECONDS] [TARGET...]   (targets: problem trajectory urscript obstacles scene rtde)
+#   tools/fuzz.sh [SECONDS] [TARGET...]   (targets: problem trajectory urscript obstacles scene rtde secondary)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(problem trajectory urscript obstacles scene rtde)
+[ ${#targets[@]} -gt 0 ] || targets=(problem trajectory urscript obstacles scene rtde secondary)
 build=build-asan
 
 if [ ! -x "$build/fuzz_problem" ] || [ -n "${URPLAN_REBUILD:-}" ]; then
@@ -21,10 +21,10 @@ cmake --build "$build" -j"$(nproc)" > "$build/urplan-build.log" 2>&1 || { tail -
 
 # The seed corpora.
 corpus="$build/fuzz-corpus"
-mkdir -p "$corpus"/{problem,trajectory,urscript,obstacles,scene,rtde}
+mkdir -p "$corpus"/{problem,trajectory,urscript,obstacles,scene,rtde,secondary}
 cp mjcf/problems/*.json mjcf/problems/generated/*.json tests/data/*.json "$corpus/problem/"
 cp mjcf/scenes/*.xml mjcf/problems/generated/*.xml mjcf/ur5.xml "$corpus/scene/"
-for d in problem trajectory urscript obstacles scene rtde; do
+for d in problem trajectory urscript obstacles scene rtde secondary; do
   [ -d "tests/fuzz/regressions/$d" ] && cp tests/fuzz/regressions/$d/* "$corpus/$d/" 2>/dev/null || true
 done
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

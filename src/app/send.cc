@@ -4,8 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "src/io/dashboard.h"
 #include "src/io/script_stamp.h"
+#include "src/io/secondary.h"
 #include "src/io/urscript.h"
+#include "src/kinematics/kinematics.h"
+#include "src/model/scene.h"
 #include "src/platform/atomic_file.h"
 #include "src/platform/sha256.h"
 #include "src/platform/socket.h"
@@ -23,10 +27,107 @@ SendOutcome Refuse(SendOutcome out, std::string why) {
   return out;
 }
 
+std::string Num(const char* format, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+
+nlohmann::ordered_json JointsJson(const JointVector& q) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (int i = 0; i < kArmJoints; ++i) out.push_back(q[i]);
+  return out;
+}
+
+// The RTDE outputs a followed run reads, in this order.
+const std::vector<std::string> kRunOutputs = {"timestamp",     "actual_q",   "target_q",
+                                              "runtime_state", "robot_mode", "safety_mode"};
+
+// Halts the program: the dashboard server's "stop" (CB3 and e-Series; on e-Series in remote
+// control, which a sent program needed anyway), else a program of one stopj on the secondary
+// interface, which replaces the running one. Returns which stopped it, or why neither did.
+std::string StopProgram(const SendRequest& o) {
+  std::string why;
+  try {
+    dashboard::Client dash(o.host, o.dashboard_port, o.timeout);
+    const std::string reply = dash.Command("stop");
+    if (reply.rfind("Stopped", 0) == 0) return "dashboard stop";
+    why = "the dashboard server answered '" + reply + "'";
+  } catch (const NetworkError& e) {
+    why = e.what();
+  }
+  try {
+    TcpConnection conn(o.host, o.port, DeadlineIn(o.timeout));
+    conn.SendAll("def urplan_stop():\n  stopj(4.0)\nend\n", DeadlineIn(o.timeout));
+    conn.ShutdownWrite();
+    conn.DrainUntilClosed(DeadlineIn(std::min(o.timeout, 0.5)));
+    return "stopj program (" + why + ")";
+  } catch (const NetworkError& e) {
+    return "not stopped: " + why + "; " + e.what();
+  }
+}
+
 }  // namespace
+
+std::string UnconfirmedGuardSoftware(const std::array<std::uint32_t, 4>& v) {
+  const std::string version = std::to_string(v[0]) + "." + std::to_string(v[1]) + "." +
+                              std::to_string(v[2]) + "." + std::to_string(v[3]);
+  auto at_least = [&](std::uint32_t major, std::uint32_t minor, std::uint32_t bugfix) {
+    if (v[0] != major) return v[0] > major;
+    if (v[1] != minor) return v[1] > minor;
+    return v[2] >= bugfix;
+  };
+  const bool confirmed = (v[0] == 3 && at_least(3, 14, 3)) || (v[0] == 5 && at_least(5, 9, 4)) ||
+                         (v[0] >= 10 && at_least(10, 7, 0));
+  if (confirmed) return "";
+  return "the controller runs software " + version +
+         ": the start guard's str_cat, norm(float) and popup(..., blocking=True) are confirmed on "
+         "CB3 >= 3.14.3, e-Series >= 5.9.4 and PolyScope X >= 10.7, not on it";
+}
+
+std::string RuntimeStateName(int s) {
+  static const char* const kNames[] = {"stopping", "stopped", "playing",
+                                       "pausing",  "paused",  "resuming"};
+  return s >= 0 && s <= 5 ? kNames[s] : "runtime state " + std::to_string(s);
+}
+
+std::string RobotModeName(int m) {
+  static const char* const kNames[] = {
+      "no controller", "disconnected", "confirm safety", "booting", "power off",
+      "power on",      "idle",         "backdrive",      "running", "updating firmware"};
+  return m >= -1 && m <= 8 ? kNames[m + 1] : "robot mode " + std::to_string(m);
+}
+
+std::string SafetyModeName(int m) {
+  static const char* const kNames[] = {"normal",
+                                       "reduced",
+                                       "protective stop",
+                                       "recovery",
+                                       "safeguard stop",
+                                       "system emergency stop",
+                                       "robot emergency stop",
+                                       "violation",
+                                       "fault",
+                                       "validate joint id",
+                                       "undefined safety mode",
+                                       "automatic mode safeguard stop",
+                                       "system three position enabling stop"};
+  return m >= 1 && m <= 13 ? kNames[m - 1] : "safety mode " + std::to_string(m);
+}
+
+bool SafetyModeStops(int m) { return m == 3 || (m >= 5 && m <= 9) || m == 12 || m == 13; }
 
 SendOutcome SendProgram(const SendRequest& o) {
   SendOutcome out;
+  if (!(std::isfinite(o.tcp_tolerance) && o.tcp_tolerance > 0) ||
+      !(std::isfinite(o.tcp_tolerance_rad) && o.tcp_tolerance_rad > 0)) {
+    throw InputError(
+        "the TCP tolerance must be a finite positive number (--tcp-tolerance, "
+        "--tcp-tolerance-rad)");
+  }
+  if (o.tube < 0 || !std::isfinite(o.tube)) {
+    throw InputError("--tube must be a finite number >= 0");
+  }
   const std::string text = ReadFileBytes(o.program);
   const UrProgram program = ParseUrScript(text, o.program);  // the subset urplan verifies
   if (program.name.empty()) {
@@ -36,6 +137,13 @@ SendOutcome SendProgram(const SendRequest& o) {
   }
   const StampCheck stamp = CheckStamp(text);
   if (stamp.status != StampCheck::Status::kValid) {
+    if (o.follow) {
+      throw InputError(o.program +
+                       ": --follow needs a program whose certified path its stamp "
+                       "vouches for, and this one " +
+                       (stamp.status == StampCheck::Status::kAbsent ? "has no stamp"
+                                                                    : "was edited after export"));
+    }
     return Refuse(out, o.program +
                            (stamp.status == StampCheck::Status::kAbsent
                                 ? ": has no verification stamp (export it with urplan export)"
@@ -43,28 +151,43 @@ SendOutcome SendProgram(const SendRequest& o) {
                                   "edited after urplan export verified it; export it again") +
                            "; nothing sent");
   }
+  const ScriptMotion motion = MotionOf(program, o.program);
+  if (o.follow) {
+    for (std::size_t i = 0; i < motion.blend.size(); ++i) {
+      if (motion.blend[i] > 0) {
+        throw InputError(o.program + ":" + std::to_string(motion.lines[i]) +
+                         ": --follow measures the distance to the movej segments, and this movej "
+                         "blends (r > 0); export with r = 0 to follow it");
+      }
+    }
+  }
+  std::shared_ptr<const Scene> scene;
   if (!o.scene.empty()) {
     const std::string sha = Sha256OfFile(o.scene);
     if (sha != stamp.scene_sha256) {
       return Refuse(out, o.program + " was verified in a scene with SHA-256 " + stamp.scene_sha256 +
                              "; " + o.scene + " has " + sha + " (the scene changed); nothing sent");
     }
+    if (!o.no_pose_check) scene = Scene::Load(o.scene);
+    if (scene && !scene->has_tcp()) scene.reset();  // no TCP to compare
   }
-  const ScriptMotion motion = MotionOf(program, o.program);
   const JointVector& start = motion.path.front();
   const double tolerance = o.tolerance > 0 ? o.tolerance
                            : motion.guard  ? motion.guard->tolerance
                                            : kDefaultStartTolerance;
+  const double tube = o.tube > 0 ? o.tube : tolerance;
   if (motion.guard && o.tolerance > motion.guard->tolerance) {
     out.notes.push_back("--tolerance " + ScriptNumber(o.tolerance) +
                         " rad is wider than the program's start guard (" +
                         ScriptNumber(motion.guard->tolerance) +
                         " rad): the guard will still halt the program beyond its own");
   }
-  nlohmann::ordered_json pose_check = nullptr;
+  nlohmann::ordered_json pose_check = nullptr, tcp_check = nullptr;
+  std::array<std::uint32_t, 4> version{};
   if (o.no_pose_check) {
-    out.notes.push_back(std::string("--no-pose-check: the arm's pose was not read; ") +
-                        (motion.guard ? "the program's start guard still checks it"
+    out.notes.push_back(std::string("--no-pose-check: the arm's pose, the controller's version "
+                                    "and its TCP were not read; ") +
+                        (motion.guard ? "the program's start guard still checks the pose"
                                       : "the program has no start guard, so its first movej goes "
                                         "to the start from wherever the arm is"));
   } else {
@@ -76,7 +199,18 @@ SendOutcome SendProgram(const SendRequest& o) {
                              std::to_string(o.rtde_port) + "): " + e.what() +
                              "; nothing sent (--no-pose-check sends without it)");
     }
+    version = arm.controller_version;
     for (const std::string& m : arm.messages) out.notes.push_back("controller: " + m);
+    if (motion.guard) {
+      if (const std::string why = UnconfirmedGuardSoftware(version); !why.empty()) {
+        if (!o.allow_old_controller) {
+          return Refuse(out, why +
+                                 "; nothing sent (--allow-old-controller sends it anyway, or "
+                                 "export with --no-start-guard)");
+        }
+        out.notes.push_back(why + " (--allow-old-controller: sent anyway)");
+      }
+    }
     std::string off;
     double worst = 0.0;
     for (int i = 0; i < kArmJoints; ++i) {
@@ -95,6 +229,40 @@ SendOutcome SendProgram(const SendRequest& o) {
                              "; nothing sent (move the arm to the start, the first movej of " +
                              o.program + ")");
     }
+    if (scene) {
+      // The robot's TCP in its base frame against the model's at the same joints.
+      Kinematics kinematics(scene);
+      const Pose model =
+          scene->base_pose().Inverse() * kinematics.FramePose(arm.actual_q, scene->tcp());
+      PendantPose reported;
+      for (int i = 0; i < 6; ++i) reported[i] = arm.actual_tcp_pose[i];
+      const Pose robot = FromPendant(reported);
+      const double dp = (robot.pos - model.pos).norm();
+      const double dr = RotationDistance(robot.rot, model.rot);
+      tcp_check = {{"tcp", scene->tcp_name()},
+                   {"position_offset_m", dp},
+                   {"orientation_offset_rad", dr},
+                   {"tolerance_m", o.tcp_tolerance},
+                   {"tolerance_rad", o.tcp_tolerance_rad}};
+      std::string differs;
+      if (!(dp <= o.tcp_tolerance)) {
+        differs += Num("position by %.2f mm", dp * 1e3) +
+                   Num(" (tolerance %.2f mm)", o.tcp_tolerance * 1e3);
+      }
+      if (!(dr <= o.tcp_tolerance_rad)) {
+        differs += std::string(differs.empty() ? "" : ", ") + Num("orientation by %.4f rad", dr) +
+                   Num(" (tolerance %.4f rad)", o.tcp_tolerance_rad);
+      }
+      if (!differs.empty()) {
+        return Refuse(out, "the robot's TCP is not the model's TCP '" + scene->tcp_name() +
+                               "': at the arm's joints they differ in " + differs +
+                               "; the robot's configured TCP or mount is not the model's, so "
+                               "blends and pose goals would not be what was verified; nothing "
+                               "sent (--tcp-tolerance to widen)");
+      }
+    } else {
+      out.notes.push_back("no --scene: the robot's TCP was not compared with the model's");
+    }
     if (!motion.guard) {
       out.notes.push_back(
           "the program has no start guard: its first movej, from where the arm is now (within " +
@@ -105,13 +273,51 @@ SendOutcome SendProgram(const SendRequest& o) {
                   {"rtde_protocol", arm.protocol}, {"tolerance", tolerance},
                   {"max_joint_offset", worst},     {"actual_q", rtde::ToJson(arm)["actual_q"]}};
   }
+  // e-Series and later run a program from the secondary interface only in remote control.
+  nlohmann::ordered_json remote = nullptr;
+  if (version[0] >= 5) {
+    try {
+      dashboard::Client dash(o.host, o.dashboard_port, o.timeout);
+      const std::string reply = dash.Command("is in remote control");
+      remote = reply;
+      if (reply == "false") {
+        return Refuse(out, "the robot is not in remote control (the dashboard server says '" +
+                               reply +
+                               "'): the controller would not run the program; switch it "
+                               "to remote control on the pendant; nothing sent");
+      }
+    } catch (const NetworkError& e) {
+      out.notes.push_back(std::string("cannot ask the dashboard server whether the robot is in "
+                                      "remote control: ") +
+                          e.what());
+    }
+  }
+
+  // Follow the run from before the program is sent, so that no state change is missed.
+  std::unique_ptr<rtde::TcpStream> run_stream;
+  std::unique_ptr<rtde::Client> run;
+  if (o.wait) {
+    try {
+      run_stream = std::make_unique<rtde::TcpStream>(o.host, o.rtde_port, o.timeout);
+      run = std::make_unique<rtde::Client>(*run_stream);
+      run->SetupOutputs(kRunOutputs, o.follow ? 125.0 : 10.0);
+      run->Start();
+    } catch (const NetworkError& e) {
+      return Refuse(out, "cannot follow the run over RTDE (" + o.host + ":" +
+                             std::to_string(o.rtde_port) + "): " + e.what() +
+                             "; nothing sent (--no-wait sends without following)");
+    }
+  }
+  std::unique_ptr<TcpConnection> conn;
   try {
-    TcpConnection conn(o.host, o.port, DeadlineIn(o.timeout));
-    conn.SendAll(text, DeadlineIn(o.timeout));
-    conn.ShutdownWrite();
-    // The controller streams its state on this port; closing with it unread would reset the
-    // connection, which may drop the program before the controller has read it.
-    conn.DrainUntilClosed(DeadlineIn(std::min(o.timeout, 0.5)));
+    conn = std::make_unique<TcpConnection>(o.host, o.port, DeadlineIn(o.timeout));
+    conn->SendAll(text, DeadlineIn(o.timeout));
+    conn->ShutdownWrite();
+    if (!o.wait) {
+      // The controller streams its state on this port; closing with it unread would reset the
+      // connection, which may drop the program before the controller has read it.
+      conn->DrainUntilClosed(DeadlineIn(std::min(o.timeout, 0.5)));
+    }
   } catch (const NetworkError& e) {
     return Refuse(out, e.what());
   }
@@ -124,7 +330,226 @@ SendOutcome SendProgram(const SendRequest& o) {
       {"program", program.name},
       {"stamp", stamp.stamp},
       {"start_guard", motion.guard ? nlohmann::ordered_json(motion.guard->tolerance) : nullptr},
-      {"pose_check", pose_check}};
+      {"pose_check", pose_check},
+      {"tcp_check", tcp_check},
+      {"remote_control", remote},
+      {"run", nullptr}};
+  if (!o.wait) {
+    out.notes.push_back("--no-wait: what the controller did with the program was not followed");
+    return out;
+  }
+
+  // What the controller does, until the program has run to its end or failed.
+  const Timing planned = TimePath(motion.path, motion.moves);
+  const double run_limit = planned.duration + motion.sleep_s + o.run_margin;
+  const double start_limit = o.start_timeout > 0 ? o.start_timeout : o.timeout;
+  nlohmann::ordered_json states = nlohmann::ordered_json::array();
+  nlohmann::ordered_json messages = nlohmann::ordered_json::array();
+  std::string secondary_bytes;
+  bool secondary_open = true;
+  double t0 = -1.0, t = 0.0, played_at = -1.0;
+  int last_runtime = -1, last_robot = -100, last_safety = -1;
+  std::string stopped_by;
+  auto fail = [&](std::string why) { out.failure = std::move(why); };
+  try {
+    while (out.failure.empty() && !out.completed) {
+      // The secondary interface first: a compile error or exception names the line.
+      while (secondary_open) {
+        try {
+          secondary_open = conn->Receive(&secondary_bytes, DeadlineIn(0));
+        } catch (const TimeoutError&) {
+          break;
+        }
+      }
+      while (std::optional<secondary::Package> p = secondary::TakePackage(&secondary_bytes)) {
+        const std::optional<secondary::RobotMessage> m = secondary::ParseRobotMessage(*p);
+        if (!m || m->type == secondary::kVersion) continue;
+        messages.push_back({{"t", t}, {"type", m->type}, {"text", m->Describe()}});
+        if (m->IsRuntimeException()) {
+          fail(std::string(m->IsCompileError() ? "the controller could not compile the program: "
+                                               : "the program stopped on a runtime exception: ") +
+               m->Describe());
+        } else if (m->IsFault()) {
+          fail("the controller reported " + m->Describe());
+        }
+      }
+      if (!out.failure.empty()) break;
+      run_stream->Renew(o.timeout);
+      const std::vector<std::vector<double>> v = run->Next();
+      if (t0 < 0) t0 = v[0][0];
+      t = v[0][0] - t0;
+      RunSample sample;
+      sample.t = t;
+      for (int i = 0; i < kArmJoints; ++i) {
+        sample.actual_q[i] = v[1][i];
+        sample.target_q[i] = v[2][i];
+      }
+      sample.runtime_state = static_cast<int>(v[3][0]);
+      sample.robot_mode = static_cast<int>(v[4][0]);
+      sample.safety_mode = static_cast<int>(v[5][0]);
+      const PathDistance d = DistanceToPath(motion, sample.actual_q);
+      sample.distance = d.distance;
+      sample.joint = d.joint;
+      if (sample.runtime_state != last_runtime || sample.robot_mode != last_robot ||
+          sample.safety_mode != last_safety) {
+        states.push_back({{"t", t},
+                          {"runtime_state", RuntimeStateName(sample.runtime_state)},
+                          {"robot_mode", RobotModeName(sample.robot_mode)},
+                          {"safety_mode", SafetyModeName(sample.safety_mode)}});
+        last_runtime = sample.runtime_state;
+        last_robot = sample.robot_mode;
+        last_safety = sample.safety_mode;
+      }
+      if (o.follow) out.samples.push_back(sample);
+      if (SafetyModeStops(sample.safety_mode)) {
+        fail(Num("at t = %.3f s the robot entered ", t) + SafetyModeName(sample.safety_mode) +
+             " (robot mode " + RobotModeName(sample.robot_mode) + ")");
+        break;
+      }
+      if (played_at < 0) {
+        if (sample.runtime_state == 2) {
+          played_at = t;
+        } else if (t > start_limit) {
+          fail(Num("the program did not start within %g s", start_limit) + " (runtime state " +
+               RuntimeStateName(sample.runtime_state) + ", robot mode " +
+               RobotModeName(sample.robot_mode) + ", safety mode " +
+               SafetyModeName(sample.safety_mode) + ")");
+          break;
+        }
+        continue;
+      }
+      if (o.follow && sample.distance > tube) {
+        stopped_by = StopProgram(o);
+        fail(Num("at t = %.3f s the arm left the certified path: ", t) + "joint " +
+             std::to_string(d.joint + 1) + " (" + kUrJointNames[d.joint] + ") is " +
+             Num("%.4f rad", sample.distance) + " beyond it, the tube is " + ScriptNumber(tube) +
+             " rad; stopped by " + stopped_by);
+        break;
+      }
+      if (sample.runtime_state == 1 || sample.runtime_state == 0) {
+        // Stopped: at its end only if the arm is at the last target.
+        int joint = 0;
+        const double away = (sample.actual_q - motion.path.back()).cwiseAbs().maxCoeff(&joint);
+        if (away > tube) {
+          fail(Num("at t = %.3f s the program stopped before its end: ", t) + "joint " +
+               std::to_string(joint + 1) + " (" + kUrJointNames[joint] + ") is " +
+               Num("%.4f rad", away) + " from the last movej's target");
+        } else {
+          out.completed = true;
+        }
+        break;
+      }
+      if (t - played_at > run_limit) {
+        fail(Num("the program was still running %.1f s after it started", t - played_at) +
+             Num(" (planned %.1f s with sleeps)", planned.duration + motion.sleep_s));
+        break;
+      }
+    }
+  } catch (const NetworkError& e) {
+    fail(std::string("lost the controller while following the run: ") + e.what());
+  }
+  try {
+    run->Pause();
+  } catch (const NetworkError&) {
+  }
+  double max_distance = 0.0;
+  for (const RunSample& s : out.samples) max_distance = std::max(max_distance, s.distance);
+  out.report["run"] = {
+      {"completed", out.completed},
+      {"failure", out.failure.empty() ? nullptr : nlohmann::ordered_json(out.failure)},
+      {"duration_s", played_at >= 0 ? t - played_at : 0.0},
+      {"planned_duration_s", planned.duration + motion.sleep_s},
+      {"states", states},
+      {"messages", messages},
+      {"follow",
+       o.follow ? nlohmann::ordered_json{{"tube", tube},
+                                         {"samples", out.samples.size()},
+                                         {"max_distance", max_distance},
+                                         {"stopped_by", stopped_by.empty()
+                                                            ? nullptr
+                                                            : nlohmann::ordered_json(stopped_by)}}
+                : nlohmann::ordered_json(nullptr)}};
+  return out;
+}
+
+nlohmann::ordered_json RunLogJson(const SendRequest& o, const SendOutcome& r) {
+  nlohmann::ordered_json samples = nlohmann::ordered_json::array();
+  for (const RunSample& s : r.samples) {
+    samples.push_back({{"t", s.t},
+                       {"actual_q", JointsJson(s.actual_q)},
+                       {"target_q", JointsJson(s.target_q)},
+                       {"distance", s.distance},
+                       {"joint", s.joint},
+                       {"runtime_state", s.runtime_state},
+                       {"robot_mode", s.robot_mode},
+                       {"safety_mode", s.safety_mode}});
+  }
+  const nlohmann::ordered_json& run = r.report.contains("run") ? r.report["run"] : nullptr;
+  return {{"format", "urplan-run-log"},
+          {"version", 1},
+          {"program", o.program},
+          {"tube", run.is_object() && run["follow"].is_object() ? run["follow"]["tube"]
+                                                                : nlohmann::ordered_json(nullptr)},
+          {"completed", r.completed},
+          {"failure", r.failure.empty() ? nullptr : nlohmann::ordered_json(r.failure)},
+          {"states", run.is_object() ? run["states"] : nlohmann::ordered_json::array()},
+          {"messages", run.is_object() ? run["messages"] : nlohmann::ordered_json::array()},
+          {"samples", samples}};
+}
+
+std::vector<RunSample> LoadRunLog(const std::string& path) {
+  const std::string text = ReadFileBytes(path);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!doc.is_object() || doc.value("format", "") != "urplan-run-log") {
+    throw InputError(path +
+                     ": not a urplan run log (its \"format\" is not \"urplan-run-log\"; "
+                     "send --follow --log writes one)");
+  }
+  if (doc.value("version", 0) != 1) throw InputError(path + ": a run log of another version");
+  if (!doc.contains("samples") || !doc["samples"].is_array()) {
+    throw InputError(path + ": field 'samples' must be an array");
+  }
+  std::vector<RunSample> out;
+  std::size_t i = 0;
+  for (const auto& s : doc["samples"]) {
+    const std::string at = path + ": samples[" + std::to_string(i++) + "]";
+    auto joints = [&](const char* key) {
+      if (!s.is_object() || !s.contains(key) || !s[key].is_array() || s[key].size() != 6) {
+        throw InputError(at + ": field '" + key + "' must be 6 numbers");
+      }
+      JointVector q;
+      for (int j = 0; j < 6; ++j) {
+        if (!s[key][j].is_number() || !std::isfinite(s[key][j].get<double>())) {
+          throw InputError(at + ": field '" + key + "' must be 6 finite numbers");
+        }
+        q[j] = s[key][j].get<double>();
+      }
+      return q;
+    };
+    RunSample r;
+    r.actual_q = joints("actual_q");
+    r.target_q = joints("target_q");
+    auto number = [&](const char* key) {
+      if (!s.contains(key) || !s[key].is_number() || !std::isfinite(s[key].get<double>())) {
+        throw InputError(at + ": field '" + key + "' must be a finite number");
+      }
+      return s[key].get<double>();
+    };
+    r.t = number("t");
+    r.distance = number("distance");
+    r.joint = static_cast<int>(number("joint"));
+    r.runtime_state = static_cast<int>(number("runtime_state"));
+    r.robot_mode = static_cast<int>(number("robot_mode"));
+    r.safety_mode = static_cast<int>(number("safety_mode"));
+    if (!out.empty() && r.t < out.back().t) throw InputError(at + ": its time goes back");
+    out.push_back(r);
+  }
+  if (out.empty()) throw InputError(path + ": the log holds no samples");
   return out;
 }
 

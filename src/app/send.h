@@ -1,14 +1,23 @@
 // Sending an exported program to a UR controller: the decisions of `urplan send`, as data. A
 // program is sent to the secondary interface (TCP, port 30002) only when it is a def program
 // whose verification stamp matches its text (src/io/script_stamp.h), the scene (when given) is
-// the one it was verified in, and the arm, read over RTDE (src/io/rtde.h), is within the
-// tolerance of the program's start. The front ends print what comes back.
+// the one it was verified in, the arm, read over RTDE (src/io/rtde.h), is within the tolerance of
+// the program's start, a guarded program meets a controller whose software is known to run its
+// guard, the robot's TCP is the model's (with a scene), and an e-Series robot is in remote
+// control (the dashboard server, src/io/dashboard.h). Then, unless told not to wait, it follows
+// what the controller does with the program (RTDE runtime_state, robot_mode, safety_mode and the
+// secondary interface's robot messages, src/io/secondary.h) until it has run to its end, and with
+// `follow` it watches actual_q against the certified path and stops the program the moment it
+// leaves the tube. The front ends print what comes back.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "src/core/types.h"
 #include "src/io/rtde.h"
 
 namespace urplan {
@@ -22,6 +31,44 @@ struct SendRequest {
   double timeout = 2.0;
   double tolerance = 0.0;  // 0: the program's start guard's, else kDefaultStartTolerance
   bool no_pose_check = false;
+  bool wait = true;     // follow the program until it has run (false: --no-wait)
+  bool follow = false;  // watch actual_q against the certified path (--follow)
+  std::string log;      // the execution log to write (--log), when waiting
+  // The tube around the certified path [rad, every joint] (0: the start tolerance).
+  double tube = 0.0;
+  double tcp_tolerance = 0.002;       // metres: the robot's TCP position against the model's
+  double tcp_tolerance_rad = 0.01;    // radians: its orientation
+  bool allow_old_controller = false;  // send a guarded program to unconfirmed software
+  int dashboard_port = 29999;
+  // Controller seconds the program may take to start (0: `timeout`), and beyond its planned
+  // duration to finish.
+  double start_timeout = 0.0;
+  double run_margin = 10.0;
+};
+
+// Whether the start guard's functions (str_cat, norm(float), popup(..., blocking=True)) are
+// confirmed on this controller software (CB3 >= 3.14.3, e-Series >= 5.9.4, PolyScope X >= 10.7,
+// the versions UR's client library supports and uses them on): empty when they are, else why
+// not.
+std::string UnconfirmedGuardSoftware(const std::array<std::uint32_t, 4>& version);
+
+// RTDE's codes, named: runtime_state (0 stopping, 1 stopped, 2 playing, 3 pausing, 4 paused,
+// 5 resuming), robot_mode (-1 no controller ... 7 running), safety_mode (1 normal ... 13).
+std::string RuntimeStateName(int state);
+std::string RobotModeName(int mode);
+std::string SafetyModeName(int mode);
+// A safety mode that stops the program (protective, safeguard, emergency stops, violation,
+// fault).
+bool SafetyModeStops(int mode);
+
+// One sample of a followed run, in the controller's time (RTDE timestamp, seconds from the
+// first sample).
+struct RunSample {
+  double t = 0.0;
+  JointVector actual_q = JointVector::Zero(), target_q = JointVector::Zero();
+  int runtime_state = 0, robot_mode = 0, safety_mode = 0;
+  double distance = 0.0;  // from the certified path (max norm, rad)
+  int joint = 0;          // the joint that sets it
 };
 
 struct SendOutcome {
@@ -33,12 +80,27 @@ struct SendOutcome {
   // tolerance wider than the guard's), one line each.
   std::vector<std::string> notes;
   // When sent: {"sent", "bytes", "host", "port", "program", "stamp", "start_guard",
-  // "pose_check"} as `urplan send` prints it.
+  // "pose_check", "tcp_check", "run"} as `urplan send` prints it.
   nlohmann::ordered_json report;
+  // When waited for: whether the program ran to its end, and if not, what the controller did
+  // (a compile error, a runtime exception, a stop, a program that never started or left its
+  // tube), one line.
+  bool completed = false;
+  std::string failure;
+  std::vector<RunSample> samples;  // every sample followed (with `follow`)
 };
 
-// Throws InputError for a file that cannot be read or is not a program urplan reads; everything
-// else (an edited program, another scene, the arm elsewhere, no controller) is a refusal.
+// Throws InputError for a file that cannot be read or is not a program urplan reads, and for a
+// follow of a program without a certified path (no def, no stamp) or with blends; everything
+// else (an edited program, another scene, the arm elsewhere, old software, another TCP, no
+// controller) is a refusal, and what the controller did is `completed` and `failure`.
 SendOutcome SendProgram(const SendRequest& request);
+
+// The execution log (`send --log`): {"format": "urplan-run-log", "version": 1, "program",
+// "tube", "completed", "failure", "states", "messages", "samples": [{t, actual_q, target_q,
+// distance, joint, runtime_state, robot_mode, safety_mode}]}.
+nlohmann::ordered_json RunLogJson(const SendRequest& request, const SendOutcome& outcome);
+// Reads a log back; InputError naming the file for anything that is not a urplan run log.
+std::vector<RunSample> LoadRunLog(const std::string& path);
 
 }  // namespace urplan

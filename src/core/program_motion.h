@@ -38,6 +38,17 @@ struct ProgramMotion {
   std::string Inconsistency() const;
 };
 
+// How far a configuration is from a motion's path, in the joint-space max norm (the norm of a
+// start guard's tolerance): the least, over the movej segments and the start guard's box, of the
+// largest joint offset. `joint` is the joint that sets it at the nearest point, `segment` the
+// segment it is nearest (-1: the start box).
+struct PathDistance {
+  double distance = 0.0;
+  int joint = 0;
+  int segment = -1;
+};
+PathDistance DistanceToPath(const ProgramMotion& motion, const JointVector& q);
+
 // Exactly the same motion: targets, movej parameters, blends, holds, sleeps and guard.
 bool SameMotion(const ProgramMotion& a, const ProgramMotion& b);
 

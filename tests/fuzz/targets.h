@@ -19,6 +19,7 @@
 #include "src/edit/scene_edit.h"
 #include "src/io/rtde.h"
 #include "src/io/script_stamp.h"
+#include "src/io/secondary.h"
 #include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
 #include "src/model/problem.h"
@@ -104,6 +105,25 @@ inline int FuzzRtde(const std::uint8_t* data, std::size_t size) {
       if (!std::isfinite(x)) __builtin_trap();
     }
   } catch (const rtde::RtdeError&) {
+  }
+  return 0;
+}
+
+// The secondary interface's package reader and robot-message parser, over a stream cut anywhere:
+// every package it takes is one the stream held, and every message describes itself.
+inline int FuzzSecondary(const std::uint8_t* data, std::size_t size) {
+  std::string buffer = Text(data, size);
+  try {
+    while (std::optional<secondary::Package> p = secondary::TakePackage(&buffer)) {
+      if (std::optional<secondary::RobotMessage> m = secondary::ParseRobotMessage(*p)) {
+        const std::string line = m->Describe();
+        if (line.empty()) __builtin_trap();
+        for (const char c : m->text) {
+          if (c < 0x20 || c >= 0x7f) __builtin_trap();  // only printable text reaches a user
+        }
+      }
+    }
+  } catch (const secondary::SecondaryError&) {
   }
   return 0;
 }
