@@ -350,29 +350,37 @@ SendOutcome SendProgram(const SendRequest& o) {
   double t0 = -1.0, t = 0.0, played_at = -1.0;
   int last_runtime = -1, last_robot = -100, last_safety = -1;
   std::string stopped_by;
-  auto fail = [&](std::string why) { out.failure = std::move(why); };
+  auto fail = [&](std::string why) {
+    if (out.failure.empty()) out.failure = std::move(why);  // the first cause is the cause
+  };
+  // Reads what the secondary interface has sent so far: a runtime exception (a compile error
+  // included) or a fault ends the run with the controller's own text.
+  auto drain_secondary = [&] {
+    while (secondary_open) {
+      try {
+        secondary_open = conn->Receive(&secondary_bytes, DeadlineIn(0));
+      } catch (const TimeoutError&) {
+        break;
+      }
+    }
+    while (std::optional<secondary::Package> p = secondary::TakePackage(&secondary_bytes)) {
+      const std::optional<secondary::RobotMessage> m = secondary::ParseRobotMessage(*p);
+      if (!m || m->type == secondary::kVersion) continue;
+      messages.push_back({{"t", t}, {"type", m->type}, {"text", m->Describe()}});
+      if (!out.failure.empty()) continue;
+      if (m->IsRuntimeException()) {
+        fail(std::string(m->IsCompileError() ? "the controller could not compile the program: "
+                                             : "the program stopped on a runtime exception: ") +
+             m->Describe());
+      } else if (m->IsFault()) {
+        fail("the controller reported " + m->Describe());
+      }
+    }
+  };
   try {
     while (out.failure.empty() && !out.completed) {
       // The secondary interface first: a compile error or exception names the line.
-      while (secondary_open) {
-        try {
-          secondary_open = conn->Receive(&secondary_bytes, DeadlineIn(0));
-        } catch (const TimeoutError&) {
-          break;
-        }
-      }
-      while (std::optional<secondary::Package> p = secondary::TakePackage(&secondary_bytes)) {
-        const std::optional<secondary::RobotMessage> m = secondary::ParseRobotMessage(*p);
-        if (!m || m->type == secondary::kVersion) continue;
-        messages.push_back({{"t", t}, {"type", m->type}, {"text", m->Describe()}});
-        if (m->IsRuntimeException()) {
-          fail(std::string(m->IsCompileError() ? "the controller could not compile the program: "
-                                               : "the program stopped on a runtime exception: ") +
-               m->Describe());
-        } else if (m->IsFault()) {
-          fail("the controller reported " + m->Describe());
-        }
-      }
+      drain_secondary();
       if (!out.failure.empty()) break;
       run_stream->Renew(o.timeout);
       const std::vector<std::vector<double>> v = run->Next();
@@ -401,15 +409,17 @@ SendOutcome SendProgram(const SendRequest& o) {
         last_safety = sample.safety_mode;
       }
       if (o.follow) out.samples.push_back(sample);
-      if (SafetyModeStops(sample.safety_mode)) {
+      if (!out.failure.empty()) break;
+      if (SafetyModeStops(sample.safety_mode) && (drain_secondary(), out.failure.empty())) {
         fail(Num("at t = %.3f s the robot entered ", t) + SafetyModeName(sample.safety_mode) +
              " (robot mode " + RobotModeName(sample.robot_mode) + ")");
         break;
       }
+      if (!out.failure.empty()) break;
       if (played_at < 0) {
         if (sample.runtime_state == 2) {
           played_at = t;
-        } else if (t > start_limit) {
+        } else if (t > start_limit && (drain_secondary(), out.failure.empty())) {
           fail(Num("the program did not start within %g s", start_limit) + " (runtime state " +
                RuntimeStateName(sample.runtime_state) + ", robot mode " +
                RobotModeName(sample.robot_mode) + ", safety mode " +
@@ -427,7 +437,10 @@ SendOutcome SendProgram(const SendRequest& o) {
         break;
       }
       if (sample.runtime_state == 1 || sample.runtime_state == 0) {
-        // Stopped: at its end only if the arm is at the last target.
+        // Stopped: by an exception the controller has reported (its message comes before the
+        // state that follows it), else at its end only if the arm is at the last target.
+        drain_secondary();
+        if (!out.failure.empty()) break;
         int joint = 0;
         const double away = (sample.actual_q - motion.path.back()).cwiseAbs().maxCoeff(&joint);
         if (away > tube) {

@@ -1,0 +1,385 @@
+#include "tests/fake_controller.h"
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <regex>
+#include <sstream>
+
+namespace urplan::testing {
+namespace {
+
+void Be(std::string* out, std::uint64_t v, int bytes) {
+  for (int i = bytes - 1; i >= 0; --i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+void BeDouble(std::string* out, double v) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, 8);
+  Be(out, bits, 8);
+}
+double ReadBeDouble(const std::string& s, std::size_t at) {
+  std::uint64_t bits = 0;
+  for (int i = 0; i < 8; ++i) bits = (bits << 8) | static_cast<unsigned char>(s[at + i]);
+  double v;
+  std::memcpy(&v, &bits, 8);
+  return v;
+}
+std::string RtdePackage(char type, const std::string& payload) {
+  std::string out;
+  Be(&out, payload.size() + 3, 2);
+  out.push_back(type);
+  return out + payload;
+}
+std::string SecondaryPackage(std::uint8_t type, const std::string& payload) {
+  std::string out;
+  Be(&out, payload.size() + 5, 4);
+  out.push_back(static_cast<char>(type));
+  return out + payload;
+}
+bool SendAll(int fd, const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::send(fd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+bool Readable(int fd, int wait_ms) {
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, wait_ms) > 0;
+}
+JointVector ParseJoints(const std::string& list) {
+  JointVector q = JointVector::Zero();
+  std::stringstream in(list);
+  std::string item;
+  for (int i = 0; i < 6 && std::getline(in, item, ','); ++i) q[i] = std::stod(item);
+  return q;
+}
+
+// The movej timing model: the leading axis accelerates at a to v, cruises, decelerates.
+double Duration(double distance, double a, double v) {
+  if (distance <= 0) return 0.0;
+  if (v * v / a >= distance) return 2 * std::sqrt(distance / a);
+  return distance / v + v / a;
+}
+double Covered(double distance, double a, double v, double tau) {
+  const double total = Duration(distance, a, v);
+  if (tau >= total) return distance;
+  if (v * v / a >= distance) {
+    const double half = total / 2;
+    return tau <= half ? 0.5 * a * tau * tau : distance - 0.5 * a * (total - tau) * (total - tau);
+  }
+  const double ta = v / a;
+  if (tau <= ta) return 0.5 * a * tau * tau;
+  if (tau >= total - ta) return distance - 0.5 * a * (total - tau) * (total - tau);
+  return 0.5 * a * ta * ta + v * (tau - ta);
+}
+
+}  // namespace
+
+FakeController::FakeController(FakeControllerOptions options) : o_(std::move(options)) {
+  actual_ = target_ = o_.q;
+  rtde_thread_ = std::thread([this] { ServeRtde(); });
+  secondary_thread_ = std::thread([this] { ServeSecondary(); });
+  dashboard_ = std::make_unique<LoopbackListener>();
+  dashboard_port_ = dashboard_->port();
+  if (o_.dashboard) {
+    dashboard_thread_ = std::thread([this] { ServeDashboard(); });
+  } else {
+    dashboard_.reset();  // the port was free a moment ago; now nobody listens on it
+  }
+}
+
+FakeController::~FakeController() {
+  stop_ = true;
+  for (std::thread* t : {&rtde_thread_, &secondary_thread_, &dashboard_thread_}) {
+    if (t->joinable()) t->join();
+  }
+  if (secondary_fd_ >= 0) close(secondary_fd_);
+}
+
+std::vector<std::string> FakeController::programs() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return programs_;
+}
+std::vector<std::string> FakeController::dashboard_commands() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return commands_;
+}
+
+std::string FakeController::Message(std::uint8_t type, const std::string& body) const {
+  std::string p;
+  Be(&p, static_cast<std::uint64_t>(clock_ * 1000), 8);
+  p.push_back(static_cast<char>(-2));  // source
+  p.push_back(static_cast<char>(type));
+  return SecondaryPackage(20, p + body);
+}
+
+void FakeController::ServeRtde() {
+  while (!stop_) {
+    const int fd = AcceptWithin(rtde_.fd(), 100);
+    if (fd < 0) continue;
+    ++sessions_;
+    timeval tv{30, 0};  // only so that a client that stops reading cannot hang the fake
+    setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+    Session(fd);
+    close(fd);
+  }
+}
+
+void FakeController::Session(int fd) {
+  std::string in;
+  std::vector<std::string> names;
+  double frequency = 125.0;
+  bool started = false;
+  auto data = [&] {
+    std::string u(1, 1);  // recipe 1
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const std::string& n : names) {
+      if (n == "timestamp") BeDouble(&u, clock_);
+      if (n == "actual_q" || n == "target_q") {
+        const JointVector& q = n == "actual_q" ? actual_ : target_;
+        for (int i = 0; i < 6; ++i) BeDouble(&u, q[i]);
+      }
+      if (n == "actual_TCP_pose") {
+        for (const double x : o_.tcp) BeDouble(&u, x);
+      }
+      if (n == "runtime_state") Be(&u, static_cast<std::uint32_t>(runtime_state_), 4);
+      if (n == "robot_mode") Be(&u, static_cast<std::uint32_t>(robot_mode_), 4);
+      if (n == "safety_mode") Be(&u, static_cast<std::uint32_t>(safety_mode_), 4);
+    }
+    return RtdePackage('U', u);
+  };
+  while (!stop_) {
+    bool streaming;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      streaming = started && program_;
+    }
+    if (Readable(fd, streaming ? 0 : 20)) {
+      char buf[4096];
+      const ssize_t n = read(fd, buf, sizeof buf);
+      if (n <= 0) return;
+      in.append(buf, static_cast<std::size_t>(n));
+    }
+    while (in.size() >= 3) {
+      const std::size_t size =
+          (static_cast<unsigned char>(in[0]) << 8) | static_cast<unsigned char>(in[1]);
+      if (size < 3 || in.size() < size) break;
+      const char type = in[2];
+      const std::string payload = in.substr(3, size - 3);
+      in.erase(0, size);
+      if (type == 'V') {
+        SendAll(fd, RtdePackage('V', std::string(1, payload == std::string("\0\2", 2) ? 1 : 0)));
+      } else if (type == 'v') {
+        std::string p;
+        for (const std::uint32_t x : o_.version) Be(&p, x, 4);
+        SendAll(fd, RtdePackage('v', p));
+      } else if (type == 'O') {
+        frequency = ReadBeDouble(payload, 0);
+        names.clear();
+        std::stringstream list(payload.substr(8));
+        std::string name, types;
+        while (std::getline(list, name, ',')) {
+          names.push_back(name);
+          const std::string t =
+              name == "timestamp"                                                     ? "DOUBLE"
+              : name == "actual_q" || name == "target_q" || name == "actual_TCP_pose" ? "VECTOR6D"
+              : name == "runtime_state"                                               ? "UINT32"
+              : name == "robot_mode" || name == "safety_mode"                         ? "INT32"
+                                                                                      : "NOT_FOUND";
+          types += (types.empty() ? "" : ",") + t;
+        }
+        SendAll(fd, RtdePackage('O', std::string(1, 1) + types));
+      } else if (type == 'S') {
+        SendAll(fd, RtdePackage('S', std::string(1, 1)));
+        started = true;
+        SendAll(fd, data());
+      } else if (type == 'P') {
+        started = false;
+        SendAll(fd, RtdePackage('P', std::string(1, 1)));
+      }
+    }
+    if (started && streaming) {
+      Advance(1.0 / frequency);
+      if (!SendAll(fd, data())) return;
+    }
+  }
+}
+
+void FakeController::Advance(double dt) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  clock_ += dt;
+  if (runtime_state_ != 2) return;
+  if (o_.fault == FakeControllerOptions::Fault::kProtectiveStop && played_ >= o_.at) {
+    safety_mode_ = 3;
+    runtime_state_ = 4;  // paused
+    return;
+  }
+  played_ += dt;
+  // Where the program is at played_: each move after the one before, then its sleep.
+  double t = played_;
+  JointVector from = start_of_run_;
+  JointVector at = moves_.front().q;
+  bool done = true;
+  for (const Move& m : moves_) {
+    const double distance = (m.q - from).cwiseAbs().maxCoeff();
+    const double d = Duration(distance, m.a, m.v);
+    if (t < d) {
+      if (o_.fault == FakeControllerOptions::Fault::kRuntimeException && m.line == o_.line) {
+        const std::string body = [&] {
+          std::string b;
+          Be(&b, static_cast<std::uint32_t>(m.line), 4);
+          Be(&b, 3u, 4);
+          return b + "socket_read_binary_integer: timeout";
+        }();
+        if (secondary_fd_ >= 0) SendAll(secondary_fd_, Message(10, body));
+        runtime_state_ = 1;
+        return;
+      }
+      const double s = distance > 0 ? Covered(distance, m.a, m.v, t) / distance : 1.0;
+      at = from + s * (m.q - from);
+      done = false;
+      break;
+    }
+    t -= d;
+    at = m.q;
+    if (t < m.hold) {
+      done = false;
+      break;
+    }
+    t -= m.hold;
+    from = m.q;
+  }
+  target_ = at;
+  actual_ = at;
+  if (o_.fault == FakeControllerOptions::Fault::kDrift && played_ > o_.at) {
+    actual_[o_.joint] += o_.rate * (played_ - o_.at);
+  }
+  if (done) runtime_state_ = 1;
+}
+
+void FakeController::Take(const std::string& program, int fd) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  programs_.push_back(program);
+  if (secondary_fd_ >= 0) close(secondary_fd_);
+  secondary_fd_ = fd;
+  if (program.find("def urplan_stop():") != std::string::npos) {
+    runtime_state_ = 1;
+    return;
+  }
+  if (o_.fault == FakeControllerOptions::Fault::kCompileError) {
+    std::string b;
+    Be(&b, 3u, 4);
+    Be(&b, 5u, 4);
+    SendAll(fd, Message(10, b + "compile_error_name_not_found:movej"));
+    program_ = true;
+    return;
+  }
+  program_ = true;
+  if (o_.fault == FakeControllerOptions::Fault::kNeverStarts) return;
+  // The fake's own reading of the program: movej and sleep lines, the start guard.
+  static const std::regex movej(
+      R"(movej\(\[([^\]]*)\], a=([0-9.eE+-]+), v=([0-9.eE+-]+), t=[0-9.eE+-]+, r=[0-9.eE+-]+\))");
+  static const std::regex sleep(R"(sleep\(([0-9.eE+-]+)\))");
+  static const std::regex start(R"(urplan_start = \[([^\]]*)\])");
+  static const std::regex tolerance(R"(urplan_tolerance = ([0-9.eE+-]+))");
+  moves_.clear();
+  std::stringstream lines(program);
+  std::string line;
+  int number = 0;
+  std::optional<JointVector> guard_start;
+  double guard_tolerance = 0;
+  std::smatch m;
+  while (std::getline(lines, line)) {
+    ++number;
+    if (std::regex_search(line, m, movej)) {
+      moves_.push_back({ParseJoints(m[1]), std::stod(m[2]), std::stod(m[3]), 0.0, number});
+    } else if (std::regex_search(line, m, sleep) && !moves_.empty()) {
+      moves_.back().hold += std::stod(m[1]);
+    } else if (std::regex_search(line, m, start)) {
+      guard_start = ParseJoints(m[1]);
+    } else if (std::regex_search(line, m, tolerance)) {
+      guard_tolerance = std::stod(m[1]);
+    }
+  }
+  if (moves_.empty()) return;
+  if (guard_start && (actual_ - *guard_start).cwiseAbs().maxCoeff() > guard_tolerance) {
+    return;  // the guard's popup and halt: the program never moves
+  }
+  start_of_run_ = actual_;
+  played_ = 0;
+  runtime_state_ = 2;
+}
+
+void FakeController::ServeSecondary() {
+  while (!stop_) {
+    const int fd = AcceptWithin(secondary_.fd(), 100);
+    if (fd < 0) continue;
+    // What a controller sends first: its version and a robot state package.
+    {
+      std::string v;
+      v.push_back(9);
+      v += "URControl";
+      v.push_back(static_cast<char>(o_.version[0]));
+      v.push_back(static_cast<char>(o_.version[1]));
+      Be(&v, o_.version[2], 4);
+      Be(&v, o_.version[3], 4);
+      v += "01-01-2026";
+      std::lock_guard<std::mutex> lock(mutex_);
+      SendAll(fd, Message(3, v) + SecondaryPackage(16, std::string(40, '\0')));
+    }
+    std::string program;
+    char buf[4096];
+    while (!stop_) {
+      if (!Readable(fd, 50)) continue;
+      const ssize_t n = read(fd, buf, sizeof buf);
+      if (n <= 0) break;
+      program.append(buf, static_cast<std::size_t>(n));
+    }
+    Take(program, fd);
+  }
+}
+
+void FakeController::ServeDashboard() {
+  while (!stop_) {
+    const int fd = AcceptWithin(dashboard_->fd(), 100);
+    if (fd < 0) continue;
+    SendAll(fd, "Connected: Universal Robots Dashboard Server\n");
+    std::string in;
+    char buf[1024];
+    while (!stop_) {
+      if (!Readable(fd, 50)) continue;
+      const ssize_t n = read(fd, buf, sizeof buf);
+      if (n <= 0) break;
+      in.append(buf, static_cast<std::size_t>(n));
+      std::size_t end;
+      while ((end = in.find('\n')) != std::string::npos) {
+        const std::string command = in.substr(0, end);
+        in.erase(0, end + 1);
+        std::string reply;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          commands_.push_back(command);
+          if (command == "is in remote control") {
+            reply = o_.remote_control ? "true" : "false";
+          } else if (command == "stop") {
+            runtime_state_ = 1;
+            reply = "Stopped";
+          } else {
+            reply = "could not understand: '" + command + "'";
+          }
+        }
+        SendAll(fd, reply + "\n");
+      }
+    }
+    close(fd);
+  }
+}
+
+}  // namespace urplan::testing

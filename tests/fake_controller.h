@@ -1,0 +1,100 @@
+// A fake UR controller on 127.0.0.1 for the send tests, written independently of urplan's client
+// code (its own encodings of RTDE, the secondary interface and the dashboard server): it takes a
+// program on the secondary port, reads its movej and sleep lines and its start guard with its own
+// parser, and plays the motion on RTDE with the movej timing model (trapezoid of the leading
+// axis), streaming timestamp, actual_q, target_q, runtime_state, robot_mode and safety_mode in
+// its own simulated time (one sample period per package, so no verdict depends on a wall clock).
+// On request it refuses to compile the program, raises a runtime exception at a line, enters a
+// protective stop, is not in remote control, never starts the program, drifts a joint off the
+// path, reports old software or a TCP other than the model's.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "src/core/types.h"
+#include "tests/test_util.h"
+
+namespace urplan::testing {
+
+struct FakeControllerOptions {
+  JointVector q = JointVector::Zero();                    // where the arm is
+  std::array<double, 6> tcp{0.1, -0.2, 0.3, 0, 3.14, 0};  // actual_TCP_pose it reports
+  std::array<std::uint32_t, 4> version{5, 11, 3, 1234};
+  bool remote_control = true;
+  bool dashboard = true;  // a dashboard server listens
+  enum class Fault {
+    kNone,
+    kCompileError,      // the program is refused: a compile error at line 3, column 5
+    kRuntimeException,  // a runtime exception when the movej at `line` begins
+    kProtectiveStop,    // at `at` s of the run
+    kNeverStarts,       // the program is taken and never runs
+    kDrift,             // from `at` s, `joint` drifts off at `rate` rad/s
+  };
+  Fault fault = Fault::kNone;
+  int line = 0;
+  double at = 0.0;
+  int joint = 1;
+  double rate = 0.2;
+};
+
+class FakeController {
+ public:
+  explicit FakeController(FakeControllerOptions options);
+  ~FakeController();
+  FakeController(const FakeController&) = delete;
+  FakeController& operator=(const FakeController&) = delete;
+
+  int rtde_port() const { return rtde_.port(); }
+  int secondary_port() const { return secondary_.port(); }
+  // Without a dashboard server: a port that nobody listens on.
+  int dashboard_port() const { return dashboard_port_; }
+
+  // Every program received on the secondary port, in order; every dashboard command.
+  std::vector<std::string> programs() const;
+  std::vector<std::string> dashboard_commands() const;
+  int rtde_sessions() const { return sessions_; }
+
+ private:
+  struct Move {
+    JointVector q;
+    double a = 1, v = 1;
+    double hold = 0;  // sleep after it
+    int line = 0;
+  };
+  void ServeRtde();
+  void ServeSecondary();
+  void ServeDashboard();
+  void Session(int fd);
+  void Take(const std::string& program, int fd);
+  // The program's state at simulated time t (seconds since it started playing).
+  void Advance(double dt);
+  std::string Message(std::uint8_t type, const std::string& body) const;
+
+  FakeControllerOptions o_;
+  LoopbackListener rtde_, secondary_;
+  std::unique_ptr<LoopbackListener> dashboard_;
+  int dashboard_port_ = 0;
+  std::atomic<bool> stop_{false};
+  std::atomic<int> sessions_{0};
+  mutable std::mutex mutex_;
+  // Simulated controller state (under mutex_).
+  double clock_ = 1000.0;  // the RTDE timestamp
+  JointVector actual_ = JointVector::Zero(), target_ = JointVector::Zero();
+  int runtime_state_ = 1, robot_mode_ = 7, safety_mode_ = 1;
+  std::vector<Move> moves_;
+  bool program_ = false;                            // one has come (playing or not)
+  double played_ = 0.0;                             // seconds of the run so far
+  JointVector start_of_run_ = JointVector::Zero();  // where the arm was when it began
+  int secondary_fd_ = -1;
+  std::vector<std::string> programs_, commands_;
+  std::thread rtde_thread_, secondary_thread_, dashboard_thread_;
+};
+
+}  // namespace urplan::testing

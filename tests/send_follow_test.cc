@@ -1,0 +1,266 @@
+// urplan send against a fake controller that plays the program (tests/fake_controller.h): what
+// the controller did decides the exit status; --follow stops a program that leaves its certified
+// tube at the first sample beyond it; the version and TCP checks refuse before anything is sent.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "src/app/send.h"
+#include "src/core/pose.h"
+#include "src/io/urscript.h"
+#include "src/kinematics/kinematics.h"
+#include "src/model/scene.h"
+#include "tests/fake_controller.h"
+#include "tests/test_util.h"
+
+namespace urplan {
+namespace {
+
+using testing::FakeController;
+using testing::FakeControllerOptions;
+using ::testing::HasSubstr;
+using testing::RunCli;
+using testing::SourcePath;
+using Fault = FakeControllerOptions::Fault;
+
+const std::string kSeedScene = SourcePath("mjcf/scenes/seed_workspace.xml");
+const std::string kSeedProblem = SourcePath("mjcf/problems/seed.json");
+
+class SendFollow : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir;
+    const std::string t = (dir_->path() / "t.json").string();
+    auto r = RunCli({"plan", "--problem", kSeedProblem, "--seed", "3", "--out", t});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    program_ = (dir_->path() / "p.script").string();
+    r = RunCli({"export", "--scene", kSeedScene, t, "--out", program_});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  // A controller at the program's start with the model's TCP there.
+  FakeControllerOptions AtStart() const {
+    FakeControllerOptions o;
+    const ScriptMotion m = MotionOf(LoadUrScript(program_), program_);
+    o.q = m.path.front();
+    const auto scene = Scene::Load(kSeedScene);
+    Kinematics kinematics(scene);
+    o.tcp = ToPendant(scene->base_pose().Inverse() * kinematics.FramePose(o.q, scene->tcp()));
+    return o;
+  }
+  testing::CliResult Send(const FakeController& c, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"send", program_, "--host", "127.0.0.1", "--port",
+                                     std::to_string(c.secondary_port()), "--rtde-port",
+                                     std::to_string(c.rtde_port()), "--dashboard-port",
+                                     std::to_string(c.dashboard_port()),
+                                     // Room for a busy machine: every time below is the fake's.
+                                     "--timeout", "20"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunCli(args);
+  }
+  static std::string Log() { return (dir_->path() / "run.json").string(); }
+
+  static testing::TempDir* dir_;
+  static std::string program_;
+};
+testing::TempDir* SendFollow::dir_ = nullptr;
+std::string SendFollow::program_;
+
+TEST_F(SendFollow, ARunToItsEndIsExitZeroWithItsStatesAndLog) {
+  FakeController c(AtStart());
+  std::filesystem::remove(Log());
+  const auto r = Send(c, {"--scene", kSeedScene, "--follow", "--log", Log()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["run"]["completed"], true);
+  EXPECT_TRUE(doc["run"]["failure"].is_null());
+  // Stopped, playing, stopped: the states seen, with their controller times.
+  std::vector<std::string> states;
+  for (const auto& s : doc["run"]["states"]) states.push_back(s["runtime_state"]);
+  EXPECT_EQ(states, (std::vector<std::string>{"stopped", "playing", "stopped"}));
+  // The fake plays the planned timing: the run lasts as long as the program's plan says.
+  EXPECT_NEAR(doc["run"]["duration_s"].get<double>(),
+              doc["run"]["planned_duration_s"].get<double>(), 0.05);
+  EXPECT_LT(doc["run"]["follow"]["max_distance"].get<double>(), 1e-9);
+  EXPECT_GT(doc["run"]["follow"]["samples"].get<int>(), 1000);  // 125 Hz over ~14 s
+  EXPECT_TRUE(doc["tcp_check"]["position_offset_m"].get<double>() < 1e-9);
+  EXPECT_EQ(doc["remote_control"], "true");
+  EXPECT_EQ(c.programs().size(), 1u);
+  EXPECT_EQ(c.dashboard_commands(), (std::vector<std::string>{"is in remote control"}));
+  // The log reads back: samples in time order, the arm on the path throughout.
+  const std::vector<RunSample> log = LoadRunLog(Log());
+  EXPECT_EQ(log.size(), doc["run"]["follow"]["samples"].get<std::size_t>());
+  for (const RunSample& s : log) EXPECT_LE(s.distance, 1e-9);
+  const auto raw = nlohmann::json::parse(std::ifstream(Log()));
+  EXPECT_EQ(raw["format"], "urplan-run-log");
+  EXPECT_EQ(raw["completed"], true);
+}
+
+TEST_F(SendFollow, WhatTheControllerDidIsExitOneWithItsText) {
+  struct Case {
+    const char* name;
+    Fault fault;
+    int line;
+    double at;
+    std::string message;
+  };
+  const ScriptMotion m = MotionOf(LoadUrScript(program_), program_);
+  const int third = m.lines.at(2);
+  const std::vector<Case> cases = {
+      {"compile error", Fault::kCompileError, 0, 0,
+       "the controller could not compile the program: compile error at line 3, column 5: "
+       "compile_error_name_not_found:movej"},
+      {"runtime exception", Fault::kRuntimeException, third, 0,
+       "the program stopped on a runtime exception: runtime exception at line " +
+           std::to_string(third) + ", column 3"},
+      {"protective stop", Fault::kProtectiveStop, 0, 1.0, "the robot entered protective stop"},
+      {"never starts", Fault::kNeverStarts, 0, 0, "the program did not start within 2 s"},
+  };
+  for (const Case& k : cases) {
+    FakeControllerOptions o = AtStart();
+    o.fault = k.fault;
+    o.line = k.line;
+    o.at = k.at;
+    FakeController c(o);
+    const auto r = Send(c, {"--start-timeout", "2"});
+    EXPECT_EQ(r.exit_code, 1) << k.name << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(k.message)) << k.name;
+    const auto doc = nlohmann::json::parse(r.out);
+    EXPECT_EQ(doc["run"]["completed"], false) << k.name;
+    EXPECT_THAT(doc["run"]["failure"].get<std::string>(), HasSubstr(k.message)) << k.name;
+    // Nothing more after what stopped it: one program, no stop command.
+    EXPECT_EQ(c.programs().size(), 1u) << k.name;
+    EXPECT_EQ(c.dashboard_commands().size(), 1u) << k.name;
+  }
+}
+
+TEST_F(SendFollow, ADriftIsStoppedAtTheFirstSampleOutsideTheTube) {
+  for (const bool dashboard : {true, false}) {
+    FakeControllerOptions o = AtStart();
+    o.fault = Fault::kDrift;
+    o.at = 2.0;
+    o.joint = 1;
+    o.rate = 0.2;  // rad/s: 1.6 mrad a sample at 125 Hz
+    o.dashboard = dashboard;
+    FakeController c(o);
+    std::filesystem::remove(Log());
+    const auto r = Send(c, {"--follow", "--log", Log()});
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("the arm left the certified path: joint 2 (shoulder) is "));
+    EXPECT_THAT(r.err, HasSubstr("the tube is 0.01 rad; stopped by " +
+                                 std::string(dashboard ? "dashboard stop" : "stopj program")));
+    // Stopped at the first sample beyond the tube: every sample before it is inside.
+    const std::vector<RunSample> log = LoadRunLog(Log());
+    ASSERT_GE(log.size(), 2u);
+    EXPECT_GT(log.back().distance, 0.01);
+    EXPECT_LE(log[log.size() - 2].distance, 0.01);
+    EXPECT_EQ(log.back().joint, 1);
+    EXPECT_NEAR(log.back().t - log[log.size() - 2].t, 1.0 / 125, 1e-9);
+    if (dashboard) {
+      EXPECT_EQ(c.dashboard_commands().back(), "stop");
+      EXPECT_EQ(c.programs().size(), 1u);  // nothing more on the secondary interface
+    } else {
+      ASSERT_EQ(c.programs().size(), 2u);
+      EXPECT_THAT(c.programs()[1], HasSubstr("stopj(4.0)"));
+    }
+  }
+}
+
+TEST_F(SendFollow, OldSoftwareAnotherTcpAndNoRemoteControlAreRefusedBeforeSending) {
+  struct Case {
+    const char* name;
+    std::function<void(FakeControllerOptions&)> set;
+    std::vector<std::string> extra;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"old e-Series",
+       [](FakeControllerOptions& o) {
+         o.version = {5, 8, 0, 1};
+       },
+       {},
+       "the controller runs software 5.8.0.1: the start guard's str_cat, norm(float) and "
+       "popup(..., blocking=True) are confirmed on CB3 >= 3.14.3, e-Series >= 5.9.4 and "
+       "PolyScope X >= 10.7, not on it"},
+      {"old CB3",
+       [](FakeControllerOptions& o) {
+         o.version = {3, 14, 2, 9};
+       },
+       {},
+       "software 3.14.2.9"},
+      {"another TCP",
+       [](FakeControllerOptions& o) { o.tcp[2] += 0.005; },
+       {"--scene", kSeedScene},
+       "the robot's TCP is not the model's TCP 'tcp': at the arm's joints they differ in position "
+       "by 5.00 mm (tolerance 2.00 mm)"},
+      {"another TCP orientation",
+       [](FakeControllerOptions& o) { o.tcp[3] += 0.05; },
+       {"--scene", kSeedScene},
+       "orientation by 0.0"},
+      {"not in remote control",
+       [](FakeControllerOptions& o) { o.remote_control = false; },
+       {},
+       "the robot is not in remote control"},
+  };
+  for (const Case& k : cases) {
+    FakeControllerOptions o = AtStart();
+    k.set(o);
+    FakeController c(o);
+    const auto r = Send(c, k.extra);
+    EXPECT_EQ(r.exit_code, 1) << k.name << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(k.message)) << k.name;
+    EXPECT_THAT(r.err, HasSubstr("nothing sent")) << k.name;
+    EXPECT_TRUE(c.programs().empty()) << k.name;
+  }
+  // Old software with --allow-old-controller: sent and run, saying so.
+  FakeControllerOptions o = AtStart();
+  o.version = {3, 10, 0, 1};
+  FakeController c(o);
+  const auto r = Send(c, {"--allow-old-controller"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("(--allow-old-controller: sent anyway)"));
+  // CB3 has no remote control mode: the dashboard is not asked.
+  EXPECT_TRUE(c.dashboard_commands().empty());
+  // A wider TCP tolerance lets another TCP through.
+  FakeControllerOptions off = AtStart();
+  off.tcp[2] += 0.005;
+  FakeController wide(off);
+  EXPECT_EQ(Send(wide, {"--scene", kSeedScene, "--tcp-tolerance", "0.01"}).exit_code, 0);
+}
+
+TEST_F(SendFollow, BadInputIsExitTwo) {
+  FakeController c(AtStart());
+  const std::string bare = (dir_->path() / "bare.script").string();
+  const std::string t = (dir_->path() / "t.json").string();
+  ASSERT_EQ(RunCli({"export", "--scene", kSeedScene, t, "--out", bare, "--bare"}).exit_code, 0);
+  auto r = RunCli({"send", bare, "--host", "127.0.0.1", "--follow"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("not a def ... end program"));
+  for (const char* bad : {"nan", "-1", "0", "inf"}) {
+    r = Send(c, {"--tcp-tolerance", bad});
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_THAT(r.err, HasSubstr("--tcp-tolerance")) << bad;
+  }
+  r = Send(c, {"--no-wait", "--log", Log()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--log records a followed run"));
+  // A log that is not a urplan run log.
+  const std::string other = dir_->Write("other.json", "{\"format\": \"urplan-trajectory\"}");
+  EXPECT_THROW(
+      {
+        try {
+          LoadRunLog(other);
+        } catch (const InputError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("not a urplan run log"));
+          throw;
+        }
+      },
+      InputError);
+  EXPECT_TRUE(c.programs().empty());
+}
+
+}  // namespace
+}  // namespace urplan
