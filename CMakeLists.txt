@@ -103,7 +103,8 @@ endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wpedantic)
 endif()
-# Warnings as errors (CI: .ci/run sets URPLAN_WERROR=ON for tools/run_seed.sh's gcc build). On
+# Warnings as errors (CI: .ci/run sets URPLAN_WERROR=ON for tools/run_seed.sh's gcc build and
+# tools/sanitize.sh's clang builds). On
 # the project's own targets, not the Python module: pybind11 builds it
 # with -flto, and GCC's LTO link would turn its own notes into errors.
 option(URPLAN_WERROR "Treat compiler warnings as errors in urplan's own code" OFF)

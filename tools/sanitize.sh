@@ -14,7 +14,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 case "$mode" in
   asan)
     build=build-asan
-    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON \
+    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_FUZZ=ON -DURPLAN_WERROR="${URPLAN_WERROR:-OFF}" \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" > /dev/null
     cmake --build "$build" -j"$jobs" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
     export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
@@ -39,7 +39,7 @@ case "$mode" in
     ;;
   tsan)
     build=build-tsan
-    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_TSAN=ON > /dev/null
+    [ -f "$build/CMakeCache.txt" ] || CC=clang CXX=clang++ cmake -S . -B "$build" -DURPLAN_TSAN=ON -DURPLAN_WERROR="${URPLAN_WERROR:-OFF}" > /dev/null
     cmake --build "$build" -j"$jobs" > "$build/urplan-build.log" 2>&1 || { tail -30 "$build/urplan-build.log"; exit 1; }
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tools/tsan.supp"
     ctest --test-dir "$build" -j1 --output-on-failure --timeout 900 -R 'Bench|CheckerThreads|PlannerOnSeed.SolvesTwentySeeds.*/RrtConnect|Interrupt|Play\.|Render\.'
