@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/cli.h"
+#include "src/app/send.h"
 #include "src/core/joint_input.h"
 #include "src/io/trajectory_file.h"
 #include "src/io/urscript.h"
@@ -22,6 +23,7 @@ namespace {
 
 struct PlayOptions {
   std::string scene, trajectory, frames, video, image, camera, lookat, quality = "auto";
+  std::string log, plot;  // a run log of send --follow, and its deviation plot
   SceneFlags scene_flags;
   int width = 640, height = 480, egl_device = -1;
   double fps = 30.0;
@@ -91,6 +93,13 @@ int RunPlay(PlayOptions o) {
   if (!o.camera.empty() && (o.azimuth || o.elevation || o.distance || !o.lookat.empty())) {
     throw InputError("--camera names a model camera; the free camera options go without it");
   }
+  std::optional<RunLog> run;
+  if (!o.log.empty()) {
+    if (o.dynamic || o.tree) throw InputError("--log plays a recorded run: drop --dynamic, --tree");
+    run = LoadRunLog(o.log);
+  } else if (!o.plot.empty()) {
+    throw InputError("--plot draws a run log's deviation: give --log RUN.json");
+  }
   const auto scene = Scene::Load(o.scene, o.scene_flags.options());
   Path goal_side;
   std::vector<SearchTree> trees;
@@ -127,7 +136,54 @@ int RunPlay(PlayOptions o) {
   }
 
   nlohmann::ordered_json doc;
-  if (!o.image.empty()) {
+  if (run) {
+    // The recorded run: the arm as it was (solid), as it was planned at that moment (ghosted).
+    const std::vector<RunSample>& samples = run->samples;
+    std::size_t worst = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (samples[i].distance > samples[worst].distance) worst = i;
+    }
+    auto frame = [&](const RunSample& s) {
+      Overlay with = overlay;
+      with.ghosts.push_back({s.target_q, 0.3f});
+      return renderer.Render(s.actual_q, with);
+    };
+    int frames = 0;
+    if (!o.image.empty()) {
+      WriteFileAtomically(o.image, EncodePng(frame(samples[worst]), 6));
+      frames = 1;
+    } else {
+      const CooperativeInterrupts cooperative;
+      std::unique_ptr<FrameSink> sink;
+      if (!o.frames.empty()) {
+        sink = std::make_unique<PngFolderSink>(o.frames);
+      } else {
+        sink = std::make_unique<VideoSink>(o.video, o.width, o.height, o.fps);
+      }
+      const double t0 = samples.front().t, t1 = samples.back().t;
+      std::size_t at = 0;
+      for (int k = 0; t0 + k / o.fps <= t1 + 1e-9; ++k) {
+        ThrowIfInterrupted();
+        const double t = t0 + k / o.fps;
+        while (at + 1 < samples.size() && samples[at + 1].t <= t + 1e-9) ++at;
+        sink->Write(frame(samples[at]));
+        ++frames;
+      }
+      sink->Finish();
+    }
+    if (!o.plot.empty()) WriteFileAtomically(o.plot, DeviationPlotSvg(*run));
+    doc = {{"log", o.log},
+           {"samples", samples.size()},
+           {"completed", run->completed},
+           {"max_distance", samples[worst].distance},
+           {"max_distance_t", samples[worst].t},
+           {"tube", run->tube},
+           {"frames", frames},
+           {"output", !o.image.empty()   ? o.image
+                      : o.frames.empty() ? o.video
+                                         : o.frames},
+           {"plot", o.plot.empty() ? nullptr : nlohmann::ordered_json(o.plot)}};
+  } else if (!o.image.empty()) {
     // The picture for a report: the arm at the start, ghosts along the way, the goal.
     const auto t0 = std::chrono::steady_clock::now();
     AddOverviewGhosts(goal_side, &overlay);
@@ -244,6 +300,10 @@ void RegisterPlay(CLI::App& root, Commands& commands) {
   a->check(CLI::PositiveNumber);
   v->check(CLI::PositiveNumber);
   app->add_flag("--quiet", o->quiet, "No progress or renderer messages on stderr");
+  app->add_option("--log", o->log,
+                  "Play a run recorded by send --follow --log: the arm as it moved, the plan "
+                  "ghosted (--image: at its largest deviation)");
+  app->add_option("--plot", o->plot, "With --log: the deviation over time as an SVG plot");
   app->footer(
       "Examples:\n"
       "  urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --frames "
@@ -251,7 +311,8 @@ void RegisterPlay(CLI::App& root, Commands& commands) {
       "  urplan play --scene mjcf/scenes/seed_workspace.xml out/seed.script --video out/seed.mp4\n"
       "  urplan play --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json --image "
       "out/seed.png --width 1280 --height 720\n"
-      "  urplan play --scene S.xml t.json --frames f --dynamic --azimuth 90 --elevation -20");
+      "  urplan play --scene S.xml t.json --frames f --dynamic --azimuth 90 --elevation -20\n"
+      "  urplan play --scene S.xml p.script --log run.json --video run.mp4 --plot run.svg");
   commands.push_back({app, [o, a, v] {
                         o->move_given = a->count() > 0 || v->count() > 0;
                         return RunPlay(*o);

@@ -1,7 +1,7 @@
 // urplan send: sends an exported program to a UR controller's secondary interface (TCP, port
 // 30002 by default), only when its verification stamp matches its text and the arm is at the
 // program's start (src/app/send.h decides; this prints).
-// urplan status: the arm's joint positions and TCP pose, read over RTDE.
+// urplan status: the arm's joints, TCP pose, runtime state and modes, read over RTDE.
 #include <iostream>
 
 #include "cli/cli.h"
@@ -31,25 +31,13 @@ int RunSend(const SendRequest& o) {
   return kExitOk;
 }
 
-struct StatusOptions {
-  std::string host;
-  int port = rtde::kDefaultPort;
-  double timeout = 2.0;
-};
-
-int RunStatus(const StatusOptions& o) {
-  rtde::ArmState arm;
-  try {
-    arm = rtde::ReadArmState(o.host, o.port, o.timeout);
-  } catch (const NetworkError& e) {
-    std::cerr << "urplan status: cannot read the arm's state over RTDE (" << o.host << ":" << o.port
-              << "): " << e.what() << "\n";
+int RunStatus(const StatusRequest& o) {
+  const StatusOutcome r = ControllerStatus(o);
+  if (!r.read) {
+    std::cerr << "urplan status: " << r.error << "\n";
     return kExitNo;
   }
-  nlohmann::ordered_json doc = {
-      {"host", o.host}, {"port", o.port}, {"protocol_version", rtde::kProtocolVersion}};
-  doc.update(rtde::ToJson(arm));
-  PrintJson(doc);
+  PrintJson(r.report);
   return kExitOk;
 }
 
@@ -118,7 +106,7 @@ void RegisterSend(CLI::App& root, Commands& commands) {
 }
 
 void RegisterStatus(CLI::App& root, Commands& commands) {
-  auto o = std::make_shared<StatusOptions>();
+  auto o = std::make_shared<StatusRequest>();
   CLI::App* app = root.add_subcommand(
       "status", "Read the arm's joint positions and TCP pose from a UR controller (RTDE)");
   app->add_option("--host", o->host, "Controller address")->required();
@@ -128,10 +116,18 @@ void RegisterStatus(CLI::App& root, Commands& commands) {
   app->add_option("--timeout", o->timeout, "Timeout of the whole read [s]")
       ->check(CLI::Range(0.001, 600.0))
       ->capture_default_str();
+  app->add_option("--scene", o->scene, "Compare the robot's TCP with this scene's TCP");
+  app->add_option("--tcp-tolerance", o->tcp_tolerance, "TCP position tolerance [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app->add_option("--tcp-tolerance-rad", o->tcp_tolerance_rad, "TCP orientation tolerance [rad]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app->footer(
-      "Prints actual_q (rad), actual_q_deg and actual_TCP_pose (x, y, z in m, rotation vector\n"
-      "in rad, in the controller's base frame) as JSON. Exit status 1 when the controller\n"
-      "cannot be reached or answers outside the RTDE protocol version 2.\n"
+      "Prints actual_q (rad), actual_q_deg, actual_TCP_pose (x, y, z in m, rotation vector\n"
+      "in rad, in the controller's base frame), runtime_state, robot_mode, safety_mode and\n"
+      "program_running as JSON, with --scene the TCP check (tcp_check). Exit status 1 when the\n"
+      "controller cannot be reached or answers outside the RTDE protocol (versions 2 and 1).\n"
       "Example:\n"
       "  urplan status --host 192.168.1.10");
   commands.push_back({app, [o] { return RunStatus(*o); }});

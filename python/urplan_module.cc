@@ -31,6 +31,7 @@
 #include "src/app/export.h"
 #include "src/app/ik.h"
 #include "src/app/plan.h"
+#include "src/app/send.h"
 #include "src/app/verify.h"
 #include "src/certify/verifier.h"
 #include "src/collision/collision_checker.h"
@@ -1332,22 +1333,104 @@ void InitModule(py::module_& m) {
   m.def(
       "arm_status",
       [](py::handle host, py::handle port, py::handle timeout) {
-        const std::string h = StringArg(host, "host");
-        const int p = static_cast<int>(IntArg(port, "port", 1, 65535));
-        const double t = RangeArg(timeout, "timeout", 0.001, 600.0);
-        nlohmann::ordered_json doc = {
-            {"host", h}, {"port", p}, {"protocol_version", rtde::kProtocolVersion}};
+        StatusRequest request;
+        request.host = StringArg(host, "host");
+        request.port = static_cast<int>(IntArg(port, "port", 1, 65535));
+        request.timeout = RangeArg(timeout, "timeout", 0.001, 600.0);
+        StatusOutcome status;
         {
           py::gil_scoped_release release;
-          doc.update(rtde::ToJson(rtde::ReadArmState(h, p, t)));
+          status = ControllerStatus(request);
         }
-        return ToPython(doc);
+        if (!status.read) throw NetworkError(status.error);
+        return ToPython(status.report);
       },
       py::arg("host"), py::arg("port") = rtde::kDefaultPort, py::arg("timeout") = 2.0,
       "arm_status(host, port=30004, timeout=2.0) -> dict: the arm's state read over the\n"
       "controller's RTDE interface, as `urplan status` prints it: 'controller_version',\n"
       "'actual_q' (rad), 'actual_q_deg', 'actual_TCP_pose' (x, y, z [m], rotation vector\n"
-      "[rad]), 'messages'. Raises ControllerError when it cannot be read.");
+      "[rad]), 'runtime_state', 'robot_mode', 'safety_mode', 'program_running', 'messages'.\n"
+      "Raises ControllerError when it cannot be read.");
+  m.def(
+      "send",
+      [](py::handle program, py::handle host, const py::kwargs& kwargs) {
+        SendRequest request;
+        request.program = FileArg(program, "program");
+        request.host = StringArg(host, "host");
+        OptionSetters setters;
+        auto integer = [&](const char* key, int* out, int lo, int hi) {
+          setters.push_back({key, [key, out, lo, hi](py::handle x) {
+                               *out = static_cast<int>(IntArg(x, key, lo, hi));
+                             }});
+        };
+        auto real = [&](const char* key, double* out, double lo, double hi) {
+          setters.push_back(
+              {key, [key, out, lo, hi](py::handle x) { *out = RangeArg(x, key, lo, hi); }});
+        };
+        auto flag = [&](const char* key, bool* out) {
+          setters.push_back({key, [key, out](py::handle x) { *out = BoolArg(x, key); }});
+        };
+        integer("port", &request.port, 1, 65535);
+        integer("rtde_port", &request.rtde_port, 1, 65535);
+        integer("dashboard_port", &request.dashboard_port, 1, 65535);
+        real("timeout", &request.timeout, 0.001, 600.0);
+        real("tolerance", &request.tolerance, 0.0, kMaxStartTolerance);
+        real("tube", &request.tube, 0.0, 1.0);
+        real("tcp_tolerance", &request.tcp_tolerance, 1e-9, 1.0);
+        real("tcp_tolerance_rad", &request.tcp_tolerance_rad, 1e-9, kPi);
+        real("start_timeout", &request.start_timeout, 0.0, 3600.0);
+        flag("wait", &request.wait);
+        flag("follow", &request.follow);
+        flag("no_pose_check", &request.no_pose_check);
+        flag("allow_old_controller", &request.allow_old_controller);
+        setters.push_back(
+            {"scene", [&request](py::handle x) { request.scene = FileArg(x, "scene"); }});
+        ApplyOptions(kwargs, setters, "send option");
+        SendOutcome r;
+        {
+          py::gil_scoped_release release;
+          r = SendProgram(request);
+        }
+        for (const std::string& note : r.notes) {
+          if (PyErr_WarnEx(PyExc_UserWarning, ("urplan.send: " + note).c_str(), 1) < 0) {
+            throw py::error_already_set();
+          }
+        }
+        if (!r.sent) throw NetworkError(r.refusal);
+        py::dict out = ToPython(r.report);
+        // The followed samples as arrays: t (n,), actual_q and target_q (n, 6), distance (n,).
+        const py::ssize_t n = static_cast<py::ssize_t>(r.samples.size());
+        py::array_t<double> t({n}), distance({n}), actual({n, py::ssize_t{kArmJoints}}),
+            target({n, py::ssize_t{kArmJoints}});
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const RunSample& s = r.samples[static_cast<std::size_t>(i)];
+          t.mutable_at(i) = s.t;
+          distance.mutable_at(i) = s.distance;
+          for (int j = 0; j < kArmJoints; ++j) {
+            actual.mutable_at(i, j) = s.actual_q[j];
+            target.mutable_at(i, j) = s.target_q[j];
+          }
+        }
+        py::dict log;
+        log["t"] = t;
+        log["actual_q"] = actual;
+        log["target_q"] = target;
+        log["distance"] = distance;
+        out["log"] = log;
+        out["completed"] = r.completed;
+        out["failure"] = r.failure.empty() ? py::object(py::none()) : py::cast(r.failure);
+        return out;
+      },
+      py::arg("program"), py::arg("host"),
+      "send(program, host, **options) -> dict: sends an exported program as `urplan send`\n"
+      "does and, unless wait=False, follows it until it has run: the report, with\n"
+      "'completed', 'failure' (what the controller did, or None) and 'log' (arrays t,\n"
+      "actual_q, target_q, distance of the samples followed with follow=True). options:\n"
+      "port (30002), rtde_port (30004), dashboard_port (29999), timeout (2.0), scene,\n"
+      "tolerance, tube, tcp_tolerance (0.002 m), tcp_tolerance_rad (0.01), start_timeout,\n"
+      "wait (True), follow (False), no_pose_check, allow_old_controller. Raises\n"
+      "ControllerError when nothing was sent (the refusal says why), InputError for bad\n"
+      "input.");
   m.def("planners", &PlannerNames, "The planner names plan() takes.");
 
 #ifdef URPLAN_HAVE_RENDER

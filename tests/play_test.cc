@@ -7,8 +7,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "src/io/urscript.h"
 #include "src/render/frame_sink.h"
 #include "src/render/png_io.h"
+#include "tests/fake_controller.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -163,6 +165,57 @@ TEST_F(Play, BadInput) {
   const auto r = RunCli({"play", "--scene", kSeedScene, bare, "--image", Path("c.png"), "--tree"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("has no search trees: plan with --save-tree"));
+}
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// play --log: a run recorded by send --follow --log, against the fake controller, drawn as it
+// moved beside its plan, and its deviation plotted.
+TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
+  testing::FakeControllerOptions o;
+  o.q = MotionOf(LoadUrScript(script_), script_).path.front();
+  o.fault = testing::FakeControllerOptions::Fault::kDrift;
+  o.at = 1.0;
+  o.joint = 2;
+  testing::FakeController controller(o);
+  const std::string log = Path("run.json");
+  auto r = RunCli({"send", script_, "--host", "127.0.0.1", "--port",
+                   std::to_string(controller.secondary_port()), "--rtde-port",
+                   std::to_string(controller.rtde_port()), "--dashboard-port",
+                   std::to_string(controller.dashboard_port()), "--timeout", "20", "--follow",
+                   "--log", log});
+  ASSERT_EQ(r.exit_code, 1) << r.err;
+  ASSERT_THAT(r.err, HasSubstr("left the certified path: joint 3 (elbow)"));
+  const std::string image = Path("run.png"), plot = Path("run.svg"), frames = Path("frames");
+  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", log, "--image", image, "--plot",
+              plot, "--width", "160", "--height", "120", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_GT(doc["max_distance"].get<double>(), 0.01);
+  EXPECT_EQ(doc["completed"], false);
+  EXPECT_EQ(doc["tube"], 0.01);
+  EXPECT_TRUE(std::filesystem::exists(image));
+  const std::string svg = testing::ReadFile(plot);
+  EXPECT_THAT(svg, HasSubstr("<polyline"));
+  EXPECT_THAT(svg, HasSubstr("tube 10 mrad"));
+  // Frames at 10 fps over the run.
+  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", log, "--frames", frames, "--fps",
+              "10", "--width", "64", "--height", "48", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int n = nlohmann::json::parse(r.out)["frames"];
+  EXPECT_EQ(CountFiles(frames), n);
+  EXPECT_GE(n, 10);  // the drift leaves the tube after more than a second
+  // Not a run log: exit 2 naming the file; --plot without --log.
+  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", trajectory_, "--image", image});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("not a urplan run log"));
+  r = RunCli({"play", "--scene", kSeedScene, script_, "--plot", plot, "--image", image});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--plot draws a run log's deviation"));
 }
 
 }  // namespace

@@ -91,7 +91,10 @@ TEST_F(SendFollow, ARunToItsEndIsExitZeroWithItsStatesAndLog) {
   EXPECT_EQ(c.programs().size(), 1u);
   EXPECT_EQ(c.dashboard_commands(), (std::vector<std::string>{"is in remote control"}));
   // The log reads back: samples in time order, the arm on the path throughout.
-  const std::vector<RunSample> log = LoadRunLog(Log());
+  const RunLog run = LoadRunLog(Log());
+  EXPECT_TRUE(run.completed);
+  EXPECT_EQ(run.tube, 0.01);
+  const std::vector<RunSample>& log = run.samples;
   EXPECT_EQ(log.size(), doc["run"]["follow"]["samples"].get<std::size_t>());
   for (const RunSample& s : log) EXPECT_LE(s.distance, 1e-9);
   const auto raw = nlohmann::json::parse(std::ifstream(Log()));
@@ -153,7 +156,7 @@ TEST_F(SendFollow, ADriftIsStoppedAtTheFirstSampleOutsideTheTube) {
     EXPECT_THAT(r.err, HasSubstr("the tube is 0.01 rad; stopped by " +
                                  std::string(dashboard ? "dashboard stop" : "stopj program")));
     // Stopped at the first sample beyond the tube: every sample before it is inside.
-    const std::vector<RunSample> log = LoadRunLog(Log());
+    const std::vector<RunSample> log = LoadRunLog(Log()).samples;
     ASSERT_GE(log.size(), 2u);
     EXPECT_GT(log.back().distance, 0.01);
     EXPECT_LE(log[log.size() - 2].distance, 0.01);

@@ -64,7 +64,10 @@ struct FakeOptions {
   bool only_version_1 = false;     // refuses 2, accepts 1 (no recipe ids, no frequency)
   bool data_before_start = false;  // a data package before the reply to start
   bool text_messages = false;      // an M before every reply and between data packages
-  std::string types = "VECTOR6D,VECTOR6D";
+  // The reply to the output setup; the default answers the outputs urplan asks for.
+  std::string types = "VECTOR6D,VECTOR6D,UINT32,INT32,INT32";
+  std::uint32_t runtime_state = 1;
+  std::int32_t robot_mode = 7, safety_mode = 1;
   enum class Fault { kNone, kTruncatedData, kSilentAfterStart, kCloseAfterVersion, kBadSize };
   Fault fault = Fault::kNone;
 };
@@ -141,12 +144,18 @@ class FakeRtde {
         std::string u = version_ == 2 ? std::string(1, 1) : std::string();
         for (int i = 0; i < 6; ++i) BeDouble(&u, o_.q[i]);
         for (double x : o_.tcp) BeDouble(&u, x);
+        Be(&u, o_.runtime_state, 4);
+        Be(&u, static_cast<std::uint32_t>(o_.robot_mode), 4);
+        Be(&u, static_cast<std::uint32_t>(o_.safety_mode), 4);
         if (o_.data_before_start) send(Package('U', u));
         send(Package('S', std::string(1, 1)));
         if (o_.fault == FakeOptions::Fault::kSilentAfterStart) continue;
         u = version_ == 2 ? std::string(1, 1) : std::string();
         for (int i = 0; i < 6; ++i) BeDouble(&u, o_.q[i]);
         for (double x : o_.tcp) BeDouble(&u, x);
+        Be(&u, o_.runtime_state, 4);
+        Be(&u, static_cast<std::uint32_t>(o_.robot_mode), 4);
+        Be(&u, static_cast<std::uint32_t>(o_.safety_mode), 4);
         if (o_.fault == FakeOptions::Fault::kTruncatedData) {
           const std::string whole = Package('U', u);
           send(whole.substr(0, whole.size() / 2));
@@ -352,11 +361,17 @@ TEST_F(Send, EveryFaultOfTheSessionIsExitOneWithNothingSent) {
       "NOT_FOUND", [](FakeOptions& o) { o.types = "VECTOR6D,NOT_FOUND"; },
       "the controller has no output 'actual_TCP_pose' (NOT_FOUND)");
   add(
-      "wrong type", [](FakeOptions& o) { o.types = "VECTOR6D,DOUBLE"; },
-      "gives output 'actual_TCP_pose' as 'DOUBLE'");
+      "wrong type", [](FakeOptions& o) { o.types = "VECTOR6D,DOUBLE,UINT32,INT32,INT32"; },
+      "gives output 'actual_TCP_pose' as 'DOUBLE', not VECTOR6D");
+  add(
+      "protective stop", [](FakeOptions& o) { o.safety_mode = 3; },
+      "the robot is in protective stop (robot mode running)");
+  add(
+      "a program running", [](FakeOptions& o) { o.runtime_state = 2; },
+      "a program is running on the controller");
   add(
       "truncated", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kTruncatedData; },
-      "closed the connection inside a package (truncated: 50 bytes of it arrived), waiting for "
+      "closed the connection inside a package (truncated: 56 bytes of it arrived), waiting for "
       "a data package (U)");
   add(
       "closes early", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kCloseAfterVersion; },
@@ -438,7 +453,7 @@ TEST_F(Send, StatusPrintsTheJointsInRadiansAndDegreesAndTheTcpPose) {
   EXPECT_EQ(rtde.Finish(), "VvOSP");
   std::string setup = rtde.setup();
   ASSERT_GE(setup.size(), 8u);
-  EXPECT_EQ(setup.substr(8), "actual_q,actual_TCP_pose");
+  EXPECT_EQ(setup.substr(8), "actual_q,actual_TCP_pose,runtime_state,robot_mode,safety_mode");
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["controller_version"], "5.11.3.1234");
   for (int i = 0; i < kArmJoints; ++i) {
@@ -447,6 +462,11 @@ TEST_F(Send, StatusPrintsTheJointsInRadiansAndDegreesAndTheTcpPose) {
     EXPECT_EQ(doc["actual_TCP_pose"][i].get<double>(), o.tcp[i]);
   }
   EXPECT_GE(doc["messages"].size(), 5u);
+  EXPECT_EQ(doc["runtime_state"], "stopped");
+  EXPECT_EQ(doc["robot_mode"], "running");
+  EXPECT_EQ(doc["safety_mode"], "normal");
+  EXPECT_EQ(doc["program_running"], false);
+  EXPECT_FALSE(doc.contains("tcp_check"));
   // A refused version: exit 1, nothing on stdout.
   FakeOptions refused;
   refused.accept_version = false;

@@ -2,6 +2,7 @@
 Python, independently of urplan's C++ client), and export_urscript's start guard options."""
 
 import math
+import re
 import socket
 import struct
 import threading
@@ -19,7 +20,8 @@ def package(kind, payload=b""):
 class FakeRtde:
     """One RTDE session on a thread: V, v, O, S (then data packages), P."""
 
-    def __init__(self, q, tcp, accept_version=True, types=b"VECTOR6D,VECTOR6D"):
+    def __init__(self, q, tcp, accept_version=True,
+                 types=b"VECTOR6D,VECTOR6D,UINT32,INT32,INT32"):
         self.q, self.tcp = q, tcp
         self.accept_version, self.types = accept_version, types
         self.requests = []
@@ -58,7 +60,8 @@ class FakeRtde:
                     text = bytes([len(msg)]) + msg + bytes([len(src)]) + src + b"\x02"
                     conn.sendall(package("M", text) + package("O", b"\x03" + self.types))
                 elif kind == "S":
-                    data = b"\x03" + struct.pack(">12d", *(list(self.q) + list(self.tcp)))
+                    data = (b"\x03" + struct.pack(">12d", *(list(self.q) + list(self.tcp)))
+                            + struct.pack(">Iii", 2, 7, 1))  # playing, running, normal
                     conn.sendall(package("S", b"\x01") + package("U", data) * 2)
                 elif kind == "P":
                     conn.sendall(package("P", b"\x01"))
@@ -83,11 +86,13 @@ def test_arm_status_reads_the_joints_and_the_tcp_pose():
     assert status["actual_q_deg"] == pytest.approx([math.degrees(x) for x in Q], abs=1e-12)
     assert status["controller_version"] == "5.12.1.99"
     assert status["messages"] == ["[fake, level 2] hello from the fake"]
+    assert status["runtime_state"] == "playing" and status["program_running"] is True
+    assert status["robot_mode"] == "running" and status["safety_mode"] == "normal"
 
 
 def test_arm_status_errors_are_controller_errors():
     fake = FakeRtde(Q, TCP, accept_version=False)
-    with pytest.raises(urplan.ControllerError, match="refused RTDE protocol version 2"):
+    with pytest.raises(urplan.ControllerError, match="refused RTDE protocol versions 2 and 1"):
         urplan.arm_status("127.0.0.1", port=fake.port, timeout=5.0)
     fake.close()
     fake = FakeRtde(Q, TCP, types=b"NOT_FOUND,VECTOR6D")
@@ -118,3 +123,136 @@ def test_export_start_guard_options():
         urplan.export_urscript(problem.scene, traj, bare=True, start_tolerance=0.02)
     report = urplan.verify(problem.scene, traj)
     assert "start_guard" not in report  # a trajectory has no guard; a program does
+
+
+TYPES = {"timestamp": "DOUBLE", "actual_q": "VECTOR6D", "target_q": "VECTOR6D",
+         "actual_TCP_pose": "VECTOR6D", "runtime_state": "UINT32", "robot_mode": "INT32",
+         "safety_mode": "INT32"}
+MOVEJ = re.compile(r"movej\(\[([^\]]*)\]")
+
+
+class PlayingController:
+    """A CB3 that takes a program on its secondary port and plays it crudely on RTDE: a few
+    samples at the start (playing), then the last movej's target (stopped). RTDE sessions are
+    served one after another; outputs are answered by name."""
+
+    def __init__(self, q):
+        self.q, self.target = list(q), list(q)
+        self.playing, self.got = 0, threading.Event()
+        self.programs = []
+        self.rtde, self.secondary = socket.socket(), socket.socket()
+        for s in (self.rtde, self.secondary):
+            s.bind(("127.0.0.1", 0))
+            s.listen(2)
+            s.settimeout(20)
+        self.rtde_port = self.rtde.getsockname()[1]
+        self.port = self.secondary.getsockname()[1]
+        self.threads = [threading.Thread(target=self.serve_rtde, daemon=True),
+                        threading.Thread(target=self.serve_secondary, daemon=True)]
+        for t in self.threads:
+            t.start()
+
+    def serve_secondary(self):
+        try:
+            conn, _ = self.secondary.accept()
+        except OSError:
+            return
+        text = b""
+        while True:
+            chunk = conn.recv(4096)
+            if not chunk:
+                break
+            text += chunk
+        self.programs.append(text.decode())
+        self.target = [float(x) for x in MOVEJ.findall(text.decode())[-1].split(",")]
+        self.playing = 5
+        self.got.set()
+        self.conn = conn  # held open, as a controller does
+
+    def serve_rtde(self):
+        for _ in range(2):  # the pose check, then the followed run
+            try:
+                conn, _ = self.rtde.accept()
+            except OSError:
+                return
+            with conn:
+                self.session(conn)
+
+    def session(self, conn):
+        buf, names, clock, started = b"", [], 100.0, False
+        while True:
+            while len(buf) < 3 or len(buf) < struct.unpack(">H", buf[:2])[0]:
+                chunk = conn.recv(4096)
+                if not chunk:
+                    return
+                buf += chunk
+            size = struct.unpack(">H", buf[:2])[0]
+            kind, payload, buf = chr(buf[2]), buf[3:size], buf[size:]
+            if kind == "V":
+                conn.sendall(package("V", b"\x01"))
+            elif kind == "v":
+                conn.sendall(package("v", struct.pack(">4I", 3, 15, 7, 1)))
+            elif kind == "O":
+                names = payload[8:].decode().split(",")
+                conn.sendall(package("O", b"\x01" + ",".join(TYPES[n] for n in names).encode()))
+            elif kind == "S":
+                conn.sendall(package("S", b"\x01") + self.data(names, clock))
+                if "timestamp" in names:  # the followed run: play once the program is here
+                    self.got.wait(20)
+                    for _ in range(12):
+                        clock += 0.008
+                        conn.sendall(self.data(names, clock))
+                        self.playing = max(0, self.playing - 1)
+            elif kind == "P":
+                conn.sendall(package("P", b"\x01"))
+
+    def data(self, names, clock):
+        q = self.q if self.playing else self.target
+        out = b"\x01"
+        for n in names:
+            if n == "timestamp":
+                out += struct.pack(">d", clock)
+            elif n in ("actual_q", "target_q"):
+                out += struct.pack(">6d", *q)
+            elif n == "actual_TCP_pose":
+                out += struct.pack(">6d", *TCP)
+            elif n == "runtime_state":
+                out += struct.pack(">I", 2 if self.playing else 1)
+            else:
+                out += struct.pack(">i", 7 if n == "robot_mode" else 1)
+        return package("U", out)
+
+    def close(self):
+        for t in self.threads:
+            t.join(timeout=20)
+        self.rtde.close()
+        self.secondary.close()
+
+
+def test_send_follows_the_run_and_returns_the_log_as_arrays(tmp_path, problem):
+    traj = urplan.plan(problem.scene, problem.start, problem.goal, seed=2)
+    program = tmp_path / "p.script"
+    program.write_text(urplan.export_urscript(problem.scene, traj))
+    first = MOVEJ.findall(program.read_text())[0]
+    fake = PlayingController([float(x) for x in first.split(",")])
+    with pytest.warns(UserWarning, match="no --scene"):
+        report = urplan.send(program, "127.0.0.1", port=fake.port, rtde_port=fake.rtde_port,
+                             timeout=10.0, follow=True)
+    fake.close()
+    assert report["completed"] is True and report["failure"] is None
+    assert report["run"]["completed"] is True
+    log = report["log"]
+    assert log["actual_q"].shape == (len(log["t"]), 6) and log["target_q"].shape[1] == 6
+    assert len(log["t"]) >= 5 and list(log["t"]) == sorted(log["t"])
+    assert fake.programs == [program.read_text()]
+    # Bad input is InputError; a refusal (nobody at the RTDE port) is ControllerError.
+    with pytest.raises(urplan.InputError, match="send option"):
+        urplan.send(program, "127.0.0.1", folow=True)
+    with pytest.raises(urplan.InputError, match="tcp_tolerance"):
+        urplan.send(program, "127.0.0.1", tcp_tolerance=float("nan"))
+    closed = socket.socket()
+    closed.bind(("127.0.0.1", 0))
+    port = closed.getsockname()[1]
+    closed.close()
+    with pytest.raises(urplan.ControllerError, match="cannot read the arm's pose over RTDE"):
+        urplan.send(program, "127.0.0.1", rtde_port=port)

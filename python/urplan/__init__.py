@@ -35,6 +35,7 @@ from ._urplan import (  # noqa: F401  (re-exported)
     plan,
     planner_settings,
     planners,
+    send,
     verify,
 )
 
@@ -56,6 +57,7 @@ __all__ = [
     "plan",
     "planner_settings",
     "planners",
+    "send",
     "verify",
 ]
 

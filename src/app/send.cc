@@ -85,37 +85,59 @@ std::string UnconfirmedGuardSoftware(const std::array<std::uint32_t, 4>& v) {
          "CB3 >= 3.14.3, e-Series >= 5.9.4 and PolyScope X >= 10.7, not on it";
 }
 
-std::string RuntimeStateName(int s) {
-  static const char* const kNames[] = {"stopping", "stopped", "playing",
-                                       "pausing",  "paused",  "resuming"};
-  return s >= 0 && s <= 5 ? kNames[s] : "runtime state " + std::to_string(s);
+TcpComparison CompareTcp(const std::shared_ptr<const Scene>& scene, const rtde::ArmState& arm,
+                         double tolerance_m, double tolerance_rad) {
+  Kinematics kinematics(scene);
+  const Pose model =
+      scene->base_pose().Inverse() * kinematics.FramePose(arm.actual_q, scene->tcp());
+  PendantPose reported;
+  for (int i = 0; i < 6; ++i) reported[i] = arm.actual_tcp_pose[i];
+  const Pose robot = FromPendant(reported);
+  TcpComparison out;
+  out.position_offset = (robot.pos - model.pos).norm();
+  out.orientation_offset = RotationDistance(robot.rot, model.rot);
+  if (!(out.position_offset <= tolerance_m)) {
+    out.differs += Num("position by %.2f mm", out.position_offset * 1e3) +
+                   Num(" (tolerance %.2f mm)", tolerance_m * 1e3);
+  }
+  if (!(out.orientation_offset <= tolerance_rad)) {
+    out.differs += std::string(out.differs.empty() ? "" : ", ") +
+                   Num("orientation by %.4f rad", out.orientation_offset) +
+                   Num(" (tolerance %.4f rad)", tolerance_rad);
+  }
+  out.json = {{"tcp", scene->tcp_name()},
+              {"position_offset_m", out.position_offset},
+              {"orientation_offset_rad", out.orientation_offset},
+              {"tolerance_m", tolerance_m},
+              {"tolerance_rad", tolerance_rad},
+              {"matches", out.differs.empty()}};
+  return out;
 }
 
-std::string RobotModeName(int m) {
-  static const char* const kNames[] = {
-      "no controller", "disconnected", "confirm safety", "booting", "power off",
-      "power on",      "idle",         "backdrive",      "running", "updating firmware"};
-  return m >= -1 && m <= 8 ? kNames[m + 1] : "robot mode " + std::to_string(m);
+StatusOutcome ControllerStatus(const StatusRequest& o) {
+  std::shared_ptr<const Scene> scene;
+  if (!o.scene.empty()) {
+    scene = Scene::Load(o.scene);
+    if (!scene->has_tcp()) throw InputError(o.scene + ": the scene has no TCP to compare");
+  }
+  StatusOutcome out;
+  rtde::ArmState arm;
+  try {
+    arm = rtde::ReadArmState(o.host, o.port, o.timeout);
+  } catch (const NetworkError& e) {
+    out.error = "cannot read the arm's state over RTDE (" + o.host + ":" + std::to_string(o.port) +
+                "): " + e.what();
+    return out;
+  }
+  out.read = true;
+  out.report = {{"host", o.host}, {"port", o.port}, {"protocol_version", arm.protocol}};
+  out.report.update(rtde::ToJson(arm));
+  if (scene) {
+    const TcpComparison tcp = CompareTcp(scene, arm, o.tcp_tolerance, o.tcp_tolerance_rad);
+    out.report["tcp_check"] = tcp.json;
+  }
+  return out;
 }
-
-std::string SafetyModeName(int m) {
-  static const char* const kNames[] = {"normal",
-                                       "reduced",
-                                       "protective stop",
-                                       "recovery",
-                                       "safeguard stop",
-                                       "system emergency stop",
-                                       "robot emergency stop",
-                                       "violation",
-                                       "fault",
-                                       "validate joint id",
-                                       "undefined safety mode",
-                                       "automatic mode safeguard stop",
-                                       "system three position enabling stop"};
-  return m >= 1 && m <= 13 ? kNames[m - 1] : "safety mode " + std::to_string(m);
-}
-
-bool SafetyModeStops(int m) { return m == 3 || (m >= 5 && m <= 9) || m == 12 || m == 13; }
 
 SendOutcome SendProgram(const SendRequest& o) {
   SendOutcome out;
@@ -229,33 +251,27 @@ SendOutcome SendProgram(const SendRequest& o) {
                              "; nothing sent (move the arm to the start, the first movej of " +
                              o.program + ")");
     }
+    if (rtde::SafetyModeStops(arm.safety_mode)) {
+      return Refuse(out, "the robot is in " + rtde::SafetyModeName(arm.safety_mode) +
+                             " (robot mode " + rtde::RobotModeName(arm.robot_mode) +
+                             "); nothing sent (clear the stop on the pendant first)");
+    }
+    if (arm.runtime_state == 2) {
+      return Refuse(out,
+                    "a program is running on the controller, and a program sent now would "
+                    "replace it mid-motion; nothing sent (stop it first)");
+    }
+    if (arm.robot_mode != 7) {
+      out.notes.push_back("the robot is not running (robot mode " +
+                          rtde::RobotModeName(arm.robot_mode) +
+                          "): the controller may not start the program");
+    }
     if (scene) {
-      // The robot's TCP in its base frame against the model's at the same joints.
-      Kinematics kinematics(scene);
-      const Pose model =
-          scene->base_pose().Inverse() * kinematics.FramePose(arm.actual_q, scene->tcp());
-      PendantPose reported;
-      for (int i = 0; i < 6; ++i) reported[i] = arm.actual_tcp_pose[i];
-      const Pose robot = FromPendant(reported);
-      const double dp = (robot.pos - model.pos).norm();
-      const double dr = RotationDistance(robot.rot, model.rot);
-      tcp_check = {{"tcp", scene->tcp_name()},
-                   {"position_offset_m", dp},
-                   {"orientation_offset_rad", dr},
-                   {"tolerance_m", o.tcp_tolerance},
-                   {"tolerance_rad", o.tcp_tolerance_rad}};
-      std::string differs;
-      if (!(dp <= o.tcp_tolerance)) {
-        differs += Num("position by %.2f mm", dp * 1e3) +
-                   Num(" (tolerance %.2f mm)", o.tcp_tolerance * 1e3);
-      }
-      if (!(dr <= o.tcp_tolerance_rad)) {
-        differs += std::string(differs.empty() ? "" : ", ") + Num("orientation by %.4f rad", dr) +
-                   Num(" (tolerance %.4f rad)", o.tcp_tolerance_rad);
-      }
-      if (!differs.empty()) {
+      const TcpComparison tcp = CompareTcp(scene, arm, o.tcp_tolerance, o.tcp_tolerance_rad);
+      tcp_check = tcp.json;
+      if (!tcp.differs.empty()) {
         return Refuse(out, "the robot's TCP is not the model's TCP '" + scene->tcp_name() +
-                               "': at the arm's joints they differ in " + differs +
+                               "': at the arm's joints they differ in " + tcp.differs +
                                "; the robot's configured TCP or mount is not the model's, so "
                                "blends and pose goals would not be what was verified; nothing "
                                "sent (--tcp-tolerance to widen)");
@@ -401,18 +417,18 @@ SendOutcome SendProgram(const SendRequest& o) {
       if (sample.runtime_state != last_runtime || sample.robot_mode != last_robot ||
           sample.safety_mode != last_safety) {
         states.push_back({{"t", t},
-                          {"runtime_state", RuntimeStateName(sample.runtime_state)},
-                          {"robot_mode", RobotModeName(sample.robot_mode)},
-                          {"safety_mode", SafetyModeName(sample.safety_mode)}});
+                          {"runtime_state", rtde::RuntimeStateName(sample.runtime_state)},
+                          {"robot_mode", rtde::RobotModeName(sample.robot_mode)},
+                          {"safety_mode", rtde::SafetyModeName(sample.safety_mode)}});
         last_runtime = sample.runtime_state;
         last_robot = sample.robot_mode;
         last_safety = sample.safety_mode;
       }
       if (o.follow) out.samples.push_back(sample);
       if (!out.failure.empty()) break;
-      if (SafetyModeStops(sample.safety_mode) && (drain_secondary(), out.failure.empty())) {
-        fail(Num("at t = %.3f s the robot entered ", t) + SafetyModeName(sample.safety_mode) +
-             " (robot mode " + RobotModeName(sample.robot_mode) + ")");
+      if (rtde::SafetyModeStops(sample.safety_mode) && (drain_secondary(), out.failure.empty())) {
+        fail(Num("at t = %.3f s the robot entered ", t) + rtde::SafetyModeName(sample.safety_mode) +
+             " (robot mode " + rtde::RobotModeName(sample.robot_mode) + ")");
         break;
       }
       if (!out.failure.empty()) break;
@@ -421,9 +437,9 @@ SendOutcome SendProgram(const SendRequest& o) {
           played_at = t;
         } else if (t > start_limit && (drain_secondary(), out.failure.empty())) {
           fail(Num("the program did not start within %g s", start_limit) + " (runtime state " +
-               RuntimeStateName(sample.runtime_state) + ", robot mode " +
-               RobotModeName(sample.robot_mode) + ", safety mode " +
-               SafetyModeName(sample.safety_mode) + ")");
+               rtde::RuntimeStateName(sample.runtime_state) + ", robot mode " +
+               rtde::RobotModeName(sample.robot_mode) + ", safety mode " +
+               rtde::SafetyModeName(sample.safety_mode) + ")");
           break;
         }
         continue;
@@ -510,7 +526,7 @@ nlohmann::ordered_json RunLogJson(const SendRequest& o, const SendOutcome& r) {
           {"samples", samples}};
 }
 
-std::vector<RunSample> LoadRunLog(const std::string& path) {
+RunLog LoadRunLog(const std::string& path) {
   const std::string text = ReadFileBytes(path);
   nlohmann::json doc;
   try {
@@ -527,7 +543,12 @@ std::vector<RunSample> LoadRunLog(const std::string& path) {
   if (!doc.contains("samples") || !doc["samples"].is_array()) {
     throw InputError(path + ": field 'samples' must be an array");
   }
-  std::vector<RunSample> out;
+  RunLog log;
+  if (doc.contains("tube") && doc["tube"].is_number()) log.tube = doc["tube"].get<double>();
+  if (doc.contains("program") && doc["program"].is_string()) log.program = doc["program"];
+  log.completed = doc.value("completed", false);
+  if (doc.contains("failure") && doc["failure"].is_string()) log.failure = doc["failure"];
+  std::vector<RunSample>& out = log.samples;
   std::size_t i = 0;
   for (const auto& s : doc["samples"]) {
     const std::string at = path + ": samples[" + std::to_string(i++) + "]";
@@ -563,6 +584,47 @@ std::vector<RunSample> LoadRunLog(const std::string& path) {
     out.push_back(r);
   }
   if (out.empty()) throw InputError(path + ": the log holds no samples");
+  return log;
+}
+
+std::string DeviationPlotSvg(const RunLog& log) {
+  constexpr double kW = 800, kH = 300, kLeft = 60, kRight = 20, kTop = 20, kBottom = 40;
+  const double t0 = log.samples.front().t, t1 = std::max(log.samples.back().t, t0 + 1e-9);
+  double top = log.tube;
+  for (const RunSample& s : log.samples) top = std::max(top, s.distance);
+  top = top > 0 ? top * 1.1 : 1e-3;
+  auto x = [&](double t) { return kLeft + (t - t0) / (t1 - t0) * (kW - kLeft - kRight); };
+  auto y = [&](double d) { return kH - kBottom - d / top * (kH - kTop - kBottom); };
+  std::string out = Num("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\"", kW) +
+                    Num(" height=\"%g\">\n", kH);
+  out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  out += "<text x=\"" + Num("%g", kLeft) +
+         "\" y=\"14\" font-size=\"12\" font-family=\"sans-serif\">distance from the certified "
+         "path [mrad] over time [s]" +
+         (log.completed ? std::string(": ran to its end") : ": " + log.failure.substr(0, 80)) +
+         "</text>\n";
+  out += Num("<line x1=\"%g\"", kLeft) + Num(" y1=\"%g\"", y(0)) + Num(" x2=\"%g\"", kW - kRight) +
+         Num(" y2=\"%g\" stroke=\"black\"/>\n", y(0));
+  out += Num("<line x1=\"%g\"", kLeft) + Num(" y1=\"%g\"", y(0)) + Num(" x2=\"%g\"", kLeft) +
+         Num(" y2=\"%g\" stroke=\"black\"/>\n", y(top));
+  for (int k = 0; k <= 4; ++k) {
+    const double d = top * k / 4, t = t0 + (t1 - t0) * k / 4;
+    out +=
+        Num("<text x=\"4\" y=\"%g\" font-size=\"10\">", y(d) + 3) + Num("%.3g</text>\n", d * 1e3);
+    out += Num("<text x=\"%g\"", x(t) - 8) + Num(" y=\"%g\" font-size=\"10\">", kH - kBottom + 14) +
+           Num("%.3g</text>\n", t);
+  }
+  if (log.tube > 0) {
+    out += Num("<line x1=\"%g\"", kLeft) + Num(" y1=\"%g\"", y(log.tube)) +
+           Num(" x2=\"%g\"", kW - kRight) +
+           Num(" y2=\"%g\" stroke=\"red\" stroke-dasharray=\"6,4\"/>\n", y(log.tube));
+    out += Num("<text x=\"%g\"", kW - kRight - 90) +
+           Num(" y=\"%g\" font-size=\"10\" fill=\"red\">", y(log.tube) - 4) +
+           Num("tube %.3g mrad</text>\n", log.tube * 1e3);
+  }
+  out += "<polyline fill=\"none\" stroke=\"#1f5fa8\" stroke-width=\"1.5\" points=\"";
+  for (const RunSample& s : log.samples) out += Num("%.2f,", x(s.t)) + Num("%.2f ", y(s.distance));
+  out += "\"/>\n</svg>\n";
   return out;
 }
 

@@ -19,6 +19,7 @@
 
 #include "src/core/types.h"
 #include "src/io/rtde.h"
+#include "src/model/scene.h"
 
 namespace urplan {
 
@@ -52,14 +53,33 @@ struct SendRequest {
 // not.
 std::string UnconfirmedGuardSoftware(const std::array<std::uint32_t, 4>& version);
 
-// RTDE's codes, named: runtime_state (0 stopping, 1 stopped, 2 playing, 3 pausing, 4 paused,
-// 5 resuming), robot_mode (-1 no controller ... 7 running), safety_mode (1 normal ... 13).
-std::string RuntimeStateName(int state);
-std::string RobotModeName(int mode);
-std::string SafetyModeName(int mode);
-// A safety mode that stops the program (protective, safeguard, emergency stops, violation,
-// fault).
-bool SafetyModeStops(int mode);
+// The robot's TCP (RTDE actual_TCP_pose, in its base frame) against the model's TCP at the same
+// joints: `differs` says how, empty when within the tolerances.
+struct TcpComparison {
+  double position_offset = 0.0;     // metres
+  double orientation_offset = 0.0;  // radians
+  std::string differs;
+  nlohmann::ordered_json json;  // {tcp, position_offset_m, orientation_offset_rad, ..., matches}
+};
+TcpComparison CompareTcp(const std::shared_ptr<const Scene>& scene, const rtde::ArmState& arm,
+                         double tolerance_m, double tolerance_rad);
+
+// `urplan status`: the arm's state over RTDE (joints, TCP pose, runtime state, robot and safety
+// modes, whether a program runs), and with a scene the TCP check against it.
+struct StatusRequest {
+  std::string host;
+  int port = rtde::kDefaultPort;
+  double timeout = 2.0;
+  std::string scene;  // empty: no TCP check
+  double tcp_tolerance = 0.002, tcp_tolerance_rad = 0.01;
+};
+struct StatusOutcome {
+  bool read = false;
+  std::string error;              // why it could not be read
+  nlohmann::ordered_json report;  // host, port, protocol_version, rtde::ToJson, tcp_check
+};
+// InputError for a scene that cannot be loaded or has no TCP.
+StatusOutcome ControllerStatus(const StatusRequest& request);
 
 // One sample of a followed run, in the controller's time (RTDE timestamp, seconds from the
 // first sample).
@@ -100,7 +120,19 @@ SendOutcome SendProgram(const SendRequest& request);
 // "tube", "completed", "failure", "states", "messages", "samples": [{t, actual_q, target_q,
 // distance, joint, runtime_state, robot_mode, safety_mode}]}.
 nlohmann::ordered_json RunLogJson(const SendRequest& request, const SendOutcome& outcome);
-// Reads a log back; InputError naming the file for anything that is not a urplan run log.
-std::vector<RunSample> LoadRunLog(const std::string& path);
+// A log read back.
+struct RunLog {
+  std::string program;
+  double tube = 0.0;  // 0 when the run was not followed against a tube
+  bool completed = false;
+  std::string failure;
+  std::vector<RunSample> samples;  // at least one, in time order
+};
+// InputError naming the file (and the sample) for anything that is not a urplan run log.
+RunLog LoadRunLog(const std::string& path);
+
+// The deviation over time as an SVG plot: the distance from the certified path of every sample
+// [mrad] and the tube.
+std::string DeviationPlotSvg(const RunLog& log);
 
 }  // namespace urplan

@@ -349,19 +349,24 @@ ArmState ReadArmState(Stream& stream) {
   ArmState state;
   state.controller_version = client.controller_version();
   state.protocol = client.protocol();
-  client.SetupOutputs({"actual_q", "actual_TCP_pose"}, kOutputFrequency);
-  const char* names[] = {"actual_q", "actual_TCP_pose"};
-  for (int i = 0; i < 2; ++i) {
+  const std::vector<std::string> names = {"actual_q", "actual_TCP_pose", "runtime_state",
+                                          "robot_mode", "safety_mode"};
+  client.SetupOutputs(names, kOutputFrequency);
+  const char* const expected[] = {"VECTOR6D", "VECTOR6D", "UINT32", "INT32", "INT32"};
+  for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string& t = client.types()[i];
-    if (t != "VECTOR6D") {
-      throw RtdeError(std::string("the controller gives output '") + names[i] + "' as '" + t +
-                      "', not VECTOR6D");
+    if (t != expected[i]) {
+      throw RtdeError("the controller gives output '" + names[i] + "' as '" + t + "', not " +
+                      expected[i]);
     }
   }
   client.Start();
   const auto values = client.Next();
   for (int i = 0; i < 6; ++i) state.actual_q[i] = values[0][i];
   for (int i = 0; i < 6; ++i) state.actual_tcp_pose[i] = values[1][i];
+  state.runtime_state = static_cast<int>(values[2][0]);
+  state.robot_mode = static_cast<int>(values[3][0]);
+  state.safety_mode = static_cast<int>(values[4][0]);
   client.Pause();
   state.messages = client.messages();
   return state;
@@ -384,8 +389,44 @@ nlohmann::ordered_json ToJson(const ArmState& s) {
           {"actual_q", q},
           {"actual_q_deg", deg},
           {"actual_TCP_pose", tcp},
+          {"runtime_state", RuntimeStateName(s.runtime_state)},
+          {"robot_mode", RobotModeName(s.robot_mode)},
+          {"safety_mode", SafetyModeName(s.safety_mode)},
+          {"program_running", s.runtime_state == 2},
           {"messages", s.messages}};
 }
+
+std::string RuntimeStateName(int s) {
+  static const char* const kNames[] = {"stopping", "stopped", "playing",
+                                       "pausing",  "paused",  "resuming"};
+  return s >= 0 && s <= 5 ? kNames[s] : "runtime state " + std::to_string(s);
+}
+
+std::string RobotModeName(int m) {
+  static const char* const kNames[] = {
+      "no controller", "disconnected", "confirm safety", "booting", "power off",
+      "power on",      "idle",         "backdrive",      "running", "updating firmware"};
+  return m >= -1 && m <= 8 ? kNames[m + 1] : "robot mode " + std::to_string(m);
+}
+
+std::string SafetyModeName(int m) {
+  static const char* const kNames[] = {"normal",
+                                       "reduced",
+                                       "protective stop",
+                                       "recovery",
+                                       "safeguard stop",
+                                       "system emergency stop",
+                                       "robot emergency stop",
+                                       "violation",
+                                       "fault",
+                                       "validate joint id",
+                                       "undefined safety mode",
+                                       "automatic mode safeguard stop",
+                                       "system three position enabling stop"};
+  return m >= 1 && m <= 13 ? kNames[m - 1] : "safety mode " + std::to_string(m);
+}
+
+bool SafetyModeStops(int m) { return m == 3 || (m >= 5 && m <= 9) || m == 12 || m == 13; }
 
 ArmState ReadArmState(const std::string& host, int port, double timeout_s) {
   TcpStream stream(host, port, timeout_s);

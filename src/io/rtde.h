@@ -23,7 +23,8 @@ namespace urplan::rtde {
 inline constexpr int kDefaultPort = 30004;
 inline constexpr std::uint16_t kProtocolVersion = 2;
 inline constexpr double kOutputFrequency = 10.0;  // Hz: one package is all we need
-inline constexpr const char* kOutputs = "actual_q,actual_TCP_pose";
+inline constexpr const char* kOutputs =
+    "actual_q,actual_TCP_pose,runtime_state,robot_mode,safety_mode";
 
 enum Type : std::uint8_t {
   kRequestProtocolVersion = 'V',  // 86
@@ -80,11 +81,23 @@ struct ArmState {
   std::uint16_t protocol = kProtocolVersion;          // the RTDE protocol version agreed
   JointVector actual_q = JointVector::Zero();         // rad
   std::array<double, 6> actual_tcp_pose{};            // x, y, z (m), rotation vector (rad)
+  int runtime_state = 1;                              // RuntimeStateName
+  int robot_mode = 7;                                 // RobotModeName
+  int safety_mode = 1;                                // SafetyModeName
   std::vector<std::string> messages;                  // the controller's text messages
 };
 
+// RTDE's codes, named: runtime_state (0 stopping, 1 stopped, 2 playing, 3 pausing, 4 paused,
+// 5 resuming), robot_mode (-1 no controller ... 7 running), safety_mode (1 normal ... 13).
+std::string RuntimeStateName(int state);
+std::string RobotModeName(int mode);
+std::string SafetyModeName(int mode);
+// A safety mode that stops a program (protective, safeguard, emergency stops, violation, fault).
+bool SafetyModeStops(int mode);
+
 // controller_version "major.minor.bugfix.build", actual_q (rad), actual_q_deg, actual_TCP_pose,
-// messages: what `urplan status` prints (and Python's arm_status returns) after host and port.
+// runtime_state, robot_mode, safety_mode (named), program_running, messages: what `urplan status`
+// prints (and Python's arm_status returns) after host and port.
 nlohmann::ordered_json ToJson(const ArmState& state);
 std::string VersionString(const ArmState& state);
 
