@@ -209,6 +209,19 @@ TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
   const int n = nlohmann::json::parse(r.out)["frames"];
   EXPECT_EQ(CountFiles(frames), n);
   EXPECT_GE(n, 10);  // the drift leaves the tube after more than a second
+  // A run to its end, plotted too.
+  testing::FakeControllerOptions fine;
+  fine.q = o.q;
+  testing::FakeController ok(fine);
+  r = RunCli({"send", script_, "--host", "127.0.0.1", "--port", std::to_string(ok.secondary_port()),
+              "--rtde-port", std::to_string(ok.rtde_port()), "--dashboard-port",
+              std::to_string(ok.dashboard_port()), "--timeout", "20", "--follow", "--log", log});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", log, "--image", image, "--plot",
+              plot, "--width", "160", "--height", "120", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["completed"], true);
+  EXPECT_THAT(testing::ReadFile(plot), HasSubstr("ran to its end"));
   // Not a run log: exit 2 naming the file; --plot without --log.
   r = RunCli({"play", "--scene", kSeedScene, script_, "--log", trajectory_, "--image", image});
   EXPECT_EQ(r.exit_code, 2);

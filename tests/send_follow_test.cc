@@ -128,8 +128,13 @@ TEST_F(SendFollow, WhatTheControllerDidIsExitOneWithItsText) {
     o.line = k.line;
     o.at = k.at;
     FakeController c(o);
-    const auto r = Send(c, {"--start-timeout", "2"});
+    std::filesystem::remove(Log());
+    const auto r = Send(c, {"--start-timeout", "2", "--follow", "--log", Log()});
     EXPECT_EQ(r.exit_code, 1) << k.name << ": " << r.err;
+    // The log holds the failed run: what stopped it, and the samples up to then.
+    const RunLog log = LoadRunLog(Log());
+    EXPECT_FALSE(log.completed) << k.name;
+    EXPECT_THAT(log.failure, HasSubstr(k.message)) << k.name;
     EXPECT_THAT(r.err, HasSubstr(k.message)) << k.name;
     const auto doc = nlohmann::json::parse(r.out);
     EXPECT_EQ(doc["run"]["completed"], false) << k.name;
@@ -232,6 +237,29 @@ TEST_F(SendFollow, OldSoftwareAnotherTcpAndNoRemoteControlAreRefusedBeforeSendin
   off.tcp[2] += 0.005;
   FakeController wide(off);
   EXPECT_EQ(Send(wide, {"--scene", kSeedScene, "--tcp-tolerance", "0.01"}).exit_code, 0);
+}
+
+// status: the modes and, with a scene, the TCP check (a report, not a refusal).
+TEST_F(SendFollow, StatusSaysTheModesAndComparesTheTcp) {
+  FakeControllerOptions o = AtStart();
+  FakeController same(o);
+  auto r = RunCli({"status", "--host", "127.0.0.1", "--port", std::to_string(same.rtde_port()),
+                   "--scene", kSeedScene, "--timeout", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["runtime_state"], "stopped");
+  EXPECT_EQ(doc["robot_mode"], "running");
+  EXPECT_EQ(doc["safety_mode"], "normal");
+  EXPECT_EQ(doc["program_running"], false);
+  EXPECT_EQ(doc["tcp_check"]["matches"], true);
+  o.tcp[0] += 0.003;
+  FakeController other(o);
+  r = RunCli({"status", "--host", "127.0.0.1", "--port", std::to_string(other.rtde_port()),
+              "--scene", kSeedScene, "--timeout", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["tcp_check"]["matches"], false);
+  EXPECT_NEAR(doc["tcp_check"]["position_offset_m"].get<double>(), 0.003, 1e-9);
 }
 
 TEST_F(SendFollow, BadInputIsExitTwo) {
