@@ -18,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -60,10 +61,18 @@ namespace {
 
 // The Python exception classes, made in the module's init.
 PyObject* g_error = nullptr;             // urplan.Error(Exception)
-PyObject* g_input_error = nullptr;       // urplan.InputError(Error)
+PyObject* g_input_error = nullptr;       // urplan.InputError(Error, ValueError)
 PyObject* g_render_error = nullptr;      // urplan.RenderError(InputError)
-PyObject* g_controller_error = nullptr;  // urplan.ControllerError(Error)
-PyObject* g_not_verified = nullptr;      // urplan.NotVerified(Error)
+PyObject* g_controller_error = nullptr;  // urplan.ControllerError(Error, ConnectionError)
+PyObject* g_type_error = nullptr;        // urplan.ArgumentTypeError(InputError, TypeError)
+PyObject* g_missing_file = nullptr;      // urplan.MissingFileError(InputError, FileNotFoundError)
+
+// An argument of the wrong type: urplan.ArgumentTypeError, a TypeError.
+class ArgumentTypeError : public InputError {
+ public:
+  using InputError::InputError;
+};
+PyObject* g_not_verified = nullptr;  // urplan.NotVerified(Error)
 
 // ---- arguments in ------------------------------------------------------------------------------
 
@@ -79,8 +88,8 @@ bool IsSequence(py::handle obj) {
 py::tuple ShapeOf(py::handle obj, const std::string& name, const std::string& expected) {
   if (py::hasattr(obj, "shape") && py::hasattr(obj, "dtype")) return py::tuple(obj.attr("shape"));
   if (!IsSequence(obj)) {
-    throw InputError(name + " must be a sequence or array of shape " + expected + ", got " +
-                     TypeName(obj));
+    throw ArgumentTypeError(name + " must be a sequence or array of shape " + expected + ", got " +
+                            TypeName(obj));
   }
   py::list dims;
   py::object level = py::reinterpret_borrow<py::object>(obj);
@@ -95,15 +104,30 @@ py::tuple ShapeOf(py::handle obj, const std::string& name, const std::string& ex
 
 std::string ShapeText(const py::tuple& shape) { return py::str(py::object(shape)); }
 
-double ToDouble(py::handle item, const std::string& where) {
-  if (py::isinstance<py::bool_>(item) || py::isinstance<py::str>(item)) {
-    throw InputError(where + " is not a number (" + TypeName(item) + ")");
-  }
+// True and False, and numpy's bool_, are not numbers here (nor numbers truth values).
+bool IsBool(py::handle obj) {
+  if (py::isinstance<py::bool_>(obj)) return true;
+  if (!py::hasattr(obj, "dtype") || py::hasattr(obj, "__len__")) return false;
   try {
-    return py::float_(py::reinterpret_borrow<py::object>(item));
+    return py::str(obj.attr("dtype").attr("kind")).cast<std::string>() == "b";
   } catch (const py::error_already_set&) {
-    throw InputError(where + " is not a number (" + TypeName(item) + ")");
+    return false;
   }
+}
+
+// Any real Python can make a float of (int, float, numpy scalars, ...), not bools or strings.
+double ToDouble(py::handle item, const std::string& where) {
+  if (IsBool(item) || py::isinstance<py::str>(item) || py::isinstance<py::bytes>(item)) {
+    throw ArgumentTypeError(where + " is not a number (" + TypeName(item) + ")");
+  }
+  PyObject* f = PyNumber_Float(item.ptr());
+  if (!f) {
+    PyErr_Clear();
+    throw ArgumentTypeError(where + " is not a number (" + TypeName(item) + ")");
+  }
+  const double x = PyFloat_AsDouble(f);
+  Py_DECREF(f);
+  return x;
 }
 
 // Six joint values in radians from any sequence or ndarray of shape (6,); NaN and infinities are
@@ -123,10 +147,9 @@ JointVector JointsArg(py::handle obj, const std::string& name) {
 
 // A finite number (int or float, not bool) for an option.
 double NumberArg(py::handle obj, const std::string& name, bool finite = true) {
-  if (py::isinstance<py::bool_>(obj) ||
-      !(py::isinstance<py::int_>(obj) || py::isinstance<py::float_>(obj) ||
-        py::hasattr(obj, "__float__"))) {
-    throw InputError(name + " must be a number, got " + TypeName(obj));
+  if (IsBool(obj) || !(py::isinstance<py::int_>(obj) || py::isinstance<py::float_>(obj) ||
+                       py::hasattr(obj, "__float__") || py::hasattr(obj, "__index__"))) {
+    throw ArgumentTypeError(name + " must be a number, got " + TypeName(obj));
   }
   const double x = ToDouble(obj, name);
   if (finite && !std::isfinite(x)) throw InputError(name + " must be a finite number");
@@ -146,16 +169,20 @@ double RangeArg(py::handle obj, const std::string& name, double lo, double hi,
   return x;
 }
 
+// Any integer Python can index with (int, numpy integers: operator.index), not bools or floats.
 long long IntArg(py::handle obj, const std::string& name, long long lo, long long hi) {
-  if (py::isinstance<py::bool_>(obj) || !py::isinstance<py::int_>(obj)) {
-    throw InputError(name + " must be an integer, got " + TypeName(obj));
+  if (IsBool(obj) || !py::hasattr(obj, "__index__")) {
+    throw ArgumentTypeError(name + " must be an integer, got " + TypeName(obj));
   }
-  long long x = 0;
-  try {
-    x = obj.cast<long long>();
-  } catch (const py::cast_error&) {
-    throw InputError(name + " is out of range");
+  PyObject* index = PyNumber_Index(obj.ptr());
+  if (!index) {
+    PyErr_Clear();
+    throw ArgumentTypeError(name + " must be an integer, got " + TypeName(obj));
   }
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(index, &overflow);
+  Py_DECREF(index);
+  if (overflow != 0) throw InputError(name + " is out of range");
   if (x < lo || x > hi) {
     throw InputError(name + " = " + std::to_string(x) + " is not in [" + std::to_string(lo) + ", " +
                      std::to_string(hi) + "]");
@@ -163,16 +190,17 @@ long long IntArg(py::handle obj, const std::string& name, long long lo, long lon
   return x;
 }
 
+// True or False (numpy's bool_ too); not 0, 1 or None.
 bool BoolArg(py::handle obj, const std::string& name) {
-  if (!py::isinstance<py::bool_>(obj)) {
-    throw InputError(name + " must be True or False, got " + TypeName(obj));
+  if (!IsBool(obj)) {
+    throw ArgumentTypeError(name + " must be True or False, got " + TypeName(obj));
   }
-  return obj.cast<bool>();
+  return PyObject_IsTrue(obj.ptr()) == 1;
 }
 
 std::string StringArg(py::handle obj, const std::string& name) {
   if (!py::isinstance<py::str>(obj))
-    throw InputError(name + " must be a str, got " + TypeName(obj));
+    throw ArgumentTypeError(name + " must be a str, got " + TypeName(obj));
   return obj.cast<std::string>();
 }
 
@@ -183,7 +211,7 @@ std::string FileArg(py::handle obj, const std::string& name) {
     py::object p = obj.attr("__fspath__")();
     if (py::isinstance<py::str>(p)) return p.cast<std::string>();
   }
-  throw InputError(name + " must be a path (str or os.PathLike), got " + TypeName(obj));
+  throw ArgumentTypeError(name + " must be a path (str or os.PathLike), got " + TypeName(obj));
 }
 
 // Keyword options checked against a table: an unknown name is bad input, naming it and the
@@ -611,10 +639,16 @@ PyTrajectory TrajectoryArg(py::handle obj, const std::shared_ptr<PyScene>& py_sc
 void ApplyPlannerOptions(const std::string& planner, const py::kwargs& kwargs,
                          PlannerOptions* options) {
   struct Keys : SettingsVisitor {
-    std::vector<std::string> names;
+    std::vector<std::string> names, integers;
     void Real(const SettingInfo& info, double&) override { names.push_back(info.key); }
-    void Integer(const SettingInfo& info, int&) override { names.push_back(info.key); }
-    void Integer64(const SettingInfo& info, std::int64_t&) override { names.push_back(info.key); }
+    void Integer(const SettingInfo& info, int&) override {
+      names.push_back(info.key);
+      integers.push_back(info.key);
+    }
+    void Integer64(const SettingInfo& info, std::int64_t&) override {
+      names.push_back(info.key);
+      integers.push_back(info.key);
+    }
   } keys;
   PlannerOptions scratch;
   DescribePlannerSettings(planner, scratch, keys);  // an unknown planner: the list of planners
@@ -627,7 +661,14 @@ void ApplyPlannerOptions(const std::string& planner, const py::kwargs& kwargs,
     } else if (key == "keep_trees") {
       options->keep_trees = BoolArg(value, key);
     } else if (std::find(keys.names.begin(), keys.names.end(), key) != keys.names.end()) {
-      SetPlannerSetting(planner, *options, key, NumberArg(value, key, /*finite=*/false));
+      // A count takes an integer (numpy's too), not 500.0; the range is the registry's.
+      const bool integer =
+          std::find(keys.integers.begin(), keys.integers.end(), key) != keys.integers.end();
+      const double x =
+          integer ? static_cast<double>(IntArg(value, key, std::numeric_limits<long long>::min(),
+                                               std::numeric_limits<long long>::max()))
+                  : NumberArg(value, key, /*finite=*/false);
+      SetPlannerSetting(planner, *options, key, x);
     } else {
       throw InputError("planner '" + planner + "' has no setting '" + key +
                        "'; its settings are: " + JoinNames(keys.names));
@@ -984,6 +1025,10 @@ void TranslateExceptions(std::exception_ptr p) {
     PyErr_SetString(g_render_error, e.what());
   } catch (const NetworkError& e) {
     PyErr_SetString(g_controller_error, e.what());
+  } catch (const ArgumentTypeError& e) {
+    PyErr_SetString(g_type_error, e.what());
+  } catch (const MissingFileError& e) {
+    PyErr_SetString(g_missing_file, e.what());
   } catch (const InputError& e) {
     PyErr_SetString(g_input_error, e.what());
   } catch (const std::filesystem::filesystem_error& e) {
@@ -1002,9 +1047,10 @@ void TranslateExceptions(std::exception_ptr p) {
   }
 }
 
-PyObject* NewException(py::module_& m, const char* name, PyObject* base, const char* doc) {
+// `bases`: one exception class, or a tuple of them.
+PyObject* NewException(py::module_& m, const char* name, PyObject* bases, const char* doc) {
   const std::string qualified = std::string("urplan.") + name;
-  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, base, nullptr);
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases, nullptr);
   if (!type) throw py::error_already_set();
   m.add_object(name, py::handle(type));
   return type;
@@ -1021,19 +1067,33 @@ void InitModule(py::module_& m) {
 
   g_error = NewException(m, "Error", PyExc_Exception,
                          "Anything urplan refuses or cannot do; the message says what and where.");
-  g_input_error = NewException(m, "InputError", g_error,
-                               "Bad input: a file, field, value or option (the command line's "
-                               "exit status 2), with the command line's message.");
+  g_input_error = NewException(
+      m, "InputError",
+      py::make_tuple(py::handle(g_error), py::handle(PyExc_ValueError)).release().ptr(),
+      "Bad input: a file, field, value or option (the command line's "
+      "exit status 2), with the command line's message. A ValueError.");
+  g_type_error = NewException(
+      m, "ArgumentTypeError",
+      py::make_tuple(py::handle(g_input_error), py::handle(PyExc_TypeError)).release().ptr(),
+      "An argument of the wrong type (a TypeError and an InputError).");
+  g_missing_file =
+      NewException(m, "MissingFileError",
+                   py::make_tuple(py::handle(g_input_error), py::handle(PyExc_FileNotFoundError))
+                       .release()
+                       .ptr(),
+                   "A file that does not exist (a FileNotFoundError and an InputError).");
   g_render_error = NewException(m, "RenderError", g_input_error,
                                 "Rendering cannot start or go on (no EGL display, a size the GL "
                                 "cannot make); the message says what to install or change.");
   g_not_verified = NewException(m, "NotVerified", g_error,
                                 "The motion could not be verified (export refuses it); .report "
                                 "holds the verification report.");
-  g_controller_error = NewException(m, "ControllerError", g_error,
-                                    "The controller cannot be reached, timed out, or answered "
-                                    "outside the RTDE protocol (the command line's exit status "
-                                    "1, with its message).");
+  g_controller_error = NewException(
+      m, "ControllerError",
+      py::make_tuple(py::handle(g_error), py::handle(PyExc_ConnectionError)).release().ptr(),
+      "The controller cannot be reached, timed out, or answered "
+      "outside the RTDE protocol (the command line's exit status "
+      "1, with its message).");
   py::register_exception_translator(&TranslateExceptions);
 
   py::class_<CheckResult>(m, "CheckResult", "What `urplan check` says about a configuration.")
@@ -1070,9 +1130,12 @@ void InitModule(py::module_& m) {
       "hinge joints, base to tip (default: auto-detected). Raises urplan.InputError naming what\n"
       "is wrong with the file.")
       .def(py::init([](py::handle path, py::handle tcp, py::handle joints, py::handle exclude) {
-             return PyScene::Load(FileArg(path, "path"),
-                                  SceneOptionsArg(OptionalStringArg(tcp, "tcp"),
-                                                  NamesArg(joints, "joints"), exclude));
+             auto scene = PyScene::Load(FileArg(path, "path"),
+                                        SceneOptionsArg(OptionalStringArg(tcp, "tcp"),
+                                                        NamesArg(joints, "joints"), exclude));
+             // A TCP asked for by name must be there (the scene's own default may be absent).
+             if (!tcp.is_none() && !scene->scene()->has_tcp()) scene->scene()->tcp();
+             return scene;
            }),
            py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
            py::arg("exclude") = py::none())

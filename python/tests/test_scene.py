@@ -100,10 +100,9 @@ def test_fk_outside_limits_is_bad_input(scene):
 def test_scene_options():
     flange = urplan.Scene(SEED_SCENE, tcp="flange")
     assert flange.tcp == "flange"
-    notcp = urplan.Scene(SEED_SCENE, tcp="nothing")
-    assert notcp.tcp is None
-    with pytest.raises(urplan.InputError, match="TCP|tcp"):
-        notcp.fk([0] * 6)
+    # A TCP named but absent is refused at once, not at the first fk.
+    with pytest.raises(urplan.InputError, match="no site or body named 'nothing' for the TCP"):
+        urplan.Scene(SEED_SCENE, tcp="nothing")
     arm = urplan.Scene(SOURCE_DIR / "mjcf" / "ur5.xml", joints=[
         "shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
         "wrist_2_joint", "wrist_3_joint"])

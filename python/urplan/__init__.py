@@ -18,10 +18,12 @@ message; planning, verification and rendering release the GIL, so threads plan s
 """
 
 from ._urplan import (  # noqa: F401  (re-exported)
+    ArgumentTypeError,
     CheckResult,
     ControllerError,
     Error,
     InputError,
+    MissingFileError,
     NotVerified,
     Problem,
     RenderError,
@@ -40,10 +42,12 @@ from ._urplan import (  # noqa: F401  (re-exported)
 )
 
 __all__ = [
+    "ArgumentTypeError",
     "CheckResult",
     "ControllerError",
     "Error",
     "InputError",
+    "MissingFileError",
     "NotVerified",
     "Problem",
     "RenderError",

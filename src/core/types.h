@@ -20,6 +20,12 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A file the user named does not exist (the CLI: bad input, status 2; Python: FileNotFoundError).
+class MissingFileError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // Rendering cannot start or go on (no EGL display, no ffmpeg, a size the GL cannot make); the
 // message says what to install or change. The CLI treats it as bad input (status 2).
 class RenderError : public InputError {

@@ -57,7 +57,7 @@ bool IsInSubtree(const mjModel* m, int body, int root) {
 std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOptions& options) {
   InstallMujocoHandlers();
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
+  if (!std::filesystem::exists(path, ec)) throw MissingFileError(path + ": no such file");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
 
   char error[1024] = "";

@@ -55,7 +55,9 @@ std::string WriteTemporary(const std::string& path, const std::string& content, 
 std::string ReadFileBytes(const std::string& path, std::size_t max_bytes) {
   struct stat info;
   if (stat(path.c_str(), &info) != 0) {
-    throw InputError(path + ": cannot be read: " + std::strerror(errno));
+    const std::string message = path + ": cannot be read: " + std::strerror(errno);
+    if (errno == ENOENT) throw MissingFileError(message);
+    throw InputError(message);
   }
   if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a folder, not a file");
   if (!S_ISREG(info.st_mode)) throw InputError(path + ": is not a regular file");

@@ -1,0 +1,66 @@
+"""Python-native errors and numbers: urplan's errors are ValueError, TypeError,
+FileNotFoundError and ConnectionError where Python's would be; numpy scalars are numbers, bools
+are not."""
+
+import socket
+
+import numpy as np
+import pytest
+
+import urplan
+from conftest import SEED_PROBLEM
+
+
+def test_the_error_classes_are_pythons():
+    assert issubclass(urplan.InputError, ValueError)
+    assert issubclass(urplan.InputError, urplan.Error)
+    assert issubclass(urplan.ArgumentTypeError, TypeError)
+    assert issubclass(urplan.ArgumentTypeError, urplan.InputError)
+    assert issubclass(urplan.MissingFileError, FileNotFoundError)
+    assert issubclass(urplan.MissingFileError, urplan.InputError)
+    assert issubclass(urplan.ControllerError, ConnectionError)
+    assert issubclass(urplan.ControllerError, urplan.Error)
+
+
+def test_each_bad_input_raises_the_python_error(problem, tmp_path):
+    with pytest.raises(FileNotFoundError, match="no such file"):
+        urplan.Scene(str(tmp_path / "absent.xml"))
+    with pytest.raises(FileNotFoundError, match="cannot be read"):
+        urplan.load_problem(str(tmp_path / "absent.json"))
+    with pytest.raises(TypeError, match="seed must be an integer, got str"):
+        urplan.plan(problem.scene, problem.start, problem.goal, seed="3")
+    with pytest.raises(TypeError, match="must be a path"):
+        urplan.Scene(3)
+    with pytest.raises(ValueError, match=r"start must have shape \(6,\)"):
+        urplan.plan(problem.scene, [0, 0, 0], problem.goal)
+    closed = socket.socket()
+    closed.bind(("127.0.0.1", 0))
+    port = closed.getsockname()[1]
+    closed.close()
+    with pytest.raises(ConnectionError):
+        urplan.arm_status("127.0.0.1", port=port, timeout=1.0)
+
+
+def test_numpy_scalars_are_numbers_and_bools_are_not(problem):
+    a = urplan.plan(problem.scene, problem.start, problem.goal, seed=np.int64(3),
+                    max_iterations=np.int32(100000), smooth=np.bool_(True),
+                    padding=np.float32(0.001))
+    b = urplan.plan(problem.scene, problem.start, problem.goal, seed=3)
+    assert np.array_equal(a.positions, b.positions)
+    with pytest.raises(TypeError, match="seed must be an integer, got bool"):
+        urplan.plan(problem.scene, problem.start, problem.goal, seed=True)
+    with pytest.raises(TypeError, match="smooth must be True or False, got int"):
+        urplan.plan(problem.scene, problem.start, problem.goal, smooth=0)
+    with pytest.raises(TypeError, match="padding must be a number, got bool_"):
+        urplan.plan(problem.scene, problem.start, problem.goal, padding=np.bool_(False))
+    # Joints from any reals, numpy's included; a bool among them is refused.
+    start = np.array(problem.start, dtype=np.float32).astype(np.float64)
+    assert problem.scene.check(list(map(np.float64, start))).valid
+    with pytest.raises(TypeError, match=r"q\[2\] is not a number \(bool\)"):
+        problem.scene.check([0.0, 0.0, True, 0.0, 0.0, 0.0])
+
+
+def test_a_scene_refuses_a_tcp_it_does_not_have():
+    with pytest.raises(ValueError, match="no site or body named 'nope' for the TCP"):
+        urplan.Scene(str(SEED_PROBLEM.parent.parent / "scenes" / "seed_workspace.xml"),
+                     tcp="nope")
