@@ -388,6 +388,27 @@ SceneOptions SceneOptionsArg(const std::optional<std::string>& tcp,
   return options;
 }
 
+// A scene as pickle keeps it: its file and the options that load it again (the TCP's name, the
+// arm's joints, the user's exclusions).
+py::tuple SceneState(const PyScene& s) {
+  const Scene& scene = *s.scene();
+  py::list joints, exclude;
+  for (const std::string& j : scene.joint_names()) joints.append(j);
+  for (const std::string& pair : scene.user_excluded()) exclude.append(pair);
+  return py::make_tuple(scene.path(), scene.tcp_name(), joints, exclude);
+}
+
+std::shared_ptr<PyScene> SceneFromState(const py::tuple& state) {
+  if (state.size() != 4) throw InputError("a pickled Scene must hold 4 fields");
+  SceneOptions options;
+  options.tcp = state[1].cast<std::string>();
+  options.joint_names = state[2].cast<std::vector<std::string>>();
+  for (const auto& pair : state[3]) {
+    options.exclude.push_back(ParseBodyPair(pair.cast<std::string>(), "a pickled exclusion"));
+  }
+  return PyScene::Load(state[0].cast<std::string>(), options);
+}
+
 // What `urplan check` says about one configuration.
 struct CheckResult {
   JointVector q = JointVector::Zero();
@@ -1097,6 +1118,26 @@ void InitModule(py::module_& m) {
   py::register_exception_translator(&TranslateExceptions);
 
   py::class_<CheckResult>(m, "CheckResult", "What `urplan check` says about a configuration.")
+      .def(py::pickle(
+          [](const CheckResult& r) {
+            return py::make_tuple(JointsArray(r.q), r.valid, r.within_limits, r.clearance,
+                                  r.contacts, r.contact_distances, r.limit_violations);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 7) throw InputError("a pickled CheckResult must hold 7 fields");
+            CheckResult r;
+            r.q = JointsArg(t[0], "q");
+            r.valid = t[1].cast<bool>();
+            r.within_limits = t[2].cast<bool>();
+            r.clearance = t[3].cast<double>();
+            r.contacts = t[4].cast<std::vector<std::pair<std::string, std::string>>>();
+            r.contact_distances = t[5].cast<std::vector<double>>();
+            r.limit_violations = t[6].cast<std::vector<std::string>>();
+            return r;
+          }))
+      .def("__copy__", [](const CheckResult& r) { return r; })
+      .def(
+          "__deepcopy__", [](const CheckResult& r, py::dict) { return r; }, py::arg("memo"))
       .def_property_readonly(
           "q", [](const CheckResult& r) { return JointsArray(r.q); },
           "The configuration (radians), ndarray (6,).")
@@ -1139,6 +1180,14 @@ void InitModule(py::module_& m) {
            }),
            py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
            py::arg("exclude") = py::none())
+      // Value semantics: a pickle (multiprocessing) or a copy loads the same file with the same
+      // options again, into a scene of its own.
+      .def(py::pickle([](const PyScene& s) { return SceneState(s); },
+                      [](const py::tuple& t) { return SceneFromState(t); }))
+      .def("__copy__", [](const PyScene& s) { return SceneFromState(SceneState(s)); })
+      .def(
+          "__deepcopy__", [](const PyScene& s, py::dict) { return SceneFromState(SceneState(s)); },
+          py::arg("memo"))
       .def_property_readonly("path", [](const PyScene& s) { return s.scene()->path(); })
       .def_property_readonly(
           "joint_names",
@@ -1241,6 +1290,42 @@ void InitModule(py::module_& m) {
              return t;
            }),
            py::arg("scene"), py::arg("positions"))
+      // Value semantics: the scene and the trajectory file's JSON; equal when both are.
+      .def(py::pickle(
+          [](const PyTrajectory& t) {
+            return py::make_tuple(SceneState(*t.scene), t.file.Text(), t.file.source, t.status,
+                                  t.message, t.plan_ms, t.total_ms);
+          },
+          [](const py::tuple& state) {
+            if (state.size() != 7) throw InputError("a pickled Trajectory must hold 7 fields");
+            PyTrajectory t;
+            t.scene = SceneFromState(state[0].cast<py::tuple>());
+            t.file = ParseTrajectoryFile(state[1].cast<std::string>(), "(a pickled trajectory)",
+                                         *t.scene->scene());
+            t.file.source = state[2].cast<std::string>();
+            t.status = state[3].cast<std::string>();
+            t.message = state[4].cast<std::string>();
+            t.plan_ms = state[5].cast<double>();
+            t.total_ms = state[6].cast<double>();
+            return t;
+          }))
+      .def("__copy__", [](const PyTrajectory& t) { return t; })
+      .def(
+          "__deepcopy__", [](const PyTrajectory& t, py::dict) { return t; }, py::arg("memo"))
+      .def(
+          "__eq__",
+          [](const PyTrajectory& a, py::handle other) -> py::object {
+            if (!py::isinstance<PyTrajectory>(other))
+              return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            const PyTrajectory& b = other.cast<const PyTrajectory&>();
+            // Key order aside (a file read back keeps its objects' keys sorted).
+            auto unordered = [](const TrajectoryFile& f) {
+              return nlohmann::json::parse(f.ToJson().dump());
+            };
+            return py::bool_(a.scene->scene()->path() == b.scene->scene()->path() &&
+                             unordered(a.file) == unordered(b.file) && a.status == b.status);
+          },
+          py::arg("other"))
       .def_readonly("status", &PyTrajectory::status,
                     "'solved', 'timeout', 'max_iterations' or 'uncertified' (a loaded file: its\n"
                     "stats' status, 'unknown' without).")

@@ -64,3 +64,48 @@ def test_a_scene_refuses_a_tcp_it_does_not_have():
     with pytest.raises(ValueError, match="no site or body named 'nope' for the TCP"):
         urplan.Scene(str(SEED_PROBLEM.parent.parent / "scenes" / "seed_workspace.xml"),
                      tcp="nope")
+
+
+def test_scenes_trajectories_and_checks_pickle_and_copy(problem, tmp_path):
+    import copy
+    import pickle
+
+    scene = problem.scene
+    again = pickle.loads(pickle.dumps(scene))
+    assert again.path == scene.path and again.tcp == scene.tcp
+    assert again.joint_names == scene.joint_names
+    assert np.array_equal(again.lower, scene.lower)
+    assert again.check(problem.start).clearance == scene.check(problem.start).clearance
+    assert copy.deepcopy(scene).path == scene.path
+    # A scene loaded with options keeps them through a pickle.
+    flange = urplan.Scene(scene.path, tcp="flange")
+    assert pickle.loads(pickle.dumps(flange)).tcp == "flange"
+
+    t = urplan.plan(problem.scene, problem.start, problem.goal, seed=4)
+    t2 = pickle.loads(pickle.dumps(t))
+    assert t2 == t and t2.status == t.status
+    assert np.array_equal(t2.positions, t.positions)
+    assert copy.copy(t) == t
+    other = urplan.plan(problem.scene, problem.start, problem.goal, seed=5)
+    assert other != t
+    assert (t == "a trajectory") is False
+
+    c = scene.check(problem.start)
+    c2 = pickle.loads(pickle.dumps(c))
+    assert (c2.valid, c2.clearance, c2.contacts) == (c.valid, c.clearance, c.contacts)
+    assert np.array_equal(c2.q, c.q)
+
+
+def _plan_in_a_worker(args):
+    scene, start, goal, seed = args
+    return urplan.plan(scene, start, goal, seed=seed)
+
+
+def test_multiprocessing_takes_scenes_and_returns_trajectories(problem):
+    import multiprocessing
+
+    jobs = [(problem.scene, problem.start, problem.goal, seed) for seed in (1, 2)]
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        results = pool.map(_plan_in_a_worker, jobs)
+    for (_, _, _, seed), r in zip(jobs, results):
+        assert r == urplan.plan(problem.scene, problem.start, problem.goal, seed=seed)
