@@ -14,6 +14,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "planners/planner.h"
@@ -420,9 +422,8 @@ struct CheckResult {
   std::vector<std::string> limit_violations;                  // messages
 };
 
-CheckResult CheckQuery(PyScene& py_scene, py::handle q_arg, py::handle padding_arg) {
+CheckResult CheckOne(PyScene& py_scene, py::handle q_arg, double padding) {
   const JointVector q = JointsArg(q_arg, "q");
-  const double padding = RangeArg(padding_arg, "padding", 0.0, 1000.0);
   const Scene& scene = *py_scene.scene();
   CollisionChecker& checker = py_scene.Checker(padding);
   const ConfigurationCheck check = CheckConfiguration(checker, q);
@@ -441,6 +442,66 @@ CheckResult CheckQuery(PyScene& py_scene, py::handle q_arg, py::handle padding_a
   return r;
 }
 
+// Whether an array-like is a batch of configurations: two dimensions, (N, 6).
+bool IsBatch(py::handle obj) {
+  if (py::isinstance<py::str>(obj)) return false;
+  if (!(py::hasattr(obj, "shape") || IsSequence(obj))) return false;
+  return ShapeOf(obj, "q", "(6,) or (N, 6)").size() == 2;
+}
+
+// The configurations of an (N, 6) batch, every value finite; InputError naming the row.
+Path BatchArg(py::handle obj, const std::string& name) {
+  const py::tuple shape = ShapeOf(obj, name, "(N, 6)");
+  if (shape.size() != 2 || shape[1].cast<py::ssize_t>() != kArmJoints) {
+    throw InputError(name + " must have shape (N, 6), got " + ShapeText(shape));
+  }
+  const py::array_t<double, py::array::c_style | py::array::forcecast> a =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a) throw ArgumentTypeError(name + " must be an array of numbers");
+  Path out(static_cast<std::size_t>(a.shape(0)));
+  const double* data = a.data();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (int j = 0; j < kArmJoints; ++j) {
+      const double x = data[i * kArmJoints + j];
+      if (!std::isfinite(x)) {
+        throw InputError(name + "[" + std::to_string(i) + ", " + std::to_string(j) +
+                         "] is not a finite number");
+      }
+      out[i][j] = x;
+    }
+  }
+  return out;
+}
+
+// check of an (N, 6) batch with the GIL released, on a checker of its own (so that other
+// Python threads may query the scene meanwhile): {"valid", "within_limits"} bool (N,),
+// {"clearance"} float (N,).
+py::dict CheckBatch(const std::shared_ptr<const Scene>& scene, const Path& qs, double padding) {
+  py::array_t<bool> valid(static_cast<py::ssize_t>(qs.size())),
+      within(static_cast<py::ssize_t>(qs.size()));
+  py::array_t<double> clearance(static_cast<py::ssize_t>(qs.size()));
+  bool* v = valid.mutable_data();
+  bool* w = within.mutable_data();
+  double* c = clearance.mutable_data();
+  {
+    py::gil_scoped_release release;
+    CheckerOptions options;
+    options.padding = padding;
+    CollisionChecker checker(scene, options);
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      const ConfigurationCheck check = CheckConfiguration(checker, qs[i]);
+      v[i] = check.valid;
+      w[i] = check.within_limits;
+      c[i] = check.clearance;
+    }
+  }
+  py::dict out;
+  out["valid"] = valid;
+  out["within_limits"] = within;
+  out["clearance"] = clearance;
+  return out;
+}
+
 // A query on the scene's cached checker and kinematics, which a MujocoError leaves unusable.
 template <typename Query>
 auto Discarding(Query query) {
@@ -454,10 +515,41 @@ auto Discarding(Query query) {
   };
 }
 
+// check(q) -> CheckResult; check of an (N, 6) batch -> dict of arrays.
+py::object CheckQuery(PyScene& py_scene, py::handle q_arg, py::handle padding_arg) {
+  const double padding = RangeArg(padding_arg, "padding", 0.0, 1000.0);
+  if (IsBatch(q_arg)) return CheckBatch(py_scene.scene(), BatchArg(q_arg, "q"), padding);
+  return py::cast(CheckOne(py_scene, q_arg, padding));
+}
+
 py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
-  const JointVector q = JointsArg(q_arg, "q");
   const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
   const Scene& scene = *py_scene.scene();
+  if (IsBatch(q_arg)) {
+    // (N, 6) in: pos (N, 3), quat (N, 4) out, with the GIL released on a Kinematics of its own.
+    const Path qs = BatchArg(q_arg, "q");
+    const int site_id = site ? scene.FindSite(*site) : -1;
+    if (!site) scene.tcp();
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      scene.RequireWithinLimits(qs[i], "q[" + std::to_string(i) + "]", false);
+    }
+    const py::ssize_t n = static_cast<py::ssize_t>(qs.size());
+    py::array_t<double> pos({n, py::ssize_t{3}}), quat({n, py::ssize_t{4}});
+    double* pp = pos.mutable_data();
+    double* qq = quat.mutable_data();
+    {
+      py::gil_scoped_release release;
+      Kinematics kinematics(py_scene.scene());
+      for (std::size_t i = 0; i < qs.size(); ++i) {
+        const Pose p = site ? kinematics.SitePose(qs[i], site_id) : kinematics.TcpPose(qs[i]);
+        const Eigen::Vector4d w = p.quat();
+        for (int k = 0; k < 3; ++k) pp[3 * i + k] = p.pos[k];
+        for (int k = 0; k < 4; ++k) qq[4 * i + k] = w[k];
+      }
+    }
+    return py::make_tuple(pos, quat);
+  }
+  const JointVector q = JointsArg(q_arg, "q");
   const int site_id = site ? scene.FindSite(*site) : -1;
   if (!site) scene.tcp();                    // no TCP: the message lists the sites and bodies
   scene.RequireWithinLimits(q, "q", false);  // as `urplan fk`
@@ -515,10 +607,28 @@ py::object IkQuery(PyScene& py_scene, py::handle pose, py::handle site, py::hand
 
 // The base-frame pose [x, y, z, rx, ry, rz] of the TCP (or a site) at q.
 py::array PoseQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
-  const JointVector q = JointsArg(q_arg, "q");
   const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
   const Scene& scene = *py_scene.scene();
   const Tcp frame = TargetFrame(scene, site ? *site : "");
+  if (IsBatch(q_arg)) {
+    // (N, 6) in, (N, 6) poses out, with the GIL released on a Kinematics of its own.
+    const Path qs = BatchArg(q_arg, "q");
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      scene.RequireWithinLimits(qs[i], "q[" + std::to_string(i) + "]", false);
+    }
+    py::array_t<double> out({static_cast<py::ssize_t>(qs.size()), py::ssize_t{6}});
+    double* o = out.mutable_data();
+    {
+      py::gil_scoped_release release;
+      Kinematics kinematics(py_scene.scene());
+      for (std::size_t i = 0; i < qs.size(); ++i) {
+        const PendantPose p = ToPendant(WorldToBase(scene, kinematics.FramePose(qs[i], frame)));
+        for (int k = 0; k < 6; ++k) o[6 * i + k] = p[k];
+      }
+    }
+    return out;
+  }
+  const JointVector q = JointsArg(q_arg, "q");
   scene.RequireWithinLimits(q, "q", false);
   const PendantPose p = ToPendant(WorldToBase(scene, py_scene.kinematics().FramePose(q, frame)));
   return Array(p.data(), {6});
@@ -814,6 +924,67 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
   if (t.file.stats.is_null()) t.file.stats = ToJson(result);
   if (t.file.planner.is_null()) t.file.planner = PlannerJson(request.planner, options);
   return t;
+}
+
+// plan_many: every (start, goal) pair with the same planner and options, on `threads` C++
+// threads with the GIL released; the trajectories in order, each as plan() gives it.
+py::list PlanManyArg(py::handle scene_arg, py::handle starts_arg, py::handle goals_arg,
+                     py::handle planner_arg, py::handle seed, py::handle time_limit,
+                     py::handle threads_arg, const py::kwargs& kwargs) {
+  const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
+  const Path starts = BatchArg(starts_arg, "starts"), goals = BatchArg(goals_arg, "goals");
+  if (starts.size() != goals.size()) {
+    throw InputError("starts and goals must have as many rows: " + std::to_string(starts.size()) +
+                     " and " + std::to_string(goals.size()));
+  }
+  const int threads = static_cast<int>(IntArg(threads_arg, "threads", 1, 256));
+  PlanRequest request;
+  request.planner = StringArg(planner_arg, "planner");
+  PlannerOptions& options = request.options;
+  options.seed =
+      static_cast<std::uint64_t>(IntArg(seed, "seed", 0, std::numeric_limits<long long>::max()));
+  options.time_limit = RangeArg(time_limit, "time_limit", 0.001, 86400.0);
+  ApplyPlannerOptions(request.planner, kwargs, &options);
+  std::vector<PlanOutcome> outcomes(starts.size());
+  std::vector<std::string> errors(starts.size());
+  {
+    py::gil_scoped_release release;
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t i = next++; i < starts.size(); i = next++) {
+        try {
+          outcomes[i] = Plan(py_scene->scene(), starts[i], goals[i], request);
+        } catch (const std::exception& e) {
+          errors[i] = e.what();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min<int>(threads, static_cast<int>(starts.size())); ++t) {
+      pool.emplace_back(work);
+    }
+    work();
+    for (std::thread& t : pool) t.join();
+  }
+  py::list out;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    if (!errors[i].empty()) throw InputError("problem " + std::to_string(i) + ": " + errors[i]);
+    const PlanResult& result = outcomes[i].result;
+    if (result.status == PlanStatus::kInvalidStart || result.status == PlanStatus::kInvalidGoal) {
+      throw InputError("problem " + std::to_string(i) + ": " + result.message);
+    }
+    PyTrajectory t;
+    t.scene = py_scene;
+    t.file = std::move(outcomes[i].trajectory);
+    t.status = ToString(result.status);
+    t.message = result.message;
+    t.plan_ms = result.stats.plan_ms;
+    t.total_ms = result.stats.total_ms;
+    if (t.file.stats.is_null()) t.file.stats = ToJson(result);
+    if (t.file.planner.is_null()) t.file.planner = PlannerJson(request.planner, options);
+    out.append(py::cast(std::move(t)));
+  }
+  return out;
 }
 
 // ---- verification and export ------------------------------------------------------------------
@@ -1211,15 +1382,19 @@ void InitModule(py::module_& m) {
           "The TCP as named, or None when the scene has none.")
       .def("check", Discarding(&CheckQuery), py::arg("q"), py::arg("padding") = 0.0,
            "check(q, padding=0.0) -> CheckResult: joint limits, contacts and clearance of a\n"
-           "configuration (radians), as `urplan check`.")
+           "configuration (radians), as `urplan check`. With q of shape (N, 6): a dict of\n"
+           "arrays 'valid', 'within_limits' (bool) and 'clearance' (N,), computed with the GIL\n"
+           "released.")
       .def("fk", Discarding(&FkQuery), py::arg("q"), py::arg("site") = py::none(),
            "fk(q, site=None) -> (pos, quat): the world pose of the TCP (or a site) at q\n"
            "(radians, within the limits), as `urplan fk`: pos [m] ndarray (3,), quat (w, x, y, z)\n"
-           "ndarray (4,) with w >= 0.")
+           "ndarray (4,) with w >= 0. With q of shape (N, 6): pos (N, 3) and quat (N, 4), the GIL\n"
+           "released.")
       .def("pose", Discarding(&PoseQuery), py::arg("q"), py::arg("site") = py::none(),
            "pose(q, site=None) -> ndarray (6,): the TCP's (or a site's) pose at q as the pendant\n"
            "writes it, [x, y, z, rx, ry, rz] in the arm's base frame (metres, rotation vector in\n"
-           "radians), as `urplan fk`'s \"pose\".")
+           "radians), as `urplan fk`'s \"pose\". With q of shape (N, 6): ndarray (N, 6), the\n"
+           "GIL released.")
       .def("ik", &IkQuery, py::arg("pose"), py::arg("site") = py::none(), py::arg("frame") = "base",
            py::arg("mm") = false, py::arg("near") = py::none(), py::arg("padding") = 0.0,
            py::arg("numeric") = false,
@@ -1579,6 +1754,14 @@ void InitModule(py::module_& m) {
       "wait (True), follow (False), no_pose_check, allow_old_controller. Raises\n"
       "ControllerError when nothing was sent (the refusal says why), InputError for bad\n"
       "input.");
+  m.def("plan_many", &PlanManyArg, py::arg("scene"), py::arg("starts"), py::arg("goals"),
+        py::arg("planner") = "rrt-connect", py::arg("seed") = 1, py::arg("time_limit") = 5.0,
+        py::arg("threads") = 1,
+        "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0,\n"
+        "threads=1, **options) -> list[Trajectory]: plan() for every row of starts and goals\n"
+        "((N, 6) each, joint goals) with the same planner and options, on `threads` C++ threads\n"
+        "with the GIL released; the trajectories in order, each equal to plan()'s. Raises\n"
+        "InputError naming the row for an invalid start or goal.");
   m.def("planners", &PlannerNames, "The planner names plan() takes.");
 
 #ifdef URPLAN_HAVE_RENDER

@@ -109,3 +109,48 @@ def test_multiprocessing_takes_scenes_and_returns_trajectories(problem):
         results = pool.map(_plan_in_a_worker, jobs)
     for (_, _, _, seed), r in zip(jobs, results):
         assert r == urplan.plan(problem.scene, problem.start, problem.goal, seed=seed)
+
+
+def test_batches_of_configurations(problem):
+    scene = problem.scene
+    rng = np.random.default_rng(3)
+    qs = rng.uniform(scene.lower, scene.upper, size=(200, 6))
+    batch = scene.check(qs)
+    assert batch["valid"].shape == (200,) and batch["valid"].dtype == bool
+    for i in range(0, 200, 37):  # each row as one by one
+        one = scene.check(qs[i])
+        assert batch["valid"][i] == one.valid
+        assert batch["clearance"][i] == one.clearance
+        assert batch["within_limits"][i] == one.within_limits
+    assert 0 < batch["valid"].sum() < 200
+    pos, quat = scene.fk(qs)
+    assert pos.shape == (200, 3) and quat.shape == (200, 4)
+    poses = scene.pose(qs)
+    assert poses.shape == (200, 6)
+    for i in (0, 99, 199):
+        p1, q1 = scene.fk(qs[i])
+        assert np.array_equal(pos[i], p1) and np.array_equal(quat[i], q1)
+        assert np.array_equal(poses[i], scene.pose(qs[i]))
+    bad = qs.copy()
+    bad[5, 2] = np.nan
+    with pytest.raises(ValueError, match=r"q\[5, 2\] is not a finite number"):
+        scene.check(bad)
+    with pytest.raises(ValueError, match=r"q must have shape \(N, 6\), got \(3, 5\)"):
+        scene.check(np.zeros((3, 5)))
+
+
+def test_plan_many_equals_plan_one_by_one(problem):
+    starts = np.array([problem.start] * 3)
+    goals = np.array([problem.goal] * 3)
+    goals[1, 0] += 0.1
+    for threads in (1, 2):
+        many = urplan.plan_many(problem.scene, starts, goals, seed=5, threads=threads)
+        assert len(many) == 3
+        for i, t in enumerate(many):
+            assert t == urplan.plan(problem.scene, starts[i], goals[i], seed=5)
+    bad = goals.copy()
+    bad[2, 2] = 3.5  # the elbow beyond its limit
+    with pytest.raises(ValueError, match="problem 2: goal is outside the joint limits"):
+        urplan.plan_many(problem.scene, starts, bad, threads=2)
+    with pytest.raises(ValueError, match="starts and goals must have as many rows"):
+        urplan.plan_many(problem.scene, starts, goals[:2])

@@ -113,8 +113,9 @@ def test_scene_options():
 
 @pytest.mark.parametrize("value, message", [
     ([0.0] * 5, r"q must have shape \(6,\), got \(5,\)"),
-    (np.zeros((2, 6)), r"q must have shape \(6,\), got \(2, 6\)"),
-    ([[0.0] * 6], r"q must have shape \(6,\), got \(1, 6\)"),
+    # (N, 6) is a batch (test_python_native.py); other two-dimensional shapes are not.
+    (np.zeros((2, 7)), r"q must have shape \(N, 6\), got \(2, 7\)"),
+    (np.zeros((1, 2, 6)), r"q must have shape \(6,\), got \(1, 2, 6\)"),
     ([], r"q must have shape \(6,\), got \(0,\)"),
     (np.zeros(7), r"q must have shape \(6,\), got \(7,\)"),
     (3.0, r"q must be a sequence or array of shape \(6,\), got float"),
