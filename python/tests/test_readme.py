@@ -8,10 +8,15 @@ import sys
 from conftest import SOURCE_DIR
 
 
-def readme_example():
+def readme_blocks():
     text = (SOURCE_DIR / "README.md").read_text()
     section = text[text.index("\n## Python\n"):]
-    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    section = section[:section.index("\n## ", 1)]
+    return re.findall(r"```python\n(.*?)```", section, re.S)
+
+
+def readme_example():
+    return readme_blocks()[0]
 
 
 def test_readme_example_runs(tmp_path):
@@ -28,3 +33,19 @@ def test_readme_example_runs(tmp_path):
     script = (tmp_path / "seed.script").read_text()
     assert script.startswith("def urplan_program():") and "movej(" in script
     assert (tmp_path / "seed.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_readme_batch_example_runs(tmp_path):
+    blocks = readme_blocks()
+    assert len(blocks) == 2
+    (tmp_path / "mjcf").symlink_to(SOURCE_DIR / "mjcf")
+    # The batch block continues the example (its scene and problem), without the rendering.
+    setup = "\n".join(line for line in blocks[0].splitlines() if "render" not in line)
+    proc = subprocess.run([sys.executable, "-c", setup + "\n" + blocks[1] + "\nprint(len(trajs))"],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=1200,
+                          env=os.environ)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    fraction, shape = lines[3].split(" ", 1)
+    assert 0.0 < float(fraction) < 1.0 and shape == "(1000, 6)"
+    assert lines[4] == "4"
