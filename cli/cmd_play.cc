@@ -97,6 +97,12 @@ int RunPlay(PlayOptions o) {
   if (!o.log.empty()) {
     if (o.dynamic || o.tree) throw InputError("--log plays a recorded run: drop --dynamic, --tree");
     run = LoadRunLog(o.log);
+    if (run->samples.empty()) {
+      throw InputError(o.log +
+                       ": the log holds no samples to draw (the run failed before its "
+                       "first: " +
+                       run->failure + ")");
+    }
   } else if (!o.plot.empty()) {
     throw InputError("--plot draws a run log's deviation: give --log RUN.json");
   }

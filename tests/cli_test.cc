@@ -296,31 +296,43 @@ TEST(CliPlan, WritesTrajectoryAndCsvAndIsDeterministic) {
   EXPECT_EQ(rows, static_cast<int>(points.size()));
 }
 
-// --tcp and --joints apply over a problem's scene options in every command, plan included
-// (plan --problem once ignored --tcp).
 // A setting flag reaches the planner chosen, and the file records that planner's settings alone.
 TEST(CliPlan, SettingFlagsGoToThePlannerChosen) {
   testing::TempDir dir;
   const std::string out = (dir.path() / "t.json").string();
-  const std::string problem = SourcePath("mjcf/problems/seed.json");
-  auto r = RunCli({"plan", "--problem", problem, "--planner", "rrt", "--step", "0.1", "--goal-bias",
-                   "0.5", "--out", out});
+  // A goal 1 degree from the start: every planner reaches it at once (no time limit decides).
+  const std::vector<std::string> problem = {"--scene",
+                                            kSeedScene,
+                                            "--deg",
+                                            "--start",
+                                            "-150,-80,75,-85,-90,0",
+                                            "--goal",
+                                            "-149,-80,75,-85,-90,0"};
+  auto with = [&](std::vector<std::string> args) {
+    std::vector<std::string> all = {"plan"};
+    all.insert(all.end(), problem.begin(), problem.end());
+    all.insert(all.end(), args.begin(), args.end());
+    return all;
+  };
+  auto r = RunCli(with({"--planner", "rrt", "--step", "0.1", "--goal-bias", "0.5", "--out", out}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto doc = nlohmann::json::parse(std::ifstream(out));
   EXPECT_EQ(doc["planner"]["step"], 0.1);
   EXPECT_EQ(doc["planner"]["goal_bias"], 0.5);
   EXPECT_EQ(doc["planner"]["max_extend_steps"], 10);
-  r = RunCli({"plan", "--problem", problem, "--step", "0.2", "--out", out});
+  r = RunCli(with({"--step", "0.2", "--out", out}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   doc = nlohmann::json::parse(std::ifstream(out));
   EXPECT_EQ(doc["planner"]["step"], 0.2);
   EXPECT_FALSE(doc["planner"].contains("goal_bias"));
-  r = RunCli({"plan", "--problem", problem, "--out", out});
+  r = RunCli(with({"--out", out}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   doc = nlohmann::json::parse(std::ifstream(out));
   EXPECT_EQ(doc["planner"]["step"], 0.3);  // rrt-connect's own default
 }
 
+// --tcp and --joints apply over a problem's scene options in every command, plan included
+// (plan --problem once ignored --tcp).
 TEST(CliPlan, ProblemTakesTcpAndJointsFromTheCommandLine) {
   testing::TempDir dir;
   const std::string out = (dir.path() / "t.json").string();

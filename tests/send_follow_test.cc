@@ -131,7 +131,8 @@ TEST_F(SendFollow, WhatTheControllerDidIsExitOneWithItsText) {
     std::filesystem::remove(Log());
     const auto r = Send(c, {"--start-timeout", "2", "--follow", "--log", Log()});
     EXPECT_EQ(r.exit_code, 1) << k.name << ": " << r.err;
-    // The log holds the failed run: what stopped it, and the samples up to then.
+    // The log holds the failed run: what stopped it, and the samples up to then (none when it
+    // failed before the first, as a compile error may).
     const RunLog log = LoadRunLog(Log());
     EXPECT_FALSE(log.completed) << k.name;
     EXPECT_THAT(log.failure, HasSubstr(k.message)) << k.name;
@@ -278,6 +279,9 @@ TEST_F(SendFollow, BadInputIsExitTwo) {
   r = Send(c, {"--no-wait", "--log", Log()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--log records a followed run"));
+  r = Send(c, {"--no-wait", "--follow"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--follow watches the run: drop --no-wait"));
   // A log that is not a urplan run log.
   const std::string other = dir_->Write("other.json", "{\"format\": \"urplan-trajectory\"}");
   EXPECT_THROW(

@@ -147,6 +147,7 @@ SendOutcome SendProgram(const SendRequest& o) {
         "the TCP tolerance must be a finite positive number (--tcp-tolerance, "
         "--tcp-tolerance-rad)");
   }
+  if (o.follow && !o.wait) throw InputError("--follow watches the run: drop --no-wait");
   if (o.tube < 0 || !std::isfinite(o.tube)) {
     throw InputError("--tube must be a finite number >= 0");
   }
@@ -583,8 +584,7 @@ RunLog LoadRunLog(const std::string& path) {
     if (!out.empty() && r.t < out.back().t) throw InputError(at + ": its time goes back");
     out.push_back(r);
   }
-  if (out.empty()) throw InputError(path + ": the log holds no samples");
-  return log;
+  return log;  // a run that failed before its first sample has none
 }
 
 std::string DeviationPlotSvg(const RunLog& log) {

@@ -126,7 +126,7 @@ struct RunLog {
   double tube = 0.0;  // 0 when the run was not followed against a tube
   bool completed = false;
   std::string failure;
-  std::vector<RunSample> samples;  // at least one, in time order
+  std::vector<RunSample> samples;  // in time order; none when the run failed before the first
 };
 // InputError naming the file (and the sample) for anything that is not a urplan run log.
 RunLog LoadRunLog(const std::string& path);
