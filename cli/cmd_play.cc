@@ -85,6 +85,12 @@ std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> TreeLines(
   return lines;
 }
 
+// Frames to a folder of PNGs (--frames) or to an MP4 (--video).
+std::unique_ptr<FrameSink> MakeSink(const PlayOptions& o) {
+  if (!o.frames.empty()) return std::make_unique<PngFolderSink>(o.frames);
+  return std::make_unique<VideoSink>(o.video, o.width, o.height, o.fps);
+}
+
 int RunPlay(PlayOptions o) {
   const int outputs = !o.frames.empty() + !o.video.empty() + !o.image.empty();
   if (outputs != 1)
@@ -160,12 +166,7 @@ int RunPlay(PlayOptions o) {
       frames = 1;
     } else {
       const CooperativeInterrupts cooperative;
-      std::unique_ptr<FrameSink> sink;
-      if (!o.frames.empty()) {
-        sink = std::make_unique<PngFolderSink>(o.frames);
-      } else {
-        sink = std::make_unique<VideoSink>(o.video, o.width, o.height, o.fps);
-      }
+      const std::unique_ptr<FrameSink> sink = MakeSink(o);
       const double t0 = samples.front().t, t1 = samples.back().t;
       std::size_t at = 0;
       for (int k = 0; t0 + k / o.fps <= t1 + 1e-9; ++k) {
@@ -206,12 +207,7 @@ int RunPlay(PlayOptions o) {
   } else {
     // A signal stops the playback at the next frame; the sink then removes what it wrote.
     const CooperativeInterrupts cooperative;
-    std::unique_ptr<FrameSink> sink;
-    if (!o.frames.empty()) {
-      sink = std::make_unique<PngFolderSink>(o.frames);
-    } else {
-      sink = std::make_unique<VideoSink>(o.video, o.width, o.height, o.fps);
-    }
+    const std::unique_ptr<FrameSink> sink = MakeSink(o);
     PlaybackOptions po;
     po.fps = o.fps;
     po.dynamic = o.dynamic;

@@ -838,6 +838,34 @@ class SignalWatch {
   std::optional<py::error_already_set> error_;
 };
 
+// The planner, seed, time limit and settings of plan() and plan_many().
+void PlannerRequestArg(py::handle planner_arg, py::handle seed, py::handle time_limit,
+                       const py::kwargs& settings, PlanRequest* request) {
+  request->planner = StringArg(planner_arg, "planner");
+  PlannerOptions& options = request->options;
+  options.seed =
+      static_cast<std::uint64_t>(IntArg(seed, "seed", 0, std::numeric_limits<long long>::max()));
+  options.time_limit = RangeArg(time_limit, "time_limit", 0.001, 86400.0);
+  ApplyPlannerOptions(request->planner, settings, &options);
+}
+
+// The Trajectory of a plan (not an invalid start or goal, which the callers refuse).
+PyTrajectory TrajectoryOf(const std::shared_ptr<PyScene>& py_scene, PlanOutcome outcome,
+                          const PlanRequest& request) {
+  const PlanResult& result = outcome.result;
+  PyTrajectory t;
+  t.scene = py_scene;
+  t.file = std::move(outcome.trajectory);
+  t.status = ToString(result.status);
+  t.message = result.message;
+  t.plan_ms = result.stats.plan_ms;
+  t.total_ms = result.stats.total_ms;
+  // A failed plan's file records nothing; its figures and settings are still worth seeing.
+  if (t.file.stats.is_null()) t.file.stats = ToJson(result);
+  if (t.file.planner.is_null()) t.file.planner = PlannerJson(request.planner, request.options);
+  return t;
+}
+
 PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal_arg,
                      py::handle planner_arg, py::handle seed, py::handle time_limit,
                      const py::kwargs& kwargs) {
@@ -895,13 +923,8 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
       throw InputError("goal_branch is for a goal pose; goal is joint values");
     }
   }
-  request.planner = StringArg(planner_arg, "planner");
-  PlannerOptions& options = request.options;
-  options.seed =
-      static_cast<std::uint64_t>(IntArg(seed, "seed", 0, std::numeric_limits<long long>::max()));
-  options.time_limit = RangeArg(time_limit, "time_limit", 0.001, 86400.0);
-  ApplyPlannerOptions(request.planner, settings, &options);
-  SignalWatch signals(&options);
+  PlannerRequestArg(planner_arg, seed, time_limit, settings, &request);
+  SignalWatch signals(&request.options);
 
   PlanOutcome outcome;
   {
@@ -913,17 +936,7 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
   if (result.status == PlanStatus::kInvalidStart || result.status == PlanStatus::kInvalidGoal) {
     throw InputError(result.message);
   }
-  PyTrajectory t;
-  t.scene = py_scene;
-  t.file = std::move(outcome.trajectory);
-  t.status = ToString(result.status);
-  t.message = result.message;
-  t.plan_ms = result.stats.plan_ms;
-  t.total_ms = result.stats.total_ms;
-  // A failed plan's file records nothing; its figures and settings are still worth seeing.
-  if (t.file.stats.is_null()) t.file.stats = ToJson(result);
-  if (t.file.planner.is_null()) t.file.planner = PlannerJson(request.planner, options);
-  return t;
+  return TrajectoryOf(py_scene, std::move(outcome), request);
 }
 
 // plan_many: every (start, goal) pair with the same planner and options, on `threads` C++
@@ -939,12 +952,7 @@ py::list PlanManyArg(py::handle scene_arg, py::handle starts_arg, py::handle goa
   }
   const int threads = static_cast<int>(IntArg(threads_arg, "threads", 1, 256));
   PlanRequest request;
-  request.planner = StringArg(planner_arg, "planner");
-  PlannerOptions& options = request.options;
-  options.seed =
-      static_cast<std::uint64_t>(IntArg(seed, "seed", 0, std::numeric_limits<long long>::max()));
-  options.time_limit = RangeArg(time_limit, "time_limit", 0.001, 86400.0);
-  ApplyPlannerOptions(request.planner, kwargs, &options);
+  PlannerRequestArg(planner_arg, seed, time_limit, kwargs, &request);
   std::vector<PlanOutcome> outcomes(starts.size());
   std::vector<std::string> errors(starts.size());
   {
@@ -973,16 +981,7 @@ py::list PlanManyArg(py::handle scene_arg, py::handle starts_arg, py::handle goa
     if (result.status == PlanStatus::kInvalidStart || result.status == PlanStatus::kInvalidGoal) {
       throw InputError("problem " + std::to_string(i) + ": " + result.message);
     }
-    PyTrajectory t;
-    t.scene = py_scene;
-    t.file = std::move(outcomes[i].trajectory);
-    t.status = ToString(result.status);
-    t.message = result.message;
-    t.plan_ms = result.stats.plan_ms;
-    t.total_ms = result.stats.total_ms;
-    if (t.file.stats.is_null()) t.file.stats = ToJson(result);
-    if (t.file.planner.is_null()) t.file.planner = PlannerJson(request.planner, options);
-    out.append(py::cast(std::move(t)));
+    out.append(py::cast(TrajectoryOf(py_scene, std::move(outcomes[i]), request)));
   }
   return out;
 }

@@ -11,8 +11,6 @@
 #include <sstream>
 
 namespace urplan::testing {
-namespace {
-
 void Be(std::string* out, std::uint64_t v, int bytes) {
   for (int i = bytes - 1; i >= 0; --i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }
@@ -20,13 +18,6 @@ void BeDouble(std::string* out, double v) {
   std::uint64_t bits;
   std::memcpy(&bits, &v, 8);
   Be(out, bits, 8);
-}
-double ReadBeDouble(const std::string& s, std::size_t at) {
-  std::uint64_t bits = 0;
-  for (int i = 0; i < 8; ++i) bits = (bits << 8) | static_cast<unsigned char>(s[at + i]);
-  double v;
-  std::memcpy(&v, &bits, 8);
-  return v;
 }
 std::string RtdePackage(char type, const std::string& payload) {
   std::string out;
@@ -39,6 +30,16 @@ std::string SecondaryPackage(std::uint8_t type, const std::string& payload) {
   Be(&out, payload.size() + 5, 4);
   out.push_back(static_cast<char>(type));
   return out + payload;
+}
+
+namespace {
+
+double ReadBeDouble(const std::string& s, std::size_t at) {
+  std::uint64_t bits = 0;
+  for (int i = 0; i < 8; ++i) bits = (bits << 8) | static_cast<unsigned char>(s[at + i]);
+  double v;
+  std::memcpy(&v, &bits, 8);
+  return v;
 }
 bool SendAll(int fd, const std::string& bytes) {
   std::size_t done = 0;

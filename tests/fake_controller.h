@@ -23,6 +23,14 @@
 
 namespace urplan::testing {
 
+// The controllers' encodings, written here independently of urplan's client (src/io): big-endian
+// fields, an RTDE package (uint16 size, type, payload), a secondary-interface package (int32
+// size, uint8 type, payload). The test fakes and tests share them.
+void Be(std::string* out, std::uint64_t v, int bytes);
+void BeDouble(std::string* out, double v);
+std::string RtdePackage(char type, const std::string& payload);
+std::string SecondaryPackage(std::uint8_t type, const std::string& payload);
+
 struct FakeControllerOptions {
   JointVector q = JointVector::Zero();                    // where the arm is
   std::array<double, 6> tcp{0.1, -0.2, 0.3, 0, 3.14, 0};  // actual_TCP_pose it reports

@@ -5,26 +5,21 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/fake_controller.h"
+
 namespace urplan {
 namespace {
 
 using ::testing::HasSubstr;
 
-void Be(std::string* out, std::uint64_t v, int bytes) {
-  for (int i = bytes - 1; i >= 0; --i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
-std::string Package(std::uint8_t type, const std::string& payload) {
-  std::string out;
-  Be(&out, payload.size() + 5, 4);
-  out.push_back(static_cast<char>(type));
-  return out + payload;
-}
+using testing::Be;
+using testing::SecondaryPackage;
 std::string Message(std::uint8_t type, const std::string& body) {
   std::string p;
   Be(&p, 987654321, 8);
   p.push_back(static_cast<char>(-2));
   p.push_back(static_cast<char>(type));
-  return Package(20, p + body);
+  return SecondaryPackage(20, p + body);
 }
 
 TEST(Secondary, ReadsEveryMessageKindSplitAnywhere) {
@@ -49,7 +44,7 @@ TEST(Secondary, ReadsEveryMessageKindSplitAnywhere) {
   Be(&version, 3, 4);
   Be(&version, 1234, 4);
   version += "date";
-  const std::string stream = Package(16, std::string(30, 'x')) + Message(10, exception) +
+  const std::string stream = SecondaryPackage(16, std::string(30, 'x')) + Message(10, exception) +
                              Message(6, error) + Message(7, key) + Message(3, version);
   for (std::size_t cut = 0; cut <= stream.size(); cut += 7) {
     std::string buffer = stream.substr(0, cut);
@@ -104,7 +99,7 @@ TEST(Secondary, MalformedPackagesAreErrorsNotCrashes) {
     EXPECT_THAT(e.what(), HasSubstr("malformed robot message: it ends"));
   }
   // Another package type is not a message.
-  std::string state = Package(16, "abc");
+  std::string state = SecondaryPackage(16, "abc");
   EXPECT_FALSE(secondary::ParseRobotMessage(*secondary::TakePackage(&state)).has_value());
 }
 

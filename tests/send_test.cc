@@ -18,6 +18,7 @@
 
 #include "src/io/rtde.h"
 #include "src/io/urscript.h"
+#include "tests/fake_controller.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -31,21 +32,9 @@ using testing::SourcePath;
 const std::string kSeedScene = SourcePath("mjcf/scenes/seed_workspace.xml");
 const std::string kSeedProblem = SourcePath("mjcf/problems/seed.json");
 
-// Big-endian bytes, written here independently of src/io/rtde.
-void Be(std::string* out, std::uint64_t v, int bytes) {
-  for (int i = bytes - 1; i >= 0; --i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-}
-void BeDouble(std::string* out, double v) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &v, 8);
-  Be(out, bits, 8);
-}
-std::string Package(char type, const std::string& payload) {
-  std::string out;
-  Be(&out, payload.size() + 3, 2);
-  out.push_back(type);
-  return out + payload;
-}
+// Bytes as the controller encodes them (tests/fake_controller.h: independent of src/io/rtde).
+using testing::Be;
+using testing::BeDouble;
 std::string TextMessage(const std::string& text) {
   std::string p;
   p.push_back(static_cast<char>(text.size()));
@@ -54,7 +43,7 @@ std::string TextMessage(const std::string& text) {
   p.push_back(static_cast<char>(source.size()));
   p += source;
   p.push_back(1);  // level
-  return Package('M', p);
+  return testing::RtdePackage('M', p);
 }
 
 struct FakeOptions {
@@ -128,7 +117,7 @@ class FakeRtde {
         const bool v1 = payload == std::string("\x00\x01", 2);
         version_ = v2 ? 2 : 1;
         const bool accept = o_.accept_version && (o_.only_version_1 ? v1 : v2);
-        send(Package('V', std::string(1, accept ? 1 : 0)));
+        send(testing::RtdePackage('V', std::string(1, accept ? 1 : 0)));
         if (o_.fault == FakeOptions::Fault::kCloseAfterVersion) {
           close(c);
           return requests;
@@ -136,10 +125,11 @@ class FakeRtde {
       } else if (type == 'v') {
         std::string p;
         for (std::uint32_t x : {5u, 11u, 3u, 1234u}) Be(&p, x, 4);
-        send(Package('v', p));
+        send(testing::RtdePackage('v', p));
       } else if (type == 'O') {
         setup_ = payload;
-        send(Package('O', (version_ == 2 ? std::string(1, 1) : std::string()) + o_.types));
+        send(testing::RtdePackage('O',
+                                  (version_ == 2 ? std::string(1, 1) : std::string()) + o_.types));
       } else if (type == 'S') {
         std::string u = version_ == 2 ? std::string(1, 1) : std::string();
         for (int i = 0; i < 6; ++i) BeDouble(&u, o_.q[i]);
@@ -147,8 +137,8 @@ class FakeRtde {
         Be(&u, o_.runtime_state, 4);
         Be(&u, static_cast<std::uint32_t>(o_.robot_mode), 4);
         Be(&u, static_cast<std::uint32_t>(o_.safety_mode), 4);
-        if (o_.data_before_start) send(Package('U', u));
-        send(Package('S', std::string(1, 1)));
+        if (o_.data_before_start) send(testing::RtdePackage('U', u));
+        send(testing::RtdePackage('S', std::string(1, 1)));
         if (o_.fault == FakeOptions::Fault::kSilentAfterStart) continue;
         u = version_ == 2 ? std::string(1, 1) : std::string();
         for (int i = 0; i < 6; ++i) BeDouble(&u, o_.q[i]);
@@ -157,17 +147,17 @@ class FakeRtde {
         Be(&u, static_cast<std::uint32_t>(o_.robot_mode), 4);
         Be(&u, static_cast<std::uint32_t>(o_.safety_mode), 4);
         if (o_.fault == FakeOptions::Fault::kTruncatedData) {
-          const std::string whole = Package('U', u);
+          const std::string whole = testing::RtdePackage('U', u);
           send(whole.substr(0, whole.size() / 2));
           shutdown(c, SHUT_WR);
           continue;
         }
         for (int k = 0; k < 3; ++k) {
-          send(Package('U', u));
+          send(testing::RtdePackage('U', u));
           message("between data packages");
         }
       } else if (type == 'P') {
-        send(Package('P', std::string(1, 1)));
+        send(testing::RtdePackage('P', std::string(1, 1)));
       }
     }
   }
@@ -480,7 +470,7 @@ TEST_F(Send, StatusPrintsTheJointsInRadiansAndDegreesAndTheTcpPose) {
 // The reader's package framing, against bytes written by hand.
 TEST(Rtde, PackagesSplitAnywhereAndEncodeBigEndian) {
   EXPECT_EQ(rtde::Encode('V', std::string("\x00\x02", 2)), std::string("\x00\x05V\x00\x02", 5));
-  std::string stream = Package('v', std::string(16, '\x01')) + TextMessage("hi");
+  std::string stream = testing::RtdePackage('v', std::string(16, '\x01')) + TextMessage("hi");
   std::string buffer;
   std::vector<rtde::Package> got;
   for (const char c : stream) {  // one byte at a time
