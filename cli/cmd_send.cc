@@ -92,16 +92,23 @@ void RegisterSend(CLI::App& root, Commands& commands) {
   app->add_flag("--no-pose-check", o->no_pose_check,
                 "Send without reading the arm's pose first (said on stderr)");
   app->add_option("--scene", o->scene,
-                  "Also require this scene file to be the one the program was verified in");
+                  "Also require this scene file to be the one the program was verified in, and "
+                  "compare the robot's TCP with its TCP");
   app->footer(
-      "Before sending, reads the arm's joint positions over RTDE (port 30004) and sends nothing\n"
-      "unless every joint is within the tolerance of the program's first movej target.\n"
-      "Exit status 1 when the stamp does not match (an edited program), the scene differs, the\n"
-      "arm is not at the start, its pose cannot be read, or the controller cannot be reached;\n"
-      "nothing is sent then.\n"
+      "Before sending, reads the arm's joints, modes and TCP over RTDE (port 30004) and sends\n"
+      "nothing unless every joint is within the tolerance of the program's first movej target,\n"
+      "the robot is not stopped or running a program, its software runs the start guard, its\n"
+      "TCP is the model's (with --scene) and an e-Series is in remote control (port 29999).\n"
+      "Then follows the run (RTDE and port 30002) until it ends. Exit status 0 only when the\n"
+      "program ran to its end; 1 when nothing was sent (the reason is printed) or the controller\n"
+      "did not run it to its end (compile error, runtime exception, stop, never started, left\n"
+      "the tube with --follow); 2 for bad input. Details: docs/MANUAL.md.\n"
       "Example:\n"
       "  urplan status --host 192.168.1.10\n"
-      "  urplan send out/seed.script --host 192.168.1.10");
+      "  urplan send out/seed.script --host 192.168.1.10\n"
+      "  urplan send out/seed.script --host 192.168.1.10 --scene mjcf/scenes/seed_workspace.xml "
+      "\\\n"
+      "      --follow --log run.json");
   commands.push_back({app, [o] { return RunSend(*o); }});
 }
 
@@ -129,7 +136,8 @@ void RegisterStatus(CLI::App& root, Commands& commands) {
       "program_running as JSON, with --scene the TCP check (tcp_check). Exit status 1 when the\n"
       "controller cannot be reached or answers outside the RTDE protocol (versions 2 and 1).\n"
       "Example:\n"
-      "  urplan status --host 192.168.1.10");
+      "  urplan status --host 192.168.1.10\n"
+      "  urplan status --host 192.168.1.10 --scene mjcf/scenes/seed_workspace.xml");
   commands.push_back({app, [o] { return RunStatus(*o); }});
 }
 
