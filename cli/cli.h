@@ -39,6 +39,7 @@ void RegisterSend(CLI::App& root, Commands& commands);
 void RegisterStatus(CLI::App& root, Commands& commands);
 void RegisterPlay(CLI::App& root, Commands& commands);
 void RegisterScene(CLI::App& root, Commands& commands);
+void RegisterTask(CLI::App& root, Commands& commands);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   RegisterSend(app, commands);
   RegisterStatus(app, commands);
   RegisterScene(app, commands);
+  RegisterTask(app, commands);
 #ifdef URPLAN_HAVE_RENDER
   RegisterPlay(app, commands);
 #endif

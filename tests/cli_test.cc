@@ -449,7 +449,9 @@ TEST(CliVerify, BadTrajectories) {
               dir.Write("q.script",
                         "def q():\n  movej([0,0,0,0,0,0])\n  set_digital_out(1, True)\nend\n")});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("q.script:3: unknown command 'set_digital_out'"));
+  // An output makes it a task program, which `verify` sends to `urplan task verify`.
+  EXPECT_THAT(r.err, HasSubstr("q.script:3: a task program"));
+  EXPECT_THAT(r.err, HasSubstr("urplan task verify"));
 }
 
 }  // namespace

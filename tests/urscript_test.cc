@@ -136,7 +136,11 @@ TEST_P(UrScriptErrors, NameTheLine) {
 INSTANTIATE_TEST_SUITE_P(
     All, UrScriptErrors,
     ::testing::Values(
-        BadScript{"def p():\n  movel([0,0,0,0,0,0])\nend\n", "p.script:2: unknown command 'movel'"},
+        BadScript{"def p():\n  movel([0,0,0,0,0,0])\nend\n", "p.script:2: movel needs a pose p["},
+        BadScript{"def p():\n  servoj([0,0,0,0,0,0])\nend\n", "p.script:2: unknown command 'servoj'"},
+        BadScript{"def p():\n  movel(p[0,0,0,0,0,0], t=1)\nend\n", "p.script:2: movel t must be 0"},
+        BadScript{"def p():\n  set_tool_digital_out(2, True)\nend\n",
+                  "p.script:2: set_tool_digital_out: output 2 does not exist"},
         BadScript{"def p():\n  movej([0,0,0,0,0])\nend\n", "p.script:2: expected ','"},
         BadScript{"movej([0,0,0,0,0,0,0])\n", "p.script:1: movej needs exactly 6"},
         BadScript{"movej(p[0,0,0,0,0,0])\n", "pose targets"},

@@ -145,16 +145,79 @@ ScriptStep ParseMovej(LineReader& in) {
   return step;
 }
 
+// movel(p[x, y, z, rx, ry, rz], a, v, t, r): a, v in m/s^2 and m/s; t and r must be 0 (a task
+// program's lines stop at their targets).
+ScriptStep ParseMovel(LineReader& in) {
+  ScriptStep step;
+  step.kind = ScriptStep::Kind::kMovel;
+  step.move = {1.2, 0.25, 0.0, 0.0};  // URScript's movel defaults
+  in.SkipSpace();
+  if (!in.Accept('p') || !in.Accept('[')) {
+    in.Fail("movel needs a pose p[x, y, z, rx, ry, rz] (metres, rotation vector)" + in.Near());
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (i > 0) in.Expect(',', "between the pose's numbers (movel's pose has 6)");
+    step.pose[i] = in.Number("pose number " + std::to_string(i + 1));
+  }
+  if (!in.Accept(']')) in.Fail("movel's pose needs exactly 6 numbers" + in.Near());
+  double* positional[] = {&step.move.a, &step.move.v, &step.move.t, &step.move.r};
+  const char* names[] = {"a", "v", "t", "r"};
+  bool given[4] = {false, false, false, false};
+  int next_positional = 0;
+  bool keywords_started = false;
+  while (in.Accept(',')) {
+    if (auto key = in.Keyword()) {
+      keywords_started = true;
+      int k = 0;
+      while (k < 4 && *key != names[k]) ++k;
+      if (k == 4) in.Fail("movel has no argument '" + *key + "' (a, v, t, r)");
+      if (given[k]) in.Fail("movel argument '" + *key + "' is given twice");
+      *positional[k] = in.Number(*key);
+      given[k] = true;
+    } else {
+      if (keywords_started) in.Fail("a positional movel argument follows a keyword one");
+      if (next_positional == 4) in.Fail("movel takes at most 5 arguments (pose, a, v, t, r)");
+      *positional[next_positional] = in.Number(names[next_positional]);
+      given[next_positional++] = true;
+    }
+  }
+  in.Expect(')', "to close movel");
+  if (!(step.move.a > 0)) in.Fail("movel a must be > 0");
+  if (!(step.move.v > 0)) in.Fail("movel v must be > 0");
+  if (step.move.t != 0) in.Fail("movel t must be 0 (urplan certifies lines run at their speed)");
+  if (step.move.r != 0) in.Fail("movel r must be 0 (urplan certifies lines that stop at their end)");
+  return step;
+}
+
 ScriptStep ParseStatement(LineReader& in) {
   const std::string command = in.Identifier();
   if (command.empty()) in.Fail("expected a command" + in.Near());
-  if (command != "movej" && command != "sleep" && command != "textmsg") {
-    in.Fail("unknown command '" + command + "' (urplan reads movej, sleep, textmsg)");
+  if (command != "movej" && command != "sleep" && command != "textmsg" && command != "movel" &&
+      command != "set_tool_digital_out" && command != "set_digital_out") {
+    in.Fail("unknown command '" + command +
+            "' (urplan reads movej, movel, sleep, textmsg, set_tool_digital_out, "
+            "set_digital_out)");
   }
   in.Expect('(', "after " + command);
   ScriptStep step;
   if (command == "movej") {
     step = ParseMovej(in);
+  } else if (command == "movel") {
+    step = ParseMovel(in);
+  } else if (command == "set_tool_digital_out" || command == "set_digital_out") {
+    step.kind = ScriptStep::Kind::kOutput;
+    step.tool_output = command == "set_tool_digital_out";
+    const double pin = in.Number(command + "'s output number");
+    if (pin != std::floor(pin) || pin < 0 || pin > (step.tool_output ? 1 : 7)) {
+      in.Fail(command + ": output " + ScriptNumber(pin) + " does not exist (0 to " +
+              (step.tool_output ? "1" : "7") + ")");
+    }
+    step.pin = static_cast<int>(pin);
+    in.Expect(',', "after " + command + "'s output number");
+    const std::string value = in.Identifier();
+    if (value != "True" && value != "False") in.Fail(command + " needs True or False" + in.Near());
+    step.value = value == "True";
+    in.Expect(')', "to close " + command);
   } else if (command == "sleep") {
     step.kind = ScriptStep::Kind::kSleep;
     step.seconds = in.Number("sleep's seconds");
@@ -269,6 +332,20 @@ std::string WriteUrScript(const UrProgram& program) {
                ", t=" + ScriptNumber(s.move.t) + ", r=" + ScriptNumber(s.move.r) + ")";
         break;
       }
+      case ScriptStep::Kind::kMovel: {
+        out += "movel(p[";
+        for (int i = 0; i < 6; ++i) out += (i ? ", " : "") + ScriptNumber(s.pose[i]);
+        out += "], a=" + ScriptNumber(s.move.a) + ", v=" + ScriptNumber(s.move.v) + ", t=0, r=0)";
+        break;
+      }
+      case ScriptStep::Kind::kOutput:
+        out += std::string(s.tool_output ? "set_tool_digital_out(" : "set_digital_out(") +
+               std::to_string(s.pin) + ", " + (s.value ? "True" : "False") + ")";
+        break;
+      case ScriptStep::Kind::kMarker:
+        if (!IsPrintableAscii(s.text)) throw InputError("a step marker is not printable ASCII");
+        out += "# " + std::string(kStepMarker) + s.text;
+        break;
       case ScriptStep::Kind::kSleep: {
         std::string n = ScriptNumber(s.seconds);
         if (n.find('.') == std::string::npos) n += ".0";  // sleep(2.0), as the report wrote
@@ -330,10 +407,18 @@ UrProgram ParseUrScript(std::string_view text, const std::string& source) {
     if (in.AtEnd()) {
       // A blank line or a comment; comments before the first statement form the header.
       const std::size_t hash = line.find('#');
-      if (hash != std::string_view::npos && !seen_statement && state != State::kAfter) {
+      if (hash != std::string_view::npos && state != State::kAfter) {
         std::string_view c = line.substr(hash + 1);
         if (!c.empty() && c.front() == ' ') c.remove_prefix(1);
-        program.comments.emplace_back(c);
+        if (seen_statement && c.rfind(kStepMarker, 0) == 0) {
+          ScriptStep marker;
+          marker.kind = ScriptStep::Kind::kMarker;
+          marker.text = std::string(c.substr(kStepMarker.size()));
+          marker.line = number;
+          program.steps.push_back(std::move(marker));
+        } else if (!seen_statement) {
+          program.comments.emplace_back(c);
+        }
       }
       continue;
     }
@@ -448,6 +533,12 @@ ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
   ScriptMotion motion;
   double pending_hold = 0.0;  // sleep since the last target
   for (const ScriptStep& s : program.steps) {
+    if (s.kind == ScriptStep::Kind::kMovel || s.kind == ScriptStep::Kind::kOutput ||
+        s.kind == ScriptStep::Kind::kMarker) {
+      throw InputError(source + ":" + std::to_string(s.line) +
+                       ": a task program (movel, outputs, step markers): verify it with "
+                       "`urplan task verify`");
+    }
     if (s.kind == ScriptStep::Kind::kStartGuard) {
       const std::string at = source + ":" + std::to_string(s.line) + ": ";
       if (motion.guard) throw InputError(at + "a second start guard (a program has one, first)");

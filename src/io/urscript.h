@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "src/core/path.h"
+#include "src/core/pose.h"
 #include "src/core/program_motion.h"
 #include "src/core/timing.h"
 
@@ -25,12 +26,20 @@ inline constexpr double kMaxStartTolerance = 0.5;
 inline constexpr double kDefaultStartTolerance = 0.01;
 
 struct ScriptStep {
-  enum class Kind { kMovej, kSleep, kTextmsg, kStartGuard } kind = Kind::kMovej;
+  // kMovel, kOutput and kMarker are a task program's (src/io/task_program.h): movel(p[...], a, v,
+  // t, r), set_tool_digital_out(N, b) / set_digital_out(N, b), and the "# urplan: step ..." comment
+  // that opens each of its steps.
+  enum class Kind { kMovej, kSleep, kTextmsg, kStartGuard, kMovel, kOutput, kMarker } kind =
+      Kind::kMovej;
+  PendantPose pose{};         // movel: the target (base frame)
+  bool tool_output = false;   // output: set_tool_digital_out, else set_digital_out
+  int pin = 0;                // output
+  bool value = false;         // output
   JointVector q = JointVector::Zero();  // movej: the target; start guard: the start (radians)
   double tolerance = 0.0;               // start guard: per joint (radians)
   MoveParameters move;                  // movej: a, v, t, r
   double seconds = 0.0;                 // sleep
-  std::string text;                     // textmsg
+  std::string text;                     // textmsg; marker: after "urplan: step "
   int line = 0;                         // where it was read (1-based), 0 when built in code
 };
 
@@ -51,6 +60,9 @@ struct GuardLine {
   std::string text;
 };
 std::vector<GuardLine> StartGuardLines(const JointVector& start, double tolerance);
+
+// The comment that opens each step of a task program: "# urplan: step N KIND ...".
+inline constexpr std::string_view kStepMarker = "urplan: step ";
 
 // The header line that records an exported program's start guard: "start_guard: T rad ..." or
 // "start_guard: none ...". The tolerance it records: nullopt without such a line, 0 for none.
@@ -79,7 +91,8 @@ struct ScriptMotion : ProgramMotion {
 };
 
 // Throws InputError (naming the source) for a program without a movej, a start guard after a
-// movej or twice, and a guard whose start is not the first movej's target.
+// movej or twice, a guard whose start is not the first movej's target, and a task program's
+// statements (movel, outputs, step markers: read those with TaskMotionOf).
 ScriptMotion MotionOf(const UrProgram& program, const std::string& source);
 
 }  // namespace urplan

@@ -13,9 +13,16 @@ std::string Where(double s, double length) {
   return buf;
 }
 
-// The smallest singular value of the frame's 6 x 6 Jacobian at q (central differences of the
-// forward kinematics: position rows in metres, rotation rows in radians, per radian).
-double SmallestSingularValue(const InverseKinematics& ik, const JointVector& q) {
+// `q` moved by whole turns, joint by joint, to the copy nearest `near`.
+JointVector Unwrapped(JointVector q, const JointVector& near) {
+  for (int i = 0; i < kArmJoints; ++i) q[i] += 2 * kPi * std::round((near[i] - q[i]) / (2 * kPi));
+  return q;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, kArmJoints> FrameJacobian(const InverseKinematics& ik,
+                                                   const JointVector& q) {
   Eigen::Matrix<double, 6, kArmJoints> j;
   constexpr double h = 1e-6;
   for (int i = 0; i < kArmJoints; ++i) {
@@ -26,22 +33,44 @@ double SmallestSingularValue(const InverseKinematics& ik, const JointVector& q) 
     j.block<3, 1>(0, i) = (pb.pos - pa.pos) / (2 * h);
     j.block<3, 1>(3, i) = RotationVector(pb.rot * pa.rot.transpose()) / (2 * h);
   }
+  return j;
+}
+
+double SmallestSingularValue(const InverseKinematics& ik, const JointVector& q) {
+  const Eigen::Matrix<double, 6, kArmJoints> j = FrameJacobian(ik, q);
   // Dynamic size: GCC 12 reports a false "maybe uninitialized" inside Eigen's fixed-size SVD.
   const Eigen::MatrixXd dynamic = j;
   return Eigen::JacobiSVD<Eigen::MatrixXd>(dynamic).singularValues().minCoeff();
 }
 
-// `q` moved by whole turns, joint by joint, to the copy nearest `near`.
-JointVector Unwrapped(JointVector q, const JointVector& near) {
-  for (int i = 0; i < kArmJoints; ++i) q[i] += 2 * kPi * std::round((near[i] - q[i]) / (2 * kPi));
-  return q;
-}
-
-}  // namespace
-
 Pose LinePose(const Pose& from, const Pose& to, double s) {
   const Eigen::Vector3d turn = RotationVector(from.rot.transpose() * to.rot);
   return {from.pos + s * (to.pos - from.pos), from.rot * RotationFromVector(s * turn)};
+}
+
+Eigen::Matrix<double, 6, 1> LineTwist(const Pose& from, const Pose& to) {
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = to.pos - from.pos;
+  v.tail<3>() = from.rot * RotationVector(from.rot.transpose() * to.rot);
+  return v;
+}
+
+bool LineJoints(const InverseKinematics& ik, const Pose& from, const Pose& to, int branch,
+                const JointVector& near, double s, JointVector* q) {
+  std::array<JointVector, 8> qs;
+  std::array<int, 8> branches;
+  std::array<bool, 8> reproduces;
+  std::vector<std::string> singular;
+  std::string message;
+  const int n = ik.ClosedFormBranches(LinePose(from, to, s), near, &qs, &branches, &reproduces,
+                                      &singular, &message);
+  for (int k = 0; k < n; ++k) {
+    if (branches[k] == branch && reproduces[k]) {
+      *q = Unwrapped(qs[k], near);
+      return true;
+    }
+  }
+  return false;
 }
 
 LinePath BuildLine(InverseKinematics& ik, const Scene& scene, const JointVector& q0, const Pose& to,

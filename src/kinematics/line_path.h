@@ -42,6 +42,22 @@ struct LinePath {
   double length = 0;              // metres of TCP travel
 };
 
+// The joints at s of the line from `from` to `to` on closed-form branch `branch`, the copy
+// nearest `near` (whole turns); false when that branch has no solution reproducing the pose.
+bool LineJoints(const InverseKinematics& ik, const Pose& from, const Pose& to, int branch,
+                const JointVector& near, double s, JointVector* q);
+
+// The 6 x 6 geometric Jacobian of the frame at q in the base frame (central differences of the
+// forward kinematics: rows 0-2 the frame point's velocity, rows 3-5 the angular velocity, per
+// radian of each joint).
+Eigen::Matrix<double, 6, kArmJoints> FrameJacobian(const InverseKinematics& ik, const JointVector& q);
+// Its smallest singular value.
+double SmallestSingularValue(const InverseKinematics& ik, const JointVector& q);
+
+// The line's twist per unit of s (constant along it): the position's rate, then the angular
+// velocity in the base frame.
+Eigen::Matrix<double, 6, 1> LineTwist(const Pose& from, const Pose& to);
+
 // The line from the frame's pose at q0 to `to` (the base frame). Needs an arm with the closed
 // form (InverseKinematics::closed_form()); otherwise refused, saying so.
 LinePath BuildLine(InverseKinematics& ik, const Scene& scene, const JointVector& q0, const Pose& to,

@@ -47,7 +47,10 @@ ArmKinematics::ArmKinematics(const mjModel* m, int arm_root) {
       }
       body.joints.push_back(joint);
     }
-    for (int g = m->body_geomadr[b]; g < m->body_geomadr[b] + m->body_geomnum[b]; ++g) {
+    // By geom_bodyid, not body_geomadr: a task's carried part is a geom re-homed to the TCP's
+    // body (Scene::Derive).
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] != b) continue;
       Geom geom{g, Eigen::Vector3d(m->geom_pos + 3 * g), QuatToMatrix(m->geom_quat + 4 * g)};
       geom.identity = geom.rot == Eigen::Matrix3d::Identity();
       body.geoms.push_back(geom);

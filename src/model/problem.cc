@@ -7,7 +7,6 @@
 #include "src/platform/atomic_file.h"
 
 namespace urplan {
-namespace {
 
 using nlohmann::json;
 
@@ -32,9 +31,8 @@ JointVector ReadConfiguration(const json& doc, const std::string& name, const st
   return ToJointVector(values, has_deg, what);
 }
 
-// "goal_pose": the pose text or six numbers, or an object with the pose and its settings.
-void ReadPoseGoal(const json& value, const std::string& file, Problem* problem) {
-  const std::string what = file + ": field 'goal_pose'";
+PoseGoal ReadPoseGoal(const json& value, const std::string& what) {
+  PoseGoal goal;
   const json* pose = &value;
   bool mm = false;
   PoseTarget target;
@@ -59,10 +57,9 @@ void ReadPoseGoal(const json& value, const std::string& file, Problem* problem) 
     }
     if (value.contains("site")) target.site = value["site"].get<std::string>();
     if (value.contains("branch")) {
-      problem->goal_branch = value["branch"].get<std::string>();
-      if (problem->goal_branch != "nearest" && problem->goal_branch != "any") {
-        throw InputError(what + ": 'branch' is '" + problem->goal_branch +
-                         "'; give nearest or any");
+      goal.branch = value["branch"].get<std::string>();
+      if (goal.branch != "nearest" && goal.branch != "any") {
+        throw InputError(what + ": 'branch' is '" + goal.branch + "'; give nearest or any");
       }
     }
   }
@@ -78,10 +75,51 @@ void ReadPoseGoal(const json& value, const std::string& file, Problem* problem) 
   } else {
     throw InputError(what + " must be \"p[x, y, z, rx, ry, rz]\", six numbers or an object");
   }
-  problem->goal_pose = target;
+  goal.target = target;
+  return goal;
 }
 
-}  // namespace
+SceneOptions ReadSceneOptions(const json& doc, const std::string& path) {
+  SceneOptions options;
+  if (doc.contains("joints")) {
+    const json& joints = doc["joints"];
+    if (!joints.is_array()) throw InputError(path + ": field 'joints' must be an array of names");
+    for (const json& j : joints) {
+      if (!j.is_string()) throw InputError(path + ": field 'joints' must hold joint names");
+      options.joint_names.push_back(j.get<std::string>());
+    }
+  }
+  // "tcp_site" keeps its name from when the TCP could only be a site; it takes what --tcp takes.
+  if (doc.contains("tcp_site")) {
+    if (!doc["tcp_site"].is_string()) {
+      throw InputError(path +
+                       ": field 'tcp_site' must be a site name or BODY[:X,Y,Z] (a body and an "
+                       "offset in its frame, metres)");
+    }
+    options.tcp = doc["tcp_site"].get<std::string>();
+  }
+  if (doc.contains("exclude")) {
+    const json& exclude = doc["exclude"];
+    const std::string what = path + ": field 'exclude'";
+    if (!exclude.is_array()) {
+      throw InputError(what + " must be an array of body pairs, [[\"BODY\", \"BODY\"], ...]");
+    }
+    for (std::size_t i = 0; i < exclude.size(); ++i) {
+      const json& item = exclude[i];
+      const std::string at = what + "[" + std::to_string(i) + "]";
+      if (item.is_string()) {
+        options.exclude.push_back(ParseBodyPair(item.get<std::string>(), at));
+      } else if (item.is_array() && item.size() == 2 && item[0].is_string() &&
+                 item[1].is_string()) {
+        options.exclude.emplace_back(item[0].get<std::string>(),
+                                                   item[1].get<std::string>());
+      } else {
+        throw InputError(at + " must be two body names, [\"BODY\", \"BODY\"] or \"BODY:BODY\"");
+      }
+    }
+  }
+  return options;
+}
 
 Problem LoadProblem(const std::string& path) { return ParseProblem(ReadFileBytes(path), path); }
 
@@ -110,48 +148,14 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
     if (doc.contains("goal") || doc.contains("goal_deg")) {
       throw InputError(path + ": give one goal: 'goal_pose' or 'goal_deg' or 'goal', not two");
     }
-    ReadPoseGoal(doc.at("goal_pose"), path, &problem);
+    const PoseGoal goal = ReadPoseGoal(doc.at("goal_pose"), path + ": field 'goal_pose'");
+    problem.goal_pose = goal.target;
+    problem.goal_branch = goal.branch;
   } else {
     problem.goal = ReadConfiguration(doc, "goal", path, &goal_deg);
   }
   problem.degrees = start_deg || goal_deg;
-  if (doc.contains("joints")) {
-    const json& joints = doc["joints"];
-    if (!joints.is_array()) throw InputError(path + ": field 'joints' must be an array of names");
-    for (const json& j : joints) {
-      if (!j.is_string()) throw InputError(path + ": field 'joints' must hold joint names");
-      problem.scene_options.joint_names.push_back(j.get<std::string>());
-    }
-  }
-  // "tcp_site" keeps its name from when the TCP could only be a site; it takes what --tcp takes.
-  if (doc.contains("tcp_site")) {
-    if (!doc["tcp_site"].is_string()) {
-      throw InputError(path +
-                       ": field 'tcp_site' must be a site name or BODY[:X,Y,Z] (a body and an "
-                       "offset in its frame, metres)");
-    }
-    problem.scene_options.tcp = doc["tcp_site"].get<std::string>();
-  }
-  if (doc.contains("exclude")) {
-    const json& exclude = doc["exclude"];
-    const std::string what = path + ": field 'exclude'";
-    if (!exclude.is_array()) {
-      throw InputError(what + " must be an array of body pairs, [[\"BODY\", \"BODY\"], ...]");
-    }
-    for (std::size_t i = 0; i < exclude.size(); ++i) {
-      const json& item = exclude[i];
-      const std::string at = what + "[" + std::to_string(i) + "]";
-      if (item.is_string()) {
-        problem.scene_options.exclude.push_back(ParseBodyPair(item.get<std::string>(), at));
-      } else if (item.is_array() && item.size() == 2 && item[0].is_string() &&
-                 item[1].is_string()) {
-        problem.scene_options.exclude.emplace_back(item[0].get<std::string>(),
-                                                   item[1].get<std::string>());
-      } else {
-        throw InputError(at + " must be two body names, [\"BODY\", \"BODY\"] or \"BODY:BODY\"");
-      }
-    }
-  }
+  problem.scene_options = ReadSceneOptions(doc, path);
   return problem;
 }
 

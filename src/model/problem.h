@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "src/core/types.h"
 #include "src/model/scene.h"
 
@@ -33,6 +35,20 @@ struct Problem {
 Problem LoadProblem(const std::string& path);
 // The same from the file's text; `path` names it in messages and anchors a relative scene path.
 Problem ParseProblem(const std::string& text, const std::string& path);
+
+// The pieces of a problem file that other files (tasks) share. ReadConfiguration reads
+// "<name>_deg" (degrees) or "<name>" (radians) of `doc`, exactly one of them, naming `file`.
+JointVector ReadConfiguration(const nlohmann::json& doc, const std::string& name,
+                              const std::string& file, bool* degrees);
+// A pose goal: "p[x, y, z, rx, ry, rz]", six numbers, or {"pose", "frame", "mm", "site",
+// "branch"}; `what` names the field in errors.
+struct PoseGoal {
+  PoseTarget target;
+  std::string branch = "nearest";
+};
+PoseGoal ReadPoseGoal(const nlohmann::json& value, const std::string& what);
+// "joints", "tcp_site" and "exclude" of `doc` (each optional).
+SceneOptions ReadSceneOptions(const nlohmann::json& doc, const std::string& path);
 
 // What a caller sets over a problem's (or the defaults') scene options: the arm's joints when
 // not empty, the TCP when given.

@@ -85,6 +85,18 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   scene->query_model_->nconmax = 1;
   scene->query_model_->njmax = 1;
   scene->path_ = path;
+  scene->original_body_.assign(model->geom_bodyid, model->geom_bodyid + model->ngeom);
+  scene->original_pos_.assign(model->geom_pos, model->geom_pos + 3 * model->ngeom);
+  scene->original_quat_.assign(model->geom_quat, model->geom_quat + 4 * model->ngeom);
+  scene->original_sameframe_.assign(model->geom_sameframe, model->geom_sameframe + model->ngeom);
+  Analyse(scene.get(), options);
+  return scene;
+}
+
+void Scene::Analyse(Scene* scene, const SceneOptions& options) {
+  const std::string& path = scene->path_;
+  const mjModel* model = scene->model_.get();
+  scene->options_ = options;
   try {
     scene->FindArm(options);
   } catch (const InputError& e) {
@@ -109,7 +121,52 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   scene->CheckArmJoints();
   scene->BuildPairs(options);
   scene->CheckPermanentOverlaps();
+}
+
+std::shared_ptr<const Scene> Scene::Derive(const Scene& base,
+                                           std::vector<GeomPlacement> placements) {
+  std::shared_ptr<Scene> scene(new Scene());
+  scene->model_ = CopyModel(base.model_.get());
+  scene->query_model_ = CopyModel(base.query_model_.get());
+  scene->path_ = base.path_;
+  for (mjModel* m : {scene->model_.get(), scene->query_model_.get()}) {
+    // Every geom back where the model has it, then the placements.
+    for (const GeomPlacement& p : base.placements_) {
+      const int g = p.geom;
+      m->geom_bodyid[g] = base.original_body(g);
+      mju_copy3(m->geom_pos + 3 * g, base.original_pos_.data() + 3 * g);
+      mju_copy4(m->geom_quat + 4 * g, base.original_quat_.data() + 4 * g);
+      m->geom_sameframe[g] = base.original_sameframe_[g];
+    }
+    for (const GeomPlacement& p : placements) {
+      if (p.geom < 0 || p.geom >= m->ngeom || p.body < 0 || p.body >= m->nbody) {
+        throw InputError(base.path_ + ": a placement names geom " + std::to_string(p.geom) +
+                         " or body " + std::to_string(p.body) + ", out of range");
+      }
+      m->geom_bodyid[p.geom] = p.body;
+      mju_copy3(m->geom_pos + 3 * p.geom, p.local.pos.data());
+      mjtNum mat[9];
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) mat[3 * r + c] = p.local.rot(r, c);
+      }
+      mju_mat2Quat(m->geom_quat + 4 * p.geom, mat);
+      m->geom_sameframe[p.geom] = 0;
+    }
+  }
+  scene->original_body_ = base.original_body_;
+  scene->original_pos_ = base.original_pos_;
+  scene->original_quat_ = base.original_quat_;
+  scene->original_sameframe_ = base.original_sameframe_;
+  scene->placements_ = std::move(placements);
+  Analyse(scene.get(), base.options_);
   return scene;
+}
+
+const GeomPlacement* Scene::placement(int geom) const {
+  for (const GeomPlacement& p : placements_) {
+    if (p.geom == geom) return &p;
+  }
+  return nullptr;
 }
 
 void Scene::FindBase(const mjData* d) {
@@ -304,10 +361,41 @@ void Scene::BuildPairs(const SceneOptions& options) {
     pairs_.push_back(pair);
   };
 
+  // Carried geoms (GeomPlacement::attached) follow the attachment's rule, not MuJoCo's filter.
+  std::vector<const GeomPlacement*> carried(m->ngeom, nullptr), placed(m->ngeom, nullptr);
+  for (const GeomPlacement& p : placements_) {
+    placed[p.geom] = &p;
+    if (p.attached) carried[p.geom] = &p;
+  }
+  // The links that hold (or are about to hold, or just let go of) a placed geom are not checked
+  // against it.
+  auto exempt = [&](int g1, int g2) {
+    for (const auto& [p, other] : {std::pair{placed[g1], g2}, std::pair{placed[g2], g1}}) {
+      if (!p) continue;
+      const int body = m->geom_bodyid[other];
+      if (std::find(p->exempt_bodies.begin(), p->exempt_bodies.end(), body) !=
+          p->exempt_bodies.end()) {
+        return true;
+      }
+    }
+    return false;
+  };
+  auto carried_rule = [&](int g1, int g2) {
+    const GeomPlacement *p1 = carried[g1], *p2 = carried[g2];
+    if (p1 && p2 && p1->object == p2->object) return false;
+    return (m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
+           (m->geom_contype[g2] & m->geom_conaffinity[g1]);
+  };
+
   pairs_.clear();
   for (int g1 = 0; g1 < m->ngeom; ++g1) {
     for (int g2 = g1 + 1; g2 < m->ngeom; ++g2) {
       if (geom_roles_[g1] != GeomRole::kArm && geom_roles_[g2] != GeomRole::kArm) continue;
+      if (exempt(g1, g2)) continue;
+      if (carried[g1] || carried[g2]) {
+        if (carried_rule(g1, g2)) add(g1, g2);
+        continue;
+      }
       if (!CollisionRules::Collides(rules.Judge(g1, g2))) continue;
       const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
       if (user_excluded.count({std::min(b1, b2), std::max(b1, b2)})) continue;
@@ -470,7 +558,7 @@ std::string Scene::BodyName(int body) const {
 std::string Scene::GeomName(int geom) const {
   const char* name = mj_id2name(model_.get(), mjOBJ_GEOM, geom);
   if (name) return name;
-  const int body = model_->geom_bodyid[geom];
+  const int body = original_body_.empty() ? model_->geom_bodyid[geom] : original_body_[geom];
   return BodyName(body) + "/geom" + std::to_string(geom - model_->body_geomadr[body]);
 }
 

@@ -42,6 +42,22 @@ enum class GeomRole {
   kEnvironment,  // everything else
 };
 
+// A geom moved by a task (src/app/task.h): from a step on, fixed to `body` at `local` (its pose in
+// the body's frame) instead of where the model puts it. `attached`: carried by the arm (`body` is
+// the TCP's), and then checked against every arm, base and environment geom whose
+// contype/conaffinity it meets, except the geoms of `exempt_bodies` (the links that hold it) and
+// the other geoms of the same object (`object`). Not attached: a static geom of `body` (the world
+// when released, its own body before it is picked up), paired by MuJoCo's rules as any other
+// except with `exempt_bodies` (the gripper, on the moves just before a grasp and after a release).
+struct GeomPlacement {
+  int geom = -1;
+  int body = 0;
+  Pose local;
+  bool attached = false;
+  std::string object;
+  std::vector<int> exempt_bodies;
+};
+
 // A pair of geoms whose distance depends on the arm's configuration, ready for MuJoCo's
 // narrow-phase function. geom1's type is <= geom2's, as mjCOLLISIONFUNC expects.
 struct GeomPair {
@@ -74,6 +90,12 @@ class Scene {
   // the file and what is wrong.
   static std::shared_ptr<const Scene> Load(const std::string& path,
                                            const SceneOptions& options = {});
+  // The scene with some geoms moved (attached to the arm or released elsewhere): a copy of the
+  // compiled model with those geoms re-homed, analysed as Load does (pairs, reaches, overlaps).
+  // `placements` replaces the base's own (a geom not named goes back where the model has it).
+  // Throws InputError for a geom or body id out of range.
+  static std::shared_ptr<const Scene> Derive(const Scene& base,
+                                             std::vector<GeomPlacement> placements);
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
@@ -144,11 +166,21 @@ class Scene {
   const std::vector<GeomPair>& collision_pairs() const { return pairs_; }
   // The body pairs of SceneOptions::exclude, as "A:B" with the model's names, in the order given.
   const std::vector<std::string>& user_excluded() const { return user_excluded_names_; }
+  // The geoms moved by Derive (empty for a scene as loaded).
+  const std::vector<GeomPlacement>& placements() const { return placements_; }
+  // The placement of `geom`, or null when it is where the model has it.
+  const GeomPlacement* placement(int geom) const;
+  const SceneOptions& options() const { return options_; }
+  // The body the model puts `geom` on (before any placement).
+  int original_body(int geom) const { return original_body_[geom]; }
+
   // Configurations sampled at load for body pairs in contact in all of them (refused).
   static constexpr int kOverlapSamples = 32;
 
  private:
   Scene() = default;
+  // Everything Load does after compiling: the arm, TCP, roles, reaches, pairs, overlap check.
+  static void Analyse(Scene* scene, const SceneOptions& options);
   void FindArm(const SceneOptions& options);
   void ClassifyGeoms();
   void BuildPairs(const SceneOptions& options);
@@ -163,6 +195,12 @@ class Scene {
 
   ModelPtr model_;
   ModelPtr query_model_;
+  SceneOptions options_;
+  std::vector<GeomPlacement> placements_;
+  // Every geom's body, pos, quat and sameframe as compiled, for Derive.
+  std::vector<int> original_body_;
+  std::vector<mjtNum> original_pos_, original_quat_;
+  std::vector<mjtByte> original_sameframe_;
   std::string path_;
   std::array<int, kArmJoints> joint_ids_{};
   std::array<int, kArmJoints> qpos_addresses_{};

@@ -1,0 +1,251 @@
+#include "src/app/task.h"
+
+#include <chrono>
+
+#include "src/app/ik.h"
+#include "src/app/plan.h"
+#include "src/certify/certifier.h"
+#include "src/certify/verifier.h"
+#include "src/collision/collision_checker.h"
+#include "src/kinematics/inverse_kinematics.h"
+
+namespace urplan {
+namespace {
+
+using Kind = TaskMotionStep::Kind;
+
+double Ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string StepName(int index, Kind kind) {
+  return "step " + std::to_string(index) + " (" + TaskStepKindName(kind) + ")";
+}
+
+}  // namespace
+
+Pose LineTarget(const Scene& scene, const TaskSpecStep& step, const Pose& from) {
+  const Pose offset = FromPendant(step.line);
+  Pose to;
+  switch (step.frame) {
+    case LineFrame::kTool:
+      to = from * offset;
+      break;
+    case LineFrame::kBase:
+      to = step.relative ? Pose{from.pos + offset.pos, offset.rot * from.rot} : offset;
+      break;
+    case LineFrame::kWorld: {
+      const Eigen::Matrix3d b = scene.base_pose().rot;
+      to = step.relative ? Pose{from.pos + b.transpose() * offset.pos,
+                                b.transpose() * offset.rot * b * from.rot}
+                         : WorldToBase(scene, offset);
+      break;
+    }
+  }
+  return to;
+}
+
+TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scene,
+                  const TaskPlanOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TaskPlan out;
+  PlannerOptions planner = options.planner;
+  if (!options.padding_given) planner.padding = task.padding;
+  TaskCertifyOptions certify;
+  certify.padding = planner.padding;
+  const std::string default_planner = options.planner_name.empty() ? task.planner : options.planner_name;
+  // Unknown planners are bad input before any work.
+  for (const TaskSpecStep& s : task.steps) {
+    if (s.kind == Kind::kMove) MakeSearchAlgorithm(s.planner.empty() ? default_planner : s.planner);
+  }
+  scene->RequireWithinLimits(task.start, task.path + ": the start", task.degrees);
+  // The skeleton: every step's kind, outputs, sleeps and objects; moves and lines are filled in.
+  out.motion.start = task.start;
+  for (const TaskSpecStep& s : task.steps) {
+    TaskMotionStep m;
+    m.kind = s.kind;
+    m.index = s.index;
+    m.a = s.a;
+    m.v = s.v;
+    m.tool = s.tool;
+    m.pin = s.pin;
+    m.value = s.value;
+    m.seconds = s.seconds;
+    m.object = s.object;
+    m.gripper = s.gripper;
+    out.motion.steps.push_back(m);
+  }
+  TaskWorld world(scene, out.motion);
+  JointVector q = task.start;
+  {
+    CollisionChecker checker(world.SceneFor(0), CheckerOptions{certify.padding});
+    const std::vector<Contact> contacts = checker.Contacts(q);
+    if (!contacts.empty()) {
+      throw InputError(task.path + ": the start is in collision or within the padding: '" +
+                       scene->GeomName(contacts[0].geom1) + "' and '" +
+                       scene->GeomName(contacts[0].geom2) + "' are " +
+                       std::to_string(contacts[0].dist * 1e3) + " mm apart");
+    }
+  }
+  InverseKinematics ik(scene, scene->tcp());
+  for (std::size_t i = 0; i < task.steps.size(); ++i) {
+    const TaskSpecStep& spec = task.steps[i];
+    TaskMotionStep& step = out.motion.steps[i];
+    if (spec.kind != Kind::kMove && spec.kind != Kind::kLine) {
+      world.Apply(i, q);
+      continue;
+    }
+    const std::shared_ptr<const Scene> here = world.SceneFor(i);
+    TaskStepReport report;
+    report.index = spec.index;
+    report.kind = spec.kind;
+    const auto plan_start = std::chrono::steady_clock::now();
+    if (spec.kind == Kind::kMove) {
+      PlanRequest request;
+      request.planner = spec.planner.empty() ? default_planner : spec.planner;
+      request.options = planner;
+      JointVector goal = JointVector::Zero();
+      if (spec.goal_pose) {
+        request.goal_pose = GoalPoseRequest{*spec.goal_pose, spec.branch};
+      } else {
+        goal = *spec.goal;
+        here->RequireWithinLimits(goal, task.path + ": steps[" + std::to_string(spec.index) +
+                                            "] (move): the goal", true);
+      }
+      const PlanOutcome plan = Plan(here, q, goal, request);
+      report.plan_ms = Ms(plan_start);
+      report.planner = PlannerJson(request.planner, request.options);
+      report.planner["stats"] = ToJson(plan.result);
+      if (plan.result.status != PlanStatus::kSolved) {
+        out.failure = StepName(spec.index, spec.kind) + ": " + ToString(plan.result.status) +
+                      (plan.result.message.empty() ? "" : ": " + plan.result.message) +
+                      (world.Carried().empty() ? "" : " (carrying the part)");
+        out.reports.push_back(report);
+        return out;
+      }
+      step.path = plan.result.path;
+    } else {
+      step.target = ToPendant(LineTarget(*here, spec, ik.Forward(q)));
+      report.plan_ms = Ms(plan_start);
+    }
+    const TaskStepCertificate c = CertifyTaskStep(here, step, q, certify);
+    report.certify_ms = c.certify_ms;
+    out.reports.push_back(report);
+    TaskStepCertificate recorded = c;
+    recorded.carried = world.Carried();
+    out.certificate.steps.push_back(recorded);
+    if (!c.certified) {
+      out.failure = StepName(spec.index, spec.kind) + ": " + c.refusal;
+      out.certificate.failed_step = spec.index;
+      out.certificate.refusal = out.failure;
+      return out;
+    }
+    q = c.end;
+  }
+  out.certificate.certified = true;
+  out.certificate.end = q;
+  out.ok = true;
+  out.total_ms = Ms(t0);
+  out.certificate.certify_ms = 0;
+  for (const TaskStepReport& r : out.reports) out.certificate.certify_ms += r.certify_ms;
+  return out;
+}
+
+nlohmann::ordered_json StepCertificateJson(const TaskStepCertificate& c, const TaskStepReport& r) {
+  nlohmann::ordered_json j;
+  j["certified"] = c.certified;
+  j["carried"] = c.carried;
+  j["min_clearance"] = c.min_clearance;
+  j["checks"] = c.checks;
+  if (r.kind == Kind::kLine) {
+    j["length_m"] = c.length;
+    j["branch"] = c.branch;
+    j["pieces"] = static_cast<int>(c.line.s.size()) - 1;
+    j["max_deviation_rad"] = c.line.max_deviation;
+    j["max_distance_deviation_m"] = c.line.max_distance_deviation;
+    j["min_singular_value"] = c.line.min_singular_value;
+    j["max_joint_speed"] = c.line.max_joint_speed;
+    nlohmann::ordered_json end = nlohmann::ordered_json::array();
+    for (int i = 0; i < kArmJoints; ++i) end.push_back(c.end[i]);
+    j["end"] = end;
+  } else {
+    j["planner"] = r.planner;
+  }
+  return j;
+}
+
+TaskResultFile TaskResultOf(const TaskSpec& task, const Scene& scene, const TaskPlan& plan) {
+  TaskResultFile f;
+  f.task = task.path;
+  f.scene = scene.path();
+  f.scene_options = scene.options();
+  f.padding = plan.certificate.steps.empty() ? task.padding : task.padding;
+  f.motion = plan.motion;
+  std::size_t next = 0;
+  for (const TaskMotionStep& s : plan.motion.steps) {
+    if ((s.kind == Kind::kMove || s.kind == Kind::kLine) && next < plan.reports.size()) {
+      f.steps_extra.push_back(StepCertificateJson(plan.certificate.steps[next], plan.reports[next]));
+      ++next;
+    } else {
+      f.steps_extra.push_back(nullptr);
+    }
+  }
+  f.summary = {{"certified", plan.ok}, {"steps", plan.motion.steps.size()}};
+  return f;
+}
+
+TaskVerification VerifyTask(const std::shared_ptr<const Scene>& scene, const TaskMotion& motion,
+                            double padding, double start_tolerance) {
+  TaskVerification out;
+  TaskCertifyOptions o;
+  o.padding = padding;
+  out.certificate = CertifyTask(scene, motion, o);
+  if (!out.certificate.certified) {
+    out.refusal = out.certificate.refusal;
+    return out;
+  }
+  if (start_tolerance > 0) {
+    TaskWorld world(scene, motion);
+    CollisionChecker checker(world.SceneFor(0), CheckerOptions{padding});
+    const BoxCertificate box =
+        CertifyBox(checker, motion.start, start_tolerance + kStartGuardMargin, padding);
+    out.guard_certified = box.certified;
+    if (!box.certified) {
+      out.refusal = "the start guard's box (" + std::to_string(start_tolerance) +
+                    " rad about the start) is not certified collision-free: lower the tolerance";
+    }
+  }
+  return out;
+}
+
+ExportedTask ExportTask(const std::shared_ptr<const Scene>& scene, const TaskResultFile& result,
+                        const std::string& name, double start_tolerance) {
+  ExportedTask out;
+  out.verification = VerifyTask(scene, result.motion, result.padding, start_tolerance);
+  if (!out.verification.verified()) {
+    out.refusal = out.verification.refusal;
+    return out;
+  }
+  char padding[64];
+  std::snprintf(padding, sizeof padding, "%.6g", result.padding);
+  const std::vector<std::string> header = {
+      "urplan task program (issue 26): certified collision-free with " + std::string(padding) +
+          " m padding, lines continuously, carried parts included",
+      "task: " + result.task, "scene: " + result.scene, "tcp: " + result.scene_options.tcp,
+      std::string(kStartGuardHeader) + ScriptNumber(start_tolerance) + " rad",
+      "movel: the TCP moves on the straight line to the target, its orientation turning about "
+      "one fixed axis, at a (m/s^2) and v (m/s); t=0, r=0 (it stops at the target)"};
+  const UrProgram program = TaskProgram(result.motion, name, start_tolerance, header);
+  const std::string text = WriteUrScript(program);
+  // Read back: what the controller will read is what was certified.
+  double tolerance = 0.0;
+  const TaskMotion back = TaskMotionOf(ParseUrScript(text, "the written program"), "the written program", &tolerance);
+  if (!SameTaskMotion(back, result.motion) || tolerance != start_tolerance) {
+    out.refusal = "the program read back differs from the certified motion";
+    return out;
+  }
+  out.text = text;
+  return out;
+}
+
+}  // namespace urplan

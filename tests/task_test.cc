@@ -1,0 +1,361 @@
+// Tasks (issue 26): lines certified continuously, parts carried and released, the program read
+// back, and bad task files refused naming the step.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "src/app/task.h"
+#include "src/certify/task_certifier.h"
+#include "src/collision/collision_checker.h"
+#include "src/io/task_program.h"
+#include "src/kinematics/line_path.h"
+#include "src/model/task_file.h"
+#include "tests/test_util.h"
+
+namespace urplan {
+namespace {
+
+using ::testing::HasSubstr;
+using Kind = TaskMotionStep::Kind;
+using testing::CliResult;
+using testing::RunCli;
+
+JointVector Deg(std::initializer_list<double> d) {
+  JointVector q;
+  int i = 0;
+  for (const double x : d) q[i++] = DegToRad(x);
+  return q;
+}
+
+class Task : public ::testing::Test {
+ protected:
+  std::string task_path_ = testing::SourcePath("mjcf/tasks/pick_place.json");
+  TaskSpec spec_ = LoadTask(task_path_);
+  std::shared_ptr<const Scene> scene_ = Scene::Load(spec_.scene_path, spec_.scene_options);
+  InverseKinematics ik_{scene_, scene_->tcp()};
+  // Above the part, the tool pointing down (the example's first goal).
+  JointVector above_part_ = Deg({-263.1646, -85.4434, 82.5962, -87.1528, -90.0, -150.6646});
+
+  // The line steps of a motion get their targets from where the arm is: resolve them in order.
+  TaskMotion Resolve(const JointVector& start, const std::vector<TaskSpecStep>& specs) const {
+    TaskMotion m;
+    m.start = start;
+    JointVector q = start;
+    for (const TaskSpecStep& spec : specs) {
+      TaskMotionStep s;
+      s.kind = spec.kind;
+      s.index = static_cast<int>(m.steps.size());
+      s.object = spec.object;
+      s.gripper = spec.gripper;
+      if (spec.kind == Kind::kLine) {
+        s.a = 0.5;
+        s.v = 0.1;
+        s.target = ToPendant(LineTarget(*scene_, spec, ik_.Forward(q)));
+        LineOptions lo;
+        lo.tool_speed = s.v;
+        const LinePath line = BuildLine(const_cast<InverseKinematics&>(ik_), *scene_, q,
+                                        FromPendant(s.target), lo);
+        EXPECT_TRUE(line.ok) << line.refusal;
+        if (line.ok) q = line.q.back();
+      }
+      m.steps.push_back(s);
+    }
+    return m;
+  }
+  static TaskSpecStep WorldLine(double x, double y, double z) {
+    TaskSpecStep s;
+    s.kind = Kind::kLine;
+    s.frame = LineFrame::kWorld;
+    s.relative = true;
+    s.line = {x, y, z, 0, 0, 0};
+    return s;
+  }
+  static TaskSpecStep Attach() {
+    TaskSpecStep s;
+    s.kind = Kind::kAttach;
+    s.object = "part";
+    s.gripper = {"tool0"};
+    return s;
+  }
+};
+
+TEST_F(Task, TheExamplePlansAndCertifiesEveryStepWithThePartCarried) {
+  TaskPlanOptions options;
+  options.planner.seed = spec_.seed;
+  const TaskPlan plan = PlanTask(spec_, scene_, options);
+  ASSERT_TRUE(plan.ok) << plan.failure;
+  ASSERT_EQ(plan.motion.steps.size(), spec_.steps.size());
+  // Motion steps: 0 move, 1 line, 5 line (part), 6 move (part), 7 line (part), 11 line, 12 move.
+  ASSERT_EQ(plan.certificate.steps.size(), 7u);
+  const std::vector<bool> carried = {false, false, true, true, true, false, false};
+  for (std::size_t i = 0; i < carried.size(); ++i) {
+    EXPECT_TRUE(plan.certificate.steps[i].certified) << i;
+    EXPECT_EQ(plan.certificate.steps[i].carried.size(), carried[i] ? 1u : 0u) << i;
+  }
+  // The whole motion re-certifies from scratch, and the same seed gives the same result.
+  const TaskVerification v = VerifyTask(scene_, plan.motion, spec_.padding, 0.01);
+  EXPECT_TRUE(v.verified()) << v.refusal;
+  const TaskPlan again = PlanTask(spec_, scene_, options);
+  EXPECT_EQ(TaskResultJson(TaskResultOf(spec_, *scene_, plan)).dump(),
+            TaskResultJson(TaskResultOf(spec_, *scene_, again)).dump());
+}
+
+TEST_F(Task, ALineIsCertifiedContinuouslyAndItsJointPathChecksDensely) {
+  CollisionChecker checker(scene_, CheckerOptions{0.001});
+  const Pose from = ik_.Forward(above_part_);
+  Pose to = from;
+  to.pos.z() -= 0.10;  // down, stopping 36 mm above the part's top
+  to.rot = from.rot * RotationFromVector({0, 0, 0.3});
+  const LinePath line = BuildLine(ik_, *scene_, above_part_, to);
+  ASSERT_TRUE(line.ok) << line.refusal;
+  const LineCertificate c = CertifyLine(checker, ik_, from, to, line, {});
+  ASSERT_TRUE(c.certified) << c.refusal;
+  EXPECT_GT(c.max_deviation, 0.0);
+  EXPECT_LT(c.max_distance_deviation, 0.001);
+  // Densely: <= 0.05 degrees in joints and <= 0.5 mm along the TCP between samples, MuJoCo's
+  // margin-0 test at every one, the TCP on the line, and the curve inside each piece's tube.
+  CollisionChecker exact(scene_, CheckerOptions{0.0});
+  int samples = 0;
+  for (std::size_t p = 0; p + 1 < c.s.size(); ++p) {
+    const double sa = c.s[p], sb = c.s[p + 1];
+    const double joint_step = (c.q[p + 1] - c.q[p]).cwiseAbs().maxCoeff();
+    const int n = std::max(2, static_cast<int>(std::ceil(std::max(
+                                  joint_step / DegToRad(0.05), (sb - sa) * line.length / 0.0005))));
+    for (int k = 0; k <= n; ++k) {
+      const double s = sa + (sb - sa) * k / n;
+      JointVector q;
+      ASSERT_TRUE(LineJoints(ik_, from, to, line.branch, c.q[p], s, &q));
+      ASSERT_TRUE(exact.IsValid(q)) << "s = " << s;
+      const Pose want = LinePose(from, to, s), got = ik_.Forward(q);
+      ASSERT_LT((got.pos - want.pos).norm(), 1e-4);
+      const JointVector chord = c.q[p] + (c.q[p + 1] - c.q[p]) * ((s - sa) / (sb - sa));
+      ASSERT_LE((q - chord).norm(), c.max_deviation + 1e-12) << "s = " << s;
+      ++samples;
+    }
+  }
+  EXPECT_GT(samples, 200);
+}
+
+TEST_F(Task, LinesIntoASingularityOrOutOfReachAreRefusedWithWhere) {
+  // Wrist 2 turned to 0: the wrist's axes align at the line's end.
+  JointVector singular = above_part_;
+  singular[4] = 0.0;
+  TaskMotionStep step;
+  step.kind = Kind::kLine;
+  step.a = 0.5;
+  step.v = 0.1;
+  step.target = ToPendant(ik_.Forward(singular));
+  const TaskStepCertificate c = CertifyTaskStep(scene_, step, above_part_, {});
+  ASSERT_FALSE(c.certified);
+  EXPECT_THAT(c.refusal, HasSubstr("singular"));
+  EXPECT_THAT(c.refusal, HasSubstr("at s = "));
+  // 2 m outward: out of reach (or too fast as the arm stretches), where it happens.
+  Pose far = ik_.Forward(above_part_);
+  far.pos += 2.0 * Eigen::Vector3d(far.pos.x(), far.pos.y(), 0).normalized();
+  step.target = ToPendant(far);
+  const TaskStepCertificate d = CertifyTaskStep(scene_, step, above_part_, {});
+  ASSERT_FALSE(d.certified);
+  EXPECT_THAT(d.refusal, HasSubstr("at s = "));
+}
+
+TEST_F(Task, ThePartIsCheckedWhereItIsCarriedAndReleased) {
+  // Approach the part, grasp it, lift it, then go over the post at a height where the tool
+  // clears the post but the part, 60 mm below the TCP, does not.
+  const double over = 0.575 - 0.30;
+  std::vector<TaskSpecStep> specs = {WorldLine(0, 0, -0.136), Attach(), WorldLine(0, 0, 0.136),
+                                     WorldLine(0.10, 0.20, over), WorldLine(0, 0.40, 0)};
+  const TaskMotion through = Resolve(above_part_, specs);
+  const TaskCertificate refused = CertifyTask(scene_, through);
+  ASSERT_FALSE(refused.certified);
+  EXPECT_EQ(refused.failed_step, 4);
+  EXPECT_THAT(refused.refusal, HasSubstr("part_block"));
+  EXPECT_THAT(refused.refusal, HasSubstr("obs_post"));
+  // Without the part the arm passes: it is the part that collides.
+  std::vector<TaskSpecStep> arm_only = {WorldLine(0, 0, -0.05), WorldLine(0, 0, 0.05),
+                                        WorldLine(0.10, 0.20, over), WorldLine(0, 0.40, 0)};
+  const TaskCertificate arm = CertifyTask(scene_, Resolve(above_part_, arm_only));
+  EXPECT_TRUE(arm.certified) << arm.refusal;
+  // Around the post (a detour) the part passes too.
+  specs[3] = WorldLine(-0.12, 0.20, over);  // around the post, nearer the base
+  const TaskCertificate detour = CertifyTask(scene_, Resolve(above_part_, specs));
+  EXPECT_TRUE(detour.certified) << detour.refusal;
+
+  // The carried scene: the part pairs with the post and the arm, never with the gripper (tool0).
+  TaskWorld world(scene_, through);
+  world.Apply(1, refused.steps[0].end);  // attach where the approach ends
+  const std::shared_ptr<const Scene> carried = world.SceneFor(2);
+  const int part = mj_name2id(carried->model(), mjOBJ_GEOM, "part_block");
+  const int tool0 = mj_name2id(carried->model(), mjOBJ_BODY, "tool0");
+  bool with_post = false, with_arm = false, with_gripper = false;
+  for (const GeomPair& p : carried->collision_pairs()) {
+    if (p.geom1 != part && p.geom2 != part) continue;
+    const int other = p.geom1 == part ? p.geom2 : p.geom1;
+    const std::string name = carried->GeomName(other);
+    with_post |= name == "obs_post";
+    with_arm |= name == "forearm_col";
+    with_gripper |= carried->model()->geom_bodyid[other] == tool0;
+  }
+  EXPECT_TRUE(with_post);
+  EXPECT_TRUE(with_arm);
+  EXPECT_FALSE(with_gripper);
+}
+
+TEST_F(Task, AfterDetachThePartIsAnObstacleWhereItWasReleased) {
+  TaskPlanOptions options;
+  const TaskPlan plan = PlanTask(spec_, scene_, options);
+  ASSERT_TRUE(plan.ok) << plan.failure;
+  TaskWorld world(scene_, plan.motion);
+  JointVector q = plan.motion.start;
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < plan.motion.steps.size(); ++i) {
+    if (plan.motion.steps[i].kind == Kind::kMove || plan.motion.steps[i].kind == Kind::kLine) {
+      q = plan.certificate.steps[next++].end;
+    } else {
+      world.Apply(i, q);
+    }
+  }
+  // After the last step (home): the part on the place stand, 4 mm above its top, checked
+  // against the arm again (tool0 included: the retreat is over).
+  const std::shared_ptr<const Scene> after = world.SceneFor(plan.motion.steps.size());
+  const int part = mj_name2id(after->model(), mjOBJ_GEOM, "part_block");
+  EXPECT_EQ(after->geom_role(part), GeomRole::kEnvironment);
+  CollisionChecker checker(after);
+  checker.Place(q);
+  const double* pos = checker.data()->geom_xpos + 3 * part;
+  EXPECT_NEAR(pos[0], 0.35, 2e-3);
+  EXPECT_NEAR(pos[1], 0.40, 2e-3);
+  EXPECT_NEAR(pos[2], 0.134, 2e-3);
+  const int tool0 = mj_name2id(after->model(), mjOBJ_BODY, "tool0");
+  bool with_tool = false;
+  for (const GeomPair& p : after->collision_pairs()) {
+    if ((p.geom1 == part || p.geom2 == part) &&
+        after->model()->geom_bodyid[p.geom1 == part ? p.geom2 : p.geom1] == tool0) {
+      with_tool = true;
+    }
+  }
+  EXPECT_TRUE(with_tool);
+}
+
+TEST_F(Task, TheProgramReadsBackAsCertifiedAndAnEditIsRefused) {
+  TaskPlanOptions options;
+  const TaskPlan plan = PlanTask(spec_, scene_, options);
+  ASSERT_TRUE(plan.ok) << plan.failure;
+  const TaskResultFile result = TaskResultOf(spec_, *scene_, plan);
+  // The result file reads back to the same motion.
+  const TaskResultFile back = ParseTaskResult(TaskResultJson(result).dump(), "result.json");
+  EXPECT_TRUE(SameTaskMotion(back.motion, plan.motion));
+  const ExportedTask exported = ExportTask(scene_, back, "urplan_task", 0.01);
+  ASSERT_FALSE(exported.text.empty()) << exported.refusal;
+  EXPECT_THAT(exported.text, HasSubstr("movel(p["));
+  EXPECT_THAT(exported.text, HasSubstr("set_tool_digital_out(0, True)"));
+  EXPECT_THAT(exported.text, HasSubstr("# urplan: step 4 attach part gripper tool0"));
+  double tolerance = 0;
+  const TaskMotion read = TaskMotionOf(ParseUrScript(exported.text, "p.script"), "p.script",
+                                       &tolerance);
+  EXPECT_TRUE(SameTaskMotion(read, plan.motion));
+  EXPECT_EQ(tolerance, 0.01);
+  // Every movel target and its parameters as certified.
+  for (std::size_t i = 0; i < read.steps.size(); ++i) {
+    if (read.steps[i].kind != Kind::kLine) continue;
+    EXPECT_EQ(read.steps[i].target, plan.motion.steps[i].target);
+    EXPECT_EQ(read.steps[i].v, 0.1);
+    EXPECT_EQ(read.steps[i].a, 0.5);
+  }
+  // Edits: a movel's speed, a removed attach marker, a statement outside a step.
+  std::string faster = exported.text;
+  faster.replace(faster.find("v=0.1,"), 6, "v=0.2,");
+  EXPECT_FALSE(SameTaskMotion(
+      TaskMotionOf(ParseUrScript(faster, "p.script"), "p.script", &tolerance), plan.motion));
+  std::string no_attach = exported.text;
+  const std::size_t at = no_attach.find("  # urplan: step 4 attach");
+  no_attach.erase(at, no_attach.find('\n', at) + 1 - at);
+  const TaskMotion without = TaskMotionOf(ParseUrScript(no_attach, "p.script"), "p.script", &tolerance);
+  EXPECT_FALSE(SameTaskMotion(without, plan.motion));
+  EXPECT_THROW(CertifyTask(scene_, without), InputError);  // a detach of a part never attached
+  std::string stray = exported.text;
+  stray.insert(stray.find("  # urplan: step 0 move"), "  sleep(1.0)\n");
+  EXPECT_THROW(TaskMotionOf(ParseUrScript(stray, "p.script"), "p.script", &tolerance), InputError);
+}
+
+TEST(TaskFile, BadStepsAreRefusedNamingTheStepAndField) {
+  const std::string head =
+      R"({"scene": "s.xml", "start_deg": [0, -90, 90, 0, 0, 0], "gripper": ["tool0"], "steps": )";
+  auto refusal = [&](const std::string& steps) {
+    try {
+      ParseTask(head + steps + "}", "t.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(refusal(R"([{"jump": 1}])"), HasSubstr("steps[0]: give exactly one of move"));
+  EXPECT_THAT(refusal(R"([{"sleep": 1}, {"sleep": 1, "speed": 2}])"),
+              HasSubstr("steps[1] (sleep): unknown field 'speed'"));
+  EXPECT_THAT(refusal(R"([{"line": [0, 0, 0.1, 0, 0, 0], "v": 0}])"),
+              HasSubstr("steps[0] (line): 'v' (m/s) must be positive"));
+  EXPECT_THAT(refusal(R"([{"line": [0, 0, 0.1, 0, 0, 0], "v": -1}])"), HasSubstr("'v'"));
+  EXPECT_THAT(refusal(R"([{"io": {"tool": 5, "value": true}}])"),
+              HasSubstr("tool output 5 does not exist"));
+  EXPECT_THAT(refusal(R"([{"move": [1, 2, 3]}])"), HasSubstr("steps[0] (move)"));
+  EXPECT_THAT(refusal(R"([])"), HasSubstr("'steps' must be a non-empty array"));
+  EXPECT_EQ(refusal(R"([{"move": {"pose": "p[0.4, 0.1, 0.3, 0, 3.14, 0]", "frame": "base"}}])"),
+            "accepted");
+}
+
+TEST_F(Task, AttachAndDetachOfTheWrongObjectAreRefusedNamingTheStep) {
+  auto world_refusal = [&](std::vector<std::pair<Kind, std::string>> steps) {
+    TaskMotion m;
+    m.start = above_part_;
+    for (const auto& [kind, object] : steps) {
+      TaskMotionStep s;
+      s.kind = kind;
+      s.index = static_cast<int>(m.steps.size());
+      s.object = object;
+      s.gripper = {"tool0"};
+      m.steps.push_back(s);
+    }
+    try {
+      TaskWorld world(scene_, m);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(world_refusal({{Kind::kAttach, "nothing"}}),
+              HasSubstr("step 0 (attach): no body with geoms or geom named 'nothing'"));
+  EXPECT_THAT(world_refusal({{Kind::kAttach, "part"}, {Kind::kAttach, "part"}}),
+              HasSubstr("step 1 (attach): 'part' is already attached"));
+  EXPECT_THAT(world_refusal({{Kind::kDetach, "part"}}),
+              HasSubstr("step 0 (detach): 'part' is not attached"));
+  EXPECT_THAT(world_refusal({{Kind::kAttach, "forearm_link"}}), HasSubstr("part of the robot"));
+  EXPECT_EQ(world_refusal({{Kind::kAttach, "part"}, {Kind::kDetach, "part"}}), "accepted");
+}
+
+TEST(TaskCli, PlanExportVerifyAndBadInputWritesNothing) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "t.json").string();
+  const std::string program = (dir.path() / "t.script").string();
+  const std::string task = testing::SourcePath("mjcf/tasks/pick_place.json");
+  CliResult r = RunCli({"task", "plan", task, "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunCli({"task", "export", out, "--out", program});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunCli({"task", "verify", program, "--scene",
+              testing::SourcePath("mjcf/scenes/pick_place.xml")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = RunCli({"task", "verify", out});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // Bad input: an unknown step field; exit 2, nothing written.
+  std::string text = testing::ReadFile(task);
+  text.replace(text.find("\"v\": 0.1"), 8, "\"speed\": 0.1");
+  const std::string bad = dir.Write("bad.json", text);
+  const std::string bad_out = (dir.path() / "bad_out.json").string();
+  r = RunCli({"task", "plan", bad, "--out", bad_out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("steps[1] (line): unknown field 'speed'"));
+  EXPECT_FALSE(std::filesystem::exists(bad_out));
+}
+
+}  // namespace
+}  // namespace urplan
