@@ -7,18 +7,56 @@
 #include "src/io/task_program.h"
 #include "src/model/task_file.h"
 #include "src/platform/atomic_file.h"
+#include "src/platform/interrupt.h"
+#ifdef URPLAN_HAVE_RENDER
+#include "src/render/egl_context.h"
+#include "src/render/frame_sink.h"
+#include "src/render/playback.h"
+#include "src/render/renderer.h"
+#endif
 
 namespace urplan::cli {
 namespace {
 
 struct TaskCliOptions {
   std::string task, scene, out, planner, input, name = "urplan_task";
+  std::string video, frames, quality = "auto";
+  int width = 640, height = 480;
+  double fps = 30.0;
   std::uint64_t seed = 1;
   bool seed_given = false;
   double padding = 0.001;
   bool padding_given = false;
   double start_tolerance = kDefaultStartTolerance;
 };
+
+// The motion of a task result or program, and its scene.
+struct LoadedTask {
+  TaskMotion motion;
+  std::shared_ptr<const Scene> scene;
+  double padding = 0.001, tolerance = 0.0;
+  bool result_file = false;
+};
+LoadedTask LoadTaskInput(const TaskCliOptions& o) {
+  LoadedTask out;
+  const std::string text = ReadFileBytes(o.input);
+  std::string scene_path = o.scene;
+  SceneOptions scene_options;
+  out.padding = o.padding;
+  out.result_file = LooksLikeTaskResult(text);
+  if (out.result_file) {
+    const TaskResultFile result = ParseTaskResult(text, o.input);
+    out.motion = result.motion;
+    if (scene_path.empty()) scene_path = result.scene;
+    scene_options = result.scene_options;
+    if (!o.padding_given) out.padding = result.padding;
+  } else {
+    if (scene_path.empty()) throw InputError("--scene is required with a program");
+    out.motion = TaskMotionOf(ParseUrScript(text, o.input), o.input, &out.tolerance);
+  }
+  out.scene = Scene::Load(scene_path, scene_options);
+  return out;
+}
 
 int RunTaskPlan(const TaskCliOptions& o) {
   const TaskSpec task = LoadTask(o.task);
@@ -90,24 +128,11 @@ int RunTaskExport(const TaskCliOptions& o) {
 }
 
 int RunTaskVerify(const TaskCliOptions& o) {
-  const std::string text = ReadFileBytes(o.input);
-  TaskMotion motion;
-  std::string scene_path = o.scene;
-  SceneOptions scene_options;
-  double padding = o.padding, tolerance = 0.0;
-  const bool result_file = LooksLikeTaskResult(text);
-  if (result_file) {
-    const TaskResultFile result = ParseTaskResult(text, o.input);
-    motion = result.motion;
-    if (scene_path.empty()) scene_path = result.scene;
-    scene_options = result.scene_options;
-    if (!o.padding_given) padding = result.padding;
-  } else {
-    if (scene_path.empty()) throw InputError("--scene is required to verify a program");
-    motion = TaskMotionOf(ParseUrScript(text, o.input), o.input, &tolerance);
-  }
-  const auto scene = Scene::Load(scene_path, scene_options);
-  const TaskVerification v = VerifyTask(scene, motion, padding, tolerance);
+  const LoadedTask task = LoadTaskInput(o);
+  const bool result_file = task.result_file;
+  const double padding = task.padding;
+  const std::shared_ptr<const Scene>& scene = task.scene;
+  const TaskVerification v = VerifyTask(scene, task.motion, padding, task.tolerance);
   nlohmann::ordered_json steps = nlohmann::ordered_json::array();
   for (const TaskStepCertificate& c : v.certificate.steps) {
     steps.push_back({{"certified", c.certified},
@@ -130,6 +155,54 @@ int RunTaskVerify(const TaskCliOptions& o) {
   PrintJson(doc);
   return v.verified() ? kExitOk : kExitNo;
 }
+
+#ifdef URPLAN_HAVE_RENDER
+int RunTaskPlay(const TaskCliOptions& o) {
+  if (o.video.empty() == o.frames.empty()) throw InputError("give exactly one of --video F.mp4, --frames DIR");
+  const LoadedTask task = LoadTaskInput(o);
+  const std::shared_ptr<const Scene>& scene = task.scene;
+  const TaskTimeline timeline = MakeTaskTimeline(scene, task.motion);
+  RenderOptions ro;
+  ro.width = o.width;
+  ro.height = o.height;
+  EglContext context;
+  ro.high_quality = o.quality == "high" || (o.quality == "auto" && !context.software());
+  Renderer renderer(scene, ro, context);
+  Overlay overlay;
+  const InverseKinematics ik(scene, scene->tcp());
+  for (int k = 0; k <= 400; ++k) {
+    const JointVector q = timeline.At(timeline.duration * k / 400, nullptr);
+    overlay.trace.push_back(scene->base_pose().pos + scene->base_pose().rot * ik.Forward(q).pos);
+  }
+  std::unique_ptr<FrameSink> sink;
+  if (!o.frames.empty()) {
+    sink = std::make_unique<PngFolderSink>(o.frames);
+  } else {
+    sink = std::make_unique<VideoSink>(o.video, o.width, o.height, o.fps);
+  }
+  const DataPtr data = MakeData(scene->model());
+  const int frames = FrameCount(timeline.duration, o.fps);
+  for (int k = 0; k < frames; ++k) {
+    ThrowIfInterrupted();
+    std::size_t step = 0;
+    const JointVector q = timeline.At(k / o.fps, &step);
+    // The model as the task has it at this step: the part carried, released or at home.
+    const mjModel* m = timeline.scenes[step]->model();
+    mju_copy(data->qpos, m->qpos0, m->nq);
+    scene->SetArmQpos(q, data->qpos);
+    mj_kinematics(m, data.get());
+    mj_camlight(m, data.get());
+    sink->Write(renderer.Render(data.get(), overlay));
+  }
+  sink->Finish();
+  PrintJson({{"input", o.input},
+             {"frames", frames},
+             {"duration_s", timeline.duration},
+             {"output", o.frames.empty() ? o.video : o.frames},
+             {"renderer", context.renderer()}});
+  return kExitOk;
+}
+#endif
 
 }  // namespace
 
@@ -184,6 +257,25 @@ void RegisterTask(CLI::App& root, Commands& commands) {
       "  urplan task verify out/pick_place.json\n"
       "  urplan task verify out/pick_place.script --scene mjcf/scenes/pick_place.xml");
   commands.push_back({ver, [o] { return RunTaskVerify(*o); }});
+
+#ifdef URPLAN_HAVE_RENDER
+  CLI::App* play = task->add_subcommand(
+      "play", "Play a task result or program back headless: the arm, and the part where the task has it");
+  play->add_option("input", o->input, "Task result JSON or task program (.script)")->required();
+  play->add_option("--scene", o->scene, "MJCF scene file (a program needs it; default: the result's)");
+  play->add_option("--video", o->video, "MP4 (H.264) file, through ffmpeg");
+  play->add_option("--frames", o->frames, "Folder for frame_00000.png, ...");
+  play->add_option("--width", o->width, "Image width [px]")->check(CLI::Range(16, 8192))->capture_default_str();
+  play->add_option("--height", o->height, "Image height [px]")->check(CLI::Range(16, 8192))->capture_default_str();
+  play->add_option("--fps", o->fps, "Frames per second of motion")->check(CLI::Range(0.1, 1000.0))->capture_default_str();
+  play->add_option("--quality", o->quality, "high, fast, or auto (high on a GPU, fast on a CPU renderer)")
+      ->check(CLI::IsMember({"auto", "high", "fast"}))
+      ->capture_default_str();
+  play->footer(
+      "Example:\n"
+      "  urplan task play out/pick_place.json --video out/pick_place.mp4");
+  commands.push_back({play, [o] { return RunTaskPlay(*o); }});
+#endif
 }
 
 }  // namespace urplan::cli

@@ -359,3 +359,48 @@ TEST(TaskCli, PlanExportVerifyAndBadInputWritesNothing) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST_F(Task, TheTimelineRunsLinesStraightAtMovelSpeedAndCarriesThePart) {
+  TaskPlanOptions options;
+  const TaskPlan plan = PlanTask(spec_, scene_, options);
+  ASSERT_TRUE(plan.ok) << plan.failure;
+  const TaskTimeline timeline = MakeTaskTimeline(scene_, plan.motion);
+  ASSERT_EQ(timeline.pieces.size(), plan.motion.steps.size());
+  // The lift (step 5): 136 mm at v = 0.1 m/s, a = 0.5 m/s^2: 0.2 s + 1.36 s.
+  const TaskTimeline::Piece& lift = timeline.pieces[5];
+  EXPECT_NEAR(lift.duration, 0.1 / 0.5 + 0.136 / 0.1, 1e-9);
+  // The sleeps hold for their seconds; outputs and attach take none.
+  EXPECT_DOUBLE_EQ(timeline.pieces[3].duration, 0.5);
+  EXPECT_DOUBLE_EQ(timeline.pieces[2].duration, 0.0);
+  EXPECT_DOUBLE_EQ(timeline.pieces[4].duration, 0.0);
+  const Pose from = ik_.Forward(timeline.At(lift.start, nullptr));
+  const Pose to = ik_.Forward(timeline.At(lift.start + lift.duration, nullptr));
+  EXPECT_NEAR((to.pos - from.pos).norm(), 0.136, 1e-6);
+  const DataPtr data = MakeData(scene_->model());
+  const int part = mj_name2id(scene_->model(), mjOBJ_GEOM, "part_block");
+  for (int k = 0; k <= 20; ++k) {
+    std::size_t step = 0;
+    const double t = lift.start + lift.duration * k / 20;
+    const JointVector q = timeline.At(t, &step);
+    EXPECT_TRUE(step == 5u || k == 20) << step;  // its end is where the next step starts
+    const Pose p = ik_.Forward(q);
+    // On the straight line between its ends.
+    const Eigen::Vector3d d = (to.pos - from.pos).normalized();
+    const Eigen::Vector3d off = (p.pos - from.pos) - d * d.dot(p.pos - from.pos);
+    EXPECT_LT(off.norm(), 1e-4) << t;
+    // The part rides at the TCP: its centre 30 mm below the tool tip, along the tool axis.
+    const mjModel* m = timeline.scenes[step]->model();
+    mju_copy(data->qpos, m->qpos0, m->nq);
+    scene_->SetArmQpos(q, data->qpos);
+    mj_kinematics(m, data.get());
+    const Pose tcp = scene_->TcpPose(data.get());
+    const Eigen::Vector3d centre(data->geom_xpos + 3 * part);
+    EXPECT_LT((centre - (tcp.pos + tcp.rot * Eigen::Vector3d(0, 0, 0.03))).norm(), 2e-3) << t;
+  }
+}
+
+}  // namespace
+}  // namespace urplan

@@ -8,6 +8,8 @@
 #include "src/certify/verifier.h"
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/inverse_kinematics.h"
+#include "src/kinematics/line_path.h"
+#include "src/core/timing.h"
 
 namespace urplan {
 namespace {
@@ -246,6 +248,127 @@ ExportedTask ExportTask(const std::shared_ptr<const Scene>& scene, const TaskRes
   }
   out.text = text;
   return out;
+}
+
+namespace {
+
+// Distance along a trapezoid (accelerate at a to v, cruise, decelerate) of length `length` at
+// time t, and its duration.
+double TrapezoidDuration(double length, double a, double v) {
+  if (length <= 0) return 0.0;
+  if (length >= v * v / a) return v / a + length / v;
+  return 2.0 * std::sqrt(length / a);
+}
+double TrapezoidDistance(double length, double a, double v, double t) {
+  const double total = TrapezoidDuration(length, a, v);
+  if (t <= 0) return 0.0;
+  if (t >= total) return length;
+  if (length >= v * v / a) {
+    const double ta = v / a;
+    if (t < ta) return 0.5 * a * t * t;
+    if (t > total - ta) return length - 0.5 * a * (total - t) * (total - t);
+    return 0.5 * v * ta + v * (t - ta);
+  }
+  const double half = 0.5 * total;
+  return t < half ? 0.5 * a * t * t : length - 0.5 * a * (total - t) * (total - t);
+}
+
+}  // namespace
+
+TaskTimeline MakeTaskTimeline(const std::shared_ptr<const Scene>& scene, const TaskMotion& motion) {
+  TaskTimeline out;
+  out.base = scene;
+  out.ik = std::make_shared<InverseKinematics>(scene, scene->tcp());
+  TaskWorld world(scene, motion);
+  JointVector q = motion.start;
+  double t = 0.0;
+  for (std::size_t i = 0; i < motion.steps.size(); ++i) {
+    const TaskMotionStep& step = motion.steps[i];
+    world.Apply(i, q);
+    out.scenes.push_back(world.SceneFor(i));
+    TaskTimeline::Run run;
+    double duration = 0.0;
+    switch (step.kind) {
+      case Kind::kMove: {
+        run.path = step.path;
+        if (!run.path.empty()) run.path.front() = q;
+        run.move = step.move;
+        duration = TimePath(run.path, step.move).duration;
+        q = run.path.back();
+        break;
+      }
+      case Kind::kLine: {
+        LineOptions lo;
+        lo.tool_speed = step.v;
+        run.from = out.ik->Forward(q);
+        run.to = FromPendant(step.target);
+        const LinePath line = BuildLine(*out.ik, *scene, q, run.to, lo);
+        if (!line.ok) {
+          throw InputError("step " + std::to_string(step.index) + " (line): " + line.refusal);
+        }
+        run.branch = line.branch;
+        run.path = {q};
+        run.length = line.length > 0 ? line.length
+                                     : RotationVector(run.from.rot.transpose() * run.to.rot).norm();
+        run.a = step.a;
+        run.v = step.v;
+        duration = TrapezoidDuration(run.length, run.a, run.v);
+        q = line.q.back();
+        break;
+      }
+      case Kind::kSleep:
+        run.path = {q};
+        duration = step.seconds;
+        break;
+      default:
+        run.path = {q};
+        break;
+    }
+    out.runs.push_back(run);
+    out.pieces.push_back({i, t, duration});
+    t += duration;
+  }
+  out.duration = t;
+  return out;
+}
+
+JointVector TaskTimeline::At(double t, std::size_t* step) const {
+  t = std::clamp(t, 0.0, duration);
+  std::size_t k = 0;
+  // The last piece that has started by t (zero-length pieces at t included: their state shows).
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (pieces[i].start <= t) k = i;
+  }
+  // Prefer a piece that is running at t over a zero-length one that starts at its end.
+  while (k > 0 && pieces[k].duration == 0 && pieces[k].start == t && pieces[k - 1].start < t &&
+         pieces[k - 1].start + pieces[k - 1].duration > t) {
+    --k;
+  }
+  if (step) *step = pieces[k].step;
+  const Run& run = runs[k];
+  const double local = t - pieces[k].start;
+  const Kind kind = run.branch >= 0 ? Kind::kLine : (run.path.size() > 1 ? Kind::kMove : Kind::kSleep);
+  if (kind == Kind::kMove) {
+    const Timing timing = TimePath(run.path, run.move);
+    // The segment running at `local`, and where along it.
+    for (std::size_t s = 0; s + 1 < run.path.size(); ++s) {
+      const double t0 = timing.time_from_start[s], t1 = timing.time_from_start[s + 1];
+      if (local <= t1 || s + 2 == run.path.size()) {
+        const MoveProfile profile = ProfileMove(run.path[s], run.path[s + 1], run.move);
+        const double fraction = MoveFraction(profile, std::clamp(local - t0, 0.0, t1 - t0));
+        return run.path[s] + fraction * (run.path[s + 1] - run.path[s]);
+      }
+    }
+    return run.path.back();
+  }
+  if (kind == Kind::kLine) {
+    const double s = run.length > 0 ? TrapezoidDistance(run.length, run.a, run.v, local) / run.length
+                                    : 1.0;
+    JointVector q;
+    if (LineJoints(*ik, run.from, run.to, run.branch, run.path.front(), s, &q)) return q;
+    return run.path.front();
+  }
+  return run.path.front();
 }
 
 }  // namespace urplan

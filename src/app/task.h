@@ -13,6 +13,7 @@
 #include "src/certify/task_certifier.h"
 #include "src/core/task_motion.h"
 #include "src/io/task_program.h"
+#include "src/kinematics/inverse_kinematics.h"
 #include "src/model/task_file.h"
 
 namespace urplan {
@@ -71,6 +72,38 @@ struct ExportedTask {
 };
 ExportedTask ExportTask(const std::shared_ptr<const Scene>& scene, const TaskResultFile& result,
                         const std::string& name, double start_tolerance);
+
+// A task's motion in time, as the controller runs it: a move's movej segments with the movej
+// profile (stopping at every waypoint: r = 0), a line with movel's trapezoid along the line (tool
+// acceleration a, speed v) on the inverse kinematics of its branch, a sleep as a hold; outputs,
+// attach and detach take no time. Each sample knows its step, so that the part is drawn where the
+// task has it (carried or released).
+struct TaskTimeline {
+  struct Piece {
+    std::size_t step = 0;  // index into motion.steps
+    double start = 0.0, duration = 0.0;
+  };
+  std::vector<Piece> pieces;
+  double duration = 0.0;
+  // Per step, the scene it runs in (TaskWorld::SceneFor after the steps before it).
+  std::vector<std::shared_ptr<const Scene>> scenes;
+  // The joints at time t (clamped to [0, duration]) and the step running then.
+  JointVector At(double t, std::size_t* step) const;
+
+  // Internals of At: per piece, what it runs.
+  struct Run {
+    Path path;                   // move: waypoints; hold: one configuration
+    MoveParameters move;         // move
+    Pose from, to;               // line
+    int branch = -1;             // line
+    double length = 0.0, a = 0.0, v = 0.0;  // line: metres (or radians for a pure turn)
+  };
+  std::vector<Run> runs;
+  std::shared_ptr<const Scene> base;
+  std::shared_ptr<InverseKinematics> ik;
+};
+// Throws InputError as TaskWorld does, or when a line cannot be built (a motion not certified).
+TaskTimeline MakeTaskTimeline(const std::shared_ptr<const Scene>& scene, const TaskMotion& motion);
 
 // The line's target in the base frame for a line step from the TCP pose `from` (base frame).
 Pose LineTarget(const Scene& scene, const TaskSpecStep& step, const Pose& from);
