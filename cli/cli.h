@@ -40,6 +40,12 @@ void RegisterStatus(CLI::App& root, Commands& commands);
 void RegisterPlay(CLI::App& root, Commands& commands);
 void RegisterScene(CLI::App& root, Commands& commands);
 void RegisterTask(CLI::App& root, Commands& commands);
+// Tasks through `urplan export` and `urplan verify`: whether a file is a task result or a task
+// program, and the task commands' work for it.
+bool IsTaskInput(const std::string& path);
+int ExportTaskFor(const std::string& input, const std::string& scene, const std::string& out,
+                  const std::string& name, double start_tolerance);
+int VerifyTaskFor(const std::string& input, const std::string& scene);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);

@@ -21,6 +21,15 @@ int RunExport(ExportCliOptions o) {
     throw InputError("--name '" + o.program.name +
                      "' must be [A-Za-z_][A-Za-z0-9_]* of at most 31 characters");
   }
+  if (IsTaskInput(o.trajectory)) {
+    // A task result (urplan task plan): re-certified and written as one program.
+    if (!o.problem.empty() || o.program.bare || o.no_start_guard) {
+      throw InputError(o.trajectory +
+                       " is a task result: --problem, --bare and --no-start-guard do not apply");
+    }
+    return ExportTaskFor(o.trajectory, o.scene, o.out, o.program.name,
+                         o.program.start_tolerance);
+  }
   std::optional<Problem> problem;
   if (!o.problem.empty()) problem = LoadProblem(o.problem);
   const auto scene = Scene::Load(o.scene, o.scene_flags.options(problem));
@@ -61,7 +70,9 @@ void RegisterExport(CLI::App& root, Commands& commands) {
   auto o = std::make_shared<ExportCliOptions>();
   CLI::App* app = root.add_subcommand(
       "export", "Verify a trajectory as the program will run it, then write it as URScript");
-  app->add_option("trajectory", o->trajectory, "Trajectory JSON (from urplan plan)")->required();
+  app->add_option("trajectory", o->trajectory,
+                  "Trajectory JSON (from urplan plan), or a task result (urplan task plan)")
+      ->required();
   app->add_option("--scene", o->scene, "MJCF scene file")->required();
   app->add_option("--out", o->out, "URScript file to write")->required();
   o->scene_flags.Add(app);

@@ -206,6 +206,35 @@ int RunTaskPlay(const TaskCliOptions& o) {
 
 }  // namespace
 
+bool IsTaskInput(const std::string& path) {
+  std::string text;
+  try {
+    text = ReadFileBytes(path);
+  } catch (const InputError&) {
+    return false;  // the command's own reading reports it
+  }
+  return LooksLikeTaskResult(text) ||
+         text.find("# " + std::string(kStepMarker)) != std::string::npos;
+}
+
+int ExportTaskFor(const std::string& input, const std::string& scene, const std::string& out,
+                  const std::string& name, double start_tolerance) {
+  TaskCliOptions o;
+  o.input = input;
+  o.scene = scene;
+  o.out = out;
+  o.name = name;
+  o.start_tolerance = start_tolerance;
+  return RunTaskExport(o);
+}
+
+int VerifyTaskFor(const std::string& input, const std::string& scene) {
+  TaskCliOptions o;
+  o.input = input;
+  o.scene = scene;
+  return RunTaskVerify(o);
+}
+
 void RegisterTask(CLI::App& root, Commands& commands) {
   CLI::App* task = root.add_subcommand(
       "task", "Tasks: moves, straight lines, gripper I/O and carried parts, certified end to end");

@@ -15,6 +15,12 @@ struct VerifyCliOptions {
 };
 
 int RunVerify(VerifyCliOptions options) {
+  if (IsTaskInput(options.trajectory)) {
+    if (!options.problem.empty()) {
+      throw InputError(options.trajectory + " is a task: --problem does not apply");
+    }
+    return VerifyTaskFor(options.trajectory, options.scene);
+  }
   std::optional<Problem> problem;
   if (!options.problem.empty()) problem = LoadProblem(options.problem);
   const auto scene = Scene::Load(options.scene, options.scene_flags.options(problem));
@@ -36,7 +42,8 @@ void RegisterVerify(CLI::App& root, Commands& commands) {
       "verify",
       "Certify a trajectory: every segment collision-free (not sampled), limits, speeds; exit 0/1");
   app->add_option("trajectory", options->trajectory,
-                  "Trajectory JSON (from urplan plan) or URScript program (.script)")
+                  "Trajectory JSON (from urplan plan), URScript program (.script), or a task "
+                  "result or task program (urplan task)")
       ->required();
   app->add_option("--scene", options->scene, "MJCF scene file")->required();
   options->scene_flags.Add(app);

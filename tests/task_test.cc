@@ -346,6 +346,17 @@ TEST(TaskCli, PlanExportVerifyAndBadInputWritesNothing) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   r = RunCli({"task", "verify", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  // The general commands take tasks too.
+  const std::string scene = testing::SourcePath("mjcf/scenes/pick_place.xml");
+  const std::string program2 = (dir.path() / "t2.script").string();
+  r = RunCli({"export", "--scene", scene, out, "--out", program2});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(testing::ReadFile(program2), HasSubstr("def urplan_program():"));
+  r = RunCli({"verify", "--scene", scene, program2});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"kind\": \"task program\""));
+  r = RunCli({"verify", "--scene", scene, out});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   // Bad input: an unknown step field; exit 2, nothing written.
   std::string text = testing::ReadFile(task);
   text.replace(text.find("\"v\": 0.1"), 8, "\"speed\": 0.1");
@@ -400,6 +411,55 @@ TEST_F(Task, TheTimelineRunsLinesStraightAtMovelSpeedAndCarriesThePart) {
     const Eigen::Vector3d centre(data->geom_xpos + 3 * part);
     EXPECT_LT((centre - (tcp.pos + tcp.rot * Eigen::Vector3d(0, 0, 0.03))).norm(), 2e-3) << t;
   }
+}
+
+}  // namespace
+}  // namespace urplan
+
+#include "src/kinematics/kinematics.h"
+#include "tests/fake_controller.h"
+
+namespace urplan {
+namespace {
+
+TEST(TaskSend, ATaskProgramIsSentAndRunToItsEndButNotFollowed) {
+  testing::TempDir dir;
+  const std::string result = (dir.path() / "t.json").string();
+  const std::string program = (dir.path() / "t.script").string();
+  const std::string scene_path = testing::SourcePath("mjcf/scenes/pick_place.xml");
+  ASSERT_EQ(RunCli({"task", "plan", testing::SourcePath("mjcf/tasks/pick_place.json"), "--out",
+                    result})
+                .exit_code,
+            0);
+  ASSERT_EQ(RunCli({"task", "export", result, "--out", program}).exit_code, 0);
+  const std::string text = testing::ReadFile(program);
+  EXPECT_THAT(text, HasSubstr("# urplan-stamp: "));
+  const auto scene = Scene::Load(scene_path);
+  testing::FakeControllerOptions o;
+  o.q = ReadTaskResult(result).motion.start;
+  Kinematics kinematics(scene);
+  o.tcp = ToPendant(scene->base_pose().Inverse() * kinematics.FramePose(o.q, scene->tcp()));
+  testing::FakeController c(o);
+  std::vector<std::string> args = {"send", program, "--host", "127.0.0.1", "--port",
+                                   std::to_string(c.secondary_port()), "--rtde-port",
+                                   std::to_string(c.rtde_port()), "--dashboard-port",
+                                   std::to_string(c.dashboard_port()), "--timeout", "20",
+                                   "--scene", scene_path};
+  CliResult r = RunCli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(c.programs().size(), 1u);
+  EXPECT_EQ(c.programs()[0], text);
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["run"]["completed"], true);
+  // The run is timed on the task's timeline (lines and sleeps included).
+  EXPECT_NEAR(doc["run"]["planned_duration_s"].get<double>(),
+              MakeTaskTimeline(scene, ReadTaskResult(result).motion).duration, 1e-9);
+  // --follow measures movej segments only: refused before anything is sent.
+  args.push_back("--follow");
+  r = RunCli(args);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("movel lines; send it without --follow"));
+  EXPECT_EQ(c.programs().size(), 1u);
 }
 
 }  // namespace

@@ -60,6 +60,17 @@ if command -v ffmpeg >/dev/null; then
   build/urplan play --scene mjcf/scenes/seed_workspace.xml out/seed.script --video out/seed.mp4 \
       --quiet >/dev/null
 fi
+task=mjcf/tasks/pick_place.json
+echo "== urplan task plan $task --out out/pick_place.json (a pick-and-place task: lines, gripper I/O, the part carried)" >&2
+build/urplan task plan "$task" --out out/pick_place.json >/dev/null
+echo "== urplan task export out/pick_place.json --out out/pick_place.script" >&2
+build/urplan task export out/pick_place.json --out out/pick_place.script >/dev/null
+echo "== urplan task verify out/pick_place.script --scene mjcf/scenes/pick_place.xml" >&2
+build/urplan task verify out/pick_place.script --scene mjcf/scenes/pick_place.xml >/dev/null
+if command -v ffmpeg >/dev/null; then
+  echo "== urplan task play out/pick_place.json --video out/pick_place.mp4" >&2
+  build/urplan task play out/pick_place.json --video out/pick_place.mp4 >/dev/null
+fi
 echo "== out/seed_path.csv (waypoints, radians)" >&2
 cat out/seed_path.csv
 echo "== out/seed.script (its start guard halts it unless the arm is at the start; check the arm with build/urplan status --host ROBOT_IP, send it with build/urplan send out/seed.script --host ROBOT_IP)" >&2

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "src/app/task.h"
 #include "src/io/dashboard.h"
+#include "src/io/task_program.h"
 #include "src/io/script_stamp.h"
 #include "src/io/secondary.h"
 #include "src/io/urscript.h"
@@ -174,7 +176,40 @@ SendOutcome SendProgram(const SendRequest& o) {
                                   "edited after urplan export verified it; export it again") +
                            "; nothing sent");
   }
-  const ScriptMotion motion = MotionOf(program, o.program);
+  // A task program (src/io/task_program.h): its start and guard; it is timed on its scene.
+  bool task = false;
+  for (const ScriptStep& s : program.steps) {
+    task |= s.kind == ScriptStep::Kind::kMovel || s.kind == ScriptStep::Kind::kOutput ||
+            s.kind == ScriptStep::Kind::kMarker;
+  }
+  ScriptMotion motion;
+  double task_duration = 0.0;
+  JointVector task_end = JointVector::Zero();
+  if (task) {
+    if (o.follow) {
+      throw InputError(o.program +
+                       ": --follow measures the distance to movej segments, and this task "
+                       "program has movel lines; send it without --follow");
+    }
+    double guard_tolerance = 0.0;
+    const TaskMotion task_motion = TaskMotionOf(program, o.program, &guard_tolerance);
+    motion.path = {task_motion.start};
+    motion.lines = {program.steps.size() > 1 ? program.steps[1].line : 0};
+    motion.blend = {0.0};
+    motion.hold = {0.0};
+    motion.guard = StartGuard{task_motion.start, guard_tolerance};
+    if (o.wait) {
+      if (o.scene.empty()) {
+        throw InputError(o.program + ": a task program is timed on its scene (its lines' "
+                                     "lengths): give --scene");
+      }
+      const TaskTimeline timeline = MakeTaskTimeline(Scene::Load(o.scene), task_motion);
+      task_duration = timeline.duration;
+      task_end = timeline.At(timeline.duration, nullptr);
+    }
+  } else {
+    motion = MotionOf(program, o.program);
+  }
   if (o.follow) {
     for (std::size_t i = 0; i < motion.blend.size(); ++i) {
       if (motion.blend[i] > 0) {
@@ -358,7 +393,9 @@ SendOutcome SendProgram(const SendRequest& o) {
 
   // What the controller does, until the program has run to its end or failed.
   const Timing planned = TimePath(motion.path, motion.moves);
-  const double run_limit = planned.duration + motion.sleep_s + o.run_margin;
+  const double planned_s = task ? task_duration : planned.duration + motion.sleep_s;
+  const double run_limit = planned_s + o.run_margin;
+  const JointVector last_target = task ? task_end : motion.path.back();
   const double start_limit = o.start_timeout > 0 ? o.start_timeout : o.timeout;
   nlohmann::ordered_json states = nlohmann::ordered_json::array();
   nlohmann::ordered_json messages = nlohmann::ordered_json::array();
@@ -459,11 +496,11 @@ SendOutcome SendProgram(const SendRequest& o) {
         drain_secondary();
         if (!out.failure.empty()) break;
         int joint = 0;
-        const double away = (sample.actual_q - motion.path.back()).cwiseAbs().maxCoeff(&joint);
+        const double away = (sample.actual_q - last_target).cwiseAbs().maxCoeff(&joint);
         if (away > tube) {
           fail(Num("at t = %.3f s the program stopped before its end: ", t) + "joint " +
                std::to_string(joint + 1) + " (" + kUrJointNames[joint] + ") is " +
-               Num("%.4f rad", away) + " from the last movej's target");
+               Num("%.4f rad", away) + " from the last target");
         } else {
           out.completed = true;
         }
@@ -471,7 +508,7 @@ SendOutcome SendProgram(const SendRequest& o) {
       }
       if (t - played_at > run_limit) {
         fail(Num("the program was still running %.1f s after it started", t - played_at) +
-             Num(" (planned %.1f s with sleeps)", planned.duration + motion.sleep_s));
+             Num(" (planned %.1f s with sleeps)", planned_s));
         break;
       }
     }
@@ -488,7 +525,7 @@ SendOutcome SendProgram(const SendRequest& o) {
       {"completed", out.completed},
       {"failure", out.failure.empty() ? nullptr : nlohmann::ordered_json(out.failure)},
       {"duration_s", played_at >= 0 ? t - played_at : 0.0},
-      {"planned_duration_s", planned.duration + motion.sleep_s},
+      {"planned_duration_s", planned_s},
       {"states", states},
       {"messages", messages},
       {"follow",

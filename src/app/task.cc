@@ -5,6 +5,8 @@
 #include "src/app/ik.h"
 #include "src/app/plan.h"
 #include "src/certify/certifier.h"
+#include "src/io/script_stamp.h"
+#include "src/platform/sha256.h"
 #include "src/certify/verifier.h"
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/inverse_kinematics.h"
@@ -231,14 +233,18 @@ ExportedTask ExportTask(const std::shared_ptr<const Scene>& scene, const TaskRes
   char padding[64];
   std::snprintf(padding, sizeof padding, "%.6g", result.padding);
   const std::vector<std::string> header = {
-      "urplan task program (issue 26): certified collision-free with " + std::string(padding) +
+      "urplan task program: certified collision-free with " + std::string(padding) +
           " m padding, lines continuously, carried parts included",
-      "task: " + result.task, "scene: " + result.scene, "tcp: " + result.scene_options.tcp,
+      "task: " + result.task, "scene: " + result.scene,
+      std::string(kSceneShaComment.substr(2)) + Sha256OfFile(scene->path()),
+      "the TCP of the controller must match the model's TCP '" + result.scene_options.tcp +
+          "' for the lines to be what was certified",
       std::string(kStartGuardHeader) + ScriptNumber(start_tolerance) + " rad",
       "movel: the TCP moves on the straight line to the target, its orientation turning about "
       "one fixed axis, at a (m/s^2) and v (m/s); t=0, r=0 (it stops at the target)"};
   const UrProgram program = TaskProgram(result.motion, name, start_tolerance, header);
-  const std::string text = WriteUrScript(program);
+  // The stamp binds the text to the scene it was certified in (send checks both).
+  const std::string text = InsertStamp(WriteUrScript(program), "# the TCP of the controller");
   // Read back: what the controller will read is what was certified.
   double tolerance = 0.0;
   const TaskMotion back = TaskMotionOf(ParseUrScript(text, "the written program"), "the written program", &tolerance);
