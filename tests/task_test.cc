@@ -464,3 +464,124 @@ TEST(TaskSend, ATaskProgramIsSentAndRunToItsEndButNotFollowed) {
 
 }  // namespace
 }  // namespace urplan
+
+#include <random>
+
+#include "tests/mujoco_judge.h"
+
+namespace urplan {
+namespace {
+
+// MuJoCo's narrow phase at margin 0 for every pair of `scene` at q: the deepest contact's
+// distance (negative: penetration), +inf when none touch.
+double NarrowPhaseDepth(const Scene& scene, mjData* d, const JointVector& q) {
+  const mjModel* m = scene.query_model();
+  mju_copy(d->qpos, m->qpos0, m->nq);
+  scene.SetArmQpos(q, d->qpos);
+  mj_kinematics(m, d);
+  std::array<mjContact, mjMAXCONPAIR> contacts;
+  double deepest = std::numeric_limits<double>::infinity();
+  for (const GeomPair& p : scene.collision_pairs()) {
+    const int n = p.collide(m, d, contacts.data(), p.geom1, p.geom2, 0);
+    for (int k = 0; k < n; ++k) deepest = std::min(deepest, contacts[k].dist);
+  }
+  return deepest;
+}
+
+// Every configuration of the line's IK curve, <= 0.05 degrees and <= 0.5 mm apart.
+Path DenseLine(const InverseKinematics& ik, const LineCertificate& c, const Pose& from,
+               const Pose& to, int branch, double length) {
+  Path out;
+  for (std::size_t p = 0; p + 1 < c.s.size(); ++p) {
+    const double sa = c.s[p], sb = c.s[p + 1];
+    const double joint_step = (c.q[p + 1] - c.q[p]).cwiseAbs().maxCoeff();
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max(
+                                  joint_step / DegToRad(0.05), (sb - sa) * length / 0.0005))));
+    for (int k = 0; k < n; ++k) {
+      JointVector q;
+      if (LineJoints(ik, from, to, branch, c.q[p], sa + (sb - sa) * k / n, &q)) out.push_back(q);
+    }
+  }
+  out.push_back(c.q.back());
+  return out;
+}
+
+TEST(LineCertificate, RandomLinesCertifiedAreCollisionFreeAtEveryDenseSample) {
+  // Lines in random directions from random valid configurations of the seed workspace, held to
+  // MuJoCo's own mj_collision at margin 0 every 0.05 degrees and 0.5 mm along them.
+  const auto scene = Scene::Load(testing::SourcePath("mjcf/scenes/seed_workspace.xml"));
+  InverseKinematics ik(scene, scene->tcp());
+  CollisionChecker checker(scene, CheckerOptions{0.001});
+  testing::MujocoJudge judge(*scene);
+  std::mt19937_64 rng(26);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int certified = 0, refused = 0, tried = 0;
+  while (tried < 400 && certified < 25) {
+    JointVector q0;
+    for (int i = 0; i < kArmJoints; ++i) q0[i] = unit(rng) * kPi;
+    if (!checker.IsValid(q0)) continue;
+    ++tried;
+    const Pose from = ik.Forward(q0);
+    Pose to = from;
+    const Eigen::Vector3d dir(unit(rng), unit(rng), unit(rng));
+    to.pos += (0.02 + 0.10 * std::abs(unit(rng))) * dir.normalized();
+    to.rot = from.rot * RotationFromVector(0.3 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+    LineOptions lo;
+    lo.tool_speed = 0.05;
+    const LinePath line = BuildLine(ik, *scene, q0, to, lo);
+    if (!line.ok) continue;
+    LineCertifyOptions co;
+    co.tool_speed = 0.05;
+    const LineCertificate c = CertifyLine(checker, ik, from, to, line, co);
+    if (!c.certified) {
+      ++refused;
+      continue;
+    }
+    ++certified;
+    for (const JointVector& q : DenseLine(ik, c, from, to, line.branch, line.length)) {
+      ASSERT_EQ(judge.Depth(q), std::numeric_limits<double>::infinity())
+          << "a certified line touches at " << q.transpose();
+      const Pose p = ik.Forward(q);
+      const Eigen::Vector3d d = (to.pos - from.pos).normalized();
+      const Eigen::Vector3d off = (p.pos - from.pos) - d * d.dot(p.pos - from.pos);
+      ASSERT_LT(off.norm(), 1e-4);  // within 0.1 mm of the straight line
+    }
+  }
+  EXPECT_GE(certified, 25) << "tried " << tried << ", refused " << refused;
+}
+
+TEST_F(Task, EveryLineOfTheExampleIsCollisionFreeDenselyWithThePartWhereItIs) {
+  TaskPlanOptions options;
+  const TaskPlan plan = PlanTask(spec_, scene_, options);
+  ASSERT_TRUE(plan.ok) << plan.failure;
+  TaskWorld world(scene_, plan.motion);
+  JointVector q = plan.motion.start;
+  std::size_t next = 0;
+  int lines = 0, samples = 0;
+  const DataPtr data = MakeData(scene_->query_model());
+  for (std::size_t i = 0; i < plan.motion.steps.size(); ++i) {
+    const TaskMotionStep& step = plan.motion.steps[i];
+    if (step.kind != Kind::kMove && step.kind != Kind::kLine) {
+      world.Apply(i, q);
+      continue;
+    }
+    const TaskStepCertificate& c = plan.certificate.steps[next++];
+    if (step.kind == Kind::kLine) {
+      ++lines;
+      const std::shared_ptr<const Scene> here = world.SceneFor(i);
+      const Pose from = ik_.Forward(q), to = FromPendant(step.target);
+      for (const JointVector& x : DenseLine(ik_, c.line, from, to, c.branch, c.length)) {
+        ASSERT_GE(NarrowPhaseDepth(*here, data.get(), x), 0.0) << "step " << i;
+        ASSERT_LT((ik_.Forward(x).pos - from.pos).cross((to.pos - from.pos).normalized()).norm(),
+                  1e-4);
+        ++samples;
+      }
+    }
+    q = c.end;
+  }
+  EXPECT_EQ(lines, 4);
+  EXPECT_GT(samples, 4 * 272);
+}
+
+}  // namespace
+}  // namespace urplan
