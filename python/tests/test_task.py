@@ -1,0 +1,73 @@
+"""Tasks from Python: Task.load, plan_task, export_urscript of a task result, the same as the CLI."""
+
+import json
+import os
+import subprocess
+
+import pytest
+
+import urplan
+from conftest import SOURCE_DIR
+
+TASK = str(SOURCE_DIR / "mjcf" / "tasks" / "pick_place.json")
+
+
+def test_a_task_plans_certifies_and_exports_as_the_cli_does(tmp_path):
+    task = urplan.Task.load(TASK)
+    assert task.steps[:5] == ["move", "line", "io", "sleep", "attach"]
+    assert task.start.shape == (6,)
+    scene = urplan.Scene(task.scene)
+    result = urplan.plan_task(scene, task)
+    assert result.certified, result.failure
+    assert result.failure == ""
+    steps = result.steps
+    assert [s["kind"] for s in steps] == task.steps
+    lifted = steps[5]
+    assert lifted["kind"] == "line"
+    assert lifted["certificate"]["carried"] == ["part"]
+    assert lifted["certificate"]["pieces"] > 100
+    assert lifted["certificate"]["max_distance_deviation_m"] < 0.001
+    assert all(f["certify_ms"] >= 0 for f in result.figures)
+    # The same file as `urplan task plan` writes (same seed, same result).
+    out = tmp_path / "cli.json"
+    subprocess.run([os.environ["URPLAN_BINARY"], "task", "plan", TASK, "--out", str(out)],
+                   check=True, capture_output=True)
+    assert json.loads(result.to_json())["steps"] == json.loads(out.read_text())["steps"]
+    program = urplan.export_urscript(result, name="pick_place")
+    assert program.startswith("def pick_place():")
+    assert "movel(p[" in program and "set_tool_digital_out(0, True)" in program
+    result.save(tmp_path / "py.json")
+    assert json.loads((tmp_path / "py.json").read_text())["format"] == "urplan-task-result"
+
+
+def test_bad_tasks_raise_python_errors(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        urplan.Task.load(str(tmp_path / "absent.json"))
+    bad = tmp_path / "bad.json"
+    text = open(TASK).read().replace('"v": 0.1', '"v": -1', 1)
+    bad.write_text(text.replace('"../scenes/', '"' + str(SOURCE_DIR / "mjcf" / "scenes") + "/"))
+    with pytest.raises(ValueError, match=r"steps\[1\] \(line\): 'v' \(m/s\) must be positive"):
+        urplan.Task.load(str(bad))
+    task = urplan.Task.load(TASK)
+    with pytest.raises(TypeError, match="task must be a urplan.Task"):
+        urplan.plan_task(urplan.Scene(task.scene), TASK)
+    result = urplan.plan_task(urplan.Scene(task.scene), task)
+    with pytest.raises(ValueError, match="name 'bad name'"):
+        urplan.export_urscript(result, name="bad name")
+    with pytest.raises(TypeError, match="takes no trajectory"):
+        urplan.export_urscript(result, "t.json")
+
+
+def test_the_readme_task_example_runs(tmp_path):
+    import re
+    import sys
+    text = (SOURCE_DIR / "README.md").read_text()
+    section = text[text.index("\n## Tasks\n"):]
+    section = section[:section.index("\n## ", 1)]
+    (code,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    (tmp_path / "mjcf").symlink_to(SOURCE_DIR / "mjcf")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=600, env=os.environ)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "True ['move', 'line', 'io', 'sleep', 'attach']"
+    assert "movel(p[" in (tmp_path / "pick_place.script").read_text()
