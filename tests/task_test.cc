@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "src/app/task.h"
 #include "src/certify/task_certifier.h"
@@ -365,6 +366,24 @@ TEST(TaskCli, PlanExportVerifyAndBadInputWritesNothing) {
   r = RunCli({"task", "plan", bad, "--out", bad_out});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("steps[1] (line): unknown field 'speed'"));
+  EXPECT_FALSE(std::filesystem::exists(bad_out));
+  // A result whose first move does not start at its start; an attach of an object the scene
+  // does not have: exit 2, nothing written.
+  nlohmann::json doc = nlohmann::json::parse(testing::ReadFile(out));
+  doc["start"][0] = doc["start"][0].get<double>() + 0.1;
+  const std::string moved = dir.Write("moved.json", doc.dump());
+  const std::string moved_out = (dir.path() / "moved.script").string();
+  r = RunCli({"task", "export", moved, "--out", moved_out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("steps[0] (move): its path starts elsewhere than the task's 'start'"));
+  EXPECT_FALSE(std::filesystem::exists(moved_out));
+  std::string ghost = testing::ReadFile(task);
+  ghost.replace(ghost.find("{\"attach\": \"part\"}"), 18, "{\"attach\": \"ghost\"}");
+  ghost.replace(ghost.find("../scenes/pick_place.xml"), 24,
+                testing::SourcePath("mjcf/scenes/pick_place.xml"));
+  r = RunCli({"task", "plan", dir.Write("ghost.json", ghost), "--out", bad_out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("step 4 (attach): no body with geoms or geom named 'ghost'"));
   EXPECT_FALSE(std::filesystem::exists(bad_out));
 }
 

@@ -242,6 +242,19 @@ TaskResultFile ParseTaskResult(const std::string& text, const std::string& path)
     f.motion.steps.push_back(s);
     f.steps_extra.push_back(j.contains("certificate") ? j["certificate"] : json());
   }
+  // The first motion starts at the task's start (a move's first waypoint is where it starts).
+  for (std::size_t i = 0; i < f.motion.steps.size(); ++i) {
+    const TaskMotionStep& s = f.motion.steps[i];
+    if (s.kind == Kind::kLine) break;
+    if (s.kind == Kind::kMove) {
+      if ((s.path.front() - f.motion.start).cwiseAbs().maxCoeff() > 1e-9) {
+        throw InputError(path + ": steps[" + std::to_string(i) +
+                         "] (move): its path starts elsewhere than the task's 'start' (the first "
+                         "motion must start there)");
+      }
+      break;
+    }
+  }
   if (doc.contains("summary")) f.summary = doc["summary"];
   return f;
 }
