@@ -247,8 +247,12 @@ if(URPLAN_PYTHON)
   # The copy follows edits of __init__.py without a rebuild of the module.
   add_custom_target(urplan_python_files ALL
     COMMAND ${CMAKE_COMMAND} -E copy_if_different
-            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py" "${URPLAN_PYTHON_DIR}/__init__.py"
-    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py")
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.pyi"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/py.typed" "${URPLAN_PYTHON_DIR}/"
+    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.pyi"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/py.typed")
   add_dependencies(urplan_python_files _urplan)
 endif()
 

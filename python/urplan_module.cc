@@ -1324,7 +1324,8 @@ void InitModule(py::module_& m) {
   m.attr("__version__") = URPLAN_VERSION;
   // Arguments are taken as Python objects and converted here (so that a wrong type is
   // urplan.InputError): pybind11's signatures would read "handle"; each docstring's first
-  // line gives the call instead.
+  // line gives the call instead, in CPython's text-signature form ("name(sig)\n--\n\n"), which
+  // inspect.signature and help() read.
   py::options options;
   options.disable_function_signatures();
 
@@ -1421,7 +1422,9 @@ void InitModule(py::module_& m) {
              return scene;
            }),
            py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
-           py::arg("exclude") = py::none())
+           py::arg("exclude") = py::none(),
+           "__init__(self, path, tcp=None, joints=None, exclude=None)\n--\n\n"
+           "Loads the MJCF or URDF scene at path; tcp, joints and exclude as Scene's class doc.")
       // Value semantics: a pickle (multiprocessing) or a copy loads the same file with the same
       // options again, into a scene of its own.
       .def(py::pickle([](const PyScene& s) { return SceneState(s); },
@@ -1452,16 +1455,19 @@ void InitModule(py::module_& m) {
           },
           "The TCP as named, or None when the scene has none.")
       .def("check", Discarding(&CheckQuery), py::arg("q"), py::arg("padding") = 0.0,
+           "check(self, q, padding=0.0)\n--\n\n"
            "check(q, padding=0.0) -> CheckResult: joint limits, contacts and clearance of a\n"
            "configuration (radians), as `urplan check`. With q of shape (N, 6): a dict of\n"
            "arrays 'valid', 'within_limits' (bool) and 'clearance' (N,), computed with the GIL\n"
            "released.")
       .def("fk", Discarding(&FkQuery), py::arg("q"), py::arg("site") = py::none(),
+           "fk(self, q, site=None)\n--\n\n"
            "fk(q, site=None) -> (pos, quat): the world pose of the TCP (or a site) at q\n"
            "(radians, within the limits), as `urplan fk`: pos [m] ndarray (3,), quat (w, x, y, z)\n"
            "ndarray (4,) with w >= 0. With q of shape (N, 6): pos (N, 3) and quat (N, 4), the GIL\n"
            "released.")
       .def("pose", Discarding(&PoseQuery), py::arg("q"), py::arg("site") = py::none(),
+           "pose(self, q, site=None)\n--\n\n"
            "pose(q, site=None) -> ndarray (6,): the TCP's (or a site's) pose at q as the pendant\n"
            "writes it, [x, y, z, rx, ry, rz] in the arm's base frame (metres, rotation vector in\n"
            "radians), as `urplan fk`'s \"pose\". With q of shape (N, 6): ndarray (N, 6), the\n"
@@ -1469,6 +1475,7 @@ void InitModule(py::module_& m) {
       .def("ik", &IkQuery, py::arg("pose"), py::arg("site") = py::none(), py::arg("frame") = "base",
            py::arg("mm") = false, py::arg("near") = py::none(), py::arg("padding") = 0.0,
            py::arg("numeric") = false,
+           "ik(self, pose, site=None, frame='base', mm=False, near=None, padding=0.0, numeric=False)\n--\n\n"
            "ik(pose, site=None, frame='base', mm=False, near=None, padding=0.0, numeric=False)\n"
            "-> dict: every joint configuration within the limits that puts the TCP (or a site) at\n"
            "pose (\"p[x,y,z,rx,ry,rz]\" or six numbers; frame 'base' or 'world'), as `urplan ik`:\n"
@@ -1518,7 +1525,8 @@ void InitModule(py::module_& m) {
       },
       py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
       py::arg("exclude") = py::none(),
-      "load_problem(path, tcp=None, joints=None, exclude=None) -> Problem: a problem JSON file\n"
+      "load_problem(path, tcp=None, joints=None, exclude=None)\n--\n\n"
+           "load_problem(path, tcp=None, joints=None, exclude=None) -> Problem: a problem JSON file\n"
       "(scene, start, goal); tcp and joints override the file's, exclude adds body pairs.");
 
   py::class_<PyTrajectory>(
@@ -1535,7 +1543,10 @@ void InitModule(py::module_& m) {
              t.status = RecordedStatus(t.file);
              return t;
            }),
-           py::arg("scene"), py::arg("positions"))
+           py::arg("scene"), py::arg("positions"),
+           "__init__(self, scene, positions)\n--\n\n"
+           "Waypoints [rad] for the scene's arm, any (N, 6) array-like, with nothing else "
+           "recorded.")
       // Value semantics: the scene and the trajectory file's JSON; equal when both are.
       .def(py::pickle(
           [](const PyTrajectory& t) {
@@ -1644,11 +1655,13 @@ void InitModule(py::module_& m) {
             WriteTrajectoryFile(t.file, file, csv_file);
           },
           py::arg("path"), py::arg("csv") = py::none(),
-          "save(path, csv=None): writes the trajectory JSON as `urplan plan --out` does (and the\n"
+          "save(self, path, csv=None)\n--\n\n"
+           "save(path, csv=None): writes the trajectory JSON as `urplan plan --out` does (and the\n"
           "i x 6 CSV matrix), atomically: both files or neither.")
       .def(
           "to_json", [](const PyTrajectory& t) { return t.file.Text(); },
-          "The trajectory file's text.")
+          "to_json(self)\n--\n\n"
+           "The trajectory file's text.")
       .def("__len__", [](const PyTrajectory& t) { return t.file.path.size(); })
       .def("__repr__", [](const PyTrajectory& t) {
         return "Trajectory(status=" + py::repr(py::str(t.status)).cast<std::string>() +
@@ -1657,7 +1670,8 @@ void InitModule(py::module_& m) {
 
   m.def("plan", &PlanArg, py::arg("scene"), py::arg("start"), py::arg("goal"),
         py::arg("planner") = "rrt-connect", py::arg("seed") = 1, py::arg("time_limit") = 5.0,
-        "plan(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)\n"
+        "plan(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)\n--\n\n"
+           "plan(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)\n"
         "-> Trajectory, as `urplan plan`: a certified collision-free path; the same seed gives\n"
         "the same path. options: the planner's settings by key (planner_settings(planner): for\n"
         "every planner max_iterations, padding [m], resolution [rad], shortcut_attempts; rrt\n"
@@ -1699,7 +1713,8 @@ void InitModule(py::module_& m) {
         return describe.out;
       },
       py::arg("planner") = "rrt-connect",
-      "planner_settings(planner='rrt-connect') -> dict: the numeric keywords plan() takes for\n"
+      "planner_settings(planner='rrt-connect')\n--\n\n"
+           "planner_settings(planner='rrt-connect') -> dict: the numeric keywords plan() takes for\n"
       "this planner, each {'default', 'min', 'max', 'above_min', 'integer', 'help'} (besides\n"
       "them: smooth, keep_trees).");
   m.def(
@@ -1709,11 +1724,13 @@ void InitModule(py::module_& m) {
                                  scene.is_none() ? nullptr : SceneArg(scene));
       },
       py::arg("path"), py::arg("scene") = py::none(),
-      "load_trajectory(path, scene=None) -> Trajectory: a trajectory JSON file, checked against\n"
+      "load_trajectory(path, scene=None)\n--\n\n"
+           "load_trajectory(path, scene=None) -> Trajectory: a trajectory JSON file, checked against\n"
       "the scene's arm joints. Without a scene, the one the file records (its problem file,\n"
       "else its scene file; relative paths from the working folder, then the file's folder).");
   m.def("verify", &VerifyArg, py::arg("scene"), py::arg("trajectory"), py::arg("clearance") = 0.0,
-        "verify(scene, trajectory, clearance=0.0, **options) -> dict: the report `urplan verify`\n"
+        "verify(scene, trajectory, clearance=0.0, **options)\n--\n\n"
+           "verify(scene, trajectory, clearance=0.0, **options) -> dict: the report `urplan verify`\n"
         "prints ('verified', 'min_clearance', 'min_clearance_at', 'segments', 'checks', 'blends',\n"
         "'duration_s', 'clearance_required', 'violations'; 'program' for a program). trajectory:\n"
         "a Trajectory, or a trajectory JSON or URScript program's path (a program with its own\n"
@@ -1732,7 +1749,8 @@ void InitModule(py::module_& m) {
         return ExportArg(scene, trajectory, kwargs);
       },
       py::arg("scene"), py::arg("trajectory") = py::none(),
-      "export_urscript(scene, trajectory, **options) -> str: the verified URScript program,\n"
+      "export_urscript(scene, trajectory=None, **options)\n--\n\n"
+           "export_urscript(scene, trajectory, **options) -> str: the verified URScript program,\n"
       "as `urplan export` writes it. options: a, v, t, r, clearance, sleep, one_way, bare,\n"
       "start_guard (True), start_tolerance (0.01 rad), name, max_speed, max_accel, problem,\n"
       "start, goal. Raises NotVerified (with .report) when the motion cannot be verified.\n"
@@ -1749,7 +1767,8 @@ void InitModule(py::module_& m) {
             t.spec = LoadTask(FileArg(path, "path"));
             return t;
           },
-          py::arg("path"), "Task.load(path) -> Task; raises InputError naming the step and field.")
+          py::arg("path"), "load(path)\n--\n\n"
+           "Task.load(path) -> Task; raises InputError naming the step and field.")
       .def_property_readonly("path", [](const PyTask& t) { return t.spec.path; })
       .def_property_readonly("scene", [](const PyTask& t) { return t.spec.scene_path; },
                              "The scene file the task names (resolved from the task's folder).")
@@ -1784,14 +1803,16 @@ void InitModule(py::module_& m) {
                              "Per motion step: 'plan_ms' and 'certify_ms' (wall times).")
       .def(
           "to_json", [](const PyTaskResult& r) { return TaskResultJson(r.file).dump(2) + "\n"; },
-          "The result file's text, as `urplan task plan --out` writes it.")
+          "to_json(self)\n--\n\n"
+           "The result file's text, as `urplan task plan --out` writes it.")
       .def(
           "save",
           [](const PyTaskResult& r, py::handle path) {
             if (!r.certified) throw InputError("the task was not certified (" + r.failure + ")");
             WriteFileAtomically(FileArg(path, "path"), TaskResultJson(r.file).dump(2) + "\n");
           },
-          py::arg("path"), "Writes the result file (certified results only).")
+          py::arg("path"), "save(self, path)\n--\n\n"
+           "Writes the result file (certified results only).")
       .def("__repr__", [](const PyTaskResult& r) {
         return std::string("TaskResult(certified=") + (r.certified ? "True" : "False") + ", steps=" +
                std::to_string(r.file.motion.steps.size()) + ")";
@@ -1799,7 +1820,8 @@ void InitModule(py::module_& m) {
 
   m.def("plan_task", &PlanTaskArg, py::arg("scene"), py::arg("task"), py::arg("seed") = py::none(),
         py::arg("planner") = py::none(),
-        "plan_task(scene, task, seed=None, planner=None) -> TaskResult: every move planned on the\n"
+        "plan_task(scene, task, seed=None, planner=None)\n--\n\n"
+           "plan_task(scene, task, seed=None, planner=None) -> TaskResult: every move planned on the\n"
         "scene as the task has changed it (parts carried), every line built and certified\n"
         "continuously, as `urplan task plan`. A step that cannot be planned or certified gives a\n"
         "result with certified False and the failure; bad task files raise InputError.");
@@ -1819,7 +1841,8 @@ void InitModule(py::module_& m) {
         return ToPython(status.report);
       },
       py::arg("host"), py::arg("port") = rtde::kDefaultPort, py::arg("timeout") = 2.0,
-      "arm_status(host, port=30004, timeout=2.0) -> dict: the arm's state read over the\n"
+      "arm_status(host, port=30004, timeout=2.0)\n--\n\n"
+           "arm_status(host, port=30004, timeout=2.0) -> dict: the arm's state read over the\n"
       "controller's RTDE interface, as `urplan status` prints it: 'controller_version',\n"
       "'actual_q' (rad), 'actual_q_deg', 'actual_TCP_pose' (x, y, z [m], rotation vector\n"
       "[rad]), 'runtime_state', 'robot_mode', 'safety_mode', 'program_running', 'messages'.\n"
@@ -1895,7 +1918,8 @@ void InitModule(py::module_& m) {
         return out;
       },
       py::arg("program"), py::arg("host"),
-      "send(program, host, **options) -> dict: sends an exported program as `urplan send`\n"
+      "send(program, host, **options)\n--\n\n"
+           "send(program, host, **options) -> dict: sends an exported program as `urplan send`\n"
       "does and, unless wait=False, follows it until it has run: the report, with\n"
       "'completed', 'failure' (what the controller did, or None) and 'log' (arrays t,\n"
       "actual_q, target_q, distance of the samples followed with follow=True). options:\n"
@@ -1907,17 +1931,20 @@ void InitModule(py::module_& m) {
   m.def("plan_many", &PlanManyArg, py::arg("scene"), py::arg("starts"), py::arg("goals"),
         py::arg("planner") = "rrt-connect", py::arg("seed") = 1, py::arg("time_limit") = 5.0,
         py::arg("threads") = 1,
-        "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0,\n"
+        "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0, threads=1, **options)\n--\n\n"
+           "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0,\n"
         "threads=1, **options) -> list[Trajectory]: plan() for every row of starts and goals\n"
         "((N, 6) each, joint goals) with the same planner and options, on `threads` C++ threads\n"
         "with the GIL released; the trajectories in order, each equal to plan()'s. Raises\n"
         "InputError naming the row for an invalid start or goal.");
-  m.def("planners", &PlannerNames, "The planner names plan() takes.");
+  m.def("planners", &PlannerNames, "planners()\n--\n\n"
+           "The planner names plan() takes.");
 
 #ifdef URPLAN_HAVE_RENDER
   m.def("render", &RenderArg, py::arg("scene"), py::arg("what"), py::arg("width") = 640,
         py::arg("height") = 480,
-        "render(scene, q_or_trajectory, width=640, height=480, **camera) -> ndarray (height,\n"
+        "render(scene, q_or_trajectory, width=640, height=480, **camera)\n--\n\n"
+           "render(scene, q_or_trajectory, width=640, height=480, **camera) -> ndarray (height,\n"
         "width, 3) uint8: the arm at q, or a trajectory's overview picture (as `urplan play\n"
         "--image`: start, ghosts, goal, TCP trace). camera: azimuth, elevation [deg], distance\n"
         "[m], lookat (x, y, z), or camera=NAME; quality 'auto' | 'high' | 'fast'; trace.");
@@ -1934,7 +1961,8 @@ void InitModule(py::module_& m) {
         return py::bytes(bytes);
       },
       py::arg("image"), py::arg("level") = 6,
-      "encode_png(image, level=6) -> bytes: a PNG of an (h, w, 3) uint8 image (libpng).");
+      "encode_png(image, level=6)\n--\n\n"
+           "encode_png(image, level=6) -> bytes: a PNG of an (h, w, 3) uint8 image (libpng).");
   m.def(
       "write_png",
       [](py::handle path, py::handle image) {
@@ -1944,7 +1972,8 @@ void InitModule(py::module_& m) {
         WriteFileAtomically(file, EncodePng(img, 6));
       },
       py::arg("path"), py::arg("image"),
-      "write_png(path, image): writes an (h, w, 3) uint8 image as a PNG file (whole or not at "
+      "write_png(path, image)\n--\n\n"
+           "write_png(path, image): writes an (h, w, 3) uint8 image as a PNG file (whole or not at "
       "all).");
   m.attr("have_render") = true;
 #else

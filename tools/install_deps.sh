@@ -23,6 +23,8 @@ packages=(
   libgtest-dev libgmock-dev          # tests
   python3-dev pybind11-dev           # the Python module urplan (optional in the build)
   python3-numpy python3-pytest       # its arrays, its tests
+  python3-pip python3-venv           # installing it as a package (pip install), its venv test
+  python3-mypy                       # checking its type stubs (python/tests/test_typing.py)
 )
 if [ "${1:-}" = "--dev" ]; then
   packages+=(

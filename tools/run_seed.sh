@@ -4,7 +4,8 @@
 # poses), plan a certified collision-free path into out/, verify it as the controller will run
 # it, export it as a verified URScript program (out/seed.script) and verify that program, then
 # render it headless: PNG frames (out/frames/), an overview picture (out/seed.png) and, with
-# ffmpeg, a video of the program (out/seed.mp4). Makes the Python module importable (urplan.pth).
+# ffmpeg, a video of the program (out/seed.mp4); plans, exports, verifies and renders the
+# pick-and-place task (out/pick_place.*). Installs the Python package in the user site.
 # Safe to run again: each step is a no-op when already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,22 +17,22 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -D
   -DURPLAN_WERROR="${URPLAN_WERROR:-OFF}" >/dev/null
 cmake --build build -j"$(nproc)"
 
-# `import urplan` from any folder, without environment variables: a urplan.pth naming
-# build/python in the user site-packages of each python3 (Debian's, and the one on PATH when it
-# is another).
+# `import urplan` from any folder: the package (pyproject.toml) installed with Debian's pip into
+# the user site of Debian's python3, offline, from the build above (Debian 12 marks its Python
+# externally managed, so a user-site install says --break-system-packages; a venv made with
+# --system-site-packages needs neither: python3 -m pip install --no-build-isolation .). Earlier
+# setups wrote urplan.pth files instead; they are removed.
 if [ -d build/python/urplan ]; then
-  done_sites=""
   for py in /usr/bin/python3 "$(command -v python3 || true)"; do
     [ -n "$py" ] && [ -x "$py" ] || continue
-    site="$("$py" -m site --user-site)" || continue
-    case " $done_sites " in *" $site "*) continue ;; esac
-    done_sites="$done_sites $site"
-    mkdir -p "$site"
-    echo "$PWD/build/python" > "$site/urplan.pth.tmp"
-    mv "$site/urplan.pth.tmp" "$site/urplan.pth"
-    echo "== $py: import urplan finds $PWD/build/python ($site/urplan.pth)" >&2
-    (cd / && "$py" -c "import urplan")
+    site="$("$py" -m site --user-site 2>/dev/null)" || continue
+    rm -f "$site/urplan.pth"
   done
+  echo "== /usr/bin/python3 -m pip install --user --no-build-isolation --no-index . (import urplan)" >&2
+  URPLAN_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pip install --quiet --user --no-build-isolation \
+      --no-index --break-system-packages --force-reinstall --no-deps --no-warn-script-location \
+      --root-user-action=ignore .
+  (cd / && /usr/bin/python3 -c "import urplan, importlib.metadata as m; assert m.version('urplan') == urplan.__version__")
 fi
 
 problem=mjcf/problems/seed.json

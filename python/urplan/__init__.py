@@ -17,7 +17,18 @@ refuses raises :class:`Error` (:class:`InputError` for bad input) with the comma
 message; planning, verification and rendering release the GIL, so threads plan side by side.
 """
 
-from ._urplan import (  # noqa: F401  (re-exported)
+import importlib.util as _util
+import sys as _sys
+
+# Every array urplan returns is numpy's; numpy itself loads with the first array (a fast import),
+# but an interpreter without it is told so now, not at the first array.
+if _util.find_spec("numpy") is None:  # pragma: no cover - depends on the interpreter
+    raise ImportError(
+        "urplan needs numpy, which %s cannot find. For Debian's python3: sudo apt-get install "
+        "python3-numpy; for another interpreter: %s -m pip install numpy"
+        % (_sys.executable, _sys.executable))
+
+from ._urplan import (  # noqa: F401,E402  (re-exported)
     ArgumentTypeError,
     CheckResult,
     ControllerError,

@@ -1,0 +1,152 @@
+"""Signatures, stubs and the package: every public function and method has a signature that
+inspect and help() read, urplan/__init__.pyi declares exactly the module's names and parameters,
+mypy --strict accepts a typed use of them (when Debian's python3-mypy is installed), and the
+package installs offline into a venv with pip, its metadata version the CMake version."""
+
+import ast
+import importlib.util
+import inspect
+import os
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+import urplan
+from conftest import SOURCE_DIR
+
+STUB = SOURCE_DIR / "python" / "urplan" / "__init__.pyi"
+
+
+def public_callables():
+    for name in urplan.__all__:
+        obj = getattr(urplan, name)
+        if inspect.isclass(obj):
+            if issubclass(obj, BaseException):
+                continue
+            for key, value in vars(obj).items():
+                if key.startswith("_") and key != "__init__":
+                    continue
+                if callable(value) and not isinstance(value, property):
+                    if key == "__init__" and not inspect.signature(value).parameters.get("path") \
+                            and "scene" not in inspect.signature(value).parameters:
+                        continue  # no constructor from Python (pybind11's "*args, **kwargs")
+                    yield name + "." + key, value
+        elif callable(obj):
+            yield name, obj
+
+
+def stub_functions():
+    tree = ast.parse(STUB.read_text())
+    out = {}
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            out.setdefault(node.name, node)
+        elif isinstance(node, ast.ClassDef):
+            out[node.name] = node
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef):
+                    decorators = [getattr(d, "id", None) for d in item.decorator_list]
+                    if "property" not in decorators:
+                        out.setdefault(node.name + "." + item.name, item)
+    return out
+
+
+def test_every_public_function_and_method_has_a_signature():
+    missing = []
+    for name, fn in public_callables():
+        try:
+            inspect.signature(fn)
+        except (ValueError, TypeError):
+            missing.append(name)
+    assert missing == []
+    assert str(inspect.signature(urplan.plan)) == (
+        "(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)")
+    scene = urplan.Scene(str(SOURCE_DIR / "mjcf" / "scenes" / "seed_workspace.xml"))
+    assert str(inspect.signature(scene.check)) == "(q, padding=0.0)"
+    assert str(inspect.signature(urplan.Scene)) == "(path, tcp=None, joints=None, exclude=None)"
+
+
+def test_the_stubs_declare_the_modules_names_and_parameters():
+    stubs = stub_functions()
+    tree = ast.parse(STUB.read_text())
+    declared = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    declared |= {t.id for n in tree.body if isinstance(n, ast.AnnAssign)
+                 for t in [n.target] if isinstance(t, ast.Name)}
+    assert set(urplan.__all__) <= declared | {"have_render"}
+    for name, fn in public_callables():
+        assert name in stubs, name + " is not in __init__.pyi"
+        runtime = [p for p in inspect.signature(fn).parameters.values()]
+        stub = stubs[name].args
+        names = [a.arg for a in stub.posonlyargs + stub.args + stub.kwonlyargs]
+        if "." in name and not isinstance(inspect.getattr_static(
+                getattr(urplan, name.split(".")[0]), name.split(".")[1]), staticmethod):
+            names = names[1:] if names and names[0] == "self" else names
+            runtime = [p for p in runtime if p.name != "self"]
+        want = [p.name for p in runtime if p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL)]
+        assert names == want, "%s: stub %s, module %s" % (name, names, want)
+        assert (stub.kwarg is not None) == any(p.kind == p.VAR_KEYWORD for p in runtime), name
+
+
+@pytest.mark.skipif(importlib.util.find_spec("mypy") is None,
+                    reason="mypy is not installed (Debian: python3-mypy): the stubs are checked "
+                           "against the module only")
+def test_mypy_strict_accepts_a_typed_use(tmp_path):
+    example = tmp_path / "typed_example.py"
+    example.write_text(
+        "import numpy as np\n"
+        "import numpy.typing as npt\n"
+        "import urplan\n\n"
+        "def run(scene_path: str) -> float:\n"
+        "    scene = urplan.Scene(scene_path)\n"
+        "    result: urplan.CheckResult = scene.check([0.0, -1.57, 1.57, 0.0, 0.0, 0.0])\n"
+        "    traj: urplan.Trajectory = urplan.plan(scene, result.q, result.q, seed=2)\n"
+        "    positions: npt.NDArray[np.float64] = traj.positions\n"
+        "    text: str = urplan.export_urscript(scene, traj)\n"
+        "    task = urplan.Task.load('mjcf/tasks/pick_place.json')\n"
+        "    done: urplan.TaskResult = urplan.plan_task(scene, task)\n"
+        "    return float(result.clearance) + len(text) + positions.size + len(done.steps)\n")
+    env = dict(os.environ, MYPYPATH=str(SOURCE_DIR / "python"))
+    proc = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir",
+                           str(tmp_path / "cache"), str(example)], capture_output=True, text=True,
+                          env=env, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_the_package_installs_into_a_venv_with_its_version(tmp_path):
+    version = re.search(r"project\(urplan VERSION ([0-9.]+)",
+                        (SOURCE_DIR / "CMakeLists.txt").read_text()).group(1)
+    assert urplan.__version__ == version
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
+    python = str(venv / "bin" / "python")
+    env = dict(os.environ)
+    env.pop("PYTHONPATH", None)
+    build = pathlib.Path(os.environ.get("URPLAN_BINARY", SOURCE_DIR / "build" / "urplan")).parent
+    env["URPLAN_BUILD_DIR"] = str(build)
+    proc = subprocess.run([python, "-m", "pip", "install", "-q", "--no-build-isolation",
+                           "--no-index", str(SOURCE_DIR)], capture_output=True, text=True,
+                          env=env)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    proc = subprocess.run(
+        [python, "-c", "import importlib.metadata as m, urplan, pathlib; "
+                       "print(m.version('urplan'), urplan.__version__, "
+                       "pathlib.Path(urplan.__file__).with_name('py.typed').exists(), "
+                       "m.requires('urplan'))"],
+        capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split(" ", 3)[:3] == [version, version, "True"]
+    assert "numpy" in proc.stdout
+
+
+def test_an_interpreter_without_numpy_gets_one_clear_import_error():
+    package = pathlib.Path(urplan.__file__).parent.parent
+    code = ("import sys; sys.path = [p for p in sys.path if 'dist-packages' not in p "
+            "and 'site-packages' not in p]; sys.path.insert(0, %r); import urplan" % str(package))
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 1
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith("ImportError: urplan needs numpy, which %s cannot find" % sys.executable)
+    assert "apt-get install python3-numpy" in last
