@@ -27,8 +27,7 @@ int RunExport(ExportCliOptions o) {
       throw InputError(o.trajectory +
                        " is a task result: --problem, --bare and --no-start-guard do not apply");
     }
-    return ExportTaskFor(o.trajectory, o.scene, o.out, o.program.name,
-                         o.program.start_tolerance);
+    return ExportTaskFor(o.trajectory, o.scene, o.out, o.program.name, o.program.start_tolerance);
   }
   std::optional<Problem> problem;
   if (!o.problem.empty()) problem = LoadProblem(o.problem);

@@ -94,8 +94,8 @@ int RunTaskPlan(const TaskCliOptions& o) {
   if (!plan.ok) {
     PrintJson(doc);
     std::cerr << "urplan task plan: " << plan.failure << "\n"
-              << "urplan task plan: not certified; nothing written" << (o.out.empty() ? "" : " to " + o.out)
-              << "\n";
+              << "urplan task plan: not certified; nothing written"
+              << (o.out.empty() ? "" : " to " + o.out) << "\n";
     return kExitNo;
   }
   if (!o.out.empty()) {
@@ -108,7 +108,8 @@ int RunTaskPlan(const TaskCliOptions& o) {
 
 int RunTaskExport(const TaskCliOptions& o) {
   if (!IsValidProgramName(o.name)) {
-    throw InputError("--name '" + o.name + "' must be [A-Za-z_][A-Za-z0-9_]* of at most 31 characters");
+    throw InputError("--name '" + o.name +
+                     "' must be [A-Za-z_][A-Za-z0-9_]* of at most 31 characters");
   }
   const TaskResultFile result = ReadTaskResult(o.input);
   const auto scene = Scene::Load(o.scene.empty() ? result.scene : o.scene, result.scene_options);
@@ -158,7 +159,8 @@ int RunTaskVerify(const TaskCliOptions& o) {
 
 #ifdef URPLAN_HAVE_RENDER
 int RunTaskPlay(const TaskCliOptions& o) {
-  if (o.video.empty() == o.frames.empty()) throw InputError("give exactly one of --video F.mp4, --frames DIR");
+  if (o.video.empty() == o.frames.empty())
+    throw InputError("give exactly one of --video F.mp4, --frames DIR");
   const LoadedTask task = LoadTaskInput(o);
   const std::shared_ptr<const Scene>& scene = task.scene;
   const TaskTimeline timeline = MakeTaskTimeline(scene, task.motion);
@@ -246,20 +248,24 @@ void RegisterTask(CLI::App& root, Commands& commands) {
   plan->add_option("task", o->task, "Task JSON (mjcf/tasks/pick_place.json)")->required();
   plan->add_option("--scene", o->scene, "MJCF scene file (default: the task's)");
   plan->add_option("--out", o->out, "Task result JSON to write (only when certified)");
-  plan->add_option("--planner", o->planner, "Planner for moves that name none (default: the task's)");
+  plan->add_option("--planner", o->planner,
+                   "Planner for moves that name none (default: the task's)");
   plan->add_option("--seed", o->seed, "Planner seed (default: the task's)")
       ->each([o](const std::string&) { o->seed_given = true; });
-  plan->add_option("--padding", o->padding, "Clearance every configuration keeps [m] (default: the task's)")
+  plan->add_option("--padding", o->padding,
+                   "Clearance every configuration keeps [m] (default: the task's)")
       ->check(CLI::Range(0.0, 0.1))
       ->each([o](const std::string&) { o->padding_given = true; });
   plan->footer(
       "Example:\n"
       "  urplan task plan mjcf/tasks/pick_place.json --out out/pick_place.json\n"
-      "Exit 0 certified, 1 a step cannot be planned or certified (named; nothing written), 2 bad input.");
+      "Exit 0 certified, 1 a step cannot be planned or certified (named; nothing written), 2 bad "
+      "input.");
   commands.push_back({plan, [o] { return RunTaskPlan(*o); }});
 
   CLI::App* exp = task->add_subcommand(
-      "export", "Re-certify a task result and write it as one URScript program (movej, movel, I/O)");
+      "export",
+      "Re-certify a task result and write it as one URScript program (movej, movel, I/O)");
   exp->add_option("result", o->input, "Task result JSON (from urplan task plan)")->required();
   exp->add_option("--out", o->out, "URScript file to write")->required();
   exp->add_option("--scene", o->scene, "MJCF scene file (default: the result's)");
@@ -277,8 +283,10 @@ void RegisterTask(CLI::App& root, Commands& commands) {
   CLI::App* ver = task->add_subcommand(
       "verify", "Re-certify a task result or task program from scratch, parts attached; exit 0/1");
   ver->add_option("input", o->input, "Task result JSON or task program (.script)")->required();
-  ver->add_option("--scene", o->scene, "MJCF scene file (a program needs it; default: the result's)");
-  ver->add_option("--padding", o->padding, "Clearance to certify [m] (default: the result's, or 0.001)")
+  ver->add_option("--scene", o->scene,
+                  "MJCF scene file (a program needs it; default: the result's)");
+  ver->add_option("--padding", o->padding,
+                  "Clearance to certify [m] (default: the result's, or 0.001)")
       ->check(CLI::Range(0.0, 0.1))
       ->each([o](const std::string&) { o->padding_given = true; });
   ver->footer(
@@ -289,15 +297,24 @@ void RegisterTask(CLI::App& root, Commands& commands) {
 
 #ifdef URPLAN_HAVE_RENDER
   CLI::App* play = task->add_subcommand(
-      "play", "Play a task result or program back headless: the arm, and the part where the task has it");
+      "play",
+      "Play a task result or program back headless: the arm, and the part where the task has it");
   play->add_option("input", o->input, "Task result JSON or task program (.script)")->required();
-  play->add_option("--scene", o->scene, "MJCF scene file (a program needs it; default: the result's)");
+  play->add_option("--scene", o->scene,
+                   "MJCF scene file (a program needs it; default: the result's)");
   play->add_option("--video", o->video, "MP4 (H.264) file, through ffmpeg");
   play->add_option("--frames", o->frames, "Folder for frame_00000.png, ...");
-  play->add_option("--width", o->width, "Image width [px]")->check(CLI::Range(16, 8192))->capture_default_str();
-  play->add_option("--height", o->height, "Image height [px]")->check(CLI::Range(16, 8192))->capture_default_str();
-  play->add_option("--fps", o->fps, "Frames per second of motion")->check(CLI::Range(0.1, 1000.0))->capture_default_str();
-  play->add_option("--quality", o->quality, "high, fast, or auto (high on a GPU, fast on a CPU renderer)")
+  play->add_option("--width", o->width, "Image width [px]")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
+  play->add_option("--height", o->height, "Image height [px]")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
+  play->add_option("--fps", o->fps, "Frames per second of motion")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  play->add_option("--quality", o->quality,
+                   "high, fast, or auto (high on a GPU, fast on a CPU renderer)")
       ->check(CLI::IsMember({"auto", "high", "fast"}))
       ->capture_default_str();
   play->footer(

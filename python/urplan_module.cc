@@ -36,8 +36,6 @@
 #include "src/app/plan.h"
 #include "src/app/send.h"
 #include "src/app/task.h"
-#include "src/io/task_program.h"
-#include "src/model/task_file.h"
 #include "src/app/verify.h"
 #include "src/certify/verifier.h"
 #include "src/collision/collision_checker.h"
@@ -45,11 +43,13 @@
 #include "src/core/timing.h"
 #include "src/core/types.h"
 #include "src/io/rtde.h"
+#include "src/io/task_program.h"
 #include "src/io/trajectory_file.h"
 #include "src/kinematics/kinematics.h"
 #include "src/model/mujoco_handlers.h"
 #include "src/model/problem.h"
 #include "src/model/scene.h"
+#include "src/model/task_file.h"
 #include "src/platform/atomic_file.h"
 
 #ifdef URPLAN_HAVE_RENDER
@@ -605,7 +605,17 @@ py::object IkQuery(PyScene& py_scene, py::handle pose, py::handle site, py::hand
     doc = ToJson(*scene, target, report);
     if (report.candidates.empty()) doc["message"] = "no solution: " + report.outcome.message;
   }
-  return ToPython(doc);
+  // The solutions' joints as ndarrays (6,), as every other configuration urplan returns.
+  py::dict out = ToPython(doc);
+  for (py::handle solution : out["solutions"].cast<py::list>()) {
+    py::dict d = solution.cast<py::dict>();
+    for (const char* key : {"q", "q_deg"}) {
+      if (!d.contains(key)) continue;
+      const std::vector<double> q = d[key].cast<std::vector<double>>();
+      if (q.size() == kArmJoints) d[key] = Array(q.data(), {kArmJoints});
+    }
+  }
+  return out;
 }
 
 // The base-frame pose [x, y, z, rx, ry, rz] of the TCP (or a site) at q.
@@ -682,7 +692,23 @@ struct PyTrajectory {
   std::string status;   // the planner's status (the file's stats.status when loaded)
   std::string message;  // why planning failed
   double plan_ms = 0.0, total_ms = 0.0;
+  // positions, time_from_start and raw_path, made once and read-only (the trajectory is a value:
+  // a write would be lost). Copies share them. Touched with the GIL held only.
+  mutable py::object positions_cache, times_cache, raw_cache;
 };
+
+// `array` made read-only.
+py::array ReadOnly(py::array array) {
+  array.attr("setflags")(py::arg("write") = false);
+  return array;
+}
+
+// The cached read-only array, made by `make` the first time.
+template <typename Make>
+py::object Cached(py::object& cache, Make make) {
+  if (!cache) cache = ReadOnly(make());
+  return cache;
+}
 
 std::string RecordedStatus(const TrajectoryFile& file) {
   if (file.stats.is_object() && file.stats.contains("status") && file.stats["status"].is_string()) {
@@ -1092,7 +1118,6 @@ std::string ExportArg(py::handle scene_arg, py::handle trajectory, const py::kwa
   return exported.text;
 }
 
-
 // ---- tasks -------------------------------------------------------------------------------------
 
 struct PyTask {
@@ -1116,9 +1141,10 @@ PyTaskResult PlanTaskArg(py::handle scene_arg, py::handle task_arg, py::handle s
   }
   const TaskSpec& spec = task_arg.cast<const PyTask&>().spec;
   TaskPlanOptions options;
-  options.planner.seed = seed.is_none() ? spec.seed
-                                         : static_cast<std::uint64_t>(IntArg(
-                                               seed, "seed", 0, std::numeric_limits<long long>::max()));
+  options.planner.seed = seed.is_none()
+                             ? spec.seed
+                             : static_cast<std::uint64_t>(
+                                   IntArg(seed, "seed", 0, std::numeric_limits<long long>::max()));
   if (!planner.is_none()) options.planner_name = StringArg(planner, "planner");
   PyTaskResult out;
   out.scene = py_scene->scene();
@@ -1143,15 +1169,16 @@ PyTaskResult PlanTaskArg(py::handle scene_arg, py::handle task_arg, py::handle s
 std::string ExportTaskArg(const PyTaskResult& r, const py::kwargs& kwargs) {
   std::string name = "urplan_task";
   double tolerance = kDefaultStartTolerance;
-  OptionSetters setters = {
-      {"name", [&](py::handle x) { name = StringArg(x, "name"); }},
-      {"start_tolerance",
-       [&](py::handle x) { tolerance = RangeArg(x, "start_tolerance", 1e-9, kMaxStartTolerance); }}};
+  OptionSetters setters = {{"name", [&](py::handle x) { name = StringArg(x, "name"); }},
+                           {"start_tolerance", [&](py::handle x) {
+                              tolerance = RangeArg(x, "start_tolerance", 1e-9, kMaxStartTolerance);
+                            }}};
   ApplyOptions(kwargs, setters, "task export option");
   if (!IsValidProgramName(name)) {
     throw InputError("name '" + name + "' must be [A-Za-z_][A-Za-z0-9_]* of at most 31 characters");
   }
-  if (!r.certified) throw InputError("the task was not certified (" + r.failure + "): nothing to export");
+  if (!r.certified)
+    throw InputError("the task was not certified (" + r.failure + "): nothing to export");
   ExportedTask exported;
   {
     py::gil_scoped_release release;
@@ -1442,10 +1469,10 @@ void InitModule(py::module_& m) {
           },
           "The arm's six joints, base to tip.")
       .def_property_readonly(
-          "lower", [](const PyScene& s) { return JointsArray(s.scene()->lower()); },
+          "lower", [](const PyScene& s) { return ReadOnly(JointsArray(s.scene()->lower())); },
           "Lower joint limits [rad] (unlimited hinges: -2 pi).")
       .def_property_readonly(
-          "upper", [](const PyScene& s) { return JointsArray(s.scene()->upper()); },
+          "upper", [](const PyScene& s) { return ReadOnly(JointsArray(s.scene()->upper())); },
           "Upper joint limits [rad] (unlimited hinges: 2 pi).")
       .def_property_readonly(
           "tcp",
@@ -1475,7 +1502,8 @@ void InitModule(py::module_& m) {
       .def("ik", &IkQuery, py::arg("pose"), py::arg("site") = py::none(), py::arg("frame") = "base",
            py::arg("mm") = false, py::arg("near") = py::none(), py::arg("padding") = 0.0,
            py::arg("numeric") = false,
-           "ik(self, pose, site=None, frame='base', mm=False, near=None, padding=0.0, numeric=False)\n--\n\n"
+           "ik(self, pose, site=None, frame='base', mm=False, near=None, padding=0.0, "
+           "numeric=False)\n--\n\n"
            "ik(pose, site=None, frame='base', mm=False, near=None, padding=0.0, numeric=False)\n"
            "-> dict: every joint configuration within the limits that puts the TCP (or a site) at\n"
            "pose (\"p[x,y,z,rx,ry,rz]\" or six numbers; frame 'base' or 'world'), as `urplan ik`:\n"
@@ -1526,7 +1554,7 @@ void InitModule(py::module_& m) {
       py::arg("path"), py::arg("tcp") = py::none(), py::arg("joints") = py::none(),
       py::arg("exclude") = py::none(),
       "load_problem(path, tcp=None, joints=None, exclude=None)\n--\n\n"
-           "load_problem(path, tcp=None, joints=None, exclude=None) -> Problem: a problem JSON file\n"
+      "load_problem(path, tcp=None, joints=None, exclude=None) -> Problem: a problem JSON file\n"
       "(scene, start, goal); tcp and joints override the file's, exclude adds body pairs.");
 
   py::class_<PyTrajectory>(
@@ -1589,16 +1617,42 @@ void InitModule(py::module_& m) {
       .def_readonly("message", &PyTrajectory::message, "Why planning failed; empty when solved.")
       .def_readonly("scene", &PyTrajectory::scene, "The scene it is for.")
       .def_property_readonly(
-          "positions", [](const PyTrajectory& t) { return PathArray(t.file.path); },
-          "Waypoints [rad], ndarray (N, 6), float64 (N = 0 when planning failed).")
+          "positions",
+          [](const PyTrajectory& t) {
+            return Cached(t.positions_cache, [&] { return PathArray(t.file.path); });
+          },
+          "Waypoints [rad], ndarray (N, 6), float64 (N = 0 when planning failed); read-only, the\n"
+          "same array at every access.")
       .def_property_readonly(
           "time_from_start",
           [](const PyTrajectory& t) {
-            const auto& times = t.file.time_from_start;
-            return Array(times.data(), {static_cast<py::ssize_t>(times.size())});
+            return Cached(t.times_cache, [&] {
+              const auto& times = t.file.time_from_start;
+              return Array(times.data(), {static_cast<py::ssize_t>(times.size())});
+            });
           },
           "Seconds from the start at each waypoint (movej model), ndarray (N,); empty when the\n"
-          "trajectory records no times.")
+          "trajectory records no times. Read-only.")
+      .def(
+          "sample",
+          [](const PyTrajectory& t, py::handle dt_arg) {
+            const double dt = RangeArg(dt_arg, "dt", 1e-6, 3600.0);
+            const MoveParameters move = t.file.timing ? t.file.timing->move : MoveParameters();
+            PathSamples s;
+            {
+              py::gil_scoped_release release;
+              s = SamplePath(t.file.path, move, dt);
+            }
+            return py::make_tuple(
+                ReadOnly(Array(s.times.data(), {static_cast<py::ssize_t>(s.times.size())})),
+                ReadOnly(PathArray(s.positions)), ReadOnly(PathArray(s.velocities)));
+          },
+          py::arg("dt"),
+          "sample(self, dt)\n--\n\n"
+          "sample(dt) -> (times, positions, velocities): the motion as the controller runs it\n"
+          "(movej with the trajectory's a and v, else a = v = 1; r = 0, a stop at every\n"
+          "waypoint), every dt seconds from 0 and at its end: times (K,) [s], positions (K, 6)\n"
+          "[rad], velocities (K, 6) [rad/s].")
       .def_property_readonly(
           "duration",
           [](const PyTrajectory& t) -> py::object {
@@ -1608,8 +1662,11 @@ void InitModule(py::module_& m) {
           },
           "Seconds from start to goal, or None without times.")
       .def_property_readonly(
-          "raw_path", [](const PyTrajectory& t) { return PathArray(t.file.raw_path); },
-          "The path as the search found it, ndarray (M, 6).")
+          "raw_path",
+          [](const PyTrajectory& t) {
+            return Cached(t.raw_cache, [&] { return PathArray(t.file.raw_path); });
+          },
+          "The path as the search found it, ndarray (M, 6); read-only.")
       .def_property_readonly(
           "stats", [](const PyTrajectory& t) { return ToPython(t.file.stats); },
           "The planner's figures as the trajectory file has them (no wall times), or None.")
@@ -1656,12 +1713,12 @@ void InitModule(py::module_& m) {
           },
           py::arg("path"), py::arg("csv") = py::none(),
           "save(self, path, csv=None)\n--\n\n"
-           "save(path, csv=None): writes the trajectory JSON as `urplan plan --out` does (and the\n"
+          "save(path, csv=None): writes the trajectory JSON as `urplan plan --out` does (and the\n"
           "i x 6 CSV matrix), atomically: both files or neither.")
       .def(
           "to_json", [](const PyTrajectory& t) { return t.file.Text(); },
           "to_json(self)\n--\n\n"
-           "The trajectory file's text.")
+          "The trajectory file's text.")
       .def("__len__", [](const PyTrajectory& t) { return t.file.path.size(); })
       .def("__repr__", [](const PyTrajectory& t) {
         return "Trajectory(status=" + py::repr(py::str(t.status)).cast<std::string>() +
@@ -1671,7 +1728,7 @@ void InitModule(py::module_& m) {
   m.def("plan", &PlanArg, py::arg("scene"), py::arg("start"), py::arg("goal"),
         py::arg("planner") = "rrt-connect", py::arg("seed") = 1, py::arg("time_limit") = 5.0,
         "plan(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)\n--\n\n"
-           "plan(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)\n"
+        "plan(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)\n"
         "-> Trajectory, as `urplan plan`: a certified collision-free path; the same seed gives\n"
         "the same path. options: the planner's settings by key (planner_settings(planner): for\n"
         "every planner max_iterations, padding [m], resolution [rad], shortcut_attempts; rrt\n"
@@ -1714,7 +1771,7 @@ void InitModule(py::module_& m) {
       },
       py::arg("planner") = "rrt-connect",
       "planner_settings(planner='rrt-connect')\n--\n\n"
-           "planner_settings(planner='rrt-connect') -> dict: the numeric keywords plan() takes for\n"
+      "planner_settings(planner='rrt-connect') -> dict: the numeric keywords plan() takes for\n"
       "this planner, each {'default', 'min', 'max', 'above_min', 'integer', 'help'} (besides\n"
       "them: smooth, keep_trees).");
   m.def(
@@ -1725,12 +1782,12 @@ void InitModule(py::module_& m) {
       },
       py::arg("path"), py::arg("scene") = py::none(),
       "load_trajectory(path, scene=None)\n--\n\n"
-           "load_trajectory(path, scene=None) -> Trajectory: a trajectory JSON file, checked against\n"
+      "load_trajectory(path, scene=None) -> Trajectory: a trajectory JSON file, checked against\n"
       "the scene's arm joints. Without a scene, the one the file records (its problem file,\n"
       "else its scene file; relative paths from the working folder, then the file's folder).");
   m.def("verify", &VerifyArg, py::arg("scene"), py::arg("trajectory"), py::arg("clearance") = 0.0,
         "verify(scene, trajectory, clearance=0.0, **options)\n--\n\n"
-           "verify(scene, trajectory, clearance=0.0, **options) -> dict: the report `urplan verify`\n"
+        "verify(scene, trajectory, clearance=0.0, **options) -> dict: the report `urplan verify`\n"
         "prints ('verified', 'min_clearance', 'min_clearance_at', 'segments', 'checks', 'blends',\n"
         "'duration_s', 'clearance_required', 'violations'; 'program' for a program). trajectory:\n"
         "a Trajectory, or a trajectory JSON or URScript program's path (a program with its own\n"
@@ -1745,21 +1802,23 @@ void InitModule(py::module_& m) {
           }
           return ExportTaskArg(scene.cast<const PyTaskResult&>(), kwargs);
         }
-        if (trajectory.is_none()) throw ArgumentTypeError("export_urscript(scene, trajectory): give the trajectory");
+        if (trajectory.is_none())
+          throw ArgumentTypeError("export_urscript(scene, trajectory): give the trajectory");
         return ExportArg(scene, trajectory, kwargs);
       },
       py::arg("scene"), py::arg("trajectory") = py::none(),
       "export_urscript(scene, trajectory=None, **options)\n--\n\n"
-           "export_urscript(scene, trajectory, **options) -> str: the verified URScript program,\n"
+      "export_urscript(scene, trajectory, **options) -> str: the verified URScript program,\n"
       "as `urplan export` writes it. options: a, v, t, r, clearance, sleep, one_way, bare,\n"
       "start_guard (True), start_tolerance (0.01 rad), name, max_speed, max_accel, problem,\n"
       "start, goal. Raises NotVerified (with .report) when the motion cannot be verified.\n"
       "export_urscript(task_result, name='urplan_task', start_tolerance=0.01) -> str: a\n"
       "certified task's program (movej, movel, outputs, sleeps), re-certified and read back.");
 
-  py::class_<PyTask>(m, "Task",
-                     "A task file (mjcf/tasks/*.json): moves, straight lines, I/O, sleeps, attached "
-                     "parts. Task.load(path).")
+  py::class_<PyTask>(
+      m, "Task",
+      "A task file (mjcf/tasks/*.json): moves, straight lines, I/O, sleeps, attached "
+      "parts. Task.load(path).")
       .def_static(
           "load",
           [](py::handle path) {
@@ -1767,18 +1826,22 @@ void InitModule(py::module_& m) {
             t.spec = LoadTask(FileArg(path, "path"));
             return t;
           },
-          py::arg("path"), "load(path)\n--\n\n"
-           "Task.load(path) -> Task; raises InputError naming the step and field.")
+          py::arg("path"),
+          "load(path)\n--\n\n"
+          "Task.load(path) -> Task; raises InputError naming the step and field.")
       .def_property_readonly("path", [](const PyTask& t) { return t.spec.path; })
-      .def_property_readonly("scene", [](const PyTask& t) { return t.spec.scene_path; },
-                             "The scene file the task names (resolved from the task's folder).")
-      .def_property_readonly("start", [](const PyTask& t) { return JointsArray(t.spec.start); },
-                             "Start configuration [rad], ndarray (6,).")
+      .def_property_readonly(
+          "scene", [](const PyTask& t) { return t.spec.scene_path; },
+          "The scene file the task names (resolved from the task's folder).")
+      .def_property_readonly(
+          "start", [](const PyTask& t) { return JointsArray(t.spec.start); },
+          "Start configuration [rad], ndarray (6,).")
       .def_property_readonly(
           "steps",
           [](const PyTask& t) {
             py::list out;
-            for (const TaskSpecStep& s : t.spec.steps) out.append(py::str(TaskStepKindName(s.kind)));
+            for (const TaskSpecStep& s : t.spec.steps)
+              out.append(py::str(TaskStepKindName(s.kind)));
             return out;
           },
           "Each step's kind: 'move', 'line', 'io', 'sleep', 'attach', 'detach'.")
@@ -1793,35 +1856,36 @@ void InitModule(py::module_& m) {
       .def_readonly("failure", &PyTaskResult::failure,
                     "Why not certified, naming the step ('' when certified).")
       .def_property_readonly(
-          "steps",
-          [](const PyTaskResult& r) { return ToPython(TaskResultJson(r.file)["steps"]); },
+          "steps", [](const PyTaskResult& r) { return ToPython(TaskResultJson(r.file)["steps"]); },
           "Per step a dict: 'index', 'kind' and its motion ('path' of a move [rad], 'target' of a\n"
           "line [m, rad], 'a', 'v'; 'tool'/'digital', 'value'; 'seconds'; 'object', 'gripper'),\n"
           "and for a move or line its 'certificate' ('carried', 'min_clearance', for lines\n"
           "'pieces', 'max_deviation_rad', 'max_distance_deviation_m', 'end').")
-      .def_property_readonly("figures", [](const PyTaskResult& r) { return ToPython(r.figures); },
-                             "Per motion step: 'plan_ms' and 'certify_ms' (wall times).")
+      .def_property_readonly(
+          "figures", [](const PyTaskResult& r) { return ToPython(r.figures); },
+          "Per motion step: 'plan_ms' and 'certify_ms' (wall times).")
       .def(
           "to_json", [](const PyTaskResult& r) { return TaskResultJson(r.file).dump(2) + "\n"; },
           "to_json(self)\n--\n\n"
-           "The result file's text, as `urplan task plan --out` writes it.")
+          "The result file's text, as `urplan task plan --out` writes it.")
       .def(
           "save",
           [](const PyTaskResult& r, py::handle path) {
             if (!r.certified) throw InputError("the task was not certified (" + r.failure + ")");
             WriteFileAtomically(FileArg(path, "path"), TaskResultJson(r.file).dump(2) + "\n");
           },
-          py::arg("path"), "save(self, path)\n--\n\n"
-           "Writes the result file (certified results only).")
+          py::arg("path"),
+          "save(self, path)\n--\n\n"
+          "Writes the result file (certified results only).")
       .def("__repr__", [](const PyTaskResult& r) {
-        return std::string("TaskResult(certified=") + (r.certified ? "True" : "False") + ", steps=" +
-               std::to_string(r.file.motion.steps.size()) + ")";
+        return std::string("TaskResult(certified=") + (r.certified ? "True" : "False") +
+               ", steps=" + std::to_string(r.file.motion.steps.size()) + ")";
       });
 
   m.def("plan_task", &PlanTaskArg, py::arg("scene"), py::arg("task"), py::arg("seed") = py::none(),
         py::arg("planner") = py::none(),
         "plan_task(scene, task, seed=None, planner=None)\n--\n\n"
-           "plan_task(scene, task, seed=None, planner=None) -> TaskResult: every move planned on the\n"
+        "plan_task(scene, task, seed=None, planner=None) -> TaskResult: every move planned on the\n"
         "scene as the task has changed it (parts carried), every line built and certified\n"
         "continuously, as `urplan task plan`. A step that cannot be planned or certified gives a\n"
         "result with certified False and the failure; bad task files raise InputError.");
@@ -1842,7 +1906,7 @@ void InitModule(py::module_& m) {
       },
       py::arg("host"), py::arg("port") = rtde::kDefaultPort, py::arg("timeout") = 2.0,
       "arm_status(host, port=30004, timeout=2.0)\n--\n\n"
-           "arm_status(host, port=30004, timeout=2.0) -> dict: the arm's state read over the\n"
+      "arm_status(host, port=30004, timeout=2.0) -> dict: the arm's state read over the\n"
       "controller's RTDE interface, as `urplan status` prints it: 'controller_version',\n"
       "'actual_q' (rad), 'actual_q_deg', 'actual_TCP_pose' (x, y, z [m], rotation vector\n"
       "[rad]), 'runtime_state', 'robot_mode', 'safety_mode', 'program_running', 'messages'.\n"
@@ -1919,7 +1983,7 @@ void InitModule(py::module_& m) {
       },
       py::arg("program"), py::arg("host"),
       "send(program, host, **options)\n--\n\n"
-           "send(program, host, **options) -> dict: sends an exported program as `urplan send`\n"
+      "send(program, host, **options) -> dict: sends an exported program as `urplan send`\n"
       "does and, unless wait=False, follows it until it has run: the report, with\n"
       "'completed', 'failure' (what the controller did, or None) and 'log' (arrays t,\n"
       "actual_q, target_q, distance of the samples followed with follow=True). options:\n"
@@ -1931,20 +1995,22 @@ void InitModule(py::module_& m) {
   m.def("plan_many", &PlanManyArg, py::arg("scene"), py::arg("starts"), py::arg("goals"),
         py::arg("planner") = "rrt-connect", py::arg("seed") = 1, py::arg("time_limit") = 5.0,
         py::arg("threads") = 1,
-        "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0, threads=1, **options)\n--\n\n"
-           "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0,\n"
+        "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0, threads=1, "
+        "**options)\n--\n\n"
+        "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0,\n"
         "threads=1, **options) -> list[Trajectory]: plan() for every row of starts and goals\n"
         "((N, 6) each, joint goals) with the same planner and options, on `threads` C++ threads\n"
         "with the GIL released; the trajectories in order, each equal to plan()'s. Raises\n"
         "InputError naming the row for an invalid start or goal.");
-  m.def("planners", &PlannerNames, "planners()\n--\n\n"
-           "The planner names plan() takes.");
+  m.def("planners", &PlannerNames,
+        "planners()\n--\n\n"
+        "The planner names plan() takes.");
 
 #ifdef URPLAN_HAVE_RENDER
   m.def("render", &RenderArg, py::arg("scene"), py::arg("what"), py::arg("width") = 640,
         py::arg("height") = 480,
         "render(scene, q_or_trajectory, width=640, height=480, **camera)\n--\n\n"
-           "render(scene, q_or_trajectory, width=640, height=480, **camera) -> ndarray (height,\n"
+        "render(scene, q_or_trajectory, width=640, height=480, **camera) -> ndarray (height,\n"
         "width, 3) uint8: the arm at q, or a trajectory's overview picture (as `urplan play\n"
         "--image`: start, ghosts, goal, TCP trace). camera: azimuth, elevation [deg], distance\n"
         "[m], lookat (x, y, z), or camera=NAME; quality 'auto' | 'high' | 'fast'; trace.");
@@ -1962,7 +2028,7 @@ void InitModule(py::module_& m) {
       },
       py::arg("image"), py::arg("level") = 6,
       "encode_png(image, level=6)\n--\n\n"
-           "encode_png(image, level=6) -> bytes: a PNG of an (h, w, 3) uint8 image (libpng).");
+      "encode_png(image, level=6) -> bytes: a PNG of an (h, w, 3) uint8 image (libpng).");
   m.def(
       "write_png",
       [](py::handle path, py::handle image) {
@@ -1973,7 +2039,7 @@ void InitModule(py::module_& m) {
       },
       py::arg("path"), py::arg("image"),
       "write_png(path, image)\n--\n\n"
-           "write_png(path, image): writes an (h, w, 3) uint8 image as a PNG file (whole or not at "
+      "write_png(path, image): writes an (h, w, 3) uint8 image as a PNG file (whole or not at "
       "all).");
   m.attr("have_render") = true;
 #else

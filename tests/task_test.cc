@@ -1,12 +1,13 @@
 // Tasks (issue 26): lines certified continuously, parts carried and released, the program read
 // back, and bad task files refused naming the step.
+#include "src/app/task.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "src/app/task.h"
 #include "src/certify/task_certifier.h"
 #include "src/collision/collision_checker.h"
 #include "src/io/task_program.h"
@@ -55,8 +56,8 @@ class Task : public ::testing::Test {
         s.target = ToPendant(LineTarget(*scene_, spec, ik_.Forward(q)));
         LineOptions lo;
         lo.tool_speed = s.v;
-        const LinePath line = BuildLine(const_cast<InverseKinematics&>(ik_), *scene_, q,
-                                        FromPendant(s.target), lo);
+        const LinePath line =
+            BuildLine(const_cast<InverseKinematics&>(ik_), *scene_, q, FromPendant(s.target), lo);
         EXPECT_TRUE(line.ok) << line.refusal;
         if (line.ok) q = line.q.back();
       }
@@ -252,8 +253,8 @@ TEST_F(Task, TheProgramReadsBackAsCertifiedAndAnEditIsRefused) {
   EXPECT_THAT(exported.text, HasSubstr("set_tool_digital_out(0, True)"));
   EXPECT_THAT(exported.text, HasSubstr("# urplan: step 4 attach part gripper tool0"));
   double tolerance = 0;
-  const TaskMotion read = TaskMotionOf(ParseUrScript(exported.text, "p.script"), "p.script",
-                                       &tolerance);
+  const TaskMotion read =
+      TaskMotionOf(ParseUrScript(exported.text, "p.script"), "p.script", &tolerance);
   EXPECT_TRUE(SameTaskMotion(read, plan.motion));
   EXPECT_EQ(tolerance, 0.01);
   // Every movel target and its parameters as certified.
@@ -271,7 +272,8 @@ TEST_F(Task, TheProgramReadsBackAsCertifiedAndAnEditIsRefused) {
   std::string no_attach = exported.text;
   const std::size_t at = no_attach.find("  # urplan: step 4 attach");
   no_attach.erase(at, no_attach.find('\n', at) + 1 - at);
-  const TaskMotion without = TaskMotionOf(ParseUrScript(no_attach, "p.script"), "p.script", &tolerance);
+  const TaskMotion without =
+      TaskMotionOf(ParseUrScript(no_attach, "p.script"), "p.script", &tolerance);
   EXPECT_FALSE(SameTaskMotion(without, plan.motion));
   EXPECT_THROW(CertifyTask(scene_, without), InputError);  // a detach of a part never attached
   std::string stray = exported.text;
@@ -342,8 +344,8 @@ TEST(TaskCli, PlanExportVerifyAndBadInputWritesNothing) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = RunCli({"task", "export", out, "--out", program});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = RunCli({"task", "verify", program, "--scene",
-              testing::SourcePath("mjcf/scenes/pick_place.xml")});
+  r = RunCli(
+      {"task", "verify", program, "--scene", testing::SourcePath("mjcf/scenes/pick_place.xml")});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   r = RunCli({"task", "verify", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -375,7 +377,8 @@ TEST(TaskCli, PlanExportVerifyAndBadInputWritesNothing) {
   const std::string moved_out = (dir.path() / "moved.script").string();
   r = RunCli({"task", "export", moved, "--out", moved_out});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("steps[0] (move): its path starts elsewhere than the task's 'start'"));
+  EXPECT_THAT(r.err,
+              HasSubstr("steps[0] (move): its path starts elsewhere than the task's 'start'"));
   EXPECT_FALSE(std::filesystem::exists(moved_out));
   std::string ghost = testing::ReadFile(task);
   ghost.replace(ghost.find("{\"attach\": \"part\"}"), 18, "{\"attach\": \"ghost\"}");
@@ -446,10 +449,10 @@ TEST(TaskSend, ATaskProgramIsSentAndRunToItsEndButNotFollowed) {
   const std::string result = (dir.path() / "t.json").string();
   const std::string program = (dir.path() / "t.script").string();
   const std::string scene_path = testing::SourcePath("mjcf/scenes/pick_place.xml");
-  ASSERT_EQ(RunCli({"task", "plan", testing::SourcePath("mjcf/tasks/pick_place.json"), "--out",
-                    result})
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      RunCli({"task", "plan", testing::SourcePath("mjcf/tasks/pick_place.json"), "--out", result})
+          .exit_code,
+      0);
   ASSERT_EQ(RunCli({"task", "export", result, "--out", program}).exit_code, 0);
   const std::string text = testing::ReadFile(program);
   EXPECT_THAT(text, HasSubstr("# urplan-stamp: "));
@@ -459,11 +462,20 @@ TEST(TaskSend, ATaskProgramIsSentAndRunToItsEndButNotFollowed) {
   Kinematics kinematics(scene);
   o.tcp = ToPendant(scene->base_pose().Inverse() * kinematics.FramePose(o.q, scene->tcp()));
   testing::FakeController c(o);
-  std::vector<std::string> args = {"send", program, "--host", "127.0.0.1", "--port",
-                                   std::to_string(c.secondary_port()), "--rtde-port",
-                                   std::to_string(c.rtde_port()), "--dashboard-port",
-                                   std::to_string(c.dashboard_port()), "--timeout", "20",
-                                   "--scene", scene_path};
+  std::vector<std::string> args = {"send",
+                                   program,
+                                   "--host",
+                                   "127.0.0.1",
+                                   "--port",
+                                   std::to_string(c.secondary_port()),
+                                   "--rtde-port",
+                                   std::to_string(c.rtde_port()),
+                                   "--dashboard-port",
+                                   std::to_string(c.dashboard_port()),
+                                   "--timeout",
+                                   "20",
+                                   "--scene",
+                                   scene_path};
   CliResult r = RunCli(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_EQ(c.programs().size(), 1u);
@@ -514,8 +526,8 @@ Path DenseLine(const InverseKinematics& ik, const LineCertificate& c, const Pose
   for (std::size_t p = 0; p + 1 < c.s.size(); ++p) {
     const double sa = c.s[p], sb = c.s[p + 1];
     const double joint_step = (c.q[p + 1] - c.q[p]).cwiseAbs().maxCoeff();
-    const int n = std::max(1, static_cast<int>(std::ceil(std::max(
-                                  joint_step / DegToRad(0.05), (sb - sa) * length / 0.0005))));
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max(joint_step / DegToRad(0.05),
+                                                                  (sb - sa) * length / 0.0005))));
     for (int k = 0; k < n; ++k) {
       JointVector q;
       if (LineJoints(ik, from, to, branch, c.q[p], sa + (sb - sa) * k / n, &q)) out.push_back(q);

@@ -137,7 +137,8 @@ INSTANTIATE_TEST_SUITE_P(
     All, UrScriptErrors,
     ::testing::Values(
         BadScript{"def p():\n  movel([0,0,0,0,0,0])\nend\n", "p.script:2: movel needs a pose p["},
-        BadScript{"def p():\n  servoj([0,0,0,0,0,0])\nend\n", "p.script:2: unknown command 'servoj'"},
+        BadScript{"def p():\n  servoj([0,0,0,0,0,0])\nend\n",
+                  "p.script:2: unknown command 'servoj'"},
         BadScript{"def p():\n  movel(p[0,0,0,0,0,0], t=1)\nend\n", "p.script:2: movel t must be 0"},
         BadScript{"def p():\n  set_tool_digital_out(2, True)\nend\n",
                   "p.script:2: set_tool_digital_out: output 2 does not exist"},

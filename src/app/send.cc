@@ -6,9 +6,9 @@
 
 #include "src/app/task.h"
 #include "src/io/dashboard.h"
-#include "src/io/task_program.h"
 #include "src/io/script_stamp.h"
 #include "src/io/secondary.h"
+#include "src/io/task_program.h"
 #include "src/io/urscript.h"
 #include "src/kinematics/kinematics.h"
 #include "src/model/scene.h"
@@ -200,8 +200,9 @@ SendOutcome SendProgram(const SendRequest& o) {
     motion.guard = StartGuard{task_motion.start, guard_tolerance};
     if (o.wait) {
       if (o.scene.empty()) {
-        throw InputError(o.program + ": a task program is timed on its scene (its lines' "
-                                     "lengths): give --scene");
+        throw InputError(o.program +
+                         ": a task program is timed on its scene (its lines' "
+                         "lengths): give --scene");
       }
       const TaskTimeline timeline = MakeTaskTimeline(Scene::Load(o.scene), task_motion);
       task_duration = timeline.duration;

@@ -5,13 +5,13 @@
 #include "src/app/ik.h"
 #include "src/app/plan.h"
 #include "src/certify/certifier.h"
-#include "src/io/script_stamp.h"
-#include "src/platform/sha256.h"
 #include "src/certify/verifier.h"
 #include "src/collision/collision_checker.h"
+#include "src/core/timing.h"
+#include "src/io/script_stamp.h"
 #include "src/kinematics/inverse_kinematics.h"
 #include "src/kinematics/line_path.h"
-#include "src/core/timing.h"
+#include "src/platform/sha256.h"
 
 namespace urplan {
 namespace {
@@ -19,7 +19,8 @@ namespace {
 using Kind = TaskMotionStep::Kind;
 
 double Ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
 std::string StepName(int index, Kind kind) {
@@ -57,7 +58,8 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
   if (!options.padding_given) planner.padding = task.padding;
   TaskCertifyOptions certify;
   certify.padding = planner.padding;
-  const std::string default_planner = options.planner_name.empty() ? task.planner : options.planner_name;
+  const std::string default_planner =
+      options.planner_name.empty() ? task.planner : options.planner_name;
   // Unknown planners are bad input before any work.
   for (const TaskSpecStep& s : task.steps) {
     if (s.kind == Kind::kMove) MakeSearchAlgorithm(s.planner.empty() ? default_planner : s.planner);
@@ -113,8 +115,8 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
         request.goal_pose = GoalPoseRequest{*spec.goal_pose, spec.branch};
       } else {
         goal = *spec.goal;
-        here->RequireWithinLimits(goal, task.path + ": steps[" + std::to_string(spec.index) +
-                                            "] (move): the goal", true);
+        here->RequireWithinLimits(
+            goal, task.path + ": steps[" + std::to_string(spec.index) + "] (move): the goal", true);
       }
       const PlanOutcome plan = Plan(here, q, goal, request);
       report.plan_ms = Ms(plan_start);
@@ -188,7 +190,8 @@ TaskResultFile TaskResultOf(const TaskSpec& task, const Scene& scene, const Task
   std::size_t next = 0;
   for (const TaskMotionStep& s : plan.motion.steps) {
     if ((s.kind == Kind::kMove || s.kind == Kind::kLine) && next < plan.reports.size()) {
-      f.steps_extra.push_back(StepCertificateJson(plan.certificate.steps[next], plan.reports[next]));
+      f.steps_extra.push_back(
+          StepCertificateJson(plan.certificate.steps[next], plan.reports[next]));
       ++next;
     } else {
       f.steps_extra.push_back(nullptr);
@@ -235,7 +238,8 @@ ExportedTask ExportTask(const std::shared_ptr<const Scene>& scene, const TaskRes
   const std::vector<std::string> header = {
       "urplan task program: certified collision-free with " + std::string(padding) +
           " m padding, lines continuously, carried parts included",
-      "task: " + result.task, "scene: " + result.scene,
+      "task: " + result.task,
+      "scene: " + result.scene,
       std::string(kSceneShaComment.substr(2)) + Sha256OfFile(scene->path()),
       "the TCP of the controller must match the model's TCP '" + result.scene_options.tcp +
           "' for the lines to be what was certified",
@@ -247,7 +251,8 @@ ExportedTask ExportTask(const std::shared_ptr<const Scene>& scene, const TaskRes
   const std::string text = InsertStamp(WriteUrScript(program), "# the TCP of the controller");
   // Read back: what the controller will read is what was certified.
   double tolerance = 0.0;
-  const TaskMotion back = TaskMotionOf(ParseUrScript(text, "the written program"), "the written program", &tolerance);
+  const TaskMotion back =
+      TaskMotionOf(ParseUrScript(text, "the written program"), "the written program", &tolerance);
   if (!SameTaskMotion(back, result.motion) || tolerance != start_tolerance) {
     out.refusal = "the program read back differs from the certified motion";
     return out;
@@ -353,7 +358,8 @@ JointVector TaskTimeline::At(double t, std::size_t* step) const {
   if (step) *step = pieces[k].step;
   const Run& run = runs[k];
   const double local = t - pieces[k].start;
-  const Kind kind = run.branch >= 0 ? Kind::kLine : (run.path.size() > 1 ? Kind::kMove : Kind::kSleep);
+  const Kind kind =
+      run.branch >= 0 ? Kind::kLine : (run.path.size() > 1 ? Kind::kMove : Kind::kSleep);
   if (kind == Kind::kMove) {
     const Timing timing = TimePath(run.path, run.move);
     // The segment running at `local`, and where along it.
@@ -368,8 +374,8 @@ JointVector TaskTimeline::At(double t, std::size_t* step) const {
     return run.path.back();
   }
   if (kind == Kind::kLine) {
-    const double s = run.length > 0 ? TrapezoidDistance(run.length, run.a, run.v, local) / run.length
-                                    : 1.0;
+    const double s =
+        run.length > 0 ? TrapezoidDistance(run.length, run.a, run.v, local) / run.length : 1.0;
     JointVector q;
     if (LineJoints(*ik, run.from, run.to, run.branch, run.path.front(), s, &q)) return q;
     return run.path.front();

@@ -21,8 +21,8 @@ namespace urplan {
 struct TaskStepReport {
   int index = 0;
   TaskMotionStep::Kind kind = TaskMotionStep::Kind::kMove;
-  double plan_ms = 0.0;     // planning (moves) or building the line's joint path (lines)
-  double certify_ms = 0.0;  // certifying the step
+  double plan_ms = 0.0;            // planning (moves) or building the line's joint path (lines)
+  double certify_ms = 0.0;         // certifying the step
   nlohmann::ordered_json planner;  // moves: the planner that ran and its seed-determined figures
 };
 
@@ -92,10 +92,10 @@ struct TaskTimeline {
 
   // Internals of At: per piece, what it runs.
   struct Run {
-    Path path;                   // move: waypoints; hold: one configuration
-    MoveParameters move;         // move
-    Pose from, to;               // line
-    int branch = -1;             // line
+    Path path;                              // move: waypoints; hold: one configuration
+    MoveParameters move;                    // move
+    Pose from, to;                          // line
+    int branch = -1;                        // line
     double length = 0.0, a = 0.0, v = 0.0;  // line: metres (or radians for a pure turn)
   };
   std::vector<Run> runs;

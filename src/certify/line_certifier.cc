@@ -118,9 +118,11 @@ LineCertificate CertifyLine(CollisionChecker& checker, const InverseKinematics& 
   while (!ends.empty()) {
     const double sa = out.s.back();
     const JointVector qa = out.q.back();
-    const auto [sb, qb] = ends.back();
+    const double sb = ends.back().first;
+    const JointVector qb = ends.back().second;
     const double h = sb - sa;
-    const bool can_split = h > 2 * kShortestPiece && pieces + static_cast<int>(ends.size()) < o.max_pieces;
+    const bool can_split =
+        h > 2 * kShortestPiece && pieces + static_cast<int>(ends.size()) < o.max_pieces;
     auto split = [&]() {
       const double sm = 0.5 * (sa + sb);
       JointVector qm;
@@ -164,9 +166,9 @@ LineCertificate CertifyLine(CollisionChecker& checker, const InverseKinematics& 
       // A tube that takes a noticeable part of the margin is narrowed before giving up.
       // A tube that takes a noticeable part of the margin, or one without which the chord would
       // pass, is narrowed (it shrinks with the square of the piece) before giving up.
-      const bool tube_matters = tube > 0.05 * o.padding + 1e-7 ||
-                                (c.failure == SegmentCertificate::Failure::kTooClose &&
-                                 c.min_clearance > o.padding && tube > 1e-9);
+      const bool tube_matters =
+          tube > 0.05 * o.padding + 1e-7 || (c.failure == SegmentCertificate::Failure::kTooClose &&
+                                             c.min_clearance > o.padding && tube > 1e-9);
       if (tube_matters && can_split && split()) continue;
       const double where = sa + c.s * h;
       std::string why = c.failure == SegmentCertificate::Failure::kTooClose

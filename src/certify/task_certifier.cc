@@ -44,7 +44,8 @@ Pose ModelLocal(const mjModel* m, int geom) {
 }
 
 double Ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
 }  // namespace
@@ -134,7 +135,8 @@ void TaskWorld::Apply(std::size_t i, const JointVector& q) {
   object.local.clear();
   if (step.kind == Kind::kAttach) {
     const Pose body = BodyPose(data.get(), now->tcp().body);
-    for (const int g : object.geoms) object.local.push_back(body.Inverse() * GeomPose(data.get(), g));
+    for (const int g : object.geoms)
+      object.local.push_back(body.Inverse() * GeomPose(data.get(), g));
     object.state = Object::State::kCarried;
   } else {
     for (const int g : object.geoms) object.local.push_back(GeomPose(data.get(), g));
@@ -146,8 +148,9 @@ std::vector<GeomPlacement> TaskWorld::Placements(std::size_t step) const {
   std::vector<GeomPlacement> out;
   const mjModel* m = base_->model();
   for (const auto& [name, object] : objects_) {
-    const bool in_grasp = step < grasp_.size() && std::find(grasp_[step].begin(), grasp_[step].end(),
-                                                            name) != grasp_[step].end();
+    const bool in_grasp =
+        step < grasp_.size() &&
+        std::find(grasp_[step].begin(), grasp_[step].end(), name) != grasp_[step].end();
     if (object.state == Object::State::kHome && !in_grasp) continue;
     for (std::size_t k = 0; k < object.geoms.size(); ++k) {
       GeomPlacement p;
@@ -208,8 +211,8 @@ TaskStepCertificate CertifyTaskStep(const std::shared_ptr<const Scene>& scene,
     for (std::size_t k = 0; k < path.size(); ++k) {
       const auto violations = scene->LimitViolations(path[k]);
       if (!violations.empty()) {
-        out.refusal = "waypoint " + std::to_string(k) + ": " +
-                      scene->DescribeViolation(violations[0], true);
+        out.refusal =
+            "waypoint " + std::to_string(k) + ": " + scene->DescribeViolation(violations[0], true);
         return out;
       }
     }
@@ -221,11 +224,11 @@ TaskStepCertificate CertifyTaskStep(const std::shared_ptr<const Scene>& scene,
       if (!c.certified) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "segment %zu at s = %.4f: ", k, c.s);
-        out.refusal = std::string(buf) +
-                      (c.geom1 >= 0 ? "geoms '" + scene->GeomName(c.geom1) + "' and '" +
-                                          scene->GeomName(c.geom2) + "' come within " +
-                                          std::to_string(c.min_clearance * 1e3) + " mm"
-                                    : std::string("not certified"));
+        out.refusal =
+            std::string(buf) + (c.geom1 >= 0 ? "geoms '" + scene->GeomName(c.geom1) + "' and '" +
+                                                   scene->GeomName(c.geom2) + "' come within " +
+                                                   std::to_string(c.min_clearance * 1e3) + " mm"
+                                             : std::string("not certified"));
         return out;
       }
     }

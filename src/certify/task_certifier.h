@@ -36,7 +36,9 @@ class TaskWorld {
   std::vector<std::string> Carried() const;
   const Scene& base() const { return *base_; }
   // The geoms of `object` (a body's geoms, or one geom), as the task's checks resolve it.
-  const std::vector<int>& Geoms(const std::string& object) const { return objects_.at(object).geoms; }
+  const std::vector<int>& Geoms(const std::string& object) const {
+    return objects_.at(object).geoms;
+  }
   // Every placement now (for playback of the state after step i).
   std::vector<GeomPlacement> Placements(std::size_t step) const;
 
@@ -50,12 +52,13 @@ class TaskWorld {
   std::shared_ptr<const Scene> base_;
   const TaskMotion& motion_;
   std::map<std::string, Object> objects_;
-  std::vector<std::vector<std::string>> grasp_;  // per step: objects in the grasp (approach/retreat)
+  std::vector<std::vector<std::string>>
+      grasp_;  // per step: objects in the grasp (approach/retreat)
 };
 
 struct TaskCertifyOptions {
   double padding = 0.001;
-  double max_joint_speed = kPi;     // rad/s, for lines at their tool speed
+  double max_joint_speed = kPi;  // rad/s, for lines at their tool speed
   double min_singular_value = 0.01;
 };
 

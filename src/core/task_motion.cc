@@ -6,12 +6,18 @@ namespace urplan {
 
 const char* TaskStepKindName(TaskMotionStep::Kind kind) {
   switch (kind) {
-    case TaskMotionStep::Kind::kMove: return "move";
-    case TaskMotionStep::Kind::kLine: return "line";
-    case TaskMotionStep::Kind::kIo: return "io";
-    case TaskMotionStep::Kind::kSleep: return "sleep";
-    case TaskMotionStep::Kind::kAttach: return "attach";
-    case TaskMotionStep::Kind::kDetach: return "detach";
+    case TaskMotionStep::Kind::kMove:
+      return "move";
+    case TaskMotionStep::Kind::kLine:
+      return "line";
+    case TaskMotionStep::Kind::kIo:
+      return "io";
+    case TaskMotionStep::Kind::kSleep:
+      return "sleep";
+    case TaskMotionStep::Kind::kAttach:
+      return "attach";
+    case TaskMotionStep::Kind::kDetach:
+      return "detach";
   }
   return "?";
 }
@@ -26,8 +32,9 @@ bool SameTaskMotion(const TaskMotion& a, const TaskMotion& b) {
         // The targets: a move's first waypoint is wherever the step before ended (a line's end
         // is the inverse kinematics of its target, which a program does not state).
         if (x.path.size() != y.path.size() ||
-            !std::equal(x.path.begin() + 1, x.path.end(), y.path.begin() + 1) || x.move.a != y.move.a || x.move.v != y.move.v ||
-            x.move.t != y.move.t || x.move.r != y.move.r) {
+            !std::equal(x.path.begin() + 1, x.path.end(), y.path.begin() + 1) ||
+            x.move.a != y.move.a || x.move.v != y.move.v || x.move.t != y.move.t ||
+            x.move.r != y.move.r) {
           return false;
         }
         break;

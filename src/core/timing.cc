@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "src/core/types.h"
+
 namespace urplan {
 
 MoveProfile ProfileMove(const JointVector& from, const JointVector& to, const MoveParameters& p) {
@@ -57,6 +59,50 @@ double MoveFraction(const MoveProfile& m, double tau) {
     s = m.lead_distance - 0.5 * a * left * left;
   }
   return std::clamp(s / m.lead_distance, 0.0, 1.0);
+}
+
+double MoveFractionRate(const MoveProfile& m, double tau) {
+  if (m.lead_distance <= 0 || tau <= 0 || tau >= m.duration) return 0.0;
+  const double ta = m.accel_time, a = m.lead_accel, v = m.lead_speed;
+  double speed;
+  if (tau < ta) {
+    speed = a * tau;
+  } else if (tau <= m.duration - ta) {
+    speed = v;
+  } else {
+    speed = a * (m.duration - tau);
+  }
+  return speed / m.lead_distance;
+}
+
+PathSamples SamplePath(const Path& path, const MoveParameters& p, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("dt must be a positive number of seconds");
+  PathSamples out;
+  if (path.empty()) return out;
+  const Timing timing = TimePath(path, p);
+  const double count = std::floor(timing.duration / dt) + 2;
+  if (count > 1e7) throw InputError("dt gives more than 10 million samples");
+  std::size_t segment = 0;
+  auto at = [&](double t) {
+    while (segment + 1 < path.size() - 1 && timing.time_from_start[segment + 1] <= t) ++segment;
+    if (path.size() == 1) {
+      out.positions.push_back(path[0]);
+      out.velocities.push_back(JointVector::Zero());
+      return;
+    }
+    const MoveProfile& m = timing.moves[segment];
+    const double tau = t - timing.time_from_start[segment];
+    const JointVector d = path[segment + 1] - path[segment];
+    out.positions.push_back(path[segment] + MoveFraction(m, tau) * d);
+    out.velocities.push_back(MoveFractionRate(m, tau) * d);
+  };
+  for (std::size_t k = 0; k * dt < timing.duration; ++k) {
+    out.times.push_back(k * dt);
+    at(k * dt);
+  }
+  out.times.push_back(timing.duration);
+  at(timing.duration);
+  return out;
 }
 
 Timing TimePath(const Path& path, const MoveParameters& p) {

@@ -34,6 +34,10 @@ MoveProfile ProfileMove(const JointVector& a, const JointVector& b, const MovePa
 // Fraction of the move done (0..1) at time tau into it.
 double MoveFraction(const MoveProfile& profile, double tau);
 
+// Its rate (1/s) at tau: the leading axis' speed over its distance; a joint's velocity is its
+// |dq| share of the move times this.
+double MoveFractionRate(const MoveProfile& profile, double tau);
+
 struct Timing {
   std::vector<double> time_from_start;  // per waypoint: 0 for the first
   std::vector<MoveProfile> moves;       // per segment
@@ -46,5 +50,15 @@ struct Timing {
 Timing TimePath(const Path& path, const MoveParameters& p);
 // The same with each segment's own parameters (moves[i] for path[i] -> path[i + 1]).
 Timing TimePath(const Path& path, const std::vector<MoveParameters>& moves);
+
+// A path run as movej moves with `p`, sampled every dt seconds from 0 (and at its end): the
+// times, the joints and the joint velocities there (rad/s; at a waypoint, 0: each move stops).
+struct PathSamples {
+  std::vector<double> times;
+  Path positions;
+  Path velocities;
+};
+// Throws InputError for dt <= 0 or more than 10 million samples.
+PathSamples SamplePath(const Path& path, const MoveParameters& p, double dt);
 
 }  // namespace urplan

@@ -44,8 +44,8 @@ double Real(const json& item, const char* key, const std::string& what) {
 }
 
 Kind KindOf(const std::string& name, const std::string& what) {
-  for (const Kind k : {Kind::kMove, Kind::kLine, Kind::kIo, Kind::kSleep, Kind::kAttach,
-                       Kind::kDetach}) {
+  for (const Kind k :
+       {Kind::kMove, Kind::kLine, Kind::kIo, Kind::kSleep, Kind::kAttach, Kind::kDetach}) {
     if (name == TaskStepKindName(k)) return k;
   }
   throw InputError(what + ": unknown step kind '" + name + "'");
@@ -111,7 +111,8 @@ nlohmann::ordered_json TaskResultJson(const TaskResultFile& f) {
         j["object"] = s.object;
         break;
     }
-    if (i < f.steps_extra.size() && !f.steps_extra[i].is_null()) j["certificate"] = f.steps_extra[i];
+    if (i < f.steps_extra.size() && !f.steps_extra[i].is_null())
+      j["certificate"] = f.steps_extra[i];
     steps.push_back(j);
   }
   out["steps"] = steps;
@@ -330,8 +331,7 @@ TaskMotion TaskMotionOf(const UrProgram& program, const std::string& source, dou
     throw InputError(source + ": a task program starts with urplan's start guard");
   }
   *tolerance = steps[0].tolerance;
-  if (steps.size() < 2 || steps[1].kind != ScriptStep::Kind::kMovej ||
-      steps[1].q != steps[0].q) {
+  if (steps.size() < 2 || steps[1].kind != ScriptStep::Kind::kMovej || steps[1].q != steps[0].q) {
     throw InputError(at(steps[0]) + "the start guard must be followed by the movej to its start");
   }
   motion.start = steps[1].q;
@@ -387,8 +387,8 @@ TaskMotion TaskMotionOf(const UrProgram& program, const std::string& source, dou
         s.path.push_back(q);
         s.move = steps[k].move;
         for (std::size_t i = k; i < end; ++i) {
-          if (steps[i].move.a != s.move.a || steps[i].move.v != s.move.v ||
-              steps[i].move.t != 0 || steps[i].move.r != 0) {
+          if (steps[i].move.a != s.move.a || steps[i].move.v != s.move.v || steps[i].move.t != 0 ||
+              steps[i].move.r != 0) {
             throw InputError(at(steps[i]) + "a move's movej lines share a and v, with t=0, r=0");
           }
           s.path.push_back(steps[i].q);

@@ -185,7 +185,8 @@ ScriptStep ParseMovel(LineReader& in) {
   if (!(step.move.a > 0)) in.Fail("movel a must be > 0");
   if (!(step.move.v > 0)) in.Fail("movel v must be > 0");
   if (step.move.t != 0) in.Fail("movel t must be 0 (urplan certifies lines run at their speed)");
-  if (step.move.r != 0) in.Fail("movel r must be 0 (urplan certifies lines that stop at their end)");
+  if (step.move.r != 0)
+    in.Fail("movel r must be 0 (urplan certifies lines that stop at their end)");
   return step;
 }
 

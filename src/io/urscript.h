@@ -29,12 +29,19 @@ struct ScriptStep {
   // kMovel, kOutput and kMarker are a task program's (src/io/task_program.h): movel(p[...], a, v,
   // t, r), set_tool_digital_out(N, b) / set_digital_out(N, b), and the "# urplan: step ..." comment
   // that opens each of its steps.
-  enum class Kind { kMovej, kSleep, kTextmsg, kStartGuard, kMovel, kOutput, kMarker } kind =
-      Kind::kMovej;
-  PendantPose pose{};         // movel: the target (base frame)
-  bool tool_output = false;   // output: set_tool_digital_out, else set_digital_out
-  int pin = 0;                // output
-  bool value = false;         // output
+  enum class Kind {
+    kMovej,
+    kSleep,
+    kTextmsg,
+    kStartGuard,
+    kMovel,
+    kOutput,
+    kMarker
+  } kind = Kind::kMovej;
+  PendantPose pose{};                   // movel: the target (base frame)
+  bool tool_output = false;             // output: set_tool_digital_out, else set_digital_out
+  int pin = 0;                          // output
+  bool value = false;                   // output
   JointVector q = JointVector::Zero();  // movej: the target; start guard: the start (radians)
   double tolerance = 0.0;               // start guard: per joint (radians)
   MoveParameters move;                  // movej: a, v, t, r

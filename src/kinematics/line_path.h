@@ -50,7 +50,8 @@ bool LineJoints(const InverseKinematics& ik, const Pose& from, const Pose& to, i
 // The 6 x 6 geometric Jacobian of the frame at q in the base frame (central differences of the
 // forward kinematics: rows 0-2 the frame point's velocity, rows 3-5 the angular velocity, per
 // radian of each joint).
-Eigen::Matrix<double, 6, kArmJoints> FrameJacobian(const InverseKinematics& ik, const JointVector& q);
+Eigen::Matrix<double, 6, kArmJoints> FrameJacobian(const InverseKinematics& ik,
+                                                   const JointVector& q);
 // Its smallest singular value.
 double SmallestSingularValue(const InverseKinematics& ik, const JointVector& q);
 

@@ -111,8 +111,7 @@ SceneOptions ReadSceneOptions(const json& doc, const std::string& path) {
         options.exclude.push_back(ParseBodyPair(item.get<std::string>(), at));
       } else if (item.is_array() && item.size() == 2 && item[0].is_string() &&
                  item[1].is_string()) {
-        options.exclude.emplace_back(item[0].get<std::string>(),
-                                                   item[1].get<std::string>());
+        options.exclude.emplace_back(item[0].get<std::string>(), item[1].get<std::string>());
       } else {
         throw InputError(at + " must be two body names, [\"BODY\", \"BODY\"] or \"BODY:BODY\"");
       }

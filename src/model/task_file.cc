@@ -95,7 +95,8 @@ TaskSpecStep ReadStep(const json& item, int index, const std::string& file, cons
         step.goal = ToJointVector(Numbers(value, at + ": 'move'"), deg, at + ": 'move'");
       } else {
         if (item.contains("deg")) {
-          throw InputError(at + ": 'deg' is for a joint goal; a pose goal is in metres and radians");
+          throw InputError(at +
+                           ": 'deg' is for a joint goal; a pose goal is in metres and radians");
         }
         const PoseGoal goal = ReadPoseGoal(value, at + ": 'move'");
         step.goal_pose = goal.target;
@@ -129,19 +130,22 @@ TaskSpecStep ReadStep(const json& item, int index, const std::string& file, cons
       if (item.contains("relative")) {
         step.relative = Bool(item, "relative", at);
         if (!step.relative && step.frame == LineFrame::kTool) {
-          throw InputError(at + ": a line in the tool frame is an offset ('relative' must be true)");
+          throw InputError(at +
+                           ": a line in the tool frame is an offset ('relative' must be true)");
         }
       }
       if (item.contains("a")) step.a = Number(item, "a", at);
       if (item.contains("v")) step.v = Number(item, "v", at);
       if (!(step.a > 0)) throw InputError(at + ": 'a' (m/s^2) must be positive");
       if (!(step.v > 0)) throw InputError(at + ": 'v' (m/s) must be positive");
-      if (step.v > 3.0) throw InputError(at + ": 'v' is above 3 m/s, faster than a UR moves its tool");
+      if (step.v > 3.0)
+        throw InputError(at + ": 'v' is above 3 m/s, faster than a UR moves its tool");
       break;
     }
     case Kind::kIo: {
       OnlyKeys(item, {"io"}, at);
-      if (!value.is_object()) throw InputError(at + ": 'io' must be {\"tool\": N, \"value\": true}");
+      if (!value.is_object())
+        throw InputError(at + ": 'io' must be {\"tool\": N, \"value\": true}");
       OnlyKeys(value, {"tool", "digital", "value"}, at + ": 'io'");
       if (value.contains("tool") == value.contains("digital")) {
         throw InputError(at + ": 'io' names exactly one of 'tool' (tool output) or 'digital'");
@@ -169,8 +173,9 @@ TaskSpecStep ReadStep(const json& item, int index, const std::string& file, cons
       break;
     case Kind::kAttach:
     case Kind::kDetach:
-      OnlyKeys(item, step.kind == Kind::kAttach ? std::set<std::string>{"attach", "gripper"}
-                                                : std::set<std::string>{"detach"},
+      OnlyKeys(item,
+               step.kind == Kind::kAttach ? std::set<std::string>{"attach", "gripper"}
+                                          : std::set<std::string>{"detach"},
                at);
       if (!value.is_string() || value.get<std::string>().empty()) {
         throw InputError(at + ": '" + name + "' must name a scene body or geom");
@@ -179,8 +184,9 @@ TaskSpecStep ReadStep(const json& item, int index, const std::string& file, cons
       if (step.kind == Kind::kAttach) {
         step.gripper = item.contains("gripper") ? Names(item, "gripper", at) : task.gripper;
         if (step.gripper.empty()) {
-          throw InputError(at + ": no gripper links: give the attach a 'gripper' or the task one "
-                                "(the arm bodies the part touches where it is held)");
+          throw InputError(at +
+                           ": no gripper links: give the attach a 'gripper' or the task one "
+                           "(the arm bodies the part touches where it is held)");
         }
       }
       break;

@@ -1,7 +1,7 @@
 // A task file (issue 26; mjcf/tasks/ holds examples): a scene, a start and a list of steps.
 //   {"scene": "../scenes/pick_place.xml", "start_deg": [6] (or "start": radians),
-//    "gripper": ["tool0"],              the links a carried part may touch (attach may name its own)
-//    "planner": "rrt-connect", "seed": 1, "padding": 0.001,             (optional; as `plan`)
+//    "gripper": ["tool0"],              the links a carried part may touch (attach may name its
+//    own) "planner": "rrt-connect", "seed": 1, "padding": 0.001,             (optional; as `plan`)
 //    "joints", "tcp_site", "exclude":                                   (optional; as a problem)
 //    "steps": [
 //      {"move": [6 joints], "deg": true}       a planned joint move to joints (radians unless deg)
@@ -9,8 +9,8 @@
 //      {"line": [6] or "p[...]", "frame": "tool", "v": 0.1, "a": 0.5, "mm": false}
 //                                              a straight TCP line (movel): in the tool frame an
 //                                              offset from where the TCP is; in "base" or "world"
-//                                              the absolute target (or an offset: "relative": true);
-//                                              v (m/s) and a (m/s^2) as movel runs it
+//                                              the absolute target (or an offset: "relative":
+//                                              true); v (m/s) and a (m/s^2) as movel runs it
 //      {"io": {"tool": N, "value": true}}      set_tool_digital_out(N, True)
 //      {"io": {"digital": N, "value": false}}  set_digital_out(N, False)
 //      {"sleep": S}                            seconds

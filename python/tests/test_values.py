@@ -1,0 +1,48 @@
+"""Arrays as values: a trajectory's arrays are cached and read-only, sample() follows the movej
+timing model, IK solutions are ndarrays."""
+
+import numpy as np
+import pytest
+
+import urplan
+
+
+def test_trajectory_arrays_are_cached_and_read_only(solved):
+    positions = solved.positions
+    assert positions is solved.positions
+    assert not positions.flags.writeable
+    with pytest.raises(ValueError):
+        positions[0, 0] = 1.0
+    assert solved.time_from_start is solved.time_from_start
+    assert not solved.raw_path.flags.writeable
+    assert not solved.scene.lower.flags.writeable
+
+
+def test_sample_follows_the_movej_timing_model(solved):
+    times, positions, velocities = solved.sample(0.004)
+    assert times.shape == (positions.shape[0],) and velocities.shape == positions.shape
+    assert times[0] == 0.0 and times[-1] == pytest.approx(solved.duration)
+    assert np.all(np.diff(times) > 0)
+    np.testing.assert_array_equal(positions[0], solved.positions[0])
+    np.testing.assert_allclose(positions[-1], solved.positions[-1], atol=1e-12)
+    assert np.abs(velocities[0]).max() == 0.0 and np.abs(velocities[-1]).max() == 0.0
+    # The velocities are the positions' derivative (a = 1 rad/s^2: the midpoint rule's error is
+    # at most a dt / 2 per joint), and no joint exceeds v = 1 rad/s.
+    dt = np.diff(times)[:, None]
+    midpoint = (velocities[1:] + velocities[:-1]) / 2
+    assert np.abs(np.diff(positions, axis=0) / dt - midpoint).max() <= 0.004
+    assert np.abs(velocities).max() <= 1.0 + 1e-12
+    # At each waypoint's time the arm is at that waypoint.
+    for k, t in enumerate(solved.time_from_start):
+        i = int(np.argmin(np.abs(times - t)))
+        if abs(times[i] - t) < 1e-12:
+            np.testing.assert_allclose(positions[i], solved.positions[k], atol=1e-9)
+    with pytest.raises(ValueError, match="dt"):
+        solved.sample(0.0)
+
+
+def test_ik_solutions_are_arrays(scene):
+    report = scene.ik("p[0.06,-0.567,0.31,0.137,3.139,0]")
+    assert report["solutions"]
+    for s in report["solutions"]:
+        assert isinstance(s["q"], np.ndarray) and s["q"].shape == (6,)
