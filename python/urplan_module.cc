@@ -415,6 +415,16 @@ std::shared_ptr<PyScene> SceneFromState(const py::tuple& state) {
 }
 
 // What `urplan check` says about one configuration.
+// Joint values given in degrees (deg=True) in radians; messages then speak degrees too.
+JointVector Radians(JointVector q, bool deg) {
+  if (deg) q *= kPi / 180.0;
+  return q;
+}
+Path Radians(Path path, bool deg) {
+  for (JointVector& q : path) q = Radians(q, deg);
+  return path;
+}
+
 struct CheckResult {
   JointVector q = JointVector::Zero();
   bool valid = false;
@@ -425,8 +435,8 @@ struct CheckResult {
   std::vector<std::string> limit_violations;                  // messages
 };
 
-CheckResult CheckOne(PyScene& py_scene, py::handle q_arg, double padding) {
-  const JointVector q = JointsArg(q_arg, "q");
+CheckResult CheckOne(PyScene& py_scene, py::handle q_arg, double padding, bool deg = false) {
+  const JointVector q = Radians(JointsArg(q_arg, "q"), deg);
   const Scene& scene = *py_scene.scene();
   CollisionChecker& checker = py_scene.Checker(padding);
   const ConfigurationCheck check = CheckConfiguration(checker, q);
@@ -434,7 +444,7 @@ CheckResult CheckOne(PyScene& py_scene, py::handle q_arg, double padding) {
   r.q = q;
   r.within_limits = check.within_limits;
   for (const auto& v : check.violations) {
-    r.limit_violations.push_back(scene.DescribeViolation(v, false));
+    r.limit_violations.push_back(scene.DescribeViolation(v, deg));
   }
   r.valid = check.valid;
   r.clearance = check.clearance;
@@ -508,9 +518,9 @@ py::dict CheckBatch(const std::shared_ptr<const Scene>& scene, const Path& qs, d
 // A query on the scene's cached checker and kinematics, which a MujocoError leaves unusable.
 template <typename Query>
 auto Discarding(Query query) {
-  return [query](PyScene& scene, py::handle q, py::handle option) {
+  return [query](PyScene& scene, py::handle q, py::handle option, py::handle deg) {
     try {
-      return query(scene, q, option);
+      return query(scene, q, option, deg);
     } catch (const MujocoError&) {
       scene.Discard();
       throw;
@@ -519,22 +529,27 @@ auto Discarding(Query query) {
 }
 
 // check(q) -> CheckResult; check of an (N, 6) batch -> dict of arrays.
-py::object CheckQuery(PyScene& py_scene, py::handle q_arg, py::handle padding_arg) {
+py::object CheckQuery(PyScene& py_scene, py::handle q_arg, py::handle padding_arg,
+                      py::handle deg_arg) {
   const double padding = RangeArg(padding_arg, "padding", 0.0, 1000.0);
-  if (IsBatch(q_arg)) return CheckBatch(py_scene.scene(), BatchArg(q_arg, "q"), padding);
-  return py::cast(CheckOne(py_scene, q_arg, padding));
+  const bool deg = BoolArg(deg_arg, "deg");
+  if (IsBatch(q_arg)) {
+    return CheckBatch(py_scene.scene(), Radians(BatchArg(q_arg, "q"), deg), padding);
+  }
+  return py::cast(CheckOne(py_scene, q_arg, padding, deg));
 }
 
-py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
+py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg, py::handle deg_arg) {
   const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
+  const bool deg = BoolArg(deg_arg, "deg");
   const Scene& scene = *py_scene.scene();
   if (IsBatch(q_arg)) {
     // (N, 6) in: pos (N, 3), quat (N, 4) out, with the GIL released on a Kinematics of its own.
-    const Path qs = BatchArg(q_arg, "q");
+    const Path qs = Radians(BatchArg(q_arg, "q"), deg);
     const int site_id = site ? scene.FindSite(*site) : -1;
     if (!site) scene.tcp();
     for (std::size_t i = 0; i < qs.size(); ++i) {
-      scene.RequireWithinLimits(qs[i], "q[" + std::to_string(i) + "]", false);
+      scene.RequireWithinLimits(qs[i], "q[" + std::to_string(i) + "]", deg);
     }
     const py::ssize_t n = static_cast<py::ssize_t>(qs.size());
     py::array_t<double> pos({n, py::ssize_t{3}}), quat({n, py::ssize_t{4}});
@@ -552,10 +567,10 @@ py::tuple FkQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
     }
     return py::make_tuple(pos, quat);
   }
-  const JointVector q = JointsArg(q_arg, "q");
+  const JointVector q = Radians(JointsArg(q_arg, "q"), deg);
   const int site_id = site ? scene.FindSite(*site) : -1;
-  if (!site) scene.tcp();                    // no TCP: the message lists the sites and bodies
-  scene.RequireWithinLimits(q, "q", false);  // as `urplan fk`
+  if (!site) scene.tcp();                  // no TCP: the message lists the sites and bodies
+  scene.RequireWithinLimits(q, "q", deg);  // as `urplan fk`
   Kinematics& kinematics = py_scene.kinematics();
   const Pose p = site ? kinematics.SitePose(q, site_id) : kinematics.TcpPose(q);
   const Eigen::Vector4d quat = p.quat();
@@ -589,10 +604,12 @@ PoseTarget PoseTargetArg(py::handle pose, py::handle frame, py::handle mm, py::h
 }
 
 py::object IkQuery(PyScene& py_scene, py::handle pose, py::handle site, py::handle frame,
-                   py::handle mm, py::handle near, py::handle padding, py::handle numeric) {
+                   py::handle mm, py::handle near, py::handle padding, py::handle numeric,
+                   py::handle deg_arg) {
   const PoseTarget target = PoseTargetArg(pose, frame, mm, site, "pose");
+  const bool deg = BoolArg(deg_arg, "deg");
   IkOptions options;
-  if (!near.is_none()) options.near = JointsArg(near, "near");
+  if (!near.is_none()) options.near = Radians(JointsArg(near, "near"), deg);
   options.force_numeric = BoolArg(numeric, "numeric");
   CheckerOptions checker_options;
   checker_options.padding = RangeArg(padding, "padding", 0.0, 1.0);
@@ -614,20 +631,26 @@ py::object IkQuery(PyScene& py_scene, py::handle pose, py::handle site, py::hand
       const std::vector<double> q = d[key].cast<std::vector<double>>();
       if (q.size() == kArmJoints) d[key] = Array(q.data(), {kArmJoints});
     }
+    if (deg && !d.contains("q_deg")) {
+      JointVector q = JointsArg(d["q"], "q");
+      q *= 180.0 / kPi;
+      d["q_deg"] = JointsArray(q);
+    }
   }
   return out;
 }
 
 // The base-frame pose [x, y, z, rx, ry, rz] of the TCP (or a site) at q.
-py::array PoseQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
+py::array PoseQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg, py::handle deg_arg) {
   const std::optional<std::string> site = OptionalStringArg(site_arg, "site");
+  const bool deg = BoolArg(deg_arg, "deg");
   const Scene& scene = *py_scene.scene();
   const Tcp frame = TargetFrame(scene, site ? *site : "");
   if (IsBatch(q_arg)) {
     // (N, 6) in, (N, 6) poses out, with the GIL released on a Kinematics of its own.
-    const Path qs = BatchArg(q_arg, "q");
+    const Path qs = Radians(BatchArg(q_arg, "q"), deg);
     for (std::size_t i = 0; i < qs.size(); ++i) {
-      scene.RequireWithinLimits(qs[i], "q[" + std::to_string(i) + "]", false);
+      scene.RequireWithinLimits(qs[i], "q[" + std::to_string(i) + "]", deg);
     }
     py::array_t<double> out({static_cast<py::ssize_t>(qs.size()), py::ssize_t{6}});
     double* o = out.mutable_data();
@@ -641,8 +664,8 @@ py::array PoseQuery(PyScene& py_scene, py::handle q_arg, py::handle site_arg) {
     }
     return out;
   }
-  const JointVector q = JointsArg(q_arg, "q");
-  scene.RequireWithinLimits(q, "q", false);
+  const JointVector q = Radians(JointsArg(q_arg, "q"), deg);
+  scene.RequireWithinLimits(q, "q", deg);
   const PendantPose p = ToPendant(WorldToBase(scene, py_scene.kinematics().FramePose(q, frame)));
   return Array(p.data(), {6});
 }
@@ -899,9 +922,12 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
                      py::handle planner_arg, py::handle seed, py::handle time_limit,
                      const py::kwargs& kwargs) {
   const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
-  const JointVector start = JointsArg(start_arg, "start");
+  const bool deg = kwargs.contains("deg") && BoolArg(kwargs["deg"], "deg");
+  const JointVector start = Radians(JointsArg(start_arg, "start"), deg);
+  const Scene& scene = *py_scene->scene();
+  scene.RequireWithinLimits(start, "start", deg);
   PlanRequest request;
-  // The goal pose's keywords are not planner settings.
+  // The goal pose's keywords and deg are not planner settings.
   py::kwargs settings;
   py::object goal_frame = py::str("base"), goal_mm = py::bool_(false), goal_site = py::none();
   std::string goal_branch = "nearest";
@@ -915,7 +941,10 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
       goal_site = py::reinterpret_borrow<py::object>(value);
     } else if (key == "goal_branch") {
       goal_branch = StringArg(value, "goal_branch");
-    } else {
+      if (goal_branch != "nearest" && goal_branch != "any") {
+        throw InputError("goal_branch '" + goal_branch + "': give 'nearest' or 'any'");
+      }
+    } else if (key != "deg") {
       settings[key_obj] = value;
     }
   }
@@ -947,12 +976,18 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
     request.goal_pose = GoalPoseRequest{
         PoseTargetArg(goal_arg, goal_frame, goal_mm, goal_site, "goal"), goal_branch};
   } else {
-    goal = JointsArg(goal_arg, "goal");
+    goal = Radians(JointsArg(goal_arg, "goal"), deg);
     if (kwargs.contains("goal_branch")) {
       throw InputError("goal_branch is for a goal pose; goal is joint values");
     }
+    scene.RequireWithinLimits(goal, "goal", deg);
   }
   PlannerRequestArg(planner_arg, seed, time_limit, settings, &request);
+  if (request.goal_pose && request.goal_pose->branch == "any" &&
+      !MakeSearchAlgorithm(request.planner)->MultipleGoals()) {
+    throw InputError("goal_branch='any': planner '" + request.planner +
+                     "' plans to one goal; use planner='rrt-connect', or goal_branch='nearest'");
+  }
   SignalWatch signals(&request.options);
 
   PlanOutcome outcome;
@@ -974,14 +1009,26 @@ py::list PlanManyArg(py::handle scene_arg, py::handle starts_arg, py::handle goa
                      py::handle planner_arg, py::handle seed, py::handle time_limit,
                      py::handle threads_arg, const py::kwargs& kwargs) {
   const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
-  const Path starts = BatchArg(starts_arg, "starts"), goals = BatchArg(goals_arg, "goals");
+  const bool deg = kwargs.contains("deg") && BoolArg(kwargs["deg"], "deg");
+  const Path starts = Radians(BatchArg(starts_arg, "starts"), deg);
+  const Path goals = Radians(BatchArg(goals_arg, "goals"), deg);
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    py_scene->scene()->RequireWithinLimits(starts[i], "starts[" + std::to_string(i) + "]", deg);
+  }
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    py_scene->scene()->RequireWithinLimits(goals[i], "goals[" + std::to_string(i) + "]", deg);
+  }
   if (starts.size() != goals.size()) {
     throw InputError("starts and goals must have as many rows: " + std::to_string(starts.size()) +
                      " and " + std::to_string(goals.size()));
   }
   const int threads = static_cast<int>(IntArg(threads_arg, "threads", 1, 256));
   PlanRequest request;
-  PlannerRequestArg(planner_arg, seed, time_limit, kwargs, &request);
+  py::kwargs settings;
+  for (const auto& [key, value] : kwargs) {
+    if (py::str(key).cast<std::string>() != "deg") settings[key] = value;
+  }
+  PlannerRequestArg(planner_arg, seed, time_limit, settings, &request);
   std::vector<PlanOutcome> outcomes(starts.size());
   std::vector<std::string> errors(starts.size());
   {
@@ -1482,28 +1529,31 @@ void InitModule(py::module_& m) {
           },
           "The TCP as named, or None when the scene has none.")
       .def("check", Discarding(&CheckQuery), py::arg("q"), py::arg("padding") = 0.0,
-           "check(self, q, padding=0.0)\n--\n\n"
+           py::arg("deg") = false,
+           "check(self, q, padding=0.0, deg=False)\n--\n\n"
            "check(q, padding=0.0) -> CheckResult: joint limits, contacts and clearance of a\n"
            "configuration (radians), as `urplan check`. With q of shape (N, 6): a dict of\n"
            "arrays 'valid', 'within_limits' (bool) and 'clearance' (N,), computed with the GIL\n"
-           "released.")
+           "released. deg=True: q in degrees (and the limit messages).")
       .def("fk", Discarding(&FkQuery), py::arg("q"), py::arg("site") = py::none(),
-           "fk(self, q, site=None)\n--\n\n"
+           py::arg("deg") = false,
+           "fk(self, q, site=None, deg=False)\n--\n\n"
            "fk(q, site=None) -> (pos, quat): the world pose of the TCP (or a site) at q\n"
            "(radians, within the limits), as `urplan fk`: pos [m] ndarray (3,), quat (w, x, y, z)\n"
            "ndarray (4,) with w >= 0. With q of shape (N, 6): pos (N, 3) and quat (N, 4), the GIL\n"
-           "released.")
+           "released. deg=True: q in degrees.")
       .def("pose", Discarding(&PoseQuery), py::arg("q"), py::arg("site") = py::none(),
-           "pose(self, q, site=None)\n--\n\n"
+           py::arg("deg") = false,
+           "pose(self, q, site=None, deg=False)\n--\n\n"
            "pose(q, site=None) -> ndarray (6,): the TCP's (or a site's) pose at q as the pendant\n"
            "writes it, [x, y, z, rx, ry, rz] in the arm's base frame (metres, rotation vector in\n"
            "radians), as `urplan fk`'s \"pose\". With q of shape (N, 6): ndarray (N, 6), the\n"
-           "GIL released.")
+           "GIL released. deg=True: q in degrees.")
       .def("ik", &IkQuery, py::arg("pose"), py::arg("site") = py::none(), py::arg("frame") = "base",
            py::arg("mm") = false, py::arg("near") = py::none(), py::arg("padding") = 0.0,
-           py::arg("numeric") = false,
+           py::arg("numeric") = false, py::arg("deg") = false,
            "ik(self, pose, site=None, frame='base', mm=False, near=None, padding=0.0, "
-           "numeric=False)\n--\n\n"
+           "numeric=False, deg=False)\n--\n\n"
            "ik(pose, site=None, frame='base', mm=False, near=None, padding=0.0, numeric=False)\n"
            "-> dict: every joint configuration within the limits that puts the TCP (or a site) at\n"
            "pose (\"p[x,y,z,rx,ry,rz]\" or six numbers; frame 'base' or 'world'), as `urplan ik`:\n"
@@ -1563,16 +1613,18 @@ void InitModule(py::module_& m) {
       "with nothing else recorded. plan() and load_trajectory() give ones with times, the\n"
       "planner and its statistics: a trajectory file's fields, written by save() as `urplan\n"
       "plan` writes them.")
-      .def(py::init([](py::handle scene_arg, py::handle positions) {
+      .def(py::init([](py::handle scene_arg, py::handle positions, py::handle deg) {
              const std::shared_ptr<PyScene> scene = SceneArg(scene_arg);
              PyTrajectory t;
              t.scene = scene;
-             t.file = MakeTrajectoryFile(*scene->scene(), WaypointsArg(positions, "positions"));
+             t.file = MakeTrajectoryFile(
+                 *scene->scene(),
+                 Radians(WaypointsArg(positions, "positions"), BoolArg(deg, "deg")));
              t.status = RecordedStatus(t.file);
              return t;
            }),
-           py::arg("scene"), py::arg("positions"),
-           "__init__(self, scene, positions)\n--\n\n"
+           py::arg("scene"), py::arg("positions"), py::arg("deg") = false,
+           "__init__(self, scene, positions, deg=False)\n--\n\n"
            "Waypoints [rad] for the scene's arm, any (N, 6) array-like, with nothing else "
            "recorded.")
       // Value semantics: the scene and the trajectory file's JSON; equal when both are.
@@ -1740,7 +1792,8 @@ void InitModule(py::module_& m) {
         "rotation vector in radians), or a Problem's goal_pose dict; goal_frame='world',\n"
         "goal_mm=True, goal_site='flange' and goal_branch='any' (rrt-connect: toward every\n"
         "collision-free solution at once) say more; the path ends on the collision-free\n"
-        "inverse-kinematics solution nearest the start.");
+        "inverse-kinematics solution nearest the start. deg=True: start and a joint goal in\n"
+        "degrees (the trajectory is in radians).");
   m.def(
       "planner_settings",
       [](py::handle planner_arg) {

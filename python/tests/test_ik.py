@@ -112,7 +112,7 @@ def test_a_pose_problem(tmp_path, scene, problem):
     (lambda s, p: s.ik("p[0.4,0.2,0.3,0,3.14,0]", frame="tool"), "'tool' is not a frame"),
     (lambda s, p: s.ik("p[0.4,0.2,0.3,0,3.14,0]", site="nose"), "'nose' is neither a site"),
     (lambda s, p: urplan.plan(s, p.start, "p[0.4,0.2,0.3,0,3.14,0]", planner="rrt",
-                              goal_branch="any"), "rrt plans to one goal"),
+                              goal_branch="any"), "planner 'rrt' plans to one goal"),
     (lambda s, p: urplan.plan(s, p.start, "p[2,0,0.3,0,3.14,0]"), "out of reach"),
     (lambda s, p: urplan.plan(s, p.start, p.goal, goal_branch="any"), "goal_branch is for a goal"),
     (lambda s, p: urplan.plan(s, p.start, {"pose": [0] * 6, "units": "mm"}), "unknown key 'units'"),

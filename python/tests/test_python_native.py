@@ -150,7 +150,7 @@ def test_plan_many_equals_plan_one_by_one(problem):
             assert t == urplan.plan(problem.scene, starts[i], goals[i], seed=5)
     bad = goals.copy()
     bad[2, 2] = 3.5  # the elbow beyond its limit
-    with pytest.raises(ValueError, match="problem 2: goal is outside the joint limits"):
+    with pytest.raises(ValueError, match=r"goals\[2\]: elbow_joint = 3.5 is outside"):
         urplan.plan_many(problem.scene, starts, bad, threads=2)
     with pytest.raises(ValueError, match="starts and goals must have as many rows"):
         urplan.plan_many(problem.scene, starts, goals[:2])

@@ -65,7 +65,7 @@ def test_every_public_function_and_method_has_a_signature():
     assert str(inspect.signature(urplan.plan)) == (
         "(scene, start, goal, planner='rrt-connect', seed=1, time_limit=5.0, **options)")
     scene = urplan.Scene(str(SOURCE_DIR / "mjcf" / "scenes" / "seed_workspace.xml"))
-    assert str(inspect.signature(scene.check)) == "(q, padding=0.0)"
+    assert str(inspect.signature(scene.check)) == "(q, padding=0.0, deg=False)"
     assert str(inspect.signature(urplan.Scene)) == "(path, tcp=None, joints=None, exclude=None)"
 
 

@@ -46,3 +46,31 @@ def test_ik_solutions_are_arrays(scene):
     assert report["solutions"]
     for s in report["solutions"]:
         assert isinstance(s["q"], np.ndarray) and s["q"].shape == (6,)
+
+
+def test_deg_everywhere_joints_are_taken_in_degrees(problem):
+    scene = problem.scene
+    start_deg, goal_deg = np.degrees(problem.start), np.degrees(problem.goal)
+    assert scene.check(start_deg, deg=True).valid
+    assert scene.check(np.array([start_deg, goal_deg]), deg=True)["valid"].all()
+    np.testing.assert_allclose(scene.pose(start_deg, deg=True), scene.pose(problem.start))
+    np.testing.assert_allclose(scene.fk(start_deg, deg=True)[0], scene.fk(problem.start)[0])
+    traj = urplan.plan(scene, start_deg, goal_deg, deg=True, seed=1)
+    assert traj == urplan.plan(scene, problem.start, problem.goal, seed=1)
+    many = urplan.plan_many(scene, [start_deg], [goal_deg], deg=True, seed=1)
+    assert many[0] == traj
+    np.testing.assert_allclose(urplan.Trajectory(scene, [start_deg], deg=True).positions[0],
+                               problem.start)
+    near = scene.ik("p[0.06,-0.567,0.31,0.137,3.139,0]", near=start_deg, deg=True)
+    assert near["solutions"][0]["q_deg"].shape == (6,)
+    # Messages speak the unit the values came in.
+    with pytest.raises(ValueError, match=r"start: shoulder_pan_joint = 400° is outside"):
+        urplan.plan(scene, [400, 0, 0, 0, 0, 0], goal_deg, deg=True)
+    with pytest.raises(ValueError, match=r"start: shoulder_pan_joint = 10 is outside .* rad"):
+        urplan.plan(scene, [10, 0, 0, 0, 0, 0], problem.goal)
+    assert scene.check([400, 0, 0, 0, 0, 0], deg=True).limit_violations[0].endswith("360°]")
+    with pytest.raises(ValueError, match="goal_branch 'x': give 'nearest' or 'any'"):
+        urplan.plan(scene, problem.start, "p[0.06,-0.567,0.31,0.137,3.139,0]", goal_branch="x")
+    with pytest.raises(ValueError, match="use planner='rrt-connect'"):
+        urplan.plan(scene, problem.start, "p[0.06,-0.567,0.31,0.137,3.139,0]",
+                    goal_branch="any", planner="rrt")
