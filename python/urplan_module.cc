@@ -21,6 +21,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -1265,10 +1266,10 @@ Image ImageArg(py::handle obj) {
   return image;
 }
 
-py::array_t<std::uint8_t> RenderArg(py::handle scene_arg, py::handle what, py::handle width_arg,
-                                    py::handle height_arg, const py::kwargs& kwargs) {
-  const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
-  const std::shared_ptr<const Scene>& scene = py_scene->scene();
+// The picture's options (width, height, camera, quality, trace), as render() takes them.
+RenderOptions RenderOptionsArg(py::handle width_arg, py::handle height_arg,
+                               const py::kwargs& kwargs, std::string* quality_out,
+                               bool* trace_out) {
   RenderOptions ro;
   ro.width = static_cast<int>(IntArg(width_arg, "width", 16, 8192));
   ro.height = static_cast<int>(IntArg(height_arg, "height", 16, 8192));
@@ -1304,44 +1305,129 @@ py::array_t<std::uint8_t> RenderArg(py::handle scene_arg, py::handle what, py::h
   if (!ro.camera.name.empty() && ro.camera.free()) {
     throw InputError("camera names a model camera; the free camera options go without it");
   }
-  // A trajectory gives the overview picture of `urplan play --image`; a configuration the arm.
-  const bool overview = py::isinstance<PyTrajectory>(what);
+  *quality_out = quality;
+  *trace_out = trace;
+  return ro;
+}
+
+// What a picture shows: the arm at q, or a trajectory's overview (start, ghosts, goal, trace).
+struct PictureRequest {
+  bool overview = false;
+  JointVector q = JointVector::Zero();
   Path path;
   MoveParameters move;
-  JointVector q = JointVector::Zero();
-  if (overview) {
+};
+
+PictureRequest PictureArg(const std::shared_ptr<PyScene>& py_scene, py::handle what, bool deg) {
+  PictureRequest out;
+  out.overview = py::isinstance<PyTrajectory>(what);
+  if (out.overview) {
     const PyTrajectory t = TrajectoryArg(what, py_scene);
-    path = t.file.path;
+    out.path = t.file.path;
     // Timed with its recorded movej parameters, as `urplan play` does.
     if (t.file.timing) {
-      move.a = t.file.timing->move.a;
-      move.v = t.file.timing->move.v;
-      move.t = t.file.timing->move.t;
+      out.move.a = t.file.timing->move.a;
+      out.move.v = t.file.timing->move.v;
+      out.move.t = t.file.timing->move.t;
     }
   } else if (py::isinstance<py::str>(what) || py::hasattr(what, "__fspath__")) {
     throw InputError(
         "render takes a configuration or a Trajectory; read a file with "
         "load_trajectory(path, scene)");
   } else {
-    q = JointsArg(what, "q");
+    out.q = Radians(JointsArg(what, "q"), deg);
   }
+  return out;
+}
+
+// The picture on a renderer (the GIL released by the caller).
+Image RenderPicture(const std::shared_ptr<const Scene>& scene, Renderer& renderer,
+                    const PictureRequest& request, bool trace) {
+  Overlay overlay;
+  JointVector q = request.q;
+  if (request.overview) {
+    const Timeline timeline = Timeline::OfPath(request.path, request.move);
+    if (trace) overlay.trace = TcpTrace(scene, timeline);
+    AddOverviewGhosts(request.path, &overlay);
+    q = request.path.front();
+  }
+  return renderer.Render(q, overlay);
+}
+
+py::array_t<std::uint8_t> RenderArg(py::handle scene_arg, py::handle what, py::handle width_arg,
+                                    py::handle height_arg, const py::kwargs& kwargs) {
+  const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
+  const std::shared_ptr<const Scene>& scene = py_scene->scene();
+  std::string quality;
+  bool trace = true;
+  py::kwargs options;
+  bool deg = false;
+  for (const auto& [key, value] : kwargs) {
+    if (py::str(key).cast<std::string>() == "deg") {
+      deg = BoolArg(value, "deg");
+    } else {
+      options[key] = value;
+    }
+  }
+  RenderOptions ro = RenderOptionsArg(width_arg, height_arg, options, &quality, &trace);
+  const PictureRequest request = PictureArg(py_scene, what, deg);
   Image image;
   {
     py::gil_scoped_release release;
-    Overlay overlay;
-    if (overview) {
-      const Timeline timeline = Timeline::OfPath(path, move);
-      if (trace) overlay.trace = TcpTrace(scene, timeline);
-      AddOverviewGhosts(path, &overlay);
-      q = path.front();
-    }
     EglContext context;
-    ro.high_quality = quality == "high" || (quality == "auto" && (!context.software() || overview));
+    ro.high_quality =
+        quality == "high" || (quality == "auto" && (!context.software() || request.overview));
     Renderer renderer(scene, ro, context);
-    image = renderer.Render(q, overlay);
+    image = RenderPicture(scene, renderer, request, trace);
   }
   return ImageArray(image);
 }
+
+// urplan.Renderer: an EGL context and a renderer kept for many pictures (one thread at a time:
+// each call makes the context current on its thread, under a lock).
+class PyRenderer {
+ public:
+  PyRenderer(std::shared_ptr<PyScene> scene, RenderOptions options, const std::string& quality,
+             bool trace)
+      : scene_(std::move(scene)), trace_(trace) {
+    py::gil_scoped_release release;
+    context_ = std::make_unique<EglContext>();
+    options.high_quality = quality == "high" || (quality == "auto" && !context_->software());
+    renderer_ = std::make_unique<Renderer>(scene_->scene(), options, *context_);
+    width_ = options.width;
+    height_ = options.height;
+  }
+  py::array_t<std::uint8_t> Render(py::handle what, bool deg) {
+    if (!renderer_) throw InputError("this Renderer was closed");
+    const PictureRequest request = PictureArg(scene_, what, deg);
+    Image image;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      context_->MakeCurrent();
+      image = RenderPicture(scene_->scene(), *renderer_, request, trace_);
+    }
+    return ImageArray(image);
+  }
+  void Close() {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (context_) context_->MakeCurrent();
+    renderer_.reset();
+    context_.reset();
+  }
+  std::string RendererName() const { return context_ ? context_->renderer() : "closed"; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  std::shared_ptr<PyScene> scene_;
+  bool trace_ = true;
+  int width_ = 0, height_ = 0;
+  std::mutex mutex_;
+  std::unique_ptr<EglContext> context_;
+  std::unique_ptr<Renderer> renderer_;
+};
 
 #endif  // URPLAN_HAVE_RENDER
 
@@ -2060,13 +2146,49 @@ void InitModule(py::module_& m) {
         "The planner names plan() takes.");
 
 #ifdef URPLAN_HAVE_RENDER
-  m.def("render", &RenderArg, py::arg("scene"), py::arg("what"), py::arg("width") = 640,
+  py::class_<PyRenderer>(
+      m, "Renderer",
+      "Renderer(scene, width=640, height=480, **camera): an EGL context and renderer kept for\n"
+      "many pictures, each in milliseconds after the first (render() sets one up per call).\n"
+      "One thread at a time. camera as render() takes it (azimuth, elevation, distance, lookat\n"
+      "or camera=NAME; quality; trace).")
+      .def(py::init([](py::handle scene_arg, py::handle width, py::handle height,
+                       const py::kwargs& kwargs) {
+             const std::shared_ptr<PyScene> scene = SceneArg(scene_arg);
+             std::string quality;
+             bool trace = true;
+             const RenderOptions ro = RenderOptionsArg(width, height, kwargs, &quality, &trace);
+             return std::make_unique<PyRenderer>(scene, ro, quality, trace);
+           }),
+           py::arg("scene"), py::arg("width") = 640, py::arg("height") = 480,
+           "__init__(self, scene, width=640, height=480, **camera)\n--\n\n"
+           "Sets up the EGL context and the renderer for the scene's model.")
+      .def(
+          "render",
+          [](PyRenderer& r, py::handle what, py::handle deg) {
+            return r.Render(what, BoolArg(deg, "deg"));
+          },
+          py::arg("q_or_trajectory"), py::arg("deg") = false,
+          "render(self, q_or_trajectory, deg=False)\n--\n\n"
+          "render(q_or_trajectory, deg=False) -> ndarray (height, width, 3) uint8: the arm at q\n"
+          "(degrees with deg=True), or a trajectory's overview picture, as urplan.render.")
+      .def("close", &PyRenderer::Close, "close(self)\n--\n\nReleases the EGL context.")
+      .def_property_readonly("width", &PyRenderer::width)
+      .def_property_readonly("height", &PyRenderer::height)
+      .def_property_readonly("renderer", &PyRenderer::RendererName,
+                             "The OpenGL renderer (e.g. llvmpipe, a GPU's name).")
+      .def(
+          "__enter__", [](PyRenderer& r) -> PyRenderer& { return r; },
+          py::return_value_policy::reference)
+      .def("__exit__", [](PyRenderer& r, py::args) { r.Close(); });
+  m.def("render", &RenderArg, py::arg("scene"), py::arg("q_or_trajectory"), py::arg("width") = 640,
         py::arg("height") = 480,
         "render(scene, q_or_trajectory, width=640, height=480, **camera)\n--\n\n"
         "render(scene, q_or_trajectory, width=640, height=480, **camera) -> ndarray (height,\n"
         "width, 3) uint8: the arm at q, or a trajectory's overview picture (as `urplan play\n"
         "--image`: start, ghosts, goal, TCP trace). camera: azimuth, elevation [deg], distance\n"
-        "[m], lookat (x, y, z), or camera=NAME; quality 'auto' | 'high' | 'fast'; trace.");
+        "[m], lookat (x, y, z), or camera=NAME; quality 'auto' | 'high' | 'fast'; trace;\n"
+        "deg=True for q in degrees. Sets up an EGL context per call: urplan.Renderer keeps one.");
   m.def(
       "encode_png",
       [](py::handle image, py::handle level) {

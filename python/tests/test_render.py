@@ -72,3 +72,18 @@ def test_png_arguments(tmp_path):
     with pytest.raises(urplan.InputError):
         urplan.write_png(tmp_path / "no" / "such" / "folder" / "x.png",
                          np.zeros((4, 5, 3), dtype=np.uint8))
+
+
+def test_a_renderer_keeps_its_context_and_draws_what_render_draws(problem, solved):
+    with urplan.Renderer(problem.scene, 96, 72, quality="fast") as renderer:
+        assert (renderer.width, renderer.height) == (96, 72)
+        first = renderer.render(problem.start)
+        np.testing.assert_array_equal(
+            first, urplan.render(problem.scene, problem.start, 96, 72, quality="fast"))
+        # Many pictures on one context; degrees as any joints.
+        for q in solved.positions:
+            assert renderer.render(q).shape == (72, 96, 3)
+        np.testing.assert_array_equal(renderer.render(np.degrees(problem.start), deg=True), first)
+        assert renderer.render(solved).shape == (72, 96, 3)
+    with pytest.raises(urplan.InputError, match="closed"):
+        renderer.render(problem.start)

@@ -86,8 +86,8 @@ __all__ = [
 
 # Built with URPLAN_RENDER (EGL, OpenGL, libpng): pictures of scenes and trajectories.
 if have_render:
-    from ._urplan import encode_png, render, write_png  # noqa: F401
+    from ._urplan import Renderer, encode_png, render, write_png  # noqa: F401
 
-    __all__ += ["encode_png", "render", "write_png"]
+    __all__ += ["Renderer", "encode_png", "render", "write_png"]
 
 from ._urplan import __version__  # noqa: E402  (the one version, CMakeLists.txt)
