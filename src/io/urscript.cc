@@ -100,6 +100,35 @@ class LineReader {
   std::size_t pos_ = 0;
 };
 
+// A move's a, v, t, r after its target: positional or keyword (", a=1.2"), each once, up to the
+// closing parenthesis (not consumed).
+void ParseMoveArguments(LineReader& in, const std::string& command, const std::string& target,
+                        MoveParameters* move) {
+  double* positional[] = {&move->a, &move->v, &move->t, &move->r};
+  const char* names[] = {"a", "v", "t", "r"};
+  bool given[4] = {false, false, false, false};
+  int next_positional = 0;
+  bool keywords_started = false;
+  while (in.Accept(',')) {
+    if (auto key = in.Keyword()) {
+      keywords_started = true;
+      int k = 0;
+      while (k < 4 && *key != names[k]) ++k;
+      if (k == 4) in.Fail(command + " has no argument '" + *key + "' (a, v, t, r)");
+      if (given[k]) in.Fail(command + " argument '" + *key + "' is given twice");
+      *positional[k] = in.Number(*key);
+      given[k] = true;
+    } else {
+      if (keywords_started) in.Fail("a positional " + command + " argument follows a keyword one");
+      if (next_positional == 4) {
+        in.Fail(command + " takes at most 5 arguments (" + target + ", a, v, t, r)");
+      }
+      *positional[next_positional] = in.Number(names[next_positional]);
+      given[next_positional++] = true;
+    }
+  }
+}
+
 ScriptStep ParseMovej(LineReader& in) {
   ScriptStep step;
   step.kind = ScriptStep::Kind::kMovej;
@@ -116,27 +145,7 @@ ScriptStep ParseMovej(LineReader& in) {
     step.q[i] = in.Number("joint " + std::to_string(i + 1));
   }
   if (!in.Accept(']')) in.Fail("movej needs exactly 6 joint positions" + in.Near());
-  double* positional[] = {&step.move.a, &step.move.v, &step.move.t, &step.move.r};
-  const char* names[] = {"a", "v", "t", "r"};
-  bool given[4] = {false, false, false, false};
-  int next_positional = 0;
-  bool keywords_started = false;
-  while (in.Accept(',')) {
-    if (auto key = in.Keyword()) {
-      keywords_started = true;
-      int k = 0;
-      while (k < 4 && *key != names[k]) ++k;
-      if (k == 4) in.Fail("movej has no argument '" + *key + "' (a, v, t, r)");
-      if (given[k]) in.Fail("movej argument '" + *key + "' is given twice");
-      *positional[k] = in.Number(*key);
-      given[k] = true;
-    } else {
-      if (keywords_started) in.Fail("a positional movej argument follows a keyword one");
-      if (next_positional == 4) in.Fail("movej takes at most 5 arguments (q, a, v, t, r)");
-      *positional[next_positional] = in.Number(names[next_positional]);
-      given[next_positional++] = true;
-    }
-  }
+  ParseMoveArguments(in, "movej", "q", &step.move);
   in.Expect(')', "to close movej");
   if (!(step.move.a > 0)) in.Fail("movej a must be > 0");
   if (!(step.move.v > 0)) in.Fail("movej v must be > 0");
@@ -160,27 +169,7 @@ ScriptStep ParseMovel(LineReader& in) {
     step.pose[i] = in.Number("pose number " + std::to_string(i + 1));
   }
   if (!in.Accept(']')) in.Fail("movel's pose needs exactly 6 numbers" + in.Near());
-  double* positional[] = {&step.move.a, &step.move.v, &step.move.t, &step.move.r};
-  const char* names[] = {"a", "v", "t", "r"};
-  bool given[4] = {false, false, false, false};
-  int next_positional = 0;
-  bool keywords_started = false;
-  while (in.Accept(',')) {
-    if (auto key = in.Keyword()) {
-      keywords_started = true;
-      int k = 0;
-      while (k < 4 && *key != names[k]) ++k;
-      if (k == 4) in.Fail("movel has no argument '" + *key + "' (a, v, t, r)");
-      if (given[k]) in.Fail("movel argument '" + *key + "' is given twice");
-      *positional[k] = in.Number(*key);
-      given[k] = true;
-    } else {
-      if (keywords_started) in.Fail("a positional movel argument follows a keyword one");
-      if (next_positional == 4) in.Fail("movel takes at most 5 arguments (pose, a, v, t, r)");
-      *positional[next_positional] = in.Number(names[next_positional]);
-      given[next_positional++] = true;
-    }
-  }
+  ParseMoveArguments(in, "movel", "pose", &step.move);
   in.Expect(')', "to close movel");
   if (!(step.move.a > 0)) in.Fail("movel a must be > 0");
   if (!(step.move.v > 0)) in.Fail("movel v must be > 0");
