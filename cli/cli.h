@@ -46,6 +46,9 @@ bool IsTaskInput(const std::string& path);
 int ExportTaskFor(const std::string& input, const std::string& scene, const std::string& out,
                   const std::string& name, double start_tolerance);
 int VerifyTaskFor(const std::string& input, const std::string& scene);
+int PlayTaskFor(const std::string& input, const std::string& scene, const std::string& video,
+                const std::string& frames, int width, int height, double fps,
+                const std::string& quality);
 // Adds `bench plan` under the bench command.
 void RegisterBenchPlan(CLI::App& bench, Commands& commands);
 void RegisterBenchVerify(CLI::App& bench, Commands& commands);

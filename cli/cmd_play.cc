@@ -96,6 +96,17 @@ int RunPlay(PlayOptions o) {
   if (outputs != 1)
     throw InputError("give exactly one of --frames DIR, --video F.mp4, --image F.png");
   if (!o.image.empty() && o.dynamic) throw InputError("--image is a still picture: drop --dynamic");
+  if (IsTaskInput(o.trajectory)) {
+    // A task result or task program: the part drawn where the task has it (urplan task play).
+    if (!o.image.empty() || o.dynamic || o.tree || !o.log.empty() || !o.camera.empty() ||
+        o.azimuth || o.elevation || o.distance || !o.lookat.empty()) {
+      throw InputError(o.trajectory +
+                       " is a task: it plays as a video or frames (--image, --dynamic, --tree, "
+                       "--log and the camera options are for trajectories and programs)");
+    }
+    return PlayTaskFor(o.trajectory, o.scene, o.video, o.frames, o.width, o.height, o.fps,
+                       o.quality);
+  }
   if (!o.camera.empty() && (o.azimuth || o.elevation || o.distance || !o.lookat.empty())) {
     throw InputError("--camera names a model camera; the free camera options go without it");
   }

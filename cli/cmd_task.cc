@@ -230,6 +230,23 @@ int ExportTaskFor(const std::string& input, const std::string& scene, const std:
   return RunTaskExport(o);
 }
 
+#ifdef URPLAN_HAVE_RENDER
+int PlayTaskFor(const std::string& input, const std::string& scene, const std::string& video,
+                const std::string& frames, int width, int height, double fps,
+                const std::string& quality) {
+  TaskCliOptions o;
+  o.input = input;
+  o.scene = scene;
+  o.video = video;
+  o.frames = frames;
+  o.width = width;
+  o.height = height;
+  o.fps = fps;
+  o.quality = quality;
+  return RunTaskPlay(o);
+}
+#endif
+
 int VerifyTaskFor(const std::string& input, const std::string& scene) {
   TaskCliOptions o;
   o.input = input;

@@ -27,6 +27,16 @@ TEST(TaskPlay, RendersOneFramePerStepOfTheTimeline) {
   int files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(frames)) ++files;
   EXPECT_EQ(files, expected);
+  // `urplan play` takes a task as well (its --scene is the task's when it gives none).
+  const std::string frames2 = (dir.path() / "frames2").string();
+  r = testing::RunCli({"play", result, "--scene", testing::SourcePath("mjcf/scenes/pick_place.xml"),
+                       "--frames", frames2, "--width", "32", "--height", "24", "--fps", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(frames2) / "frame_00000.png"));
+  r = testing::RunCli({"play", result, "--scene", testing::SourcePath("mjcf/scenes/pick_place.xml"),
+                       "--image", (dir.path() / "x.png").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("is a task: it plays as a video or frames"));
   // Bad input: both outputs.
   r = testing::RunCli({"task", "play", result, "--frames", frames, "--video", "x.mp4"});
   EXPECT_EQ(r.exit_code, 2);
