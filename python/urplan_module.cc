@@ -950,10 +950,16 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
     }
   }
   JointVector goal = JointVector::Zero();
-  // A str is a pose ("p[...]"); a dict is a problem's goal_pose; a sequence of six is joints
-  // unless goal_frame/goal_mm/goal_site say it is a pose.
+  // A str is a pose ("p[...]"); a dict is a problem's goal_pose; a sequence of six is joints.
+  // goal_frame/goal_mm/goal_site describe a pose: with six numbers they are refused, not taken to
+  // turn joint values into a pose.
   const bool pose_keywords =
       kwargs.contains("goal_frame") || kwargs.contains("goal_mm") || kwargs.contains("goal_site");
+  if (pose_keywords && !py::isinstance<py::str>(goal_arg) && !py::isinstance<py::dict>(goal_arg)) {
+    throw InputError(
+        "goal: six numbers are joint values, and goal_frame, goal_mm and goal_site describe a "
+        "pose; give the pose as \"p[x, y, z, rx, ry, rz]\" or {'pose': [...]}, or drop them");
+  }
   if (py::isinstance<py::dict>(goal_arg)) {
     const py::dict d = py::reinterpret_borrow<py::dict>(goal_arg);
     for (const auto& [k, v] : d) {
@@ -973,7 +979,7 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
     if (!d.contains("pose")) throw InputError("goal: a dict needs 'pose'");
     request.goal_pose = GoalPoseRequest{
         PoseTargetArg(d["pose"], goal_frame, goal_mm, goal_site, "goal"), goal_branch};
-  } else if (py::isinstance<py::str>(goal_arg) || pose_keywords) {
+  } else if (py::isinstance<py::str>(goal_arg)) {
     request.goal_pose = GoalPoseRequest{
         PoseTargetArg(goal_arg, goal_frame, goal_mm, goal_site, "goal"), goal_branch};
   } else {

@@ -74,3 +74,10 @@ def test_deg_everywhere_joints_are_taken_in_degrees(problem):
     with pytest.raises(ValueError, match="use planner='rrt-connect'"):
         urplan.plan(scene, problem.start, "p[0.06,-0.567,0.31,0.137,3.139,0]",
                     goal_branch="any", planner="rrt")
+
+
+def test_six_numbers_with_pose_keywords_are_refused_not_read_as_a_pose(problem):
+    with pytest.raises(ValueError, match="six numbers are joint values"):
+        urplan.plan(problem.scene, problem.start, list(problem.goal), goal_frame="world")
+    pose = "p[%s]" % ", ".join(str(x) for x in problem.scene.pose(problem.goal))
+    assert urplan.plan(problem.scene, problem.start, pose, goal_frame="base").status == "solved"
