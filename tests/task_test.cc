@@ -349,6 +349,12 @@ TEST(TaskCli, PlanExportVerifyAndBadInputWritesNothing) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   r = RunCli({"task", "verify", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  // The result records the padding it was certified with, a --padding override included.
+  const std::string padded = (dir.path() / "padded.json").string();
+  r = RunCli({"task", "plan", task, "--out", padded, "--padding", "0.002"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadTaskResult(padded).padding, 0.002);
+  EXPECT_EQ(ReadTaskResult(out).padding, 0.001);
   // The general commands take tasks too.
   const std::string scene = testing::SourcePath("mjcf/scenes/pick_place.xml");
   const std::string program2 = (dir.path() / "t2.script").string();

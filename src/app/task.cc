@@ -58,6 +58,7 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
   if (!options.padding_given) planner.padding = task.padding;
   TaskCertifyOptions certify;
   certify.padding = planner.padding;
+  out.padding = planner.padding;
   const std::string default_planner =
       options.planner_name.empty() ? task.planner : options.planner_name;
   // Unknown planners are bad input before any work.
@@ -185,7 +186,7 @@ TaskResultFile TaskResultOf(const TaskSpec& task, const Scene& scene, const Task
   f.task = task.path;
   f.scene = scene.path();
   f.scene_options = scene.options();
-  f.padding = plan.certificate.steps.empty() ? task.padding : task.padding;
+  f.padding = plan.padding;  // what was certified (a --padding override included)
   f.motion = plan.motion;
   std::size_t next = 0;
   for (const TaskMotionStep& s : plan.motion.steps) {

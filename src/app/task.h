@@ -31,6 +31,7 @@ struct TaskPlan {
   std::string failure;  // "step 3 (line): ...", when not ok
   TaskMotion motion;    // every step, moves planned and lines resolved to base-frame targets
   TaskCertificate certificate;
+  double padding = 0.0;  // the clearance certified (metres): the task's, or the caller's override
   std::vector<TaskStepReport> reports;  // one per motion step planned
   double total_ms = 0.0;
 };

@@ -66,7 +66,6 @@ struct TaskStepCertificate {
   bool certified = false;
   std::string refusal;
   std::vector<std::string> carried;  // objects carried during the step
-  std::vector<std::string> grasp;    // objects not checked against their gripper (approach/retreat)
   double min_clearance = 0.0;        // smallest pair distance the certificates saw (metres)
   std::int64_t checks = 0;           // configurations queried
   double certify_ms = 0.0;           // wall time (figures only)
