@@ -21,6 +21,7 @@ namespace {
 struct TaskCliOptions {
   std::string task, scene, out, planner, input, name = "urplan_task";
   std::string video, frames, quality = "auto";
+  std::string tcp;  // --tcp: the TCP for a program's scene (a result records its own)
   int width = 640, height = 480;
   double fps = 30.0;
   std::uint64_t seed = 1;
@@ -54,6 +55,7 @@ LoadedTask LoadTaskInput(const TaskCliOptions& o) {
     if (scene_path.empty()) throw InputError("--scene is required with a program");
     out.motion = TaskMotionOf(ParseUrScript(text, o.input), o.input, &out.tolerance);
   }
+  if (!o.tcp.empty()) scene_options.tcp = o.tcp;
   out.scene = Scene::Load(scene_path, scene_options);
   return out;
 }
@@ -302,6 +304,9 @@ void RegisterTask(CLI::App& root, Commands& commands) {
   ver->add_option("input", o->input, "Task result JSON or task program (.script)")->required();
   ver->add_option("--scene", o->scene,
                   "MJCF scene file (a program needs it; default: the result's)");
+  ver->add_option("--tcp", o->tcp,
+                  "The TCP: a site, or BODY:X,Y,Z (default: a result's, else 'tcp'; give the one "
+                  "the task was planned with)");
   ver->add_option("--padding", o->padding,
                   "Clearance to certify [m] (default: the result's, or 0.001)")
       ->check(CLI::Range(0.0, 0.1))
@@ -319,6 +324,9 @@ void RegisterTask(CLI::App& root, Commands& commands) {
   play->add_option("input", o->input, "Task result JSON or task program (.script)")->required();
   play->add_option("--scene", o->scene,
                    "MJCF scene file (a program needs it; default: the result's)");
+  play->add_option("--tcp", o->tcp,
+                   "The TCP: a site, or BODY:X,Y,Z (default: a result's, else 'tcp'; give the one "
+                   "the task was planned with)");
   play->add_option("--video", o->video, "MP4 (H.264) file, through ffmpeg");
   play->add_option("--frames", o->frames, "Folder for frame_00000.png, ...");
   play->add_option("--width", o->width, "Image width [px]")

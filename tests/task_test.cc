@@ -450,6 +450,30 @@ TEST_F(Task, TheTimelineRunsLinesStraightAtMovelSpeedAndCarriesThePart) {
 namespace urplan {
 namespace {
 
+TEST(TaskCli, AProgramForAModelWhoseTcpIsNotTcpVerifiesWithTcp) {
+  // Menagerie's UR5e (../shared, not the team's model): its TCP is attachment_site.
+  const std::filesystem::path scene = std::filesystem::path(testing::SourcePath("..")) /
+                                      "shared/models/menagerie_ur5e/scene_capsules.xml";
+  if (!std::filesystem::exists(scene)) GTEST_SKIP() << scene << " is absent";
+  testing::TempDir dir;
+  const std::string task = dir.Write(
+      "ur5e.json", R"({"scene": ")" + scene.string() +
+                       R"(", "start_deg": [0, -90, 90, -90, -90, 0], "tcp_site": "attachment_site",
+      "steps": [{"line": [0, 0, 0.05, 0, 0, 0], "frame": "tool", "v": 0.1, "a": 0.5},
+                {"move": [20, -90, 90, -90, -90, 0], "deg": true},
+                {"line": [0.05, 0, 0, 0, 0, 0], "frame": "base", "relative": true, "v": 0.1}]})");
+  const std::string result = (dir.path() / "r.json").string();
+  const std::string program = (dir.path() / "p.script").string();
+  ASSERT_EQ(RunCli({"task", "plan", task, "--out", result}).exit_code, 0);
+  ASSERT_EQ(RunCli({"task", "verify", result}).exit_code, 0);
+  ASSERT_EQ(RunCli({"task", "export", result, "--out", program}).exit_code, 0);
+  CliResult r = RunCli({"task", "verify", program, "--scene", scene.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("no site or body named 'tcp'"));
+  r = RunCli({"task", "verify", program, "--scene", scene.string(), "--tcp", "attachment_site"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST(TaskSend, ATaskProgramIsSentAndRunToItsEndButNotFollowed) {
   testing::TempDir dir;
   const std::string result = (dir.path() / "t.json").string();
