@@ -64,8 +64,13 @@ if(NOT NANOFLANN_INCLUDE_DIR)
   message(FATAL_ERROR "nanoflann not found: install Debian's libnanoflann-dev (tools/install_deps.sh)")
 endif()
 find_package(Threads REQUIRED)
-# SHA-256 for the export header and the verification stamp (libssl-dev's libcrypto).
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# SHA-256 for the export header, the verification stamp and the model cache's keys (libmd-dev's
+# libmd: a few kilobytes to load, where libcrypto costs a command ~2.4 ms of start-up).
+find_path(MD_INCLUDE_DIR sha2.h)
+find_library(MD_LIBRARY NAMES md)
+if(NOT MD_INCLUDE_DIR OR NOT MD_LIBRARY)
+  message(FATAL_ERROR "libmd not found: install Debian's libmd-dev (tools/install_deps.sh)")
+endif()
 # OMPL (optional): its planners side by side with ours. Debian's OMPL CMake config lists Boost
 # libraries that are not installed, so the header and library are found directly.
 find_path(OMPL_INCLUDE_DIR ompl/geometric/SimpleSetup.h PATH_SUFFIXES ompl-1.5 ompl)
@@ -168,7 +173,8 @@ endfunction()
 urplan_layer(core src/core urplan_mujoco Eigen3::Eigen)
 # The one version (project() above), for `urplan --version` and Python's urplan.__version__.
 target_compile_definitions(urplan_core PUBLIC URPLAN_VERSION="${PROJECT_VERSION}")
-urplan_layer(platform src/platform urplan_core OpenSSL::Crypto Threads::Threads)
+urplan_layer(platform src/platform urplan_core "${MD_LIBRARY}" Threads::Threads)
+target_include_directories(urplan_platform SYSTEM PRIVATE "${MD_INCLUDE_DIR}")
 urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json)
 urplan_layer(kinematics src/kinematics urplan_model)
 urplan_layer(collision src/collision urplan_model)

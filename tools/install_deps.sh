@@ -13,7 +13,7 @@ packages=(
   nlohmann-json3-dev   # JSON in and out
   libcli11-dev         # command-line parsing
   libnanoflann-dev     # k-d tree for nearest neighbours in the planners
-  libssl-dev           # SHA-256 (libcrypto) for the export header and verification stamp
+  libmd-dev            # SHA-256 for the export header, verification stamp and model cache
   libtinyxml2-dev      # reading MJCF for scene editing (the XML library MuJoCo uses)
   libompl-dev          # OMPL planners side by side in the benchmark (optional in the build)
   gnuplot-nox          # benchmark plots (PNG)

@@ -1,5 +1,5 @@
-// SHA-256 digests (OpenSSL's libcrypto), as lower-case hex: what the export header records of the
-// scene, and what the verification stamp of a program is made of.
+// SHA-256 digests (libmd, the BSD message digests), as lower-case hex: what the export header
+// records of the scene, and what the verification stamp of a program is made of.
 #pragma once
 
 #include <string>
