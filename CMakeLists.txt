@@ -175,18 +175,37 @@ urplan_layer(core src/core urplan_mujoco Eigen3::Eigen)
 target_compile_definitions(urplan_core PUBLIC URPLAN_VERSION="${PROJECT_VERSION}")
 urplan_layer(platform src/platform urplan_core "${MD_LIBRARY}" Threads::Threads)
 target_include_directories(urplan_platform SYSTEM PRIVATE "${MD_INCLUDE_DIR}")
-urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json)
+urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json "${TINYXML2_LIBRARY}")
+# The model cache (src/model/model_cache.cc) reads MJCF for the files a model is made of.
+target_include_directories(urplan_model SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 urplan_layer(kinematics src/kinematics urplan_model)
 urplan_layer(collision src/collision urplan_model)
 urplan_layer(certify src/certify urplan_kinematics urplan_collision)
 urplan_layer(planning planners urplan_certify)
-# ompl_planner.cc with OMPL, ompl_none.cc without.
+# ompl_planner.cc (the entries, and the loader of OMPL's code) with OMPL, ompl_none.cc without.
+# OMPL's code itself, ompl_search.cc, is not in the layer's library: it is the module
+# liburplan_ompl.so that the urplan command loads for an ompl:* planner only (OMPL and its Boost
+# libraries cost ~5 ms of start-up), and it is linked straight into the Python module and the tests.
+include(GNUInstallDirs)
 get_target_property(_planning_sources urplan_planning SOURCES)
+list(FILTER _planning_sources EXCLUDE REGEX "ompl_search\\.cc$")
 if(URPLAN_HAVE_OMPL)
   list(FILTER _planning_sources EXCLUDE REGEX "ompl_none\\.cc$")
-  target_include_directories(urplan_planning SYSTEM PRIVATE "${OMPL_INCLUDE_DIR}")
-  target_link_libraries(urplan_planning PRIVATE "${OMPL_LIBRARY}")
   target_compile_definitions(urplan_planning PUBLIC URPLAN_HAVE_OMPL=1)
+  target_compile_definitions(urplan_planning PRIVATE
+    URPLAN_OMPL_MODULE_NAME="liburplan_ompl.so"
+    URPLAN_OMPL_MODULE_RELATIVE="${CMAKE_INSTALL_LIBDIR}/urplan"
+    URPLAN_OMPL_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/urplan/liburplan_ompl.so")
+  target_link_libraries(urplan_planning PRIVATE ${CMAKE_DL_LIBS})
+  add_library(urplan_ompl_objects OBJECT planners/ompl_search.cc)
+  set_target_properties(urplan_ompl_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(urplan_ompl_objects SYSTEM PRIVATE "${OMPL_INCLUDE_DIR}")
+  target_link_libraries(urplan_ompl_objects PRIVATE urplan_planning)
+  target_compile_options(urplan_ompl_objects PRIVATE ${URPLAN_WERROR_FLAGS})
+  # Its urplan symbols come from the program that loads it (urplan exports them: ENABLE_EXPORTS).
+  add_library(urplan_ompl MODULE $<TARGET_OBJECTS:urplan_ompl_objects>)
+  target_link_libraries(urplan_ompl PRIVATE "${OMPL_LIBRARY}")
+  set_target_properties(urplan_ompl PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
 else()
   list(FILTER _planning_sources EXCLUDE REGEX "ompl_planner\\.cc$")
 endif()
@@ -196,7 +215,12 @@ urplan_layer(io src/io urplan_planning)
 urplan_layer(edit src/edit urplan_model "${TINYXML2_LIBRARY}")
 target_include_directories(urplan_edit SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 if(URPLAN_RENDER)
-  urplan_layer(render src/render urplan_io OpenGL::EGL OpenGL::OpenGL PNG::PNG)
+  # EGL is loaded when a context is first made (src/render/egl_context.cc), not linked: the
+  # commands that do not render do not pay its start-up. Its headers are still needed.
+  urplan_layer(render src/render urplan_io PNG::PNG ${CMAKE_DL_LIBS})
+  target_include_directories(urplan_render SYSTEM PRIVATE
+    $<TARGET_PROPERTY:OpenGL::EGL,INTERFACE_INCLUDE_DIRECTORIES>
+    $<TARGET_PROPERTY:OpenGL::OpenGL,INTERFACE_INCLUDE_DIRECTORIES>)
   target_compile_definitions(urplan_render PUBLIC URPLAN_HAVE_RENDER=1)
   urplan_layer(app src/app urplan_io urplan_edit urplan_render)
 else()
@@ -234,6 +258,10 @@ endif()
 add_executable(urplan ${URPLAN_TOOL_SOURCES})
 target_link_libraries(urplan PRIVATE urplan_library CLI11::CLI11)
 target_compile_options(urplan PRIVATE ${URPLAN_WERROR_FLAGS})
+if(URPLAN_HAVE_OMPL)
+  set_target_properties(urplan PROPERTIES ENABLE_EXPORTS ON)
+  add_dependencies(urplan urplan_ompl)
+endif()
 
 # --- the Python module ---------------------------------------------------------------------------
 # build/python/urplan/: the compiled _urplan and a copy of __init__.py, so that build/python on
@@ -242,6 +270,10 @@ if(URPLAN_PYTHON)
   set(URPLAN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/urplan")
   pybind11_add_module(_urplan MODULE python/urplan_module.cc)
   target_link_libraries(_urplan PRIVATE urplan_library)
+  if(URPLAN_HAVE_OMPL)
+    target_sources(_urplan PRIVATE $<TARGET_OBJECTS:urplan_ompl_objects>)
+    target_link_libraries(_urplan PRIVATE "${OMPL_LIBRARY}")
+  endif()
   # The libraries' symbols stay inside the module (no clash with another module's Eigen or
   # MuJoCo wrappers), which also lets the linker bind their calls directly.
   target_link_options(_urplan PRIVATE -Wl,--exclude-libs,ALL)
@@ -276,6 +308,10 @@ if(URPLAN_BUILD_TESTS)
   endif()
   add_executable(urplan_tests ${URPLAN_TEST_SOURCES})
   target_link_libraries(urplan_tests PRIVATE urplan_library GTest::gmock GTest::gtest GTest::gtest_main)
+  if(URPLAN_HAVE_OMPL)
+    target_sources(urplan_tests PRIVATE $<TARGET_OBJECTS:urplan_ompl_objects>)
+    target_link_libraries(urplan_tests PRIVATE "${OMPL_LIBRARY}")
+  endif()
   target_compile_options(urplan_tests PRIVATE ${URPLAN_WERROR_FLAGS})
   target_compile_definitions(urplan_tests PRIVATE
     URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -284,7 +320,10 @@ if(URPLAN_BUILD_TESTS)
   if(URPLAN_SANITIZE OR URPLAN_TSAN)
     target_compile_definitions(urplan_tests PRIVATE URPLAN_SANITIZED=1)
   endif()
-  gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 600)
+  # The tests' compiled models go to the build folder, not the user's cache (src/model/model_cache.h).
+  set(URPLAN_TEST_CACHE_DIR "${CMAKE_BINARY_DIR}/test_model_cache")
+  gtest_discover_tests(urplan_tests DISCOVERY_TIMEOUT 600
+                       PROPERTIES ENVIRONMENT "URPLAN_CACHE_DIR=${URPLAN_TEST_CACHE_DIR}")
   # The layers: no include points up (tools/check_layers.py).
   add_test(NAME layers.includes_point_down
            COMMAND "${CMAKE_COMMAND}" -E env python3 "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py"
@@ -306,7 +345,7 @@ if(URPLAN_BUILD_TESTS)
                COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${test_file}"
                WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
       set_tests_properties(python.${test_name} PROPERTIES
-        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;URPLAN_BINARY=$<TARGET_FILE:urplan>;URPLAN_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;URPLAN_BINARY=$<TARGET_FILE:urplan>;URPLAN_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;URPLAN_CACHE_DIR=${URPLAN_TEST_CACHE_DIR}"
         TIMEOUT 1500)
     endforeach()
   endif()
@@ -350,6 +389,9 @@ install(CODE "set(URPLAN_SOURCE_DIR \"${CMAKE_CURRENT_SOURCE_DIR}\")
               set(URPLAN_HEADER_DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_INCLUDEDIR}/urplan\")")
 install(SCRIPT cmake/install_headers.cmake)
 install(TARGETS urplan RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+if(URPLAN_HAVE_OMPL)
+  install(TARGETS urplan_ompl LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/urplan")
+endif()
 if(URPLAN_PYTHON)
   # The module where Debian's python3 looks for packages of the prefix (dist-packages).
   set(URPLAN_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/urplan"

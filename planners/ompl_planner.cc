@@ -1,168 +1,71 @@
 #include "planners/ompl_planner.h"
 
-#include <ompl/base/MotionValidator.h>
-#include <ompl/base/PlannerTerminationCondition.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/informedtrees/BITstar.h>
-#include <ompl/geometric/planners/rrt/RRT.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
-#include <ompl/geometric/planners/rrt/RRTstar.h>
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
+#include <dlfcn.h>
+#include <unistd.h>
 
-#include <chrono>
+#include <atomic>
+#include <filesystem>
 #include <mutex>
+
+#include "src/core/types.h"
 
 namespace urplan {
 namespace {
 
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
+std::atomic<OmplFactory> factory{nullptr};
 
-JointVector ToJoints(const ob::State* s) {
-  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-  JointVector q;
-  for (int i = 0; i < kArmJoints; ++i) q[i] = v->values[i];
-  return q;
+// Where the module may be: $URPLAN_OMPL_MODULE alone when it is set; otherwise beside the running
+// program (the build folder), then the installed library folder relative to it and as configured.
+std::vector<std::string> ModuleCandidates() {
+  std::vector<std::string> out;
+  if (const char* env = std::getenv("URPLAN_OMPL_MODULE"); env && *env) return {env};
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path dir = exe.parent_path();
+    out.push_back((dir / URPLAN_OMPL_MODULE_NAME).string());
+    out.push_back((dir / ".." / URPLAN_OMPL_MODULE_RELATIVE / URPLAN_OMPL_MODULE_NAME).string());
+  }
+  out.push_back(std::string(URPLAN_OMPL_MODULE_INSTALLED));
+  return out;
 }
 
-// Edges are checked by our MotionValidator: the same resolution as our planners.
-class EdgeValidator : public ob::MotionValidator {
- public:
-  EdgeValidator(const ob::SpaceInformationPtr& si, urplan::MotionValidator& motion)
-      : ob::MotionValidator(si), motion_(motion) {}
-  bool checkMotion(const ob::State* a, const ob::State* b) const override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const bool ok = motion_.Valid(ToJoints(a), ToJoints(b));
-    ok ? ++valid_ : ++invalid_;
-    return ok;
+// Loads the module once (its objects register the factory); the reason when it cannot.
+std::string LoadModule() {
+  static std::mutex mutex;
+  static std::string failure;
+  static bool tried = false;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (factory.load() || tried) return factory.load() ? std::string() : failure;
+  tried = true;
+  std::string errors;
+  for (const std::string& path : ModuleCandidates()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+      errors += "; " + path + ": no such file";
+      continue;
+    }
+    // Kept loaded for the rest of the process: the planners' code lives in it.
+    if (dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL) && factory.load()) return {};
+    const char* why = dlerror();
+    errors += "; " + path + ": " + (why ? why : "loaded, but it registered no planners");
   }
-  bool checkMotion(const ob::State* a, const ob::State* b,
-                   std::pair<ob::State*, double>& last_valid) const override {
-    // Used by a few planners only: bisect for the last valid state on the edge.
-    if (checkMotion(a, b)) return true;
-    const JointVector qa = ToJoints(a), qb = ToJoints(b);
-    double lo = 0.0, hi = 1.0;
-    for (int i = 0; i < 20; ++i) {
-      const double mid = (lo + hi) / 2;
-      std::lock_guard<std::mutex> lock(mutex_);
-      (motion_.Valid(qa, qa + mid * (qb - qa)) ? lo : hi) = mid;
-    }
-    last_valid.second = lo;
-    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, lo, last_valid.first);
-    return false;
-  }
-
- private:
-  urplan::MotionValidator& motion_;
-  mutable std::mutex mutex_;  // one MotionValidator (one mjData) behind it
-};
-
-class OmplSearch : public SearchAlgorithm {
- public:
-  OmplSearch(std::string name, const OmplSettings& settings)
-      : name_(std::move(name)), settings_(settings) {}
-
-  SearchOutcome Search(const SearchContext& context) override {
-    static std::once_flag quiet;
-    std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
-    // OMPL's generator is process-global and takes a seed only before its first use: the first
-    // OMPL search of a process seeds it, and later ones continue its sequence.
-    static std::once_flag seeded;
-    std::call_once(
-        seeded, [&] { ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(context.options.seed)); });
-    const Scene& scene = context.motion.checker().scene();
-    auto space = std::make_shared<ob::RealVectorStateSpace>(kArmJoints);
-    ob::RealVectorBounds bounds(kArmJoints);
-    for (int i = 0; i < kArmJoints; ++i) {
-      bounds.setLow(i, scene.lower()[i]);
-      bounds.setHigh(i, scene.upper()[i]);
-    }
-    space->setBounds(bounds);
-    setup_ = std::make_unique<og::SimpleSetup>(space);
-    og::SimpleSetup& setup = *setup_;
-    const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
-    MotionValidator& motion = context.motion;
-    setup.setStateValidityChecker([this, &motion](const ob::State* s) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      return motion.checker().IsValid(ToJoints(s));
-    });
-    si->setMotionValidator(std::make_shared<EdgeValidator>(si, motion));
-    ob::ScopedState<> start(space), goal(space);
-    for (int i = 0; i < kArmJoints; ++i) {
-      start[i] = context.start[i];
-      goal[i] = context.goal[i];
-    }
-    setup.setStartAndGoalStates(start, goal);
-    const double step = settings_.step;
-    if (name_ == "ompl:RRTConnect") {
-      auto p = std::make_shared<og::RRTConnect>(si);
-      p->setRange(step);
-      setup.setPlanner(p);
-    } else if (name_ == "ompl:RRT") {
-      auto p = std::make_shared<og::RRT>(si);
-      p->setGoalBias(settings_.goal_bias);
-      setup.setPlanner(p);
-    } else if (name_ == "ompl:RRTstar") {
-      setup.setPlanner(std::make_shared<og::RRTstar>(si));
-    } else {
-      setup.setPlanner(std::make_shared<og::BITstar>(si));
-    }
-    setup.setup();
-    SearchOutcome out;
-    // Optimising planners (RRT*, BIT*) search until told to stop: stop them at 80 % of the time
-    // left, so that simplification and certification fit in the time limit.
-    const auto deadline = context.stop.deadline();
-    const auto now = std::chrono::steady_clock::now();
-    const double seconds = deadline == std::chrono::steady_clock::time_point::max()
-                               ? 86400.0
-                               : 0.8 * std::chrono::duration<double>(deadline - now).count();
-    // The deadline, and the (global, shared) time check: OMPL's own is a wall-clock duration.
-    const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
-        ob::timedPlannerTerminationCondition(std::max(seconds, 0.0)),
-        ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
-    const ob::PlannerStatus status = setup.solve(ptc);
-    ob::PlannerData data(si);
-    setup.getPlannerData(data);
-    out.nodes = data.numVertices();
-    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-      out.status = PlanStatus::kTimeout;
-      out.message = std::string("OMPL: ") + status.asString();
-      return out;
-    }
-    out.path = ToPath(setup.getSolutionPath(), context);
-    out.status = PlanStatus::kSolved;
-    return out;
-  }
-
-  // OMPL's simplifySolution of the path Search found.
-  bool CertifiedEdges() const override { return false; }
-  std::optional<Path> PostProcess(const SearchContext& context) override {
-    if (!setup_ || !setup_->haveSolutionPath()) return std::nullopt;
-    setup_->simplifySolution(ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
-    return ToPath(setup_->getSolutionPath(), context);
-  }
-
- private:
-  static Path ToPath(const og::PathGeometric& p, const SearchContext& context) {
-    Path path;
-    for (std::size_t i = 0; i < p.getStateCount(); ++i) path.push_back(ToJoints(p.getState(i)));
-    // OMPL's own interpolation is not exact at the ends: use the problem's start and goal.
-    if (!path.empty()) {
-      path.front() = context.start;
-      path.back() = context.goal;
-    }
-    return path;
-  }
-
-  std::string name_;
-  OmplSettings settings_;
-  std::unique_ptr<og::SimpleSetup> setup_;  // the last Search's, for PostProcess
-  std::mutex mutex_;
-};
+  failure = "the OMPL module " + std::string(URPLAN_OMPL_MODULE_NAME) +
+            " cannot be loaded (this build has OMPL's planners there; set URPLAN_OMPL_MODULE to "
+            "its path)" +
+            (errors.empty() ? std::string(": nowhere to look") : ": " + errors.substr(2));
+  return failure;
+}
 
 }  // namespace
+
+void SetOmplFactory(OmplFactory make) { factory.store(make); }
+
+std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name,
+                                                const OmplSettings& settings) {
+  if (const std::string why = LoadModule(); !why.empty()) throw InputError(name + ": " + why);
+  return factory.load()(name, settings);
+}
 
 bool HaveOmpl() { return true; }
 
@@ -172,9 +75,7 @@ std::vector<std::string> OmplPlannerNames() {
 
 std::vector<PlannerEntry> OmplPlannerEntries() {
   auto make = [](const std::string& name) {
-    return [name](const PlannerOptions& o) {
-      return std::unique_ptr<SearchAlgorithm>(std::make_unique<OmplSearch>(name, o.ompl));
-    };
+    return [name](const PlannerOptions& o) { return MakeOmplSearch(name, o.ompl); };
   };
   return {
       {"ompl:RRTConnect", "OMPL's RRTConnect", false, make("ompl:RRTConnect"),

@@ -24,4 +24,15 @@ bool HaveOmpl();
 // Their registry entries (planners/registry.h).
 std::vector<PlannerEntry> OmplPlannerEntries();
 
+// OMPL's code (planners/ompl_search.cc) is apart from the rest: a program links it in, or the
+// first ompl:* planner made loads the module liburplan_ompl.so (the urplan command: OMPL and Boost
+// are not loaded for the commands that do not use them). Either way it registers its factory.
+using OmplFactory = std::unique_ptr<SearchAlgorithm> (*)(const std::string& name,
+                                                         const OmplSettings& settings);
+void SetOmplFactory(OmplFactory make);
+// The named OMPL planner; loads the module first where needed. InputError when it cannot be
+// loaded (naming where it was looked for).
+std::unique_ptr<SearchAlgorithm> MakeOmplSearch(const std::string& name,
+                                                const OmplSettings& settings);
+
 }  // namespace urplan

@@ -3,8 +3,10 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GL/gl.h>
+#include <dlfcn.h>
 
 #include <cstdlib>
+#include <type_traits>
 #include <vector>
 
 namespace urplan {
@@ -45,6 +47,46 @@ bool HasExtension(const char* list, const std::string& name) {
   return all.find(" " + name + " ") != std::string::npos;
 }
 
+// EGL's entry points, from libEGL.so.1 loaded on first use: the commands that do not render do not
+// load EGL and OpenGL at all (~1.2 ms of start-up). MuJoCo's renderer loads OpenGL's functions
+// itself.
+struct Egl {
+  decltype(&::eglGetProcAddress) GetProcAddress = nullptr;
+  decltype(&::eglGetError) GetError = nullptr;
+  decltype(&::eglInitialize) Initialize = nullptr;
+  decltype(&::eglChooseConfig) ChooseConfig = nullptr;
+  decltype(&::eglBindAPI) BindAPI = nullptr;
+  decltype(&::eglCreateContext) CreateContext = nullptr;
+  decltype(&::eglMakeCurrent) MakeCurrent = nullptr;
+  decltype(&::eglDestroyContext) DestroyContext = nullptr;
+};
+
+const Egl& Api() {
+  static const Egl api = [] {
+    Egl e;
+    void* library = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
+    if (!library) {
+      const char* why = dlerror();
+      throw RenderError(std::string("EGL cannot be loaded (") + (why ? why : "libEGL.so.1") +
+                        "): " + kFix);
+    }
+    auto get = [&](auto& slot, const char* name) {
+      slot = reinterpret_cast<std::remove_reference_t<decltype(slot)>>(dlsym(library, name));
+      if (!slot) throw RenderError(std::string("libEGL.so.1 has no ") + name + ": " + kFix);
+    };
+    get(e.GetProcAddress, "eglGetProcAddress");
+    get(e.GetError, "eglGetError");
+    get(e.Initialize, "eglInitialize");
+    get(e.ChooseConfig, "eglChooseConfig");
+    get(e.BindAPI, "eglBindAPI");
+    get(e.CreateContext, "eglCreateContext");
+    get(e.MakeCurrent, "eglMakeCurrent");
+    get(e.DestroyContext, "eglDestroyContext");
+    return e;
+  }();
+  return api;
+}
+
 int DeviceFromEnvironment() {
   const char* env = std::getenv("URPLAN_EGL_DEVICE");
   if (!env || !*env) return -1;
@@ -62,11 +104,11 @@ int DeviceFromEnvironment() {
 EglContext::EglContext(int device) {
   if (device < 0) device = DeviceFromEnvironment();
   auto query_devices =
-      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(Api().GetProcAddress("eglQueryDevicesEXT"));
   auto query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
-      eglGetProcAddress("eglQueryDeviceStringEXT"));
+      Api().GetProcAddress("eglQueryDeviceStringEXT"));
   auto platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+      Api().GetProcAddress("eglGetPlatformDisplayEXT"));
   if (!platform_display) {
     throw RenderError(std::string("EGL has no eglGetPlatformDisplayEXT: ") + kFix);
   }
@@ -112,8 +154,8 @@ EglContext::EglContext(int device) {
   for (const Candidate& c : candidates) {
     EGLDisplay display = platform_display(c.platform, c.native, nullptr);
     EGLint major = 0, minor = 0;
-    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
-      tried += "; " + c.name + ": " + EglErrorName(eglGetError());
+    if (display == EGL_NO_DISPLAY || !Api().Initialize(display, &major, &minor)) {
+      tried += "; " + c.name + ": " + EglErrorName(Api().GetError());
       continue;
     }
     const EGLint attributes[] = {EGL_SURFACE_TYPE,
@@ -133,22 +175,26 @@ EglContext::EglContext(int device) {
                                  EGL_NONE};
     EGLConfig config;
     EGLint configs = 0;
-    if (!eglChooseConfig(display, attributes, &config, 1, &configs) || configs < 1 ||
-        !eglBindAPI(EGL_OPENGL_API)) {
+    if (!Api().ChooseConfig(display, attributes, &config, 1, &configs) || configs < 1 ||
+        !Api().BindAPI(EGL_OPENGL_API)) {
       tried += "; " + c.name + ": no desktop OpenGL config";
       continue;
     }
-    EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
+    EGLContext context = Api().CreateContext(display, config, EGL_NO_CONTEXT, nullptr);
     if (context == EGL_NO_CONTEXT ||
-        !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
-      tried += "; " + c.name + ": " + EglErrorName(eglGetError());
-      if (context != EGL_NO_CONTEXT) eglDestroyContext(display, context);
+        !Api().MakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+      tried += "; " + c.name + ": " + EglErrorName(Api().GetError());
+      if (context != EGL_NO_CONTEXT) Api().DestroyContext(display, context);
       continue;
     }
     display_ = display;
     context_ = context;
     platform_ = c.name;
-    const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    // A core function through eglGetProcAddress (EGL 1.5, EGL_KHR_get_all_proc_addresses).
+    const auto gl_get_string =
+        reinterpret_cast<decltype(&::glGetString)>(Api().GetProcAddress("glGetString"));
+    const auto* r =
+        reinterpret_cast<const char*>(gl_get_string ? gl_get_string(GL_RENDERER) : nullptr);
     renderer_ = r ? r : "unknown";
     software_ = renderer_.find("llvmpipe") != std::string::npos ||
                 renderer_.find("softpipe") != std::string::npos ||
@@ -165,14 +211,14 @@ EglContext::~EglContext() {
   // The display is not terminated: EGL shares one per platform and device in a process, and
   // another context may still use it.
   if (display_) {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (context_) eglDestroyContext(display_, context_);
+    Api().MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (context_) Api().DestroyContext(display_, context_);
   }
 }
 
 void EglContext::MakeCurrent() {
-  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
-    throw RenderError("eglMakeCurrent failed: " + EglErrorName(eglGetError()));
+  if (!Api().MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+    throw RenderError("eglMakeCurrent failed: " + EglErrorName(Api().GetError()));
   }
 }
 
