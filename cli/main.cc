@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <string_view>
 
 #include "cli/cli.h"
+#include "src/model/model_cache.h"
 #include "src/model/mujoco_handlers.h"
 #include "src/platform/interrupt.h"
 
@@ -23,6 +25,14 @@ int main(int argc, char** argv) {
       "Exit status: 0 done/yes, 1 a negative answer, 2 bad input or usage, 3 internal error."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("urplan ") + URPLAN_VERSION);
+  // A flag of the top level that a command's options may carry too (urplan plan ... --no-cache):
+  // options a command does not know fall through to the top level (set before the commands are
+  // added, which inherit it).
+  bool no_cache = false;
+  app.add_flag("--no-cache", no_cache,
+               "Compile every model with MuJoCo's XML compiler, without the cache of compiled "
+               "models (urplan cache path; URPLAN_NO_CACHE=1 does the same)");
+  app.fallthrough();
   Commands commands;
   RegisterFk(app, commands);
   RegisterCheck(app, commands);
@@ -34,6 +44,7 @@ int main(int argc, char** argv) {
   RegisterStatus(app, commands);
   RegisterScene(app, commands);
   RegisterTask(app, commands);
+  RegisterCache(app, commands);
 #ifdef URPLAN_HAVE_RENDER
   RegisterPlay(app, commands);
 #endif
@@ -66,7 +77,9 @@ int main(int argc, char** argv) {
   {
     const CLI::App* level = &app;
     std::string path = "urplan";
-    for (int i = 1; i < argc && argv[i][0] != '-'; ++i) {
+    for (int i = 1; i < argc && (argv[i][0] != '-' || std::string_view(argv[i]) == "--no-cache");
+         ++i) {
+      if (argv[i][0] == '-') continue;  // --no-cache before the command
       const auto subs = level->get_subcommands([](const CLI::App*) { return true; });
       if (subs.empty()) break;
       const CLI::App* next = nullptr;
@@ -101,6 +114,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  if (no_cache) urplan::SetModelCacheEnabled(false);
   for (const Command& command : commands) {
     if (!command.app->parsed()) continue;
     std::string name = command.app->get_name();

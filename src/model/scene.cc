@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "src/model/collision_rules.h"
+#include "src/model/model_cache.h"
 #include "src/model/mujoco_handlers.h"
 
 namespace urplan {
@@ -60,8 +61,9 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   if (!std::filesystem::exists(path, ec)) throw MissingFileError(path + ": no such file");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
 
-  char error[1024] = "";
-  ModelPtr loaded(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  // MuJoCo's XML compiler, or the compiled model from the cache (src/model/model_cache.h).
+  std::string error;
+  ModelPtr loaded = LoadModelCached(path, &error);
   if (!loaded) {
     std::string text = error;
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
