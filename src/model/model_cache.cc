@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <mujoco/mujoco.h>
 #include <strings.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <tinyxml2.h>
 #include <unistd.h>
@@ -17,7 +18,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <new>
 #include <optional>
 #include <set>
 #include <string_view>
@@ -269,39 +269,50 @@ std::uint64_t GetLittleEndian(std::string_view bytes, std::size_t at, int count)
   return value;
 }
 
-// An in-memory VFS that mj_loadModel reads the entry's payload from. mjVFS is about 2 MB in
-// MuJoCo 2.2.2 (2000 names of 1000 bytes), so it lives on the heap; calloc gives what
-// mj_defaultVFS does (2.2.2's is a memset to zero) without writing those 2 MB, which the kernel
-// hands out zeroed: a load touches only the pages of the one name it uses.
-class PayloadVfs {
+// The entry's payload in memory, for mj_loadModel to read through a VFS. The pages are mapped
+// populated (MAP_POPULATE) and the bytes read into them: on a virtual machine each page fault
+// costs microseconds, and faulting 2 MB of payload in page by page (what malloc and memset do)
+// costs more than reading it.
+class PayloadBuffer {
  public:
-  PayloadVfs() : vfs_(static_cast<mjVFS*>(std::calloc(1, sizeof(mjVFS)))) {
-    if (!vfs_) throw std::bad_alloc();
+  explicit PayloadBuffer(std::size_t size) : size_(size) {
+    void* p = mmap(nullptr, size, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+    data_ = p == MAP_FAILED ? nullptr : static_cast<char*>(p);
   }
-  ~PayloadVfs() {
-    mj_deleteVFS(vfs_);
-    std::free(vfs_);
+  ~PayloadBuffer() {
+    if (data_) munmap(data_, size_);
   }
-  PayloadVfs(const PayloadVfs&) = delete;
-  PayloadVfs& operator=(const PayloadVfs&) = delete;
-  // The payload's buffer, `size` bytes (zeroed by MuJoCo); null when MuJoCo refuses to make it.
-  char* Make(std::size_t size) {
-    if (size == 0 || size > static_cast<std::size_t>(INT32_MAX)) return nullptr;
-    if (mj_makeEmptyFileVFS(vfs_, kVfsName, static_cast<int>(size)) != 0) return nullptr;
-    const int index = mj_findFileVFS(vfs_, kVfsName);
-    return index < 0 ? nullptr : static_cast<char*>(vfs_->filedata[index]);
-  }
-  ModelPtr Load() const {
-    try {
-      return ModelPtr(mj_loadModel(kVfsName, vfs_));
-    } catch (const MujocoError&) {
-      return nullptr;
-    }
-  }
+  PayloadBuffer(const PayloadBuffer&) = delete;
+  PayloadBuffer& operator=(const PayloadBuffer&) = delete;
+  char* data() const { return data_; }
 
  private:
-  mjVFS* vfs_;
+  std::size_t size_;
+  char* data_ = nullptr;
 };
+
+// mj_loadModel of a payload in memory. The VFS (about 2 MB in MuJoCo 2.2.2: 2000 names of 1000
+// bytes) is calloc'd, which is what mj_defaultVFS gives (2.2.2's is a memset to zero) without
+// writing its pages, and its one file points at the payload: the public struct's nfile, filename,
+// filesize and filedata, as mj_makeEmptyFileVFS would fill them, but without MuJoCo's copy of the
+// payload (a malloc, a memset and a memcpy of 2 MB). The VFS is freed here, not by
+// mj_deleteVFS, which would free the payload.
+ModelPtr ModelFromPayload(const char* payload, std::size_t size) {
+  if (size == 0 || size > static_cast<std::size_t>(INT32_MAX)) return nullptr;
+  const std::unique_ptr<mjVFS, void (*)(void*)> vfs(
+      static_cast<mjVFS*>(std::calloc(1, sizeof(mjVFS))), std::free);
+  if (!vfs) return nullptr;
+  std::memcpy(vfs->filename[0], kVfsName, sizeof kVfsName);
+  vfs->filesize[0] = static_cast<int>(size);
+  vfs->filedata[0] = const_cast<char*>(payload);
+  vfs->nfile = 1;
+  try {
+    return ModelPtr(mj_loadModel(kVfsName, vfs.get()));
+  } catch (const MujocoError&) {
+    return nullptr;
+  }
+}
 
 // Reads exactly `size` bytes at the file's position; false on an error or an early end.
 bool ReadExactly(int fd, char* out, std::size_t size) {
@@ -316,7 +327,7 @@ bool ReadExactly(int fd, char* out, std::size_t size) {
 }
 
 // The model in an entry, or null with *problem saying what is wrong with it (empty when there is
-// no entry). The payload is read straight into the VFS's buffer (no other copy of it).
+// no entry).
 ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string* problem) {
   const int fd = open(entry.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
@@ -371,10 +382,14 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
                " payload bytes, its header says " + std::to_string(size) + ")";
     return nullptr;
   }
-  PayloadVfs vfs;
-  char* payload = vfs.Make(size);
-  if (!payload) {
+  if (size == 0 || size > static_cast<std::uint64_t>(INT32_MAX)) {
     *problem = "corrupt entry (a payload of " + std::to_string(size) + " bytes)";
+    return nullptr;
+  }
+  const PayloadBuffer buffer(size);
+  char* payload = buffer.data();
+  if (!payload) {
+    *problem = "unreadable entry (no memory for its " + std::to_string(size) + " bytes)";
     return nullptr;
   }
   if (!ReadExactly(fd, payload, size)) {
@@ -385,7 +400,7 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
     *problem = "corrupt entry (payload hash mismatch)";
     return nullptr;
   }
-  ModelPtr model = vfs.Load();
+  ModelPtr model = ModelFromPayload(payload, size);
   if (!model) *problem = "MuJoCo cannot load the entry's model";
   return model;
 }
