@@ -180,6 +180,9 @@ urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json "${TIN
 target_include_directories(urplan_model SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 urplan_layer(kinematics src/kinematics urplan_model)
 urplan_layer(collision src/collision urplan_model)
+# The pair loops of the checker's hot path: -O3 vectorises them, -fno-math-errno lets sqrt be a
+# SIMD instruction (no errno to set: its arguments are sums of squares).
+set_source_files_properties(src/collision/segment_pairs.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 urplan_layer(certify src/certify urplan_kinematics urplan_collision)
 urplan_layer(planning planners urplan_certify)
 # ompl_planner.cc (the entries, and the loader of OMPL's code) with OMPL, ompl_none.cc without.
@@ -348,6 +351,12 @@ if(URPLAN_BUILD_TESTS)
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;URPLAN_BINARY=$<TARGET_FILE:urplan>;URPLAN_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;URPLAN_CACHE_DIR=${URPLAN_TEST_CACHE_DIR}"
         TIMEOUT 1500)
     endforeach()
+    # test_typing installs the package with pip, whose build step runs `cmake --build` for the
+    # module: in a tree edited since its last build that relinks _urplan.so while the other
+    # python.* tests import it (they then fail at import). It runs alone.
+    if(TARGET python.test_typing OR EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/python/tests/test_typing.py")
+      set_tests_properties(python.test_typing PROPERTIES RUN_SERIAL TRUE)
+    endif()
   endif()
 endif()
 

@@ -108,10 +108,11 @@ const EdgeCertifier::Node& EdgeCertifier::NodeFor(const JointVector& q) {
   node.min = std::numeric_limits<double>::infinity();
   distances_.resize(distances_.size() + pairs_, 0.0);
   if (!node.within_limits) return node;
-  checker_.Place(q);
+  // Every pair at once (the checker measures sphere and capsule pairs several at a time).
+  checker_.PairDistances(q, required_ + kMeasureBeyond, &scratch_);
   double* d = distances_.data() + node.offset;
   for (std::size_t p = 0; p < pairs_; ++p) {
-    d[p] = checker_.PairDistance(p, required_ + kMeasureBeyond);
+    d[p] = scratch_[p];
     // A NaN distance becomes the minimum and refuses every segment from here.
     if (!(d[p] >= node.min)) {
       node.min = d[p];

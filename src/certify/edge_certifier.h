@@ -74,6 +74,7 @@ class EdgeCertifier {
   std::unordered_map<SegmentKey, SegmentCertificate, KeyHash> segments_;
   // Scratch for one walk, kept to avoid allocating.
   std::vector<int> open_;
+  std::vector<double> scratch_;  // a node's distances
 
   std::vector<double> lo_, hi_, speed_;
   // Tighter speed bounds: whether the arm's six joints are all hinges; each pair's one moving

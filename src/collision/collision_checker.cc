@@ -13,6 +13,8 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOp
   data_ = MakeData(scene_->query_model());
   // The bodies the arm does not move keep these poses for good.
   mj_kinematics(scene_->query_model(), data_.get());
+  segments_ = std::make_unique<SegmentPairs>(*scene_, data_.get());
+  if (segments_->empty()) segments_.reset();
 }
 
 void CollisionChecker::SetConfiguration(const JointVector& q) {
@@ -132,11 +134,26 @@ bool CollisionChecker::IsValid(const JointVector& q) {
   const auto& pairs = scene_->collision_pairs();
   if (pairs.empty()) return true;
   if (Below(pairs[last_hit_], options_.padding, nullptr)) return false;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if (i != last_hit_ && Below(pairs[i], options_.padding, nullptr)) {
-      last_hit_ = i;
-      return false;
+  auto hit = [&](std::size_t i) {
+    if (i == last_hit_ || !Below(pairs[i], options_.padding, nullptr)) return false;
+    last_hit_ = i;
+    return true;
+  };
+  if (segments_) {
+    // A sphere or capsule pair whose bound clears both the padding and the band where MuJoCo
+    // judges contact is clear; the others are asked as before.
+    const double clear = std::max(options_.padding, kJudgeBand);
+    segments_->Compute(data_.get(), clear, false);
+    distance_queries_ += static_cast<std::int64_t>(segments_->measured());
+    for (std::size_t k = 0; k < segments_->slots(); ++k) {
+      const int i = segments_->slot_pair(k);
+      if (i >= 0 && segments_->slot_bound(k) < clear && hit(static_cast<std::size_t>(i))) {
+        return false;
+      }
     }
+  }
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if ((!segments_ || !segments_->covers(i)) && hit(i)) return false;
   }
   return true;
 }
@@ -178,7 +195,22 @@ void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
   SetConfiguration(q);
   const std::size_t n = scene_->collision_pairs().size();
   out->resize(n);
-  for (std::size_t i = 0; i < n; ++i) (*out)[i] = PairDistance(i, max_distance);
+  if (!segments_ || !finite_) {
+    for (std::size_t i = 0; i < n; ++i) (*out)[i] = PairDistance(i, max_distance);
+    return;
+  }
+  segments_->Compute(data_.get(), max_distance);
+  distance_queries_ += static_cast<std::int64_t>(segments_->measured());
+  for (std::size_t k = 0; k < segments_->slots(); ++k) {
+    const int i = segments_->slot_pair(k);
+    if (i < 0) continue;
+    // Within the band where MuJoCo judges contact, its depth may be below the bound.
+    const double bound = segments_->slot_bound(k);
+    (*out)[i] = bound >= kJudgeBand ? bound : PairDistance(i, max_distance);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!segments_->covers(i)) (*out)[i] = PairDistance(i, max_distance);
+  }
 }
 
 std::vector<Contact> CollisionChecker::Within(const JointVector& q, double distance) {

@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "src/collision/segment_pairs.h"
 #include "src/core/types.h"
 #include "src/model/mujoco_ptr.h"
 #include "src/model/scene.h"
@@ -104,6 +105,8 @@ class CollisionChecker {
   bool finite_ = true;        // the last configuration placed is finite
   std::size_t last_hit_ = 0;  // the pair that failed the last check is tried first next time
   std::array<mjContact, mjMAXCONPAIR> buffer_;
+  // The sphere and capsule pairs, measured four at a time (null when there are none).
+  std::unique_ptr<SegmentPairs> segments_;
 };
 
 }  // namespace urplan

@@ -25,25 +25,29 @@ class ArmKinematics {
   void Update(const mjModel* m, mjData* d) const;
 
  private:
+  // Row-major 3x3 matrices and 3-vectors as plain arrays: the update is a few hundred flops,
+  // where Eigen's maps over mjData cost as much again.
   struct Joint {
     bool hinge = true;
     int id = 0;
     int qpos = 0;
     double qpos0 = 0;
-    Eigen::Vector3d axis, pos;
+    double axis[3] = {0, 0, 0}, pos[3] = {0, 0, 0};
+    bool pos_zero = false;     // the joint sits at the body's origin
     int coordinate_axis = -1;  // 0, 1, 2 when the axis is +-x, +-y or +-z exactly
     double axis_sign = 1.0;
   };
   struct Geom {
     int id = 0;
-    Eigen::Vector3d pos;
-    Eigen::Matrix3d rot;
+    double pos[3] = {0, 0, 0};
+    double rot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     bool identity = false;
   };
   struct Body {
     int id = 0, parent = 0;
-    Eigen::Vector3d pos;
-    Eigen::Matrix3d rot;
+    double pos[3] = {0, 0, 0};
+    double rot[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    bool rot_identity = false;
     std::vector<Joint> joints;
     std::vector<Geom> geoms;
   };
