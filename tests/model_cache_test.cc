@@ -232,7 +232,7 @@ TEST_F(ModelCache, EntryShorterThanItsHeaderIsRebuilt) {
 }
 
 TEST_F(ModelCache, CorruptPayloadByteIsRebuilt) {
-  ExpectRebuilt(SourcePath("mjcf/scenes/window.xml"), "corrupt entry (payload hash mismatch)",
+  ExpectRebuilt(SourcePath("mjcf/scenes/window.xml"), "corrupt entry (payload checksum mismatch)",
                 [](const std::string& e) {
                   std::fstream f(e, std::ios::in | std::ios::out | std::ios::binary);
                   f.seekg(-7, std::ios::end);
@@ -494,8 +494,9 @@ TEST_F(ModelCache, CliCacheCommandsAndNoCache) {
   const auto rebuilt = with({}, {});
   EXPECT_EQ(rebuilt.exit_code, 0) << rebuilt.err;
   EXPECT_EQ(rebuilt.out, plain.out);
-  EXPECT_THAT(rebuilt.err, HasSubstr("urplan: model cache: " + entry.string() +
-                                     ": truncated entry (852 payload bytes"));
+  EXPECT_THAT(rebuilt.err,
+              HasSubstr("urplan: model cache: " + entry.string() + ": truncated entry ("));
+  EXPECT_THAT(rebuilt.err, HasSubstr(" payload bytes, its header says "));
   EXPECT_THAT(rebuilt.err, HasSubstr("; compiling " + scene));
   EXPECT_GT(std::filesystem::file_size(entry), 1000u);
 

@@ -28,17 +28,36 @@
 #include "src/platform/atomic_file.h"
 #include "src/platform/sha256.h"
 
+// xxHash (libxxhash-dev) as a header: no library to load.
+#define XXH_INLINE_ALL
+#include <xxhash.h>
+
 namespace urplan {
 namespace {
 
 // What the key is made of begins with this: a change of the entry's layout or of how files are
 // found changes it, so entries of an older urplan are never read as current.
-constexpr char kKeyFormat[] = "urplan model cache 1";
-// The entry's header: magic, format, key (64 hex digits), payload size, payload SHA-256 (hex).
+constexpr char kKeyFormat[] = "urplan model cache 2";
+// The entry's header: magic, format, key (64 hex digits), payload size, the payload's XXH3-128
+// checksum (32 hex digits). The key is a SHA-256 of the model's files (what decides which model
+// this is); the checksum only catches a damaged or truncated payload, at some 20 GB/s where a
+// SHA-256 of the 2 MB payload was a quarter of a warm command (libmd, ~330 MB/s).
 constexpr char kMagic[8] = {'u', 'r', 'p', 'l', 'M', 'J', 'B', '\n'};
-constexpr std::uint32_t kEntryFormat = 1;
+constexpr std::uint32_t kEntryFormat = 2;
 constexpr std::size_t kHexDigits = 64;
-constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + kHexDigits + 8 + kHexDigits;
+constexpr std::size_t kChecksumDigits = 32;
+constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + kHexDigits + 8 + kChecksumDigits;
+
+// The payload's checksum, as hex.
+std::string PayloadChecksum(std::string_view bytes) {
+  const XXH128_hash_t h = XXH3_128bits(bytes.data(), bytes.size());
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (const std::uint64_t word : {h.high64, h.low64}) {
+    for (int shift = 60; shift >= 0; shift -= 4) out += kHex[(word >> shift) & 15];
+  }
+  return out;
+}
 // The name of the entry's payload inside the in-memory VFS mj_loadModel reads.
 constexpr char kVfsName[] = "model.mjb";
 // Includes nested deeper than this are not followed (MuJoCo refuses a file included twice, so a
@@ -375,7 +394,7 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
   at += kHexDigits;
   const std::uint64_t size = GetLittleEndian(header, at, 8);
   at += 8;
-  const std::string digest(header.substr(at, kHexDigits));
+  const std::string digest(header.substr(at, kChecksumDigits));
   const std::uint64_t have = file_size - kHeaderBytes;
   if (have != size) {
     *problem = (have < size ? "truncated entry (" : "corrupt entry (") + std::to_string(have) +
@@ -396,8 +415,8 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
     *problem = "truncated entry (its payload cannot be read whole)";
     return nullptr;
   }
-  if (Sha256Hex(std::string_view(payload, size)) != digest) {
-    *problem = "corrupt entry (payload hash mismatch)";
+  if (PayloadChecksum(std::string_view(payload, size)) != digest) {
+    *problem = "corrupt entry (payload checksum mismatch)";
     return nullptr;
   }
   ModelPtr model = ModelFromPayload(payload, size);
@@ -415,8 +434,8 @@ std::string EntryBytes(const mjModel* m, const std::string& key) {
   const std::size_t digest_at = out.size();
   out.resize(kHeaderBytes + static_cast<std::size_t>(size));
   mj_saveModel(m, nullptr, out.data() + kHeaderBytes, size);
-  const std::string digest = Sha256Hex(std::string_view(out).substr(kHeaderBytes));
-  out.replace(digest_at, kHexDigits, digest);
+  out.replace(digest_at, kChecksumDigits,
+              PayloadChecksum(std::string_view(out).substr(kHeaderBytes)));
   return out;
 }
 
