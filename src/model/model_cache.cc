@@ -288,27 +288,24 @@ std::uint64_t GetLittleEndian(std::string_view bytes, std::size_t at, int count)
   return value;
 }
 
-// The entry's payload in memory, for mj_loadModel to read through a VFS. The pages are mapped
-// populated (MAP_POPULATE) and the bytes read into them: on a virtual machine each page fault
-// costs microseconds, and faulting 2 MB of payload in page by page (what malloc and memset do)
-// costs more than reading it.
-class PayloadBuffer {
+// An entry's file mapped into memory, read only, its pages mapped at once (MAP_POPULATE): on a
+// virtual machine each page fault costs microseconds.
+class EntryMapping {
  public:
-  explicit PayloadBuffer(std::size_t size) : size_(size) {
-    void* p = mmap(nullptr, size, PROT_READ | PROT_WRITE,
-                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
-    data_ = p == MAP_FAILED ? nullptr : static_cast<char*>(p);
+  EntryMapping(int fd, std::size_t size) : size_(size) {
+    void* p = mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    data_ = p == MAP_FAILED ? nullptr : static_cast<const char*>(p);
   }
-  ~PayloadBuffer() {
-    if (data_) munmap(data_, size_);
+  ~EntryMapping() {
+    if (data_) munmap(const_cast<char*>(data_), size_);
   }
-  PayloadBuffer(const PayloadBuffer&) = delete;
-  PayloadBuffer& operator=(const PayloadBuffer&) = delete;
-  char* data() const { return data_; }
+  EntryMapping(const EntryMapping&) = delete;
+  EntryMapping& operator=(const EntryMapping&) = delete;
+  const char* data() const { return data_; }
 
  private:
   std::size_t size_;
-  char* data_ = nullptr;
+  const char* data_ = nullptr;
 };
 
 // mj_loadModel of a payload in memory. The VFS (about 2 MB in MuJoCo 2.2.2: 2000 names of 1000
@@ -405,16 +402,15 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
     *problem = "corrupt entry (a payload of " + std::to_string(size) + " bytes)";
     return nullptr;
   }
-  const PayloadBuffer buffer(size);
-  char* payload = buffer.data();
-  if (!payload) {
-    *problem = "unreadable entry (no memory for its " + std::to_string(size) + " bytes)";
+  // The file mapped whole (read only, populated at once): no copy of the 2 MB into our memory.
+  // Entries are only ever replaced by a rename, never truncated in place, so the mapping keeps
+  // its bytes.
+  const EntryMapping mapping(fd, kHeaderBytes + size);
+  if (!mapping.data()) {
+    *problem = "unreadable entry (it cannot be mapped)";
     return nullptr;
   }
-  if (!ReadExactly(fd, payload, size)) {
-    *problem = "truncated entry (its payload cannot be read whole)";
-    return nullptr;
-  }
+  const char* payload = mapping.data() + kHeaderBytes;
   if (PayloadChecksum(std::string_view(payload, size)) != digest) {
     *problem = "corrupt entry (payload checksum mismatch)";
     return nullptr;

@@ -10,7 +10,14 @@
 namespace urplan {
 
 struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
+  bool view = false;  // a ViewOfModel: only the struct is ours
+  void operator()(mjModel* m) const {
+    if (view) {
+      delete m;
+    } else {
+      mj_deleteModel(m);
+    }
+  }
 };
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
@@ -25,5 +32,11 @@ inline DataPtr MakeData(const mjModel* m) { return DataPtr(mj_makeData(m)); }
 
 // mj_copyModel into a new model.
 inline ModelPtr CopyModel(const mjModel* m) { return ModelPtr(mj_copyModel(nullptr, m)); }
+
+// A copy of m's struct that shares all of m's arrays (m must outlive it; a write to an array is
+// seen by both): sizes such as nstack can differ without copying megabytes of textures.
+inline ModelPtr ViewOfModel(const mjModel* m) {
+  return ModelPtr(new mjModel(*m), ModelDeleter{true});
+}
 
 }  // namespace urplan

@@ -81,7 +81,9 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
     throw InputError(path + ": " + std::to_string(model->ngeom) + " geoms, more than the " +
                      std::to_string(kMaxGeoms) + " urplan takes in one model");
   }
-  scene->query_model_ = CopyModel(model);
+  // The query model is the model with smaller stacks: a view, not a copy (the model's textures
+  // alone are megabytes, and every array is read only).
+  scene->query_model_ = ViewOfModel(model);
   // Queries use neither MuJoCo's contact list nor its constraint arrays (njmax^2 doubles).
   scene->query_model_->nstack = std::min(model->nstack, kQueryStack);
   scene->query_model_->nconmax = 1;
@@ -129,9 +131,14 @@ std::shared_ptr<const Scene> Scene::Derive(const Scene& base,
                                            std::vector<GeomPlacement> placements) {
   std::shared_ptr<Scene> scene(new Scene());
   scene->model_ = CopyModel(base.model_.get());
-  scene->query_model_ = CopyModel(base.query_model_.get());
+  // A view of the new model's arrays, with the base's query sizes.
+  scene->query_model_ = ViewOfModel(scene->model_.get());
+  scene->query_model_->nstack = base.query_model_->nstack;
+  scene->query_model_->nconmax = base.query_model_->nconmax;
+  scene->query_model_->njmax = base.query_model_->njmax;
   scene->path_ = base.path_;
-  for (mjModel* m : {scene->model_.get(), scene->query_model_.get()}) {
+  {
+    mjModel* m = scene->model_.get();  // its arrays are the query model's too
     // Every geom back where the model has it, then the placements.
     for (const GeomPlacement& p : base.placements_) {
       const int g = p.geom;

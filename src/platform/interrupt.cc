@@ -18,9 +18,10 @@ constexpr std::size_t kPathMax = 4096;
 struct Slot {
   std::atomic<bool> used{false};
   std::atomic<bool> ready{false};
-  char path[kPathMax];
+  char path[kPathMax] = {};
 };
-Slot g_slots[kSlots];
+// Zero-initialised at compile time (no start-up code touches its 256 KiB).
+constinit Slot g_slots[kSlots];
 std::atomic<int> g_pending{0};
 std::atomic<int> g_cooperative{0};
 
