@@ -37,6 +37,14 @@ if(URPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Code for this machine's CPU (-march=native: AVX, FMA where it has them): the checker's pair
+# loops then take four doubles at a time instead of two (src/collision/segment_pairs.h). Off by
+# default, so that a build runs on any x86-64; such a build runs only on CPUs like the one that
+# built it.
+option(URPLAN_NATIVE "Build for this machine's CPU (-march=native)" OFF)
+if(URPLAN_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # --- MuJoCo 2.2.2 -------------------------------------------------------------------------------
 # Debian's mujocoConfig.cmake points at /usr/include/libqhull_r/, which is not installed, so the

@@ -15,6 +15,9 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOp
   mj_kinematics(scene_->query_model(), data_.get());
   segments_ = std::make_unique<SegmentPairs>(*scene_, data_.get());
   if (segments_->empty()) segments_.reset();
+  for (std::size_t i = 0; i < scene_->collision_pairs().size(); ++i) {
+    if (!segments_ || !segments_->covers(i)) uncovered_.push_back(i);
+  }
 }
 
 void CollisionChecker::SetConfiguration(const JointVector& q) {
@@ -23,13 +26,23 @@ void CollisionChecker::SetConfiguration(const JointVector& q) {
   scene_->SetArmQpos(q, data_->qpos);
   const ArmKinematics& arm = scene_->arm_kinematics();
   if (arm.supported()) {
-    arm.Update(scene_->query_model(), data_.get());
+    // Geoms' z axes only: the rest of their frames when a query needs them (GeomFrames).
+    arm.Update(scene_->query_model(), data_.get(), false);
+    frames_complete_ = false;
   } else {
     mj_kinematics(scene_->query_model(), data_.get());
+    frames_complete_ = true;
   }
 }
 
+void CollisionChecker::GeomFrames() const {
+  if (frames_complete_) return;
+  scene_->arm_kinematics().CompleteGeomFrames(data_.get());
+  frames_complete_ = true;
+}
+
 bool CollisionChecker::MujocoContact(const GeomPair& pair, double margin, Contact* out) {
+  GeomFrames();
   const mjModel* m = scene_->query_model();
   // MuJoCo's functions look for contacts closer than a non-negative margin; the filter below
   // applies the margin asked for, which may be negative once a penetration has been found.
@@ -54,6 +67,7 @@ bool CollisionChecker::MujocoContact(const GeomPair& pair, double margin, Contac
 }
 
 PlacedShape CollisionChecker::Placed(int geom) const {
+  GeomFrames();
   PlacedShape s;
   s.shape = &scene_->geom_shape(geom);
   s.pos = Eigen::Map<const Eigen::Vector3d>(data_->geom_xpos + 3 * geom);
@@ -145,15 +159,12 @@ bool CollisionChecker::IsValid(const JointVector& q) {
     const double clear = std::max(options_.padding, kJudgeBand);
     segments_->Compute(data_.get(), clear, false);
     distance_queries_ += static_cast<std::int64_t>(segments_->measured());
-    for (std::size_t k = 0; k < segments_->slots(); ++k) {
-      const int i = segments_->slot_pair(k);
-      if (i >= 0 && segments_->slot_bound(k) < clear && hit(static_cast<std::size_t>(i))) {
-        return false;
-      }
+    for (const std::size_t k : segments_->below()) {
+      if (hit(static_cast<std::size_t>(segments_->slot_pair(k)))) return false;
     }
   }
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if ((!segments_ || !segments_->covers(i)) && hit(i)) return false;
+  for (const std::size_t i : uncovered_) {
+    if (hit(i)) return false;
   }
   return true;
 }
@@ -208,9 +219,7 @@ void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
     const double bound = segments_->slot_bound(k);
     (*out)[i] = bound >= kJudgeBand ? bound : PairDistance(i, max_distance);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!segments_->covers(i)) (*out)[i] = PairDistance(i, max_distance);
-  }
+  for (const std::size_t i : uncovered_) (*out)[i] = PairDistance(i, max_distance);
 }
 
 std::vector<Contact> CollisionChecker::Within(const JointVector& q, double distance) {

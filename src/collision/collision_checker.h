@@ -79,11 +79,17 @@ class CollisionChecker {
   const CheckerOptions& options() const { return options_; }
   // The checker's mjData: xpos, xmat, geom_xpos and geom_xmat of the last configuration checked
   // (other fields, xquat among them, are not kept up to date).
-  const mjData* data() const { return data_.get(); }
+  const mjData* data() const {
+    GeomFrames();
+    return data_.get();
+  }
 
  private:
   // Places the geoms for q: qpos, then the arm's bodies only (or mj_kinematics).
   void SetConfiguration(const JointVector& q);
+  // Completes the geoms' frames of the configuration placed (placing computes their z axes
+  // only: enough for sphere and capsule pairs).
+  void GeomFrames() const;
   // The pair's nearest approach when it is closer than `margin`: for margin <= 0 MuJoCo's
   // contact, otherwise the sound distance bound (and MuJoCo's depth when in contact).
   bool Closest(const GeomPair& pair, double margin, Contact* out);
@@ -102,11 +108,13 @@ class CollisionChecker {
   DataPtr data_;
   std::int64_t checks_ = 0;
   std::int64_t distance_queries_ = 0;
-  bool finite_ = true;        // the last configuration placed is finite
+  bool finite_ = true;                   // the last configuration placed is finite
+  mutable bool frames_complete_ = true;  // geom_xmat whole for it (not its z axis alone)
   std::size_t last_hit_ = 0;  // the pair that failed the last check is tried first next time
   std::array<mjContact, mjMAXCONPAIR> buffer_;
   // The sphere and capsule pairs, measured four at a time (null when there are none).
   std::unique_ptr<SegmentPairs> segments_;
+  std::vector<std::size_t> uncovered_;  // the pairs segments_ does not cover
 };
 
 }  // namespace urplan

@@ -141,7 +141,14 @@ void SegmentPairs::Compute(const mjData* d, double cull, bool values) {
   // bounds. Fixed-length loops over arrays, which the compiler turns into SIMD (this file is
   // built with -O3 -fno-math-errno: see CMakeLists.txt).
   measured_ = 0;
+  below_.clear();
   const Lanes zero = Splat(0.0), one = Splat(1.0);
+  // Notes the slots of the block at k whose bound is below cull.
+  auto note_below = [&](std::size_t k, const Lanes& bound) {
+    for (int l = 0; l < kLanes; ++l) {
+      if (bound[l] < cull && pair_[k + l] >= 0) below_.push_back(k + l);
+    }
+  };
   for (const Group& group : groups_) {
     double p1[3], d1[3];
     SegmentOf(d, group.geom, group.half, p1, d1);
@@ -223,7 +230,9 @@ void SegmentPairs::Compute(const mjData* d, double cull, bool values) {
       const Mask apart = len > 1e-12;  // else the cores touch: 0 is a bound
       const Lanes slab = (Min(n_p2, n_q2) - Max(n_p1, n_q1)) / Select(apart, len, one);
       const Lanes exact = Select(apart, Max(slab, zero), zero) - radii - kRoundingSlack;
-      Store(Max(exact, bound), bound_, k);
+      const Lanes best = Max(exact, bound);
+      Store(best, bound_, k);
+      note_below(k, best);
     }
   }
 }

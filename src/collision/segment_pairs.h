@@ -43,6 +43,8 @@ class SegmentPairs {
   std::size_t slots() const { return pair_.size(); }
   int slot_pair(std::size_t k) const { return pair_[k]; }
   double slot_bound(std::size_t k) const { return bound_[k]; }
+  // The slots whose bound the last Compute found below `cull`, in slot order.
+  const std::vector<std::size_t>& below() const { return below_; }
   // How many slots the last Compute measured segment to segment (in kLanes).
   std::size_t measured() const { return measured_; }
 
@@ -69,6 +71,7 @@ class SegmentPairs {
   std::vector<int> pair_;
   std::vector<double> bound_;
   std::size_t measured_ = 0;  // slots whose segments the last Compute measured
+  std::vector<std::size_t> below_;
 };
 
 }  // namespace urplan

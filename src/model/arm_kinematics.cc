@@ -150,7 +150,7 @@ inline void SinCos(double x, double* s, double* c) {
 
 }  // namespace
 
-void ArmKinematics::Update(const mjModel*, mjData* d) const {
+void ArmKinematics::Update(const mjModel*, mjData* d, bool geom_frames) const {
   for (const Body& body : bodies_) {
     const double* parent_pos = d->xpos + 3 * body.parent;
     const double* parent_rot = d->xmat + 9 * body.parent;
@@ -171,9 +171,15 @@ void ArmKinematics::Update(const mjModel*, mjData* d) const {
       } else {
         Transform(pos, rot, joint.pos, anchor);
       }
-      for (int k = 0; k < 3; ++k) {
-        axis[k] = rot[3 * k] * joint.axis[0] + rot[3 * k + 1] * joint.axis[1] +
-                  rot[3 * k + 2] * joint.axis[2];
+      if (joint.coordinate_axis >= 0) {
+        // The axis is +-e_a exactly: the product is that column of rot, bit for bit.
+        const int a = joint.coordinate_axis;
+        for (int k = 0; k < 3; ++k) axis[k] = joint.axis[a] * rot[3 * k + a];
+      } else {
+        for (int k = 0; k < 3; ++k) {
+          axis[k] = rot[3 * k] * joint.axis[0] + rot[3 * k + 1] * joint.axis[1] +
+                    rot[3 * k + 2] * joint.axis[2];
+        }
       }
       if (joint.hinge) {
         // Rotation about the joint's axis through its anchor.
@@ -214,9 +220,24 @@ void ArmKinematics::Update(const mjModel*, mjData* d) const {
       double* geom_rot = d->geom_xmat + 9 * geom.id;
       if (geom.identity) {
         for (int k = 0; k < 9; ++k) geom_rot[k] = rot[k];
-      } else {
+      } else if (geom_frames) {
         Multiply(rot, geom.rot, geom_rot);
+      } else {
+        // The z axis only (the third column), as Multiply computes it.
+        for (int i = 0; i < 9; i += 3) {
+          geom_rot[i + 2] =
+              rot[i] * geom.rot[2] + rot[i + 1] * geom.rot[5] + rot[i + 2] * geom.rot[8];
+        }
       }
+    }
+  }
+}
+
+void ArmKinematics::CompleteGeomFrames(mjData* d) const {
+  for (const Body& body : bodies_) {
+    const double* rot = d->xmat + 9 * body.id;
+    for (const Geom& geom : body.geoms) {
+      if (!geom.identity) Multiply(rot, geom.rot, d->geom_xmat + 9 * geom.id);
     }
   }
 }

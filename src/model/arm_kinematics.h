@@ -22,7 +22,11 @@ class ArmKinematics {
   // places them: each joint's frame after the body's earlier joints) and geom_xpos/geom_xmat of
   // their geoms from d->qpos.
   // The rest of d must hold mj_kinematics results (for any configuration).
-  void Update(const mjModel* m, mjData* d) const;
+  // With geom_frames false only the third column (the z axis) of each geom's geom_xmat is
+  // computed, which is all a sphere's or capsule's segment needs; CompleteGeomFrames then fills
+  // in the rest for the same configuration.
+  void Update(const mjModel* m, mjData* d, bool geom_frames = true) const;
+  void CompleteGeomFrames(mjData* d) const;
 
  private:
   // Row-major 3x3 matrices and 3-vectors as plain arrays: the update is a few hundred flops,
