@@ -213,7 +213,7 @@ if(URPLAN_HAVE_OMPL)
   target_include_directories(urplan_ompl_objects SYSTEM PRIVATE "${OMPL_INCLUDE_DIR}")
   target_link_libraries(urplan_ompl_objects PRIVATE urplan_planning)
   target_compile_options(urplan_ompl_objects PRIVATE ${URPLAN_WERROR_FLAGS})
-  # Its urplan symbols come from the program that loads it (urplan exports them: ENABLE_EXPORTS).
+  # Its urplan symbols come from the program that loads it (cmake/urplan_exports.list).
   add_library(urplan_ompl MODULE $<TARGET_OBJECTS:urplan_ompl_objects>)
   target_link_libraries(urplan_ompl PRIVATE "${OMPL_LIBRARY}")
   set_target_properties(urplan_ompl PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
@@ -270,7 +270,11 @@ add_executable(urplan ${URPLAN_TOOL_SOURCES})
 target_link_libraries(urplan PRIVATE urplan_library CLI11::CLI11)
 target_compile_options(urplan PRIVATE ${URPLAN_WERROR_FLAGS})
 if(URPLAN_HAVE_OMPL)
-  set_target_properties(urplan PROPERTIES ENABLE_EXPORTS ON)
+  # The module binds to the program's urplan symbols, and to those only (cmake/urplan_exports.list).
+  target_link_options(urplan PRIVATE
+    "-Wl,--dynamic-list=${CMAKE_CURRENT_SOURCE_DIR}/cmake/urplan_exports.list")
+  set_property(TARGET urplan APPEND PROPERTY LINK_DEPENDS
+    "${CMAKE_CURRENT_SOURCE_DIR}/cmake/urplan_exports.list")
   add_dependencies(urplan urplan_ompl)
 endif()
 

@@ -46,6 +46,32 @@ TEST(Startup, TheCommandLinksNeitherOmplNorEglNorLibcrypto) {
   EXPECT_THAT(needed, Not(HasSubstr("libcrypto")));
 }
 
+TEST(Startup, TheCommandExportsUrplansSymbolsOnlyForItsModule) {
+  // Eigen's templates exported from the program were bound by libompl in place of its own (a
+  // crash in OMPL's setup when the program was built for another CPU).
+  const std::string command =
+      "nm -DC --defined-only '" + std::string(URPLAN_BINARY) + "' 2>/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string line, offending;
+  char buffer[4096];
+  int urplan = 0;
+  while (std::fgets(buffer, sizeof buffer, pipe)) {
+    line = buffer;
+    if (line.find("urplan::") != std::string::npos) {
+      ++urplan;
+    } else if (line.find("Eigen::") != std::string::npos) {
+      offending += line;
+    }
+  }
+  pclose(pipe);
+  if (urplan == 0 && offending.empty()) GTEST_SKIP() << "nm (binutils) is not installed";
+  EXPECT_EQ(offending, "");
+  if (HaveOmpl()) {
+    EXPECT_GT(urplan, 0) << "the OMPL module binds to urplan's symbols";
+  }
+}
+
 TEST(Startup, AnOmplPlannerLoadsItsModule) {
   if (!HaveOmpl()) GTEST_SKIP() << "built without OMPL";
   TempDir dir;
