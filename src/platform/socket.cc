@@ -107,6 +107,9 @@ bool TcpConnection::Receive(std::string* out, Deadline deadline) {
     }
     if (n == 0) return false;
     if (errno == EAGAIN || errno == EINTR) continue;
+    // A peer that closes with our request unread resets the connection instead of ending it
+    // (which one arrives is a race): both are the peer closing it.
+    if (errno == ECONNRESET) return false;
     throw NetworkError("reading from " + peer_ + ": " + std::strerror(errno));
   }
 }

@@ -32,7 +32,8 @@ class TcpConnection {
 
   // Sends every byte by the deadline.
   void SendAll(std::string_view bytes, Deadline deadline);
-  // Appends what arrives (at least one byte) to `out`; false when the peer closed the connection.
+  // Appends what arrives (at least one byte) to `out`; false when the peer closed the connection
+  // (an end of file, or a reset: a peer that closes with bytes of ours unread resets it).
   bool Receive(std::string* out, Deadline deadline);
   // No more bytes from us (the peer reads an end of file).
   void ShutdownWrite();
