@@ -188,8 +188,9 @@ urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json "${TIN
 target_include_directories(urplan_model SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 urplan_layer(kinematics src/kinematics urplan_model)
 urplan_layer(collision src/collision urplan_model)
-# The pair loops of the checker's hot path: -O3 vectorises them, -fno-math-errno lets sqrt be a
-# SIMD instruction (no errno to set: its arguments are sums of squares).
+# The pair loops of the checker's hot path (explicit vector types): -O3 measured ~10 % faster than
+# -O2 on them; -fno-math-errno lets the std::sqrt of targets without SSE2 be an instruction (its
+# arguments are sums of squares: no errno to set).
 set_source_files_properties(src/collision/segment_pairs.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 urplan_layer(certify src/certify urplan_kinematics urplan_collision)
 urplan_layer(planning planners urplan_certify)

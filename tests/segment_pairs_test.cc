@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "planners/planner.h"
 #include "src/collision/collision_checker.h"
 #include "src/core/geom_distance.h"
 #include "src/model/mujoco_ptr.h"
@@ -78,14 +79,6 @@ PlacedShape Placed(const Scene& scene, const mjData* d, int geom) {
   return s;
 }
 
-JointVector Random(const Scene& scene, std::mt19937_64& rng) {
-  JointVector q;
-  for (int i = 0; i < kArmJoints; ++i) {
-    q[i] = std::uniform_real_distribution<double>(scene.lower()[i], scene.upper()[i])(rng);
-  }
-  return q;
-}
-
 class SegmentPairsTest : public ::testing::TestWithParam<std::string> {
  protected:
   std::shared_ptr<const Scene> Load() {
@@ -103,7 +96,7 @@ TEST_P(SegmentPairsTest, BoundsAreSoundAndExactWhereMeasured) {
   std::mt19937_64 rng(7);
   int measured = 0, near = 0;
   for (int n = 0; n < 1500; ++n) {
-    checker.Place(Random(*scene, rng));
+    checker.Place(SampleUniform(*scene, rng));
     const mjData* d = checker.data();
     const double cull = n % 3 == 0 ? 1e-3 : (n % 3 == 1 ? 0.2 : 1e9);
     pairs.Compute(d, cull);
@@ -143,7 +136,7 @@ TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
     std::vector<double> batch;
     int valid = 0, invalid = 0;
     for (int n = 0; n < 1500; ++n) {
-      const JointVector q = Random(*scene, rng);
+      const JointVector q = SampleUniform(*scene, rng);
       // Within (pair by pair) lists every pair closer than the padding; at padding 0 MuJoCo's
       // contacts.
       const bool reference = scene->WithinLimits(q) && checker.Contacts(q).empty();

@@ -12,9 +12,12 @@
 namespace urplan {
 namespace {
 
-// Subtracted from every bound, as SegmentPairBound does: covers the rounding of its dot products.
-constexpr double kRoundingSlack = 1e-9;
+// Subtracted from every bound, as SegmentPairBound does.
+constexpr double kRoundingSlack = kBoundRoundingSlack;
 constexpr double kTiny = 1e-24;
+
+// 1 / |e|^2 for a segment of that length squared; 0 for a point.
+double InverseOrZero(double length2) { return length2 > kTiny ? 1.0 / length2 : 0.0; }
 
 // The segment of a placed segment-like geom: its start and its direction (end - start).
 void SegmentOf(const mjData* d, int geom, double half, double* p, double* e) {
@@ -99,7 +102,7 @@ SegmentPairs::SegmentPairs(const Scene& scene, const mjData* d) {
     for (auto* v : {&px_, &py_, &pz_, &ex_, &ey_, &ez_}) v->push_back(0.0);
     const double length2 = 4.0 * half * half;
     ee_.push_back(length2);
-    inv_ee_.push_back(length2 > kTiny ? 1.0 / length2 : 0.0);
+    inv_ee_.push_back(InverseOrZero(length2));
     radii_.push_back(radii);
     pair_.push_back(pair);
     SetPartner(pair_.size() - 1, p, e);
@@ -111,7 +114,7 @@ SegmentPairs::SegmentPairs(const Scene& scene, const mjData* d) {
     const GeomShape& shape_a = scene.geom_shape(a);
     group.half = shape_a.half.z();
     group.length2 = 4.0 * group.half * group.half;
-    group.inv_length2 = group.length2 > kTiny ? 1.0 / group.length2 : 0.0;
+    group.inv_length2 = InverseOrZero(group.length2);
     group.begin = pair_.size();
     for (const auto& [index, b] : by_geom[a]) {
       const GeomShape& shape = scene.geom_shape(b);
@@ -133,13 +136,13 @@ void SegmentPairs::Compute(const mjData* d, double cull, bool values) {
     SegmentOf(d, m.geom, m.half, p, e);
     SetPartner(m.slot, p, e);
   }
-  // Four slots at a time (a group's slots come in fours). First the distance from the group's
+  // kLanes slots at a time (a group's slots come in multiples of kLanes). First the distance from
+  // the group's
   // segment's midpoint m to the partner's segment, less the group's half-length (every point of
   // the group's segment is that close to m): the slab along m - c, c the nearest point found,
-  // so that rounding in c cannot make it too large. Where one of the four is nearer than `cull`,
-  // the four get the segments' slab bound as well, and each slot keeps the larger of its two
-  // bounds. Fixed-length loops over arrays, which the compiler turns into SIMD (this file is
-  // built with -O3 -fno-math-errno: see CMakeLists.txt).
+  // so that rounding in c cannot make it too large. Where one of the lanes is nearer than `cull`,
+  // they all get the segments' slab bound as well, and each slot keeps the larger of its two
+  // bounds.
   measured_ = 0;
   below_.clear();
   const Lanes zero = Splat(0.0), one = Splat(1.0);

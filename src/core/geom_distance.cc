@@ -11,8 +11,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-// Subtracted from every bound: covers the rounding of the few dot products that make it.
-constexpr double kRoundingSlack = 1e-9;
+constexpr double kRoundingSlack = kBoundRoundingSlack;
 constexpr int kMaxGjkIterations = 128;
 // Below this distance of the best pair of points found, GJK refines to kNearTolerance.
 constexpr double kNearContact = 1e-3;

@@ -85,6 +85,9 @@ struct DistanceResult {
 // four feet, and the bound is the least of the cells' within reach.
 DistanceResult ShapeDistance(const PlacedShape& a, const PlacedShape& b, double cap);
 
+// Subtracted from every bound: covers the rounding of the few dot products that make it.
+inline constexpr double kBoundRoundingSlack = 1e-9;
+
 // The same bound for two point/segment cores (spheres, capsules), straight from MuJoCo's geom
 // arrays (geom_xpos: 3, geom_xmat: 9, row-major), without the nearest points: for hot loops.
 double SegmentPairBound(const GeomShape& a, const double* pos_a, const double* mat_a,

@@ -330,18 +330,6 @@ ModelPtr ModelFromPayload(const char* payload, std::size_t size) {
   }
 }
 
-// Reads exactly `size` bytes at the file's position; false on an error or an early end.
-bool ReadExactly(int fd, char* out, std::size_t size) {
-  std::size_t done = 0;
-  while (done < size) {
-    const ssize_t n = read(fd, out + done, size - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 // The model in an entry, or null with *problem saying what is wrong with it (empty when there is
 // no entry).
 ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string* problem) {
@@ -365,12 +353,15 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
                std::to_string(kHeaderBytes) + "-byte header)";
     return nullptr;
   }
-  char header_bytes[kHeaderBytes];
-  if (!ReadExactly(fd, header_bytes, kHeaderBytes)) {
-    *problem = std::string("unreadable entry (") + std::strerror(errno) + ")";
+  // The file mapped whole (read only, populated at once): the header and the payload are read
+  // from it, with no copy of the 2 MB into our memory. Entries are only ever replaced by a
+  // rename, never truncated in place, so the mapping keeps its bytes.
+  const EntryMapping mapping(fd, file_size);
+  if (!mapping.data()) {
+    *problem = "unreadable entry (it cannot be mapped)";
     return nullptr;
   }
-  const std::string_view header(header_bytes, kHeaderBytes);
+  const std::string_view header(mapping.data(), kHeaderBytes);
   std::size_t at = 0;
   if (header.substr(0, sizeof kMagic) != std::string_view(kMagic, sizeof kMagic)) {
     *problem = "not a urplan model cache entry (bad magic)";
@@ -400,14 +391,6 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
   }
   if (size == 0 || size > static_cast<std::uint64_t>(INT32_MAX)) {
     *problem = "corrupt entry (a payload of " + std::to_string(size) + " bytes)";
-    return nullptr;
-  }
-  // The file mapped whole (read only, populated at once): no copy of the 2 MB into our memory.
-  // Entries are only ever replaced by a rename, never truncated in place, so the mapping keeps
-  // its bytes.
-  const EntryMapping mapping(fd, kHeaderBytes + size);
-  if (!mapping.data()) {
-    *problem = "unreadable entry (it cannot be mapped)";
     return nullptr;
   }
   const char* payload = mapping.data() + kHeaderBytes;
