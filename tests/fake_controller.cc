@@ -198,9 +198,13 @@ void FakeController::Session(int fd) {
         }
         SendAll(fd, RtdePackage('O', std::string(1, 1) + types));
       } else if (type == 'S') {
+        // The stream's first package is the state at the start, composed before the reply: a
+        // client that sends a program as soon as it reads the reply must not find it playing
+        // already in that package (a race seen as a missing first "stopped").
+        const std::string first = data();
         SendAll(fd, RtdePackage('S', std::string(1, 1)));
         started = true;
-        SendAll(fd, data());
+        SendAll(fd, first);
       } else if (type == 'P') {
         started = false;
         SendAll(fd, RtdePackage('P', std::string(1, 1)));
