@@ -165,7 +165,7 @@ TEST_F(Task, ThePartIsCheckedWhereItIsCarriedAndReleased) {
   // Approach the part, grasp it, lift it, then go over the post at a height where the tool
   // clears the post but the part, 60 mm below the TCP, does not.
   const double over = 0.575 - 0.30;
-  std::vector<TaskSpecStep> specs = {WorldLine(0, 0, -0.136), Attach(), WorldLine(0, 0, 0.136),
+  std::vector<TaskSpecStep> specs = {WorldLine(0, 0, -0.1059), Attach(), WorldLine(0, 0, 0.1059),
                                      WorldLine(0.10, 0.20, over), WorldLine(0, 0.40, 0)};
   const TaskMotion through = Resolve(above_part_, specs);
   const TaskCertificate refused = CertifyTask(scene_, through);
@@ -408,16 +408,16 @@ TEST_F(Task, TheTimelineRunsLinesStraightAtMovelSpeedAndCarriesThePart) {
   ASSERT_TRUE(plan.ok) << plan.failure;
   const TaskTimeline timeline = MakeTaskTimeline(scene_, plan.motion);
   ASSERT_EQ(timeline.pieces.size(), plan.motion.steps.size());
-  // The lift (step 5): 136 mm at v = 0.1 m/s, a = 0.5 m/s^2: 0.2 s + 1.36 s.
+  // The lift (step 5): 105.9 mm at v = 0.1 m/s, a = 0.5 m/s^2: 0.2 s + 1.059 s.
   const TaskTimeline::Piece& lift = timeline.pieces[5];
-  EXPECT_NEAR(lift.duration, 0.1 / 0.5 + 0.136 / 0.1, 1e-9);
+  EXPECT_NEAR(lift.duration, 0.1 / 0.5 + 0.1059 / 0.1, 1e-9);
   // The sleeps hold for their seconds; outputs and attach take none.
   EXPECT_DOUBLE_EQ(timeline.pieces[3].duration, 0.5);
   EXPECT_DOUBLE_EQ(timeline.pieces[2].duration, 0.0);
   EXPECT_DOUBLE_EQ(timeline.pieces[4].duration, 0.0);
   const Pose from = ik_.Forward(timeline.At(lift.start, nullptr));
   const Pose to = ik_.Forward(timeline.At(lift.start + lift.duration, nullptr));
-  EXPECT_NEAR((to.pos - from.pos).norm(), 0.136, 1e-6);
+  EXPECT_NEAR((to.pos - from.pos).norm(), 0.1059, 1e-6);
   const DataPtr data = MakeData(scene_->model());
   const int part = mj_name2id(scene_->model(), mjOBJ_GEOM, "part_block");
   for (int k = 0; k <= 20; ++k) {
@@ -430,14 +430,15 @@ TEST_F(Task, TheTimelineRunsLinesStraightAtMovelSpeedAndCarriesThePart) {
     const Eigen::Vector3d d = (to.pos - from.pos).normalized();
     const Eigen::Vector3d off = (p.pos - from.pos) - d * d.dot(p.pos - from.pos);
     EXPECT_LT(off.norm(), 1e-4) << t;
-    // The part rides at the TCP: its centre 30 mm below the tool tip, along the tool axis.
+    // The part rides at the TCP: its centre 60.1 mm beyond it along the tool axis (the
+    // capsule's rounded end 30 mm, a 0.1 mm gap at the grasp, the block's 30 mm half height).
     const mjModel* m = timeline.scenes[step]->model();
     mju_copy(data->qpos, m->qpos0, m->nq);
     scene_->SetArmQpos(q, data->qpos);
     mj_kinematics(m, data.get());
     const Pose tcp = scene_->TcpPose(data.get());
     const Eigen::Vector3d centre(data->geom_xpos + 3 * part);
-    EXPECT_LT((centre - (tcp.pos + tcp.rot * Eigen::Vector3d(0, 0, 0.03))).norm(), 2e-3) << t;
+    EXPECT_LT((centre - (tcp.pos + tcp.rot * Eigen::Vector3d(0, 0, 0.0601))).norm(), 2e-3) << t;
   }
 }
 

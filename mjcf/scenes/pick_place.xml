@@ -3,7 +3,8 @@
      the table, one each side of the post. On the left stand sits the part, a 40 x 40 x 60 mm block
      (its own body, "part"), in a nest that holds it 4 mm above the stand's top; the right stand is
      the fixture it is carried to, around the post. The tool (tool_col on body tool0) grips the part
-     at its top face: the TCP is the tool's tip. -->
+     at its top face: the task's approach ends with the tool's capsule 0.1 mm above it (the TCP,
+     tcp, is the capsule's end point; its rounded end reaches 30 mm beyond). -->
 <mujoco model="pick_place">
   <include file="../ur5/ur5_common.xml"/>
 

@@ -84,8 +84,11 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
   }
   TaskWorld world(scene, out.motion);
   JointVector q = task.start;
+  // The world the program starts in: parts attached before the first motion are held.
+  const std::size_t first_motion = world.FirstMotionStep();
+  for (std::size_t i = 0; i < first_motion; ++i) world.Apply(i, q);
   {
-    CollisionChecker checker(world.SceneFor(0), CheckerOptions{certify.padding});
+    CollisionChecker checker(world.SceneFor(first_motion), CheckerOptions{certify.padding});
     const std::vector<Contact> contacts = checker.Contacts(q);
     if (!contacts.empty()) {
       throw InputError(task.path + ": the start is in collision or within the padding: '" +
@@ -99,7 +102,7 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
     const TaskSpecStep& spec = task.steps[i];
     TaskMotionStep& step = out.motion.steps[i];
     if (spec.kind != Kind::kMove && spec.kind != Kind::kLine) {
-      world.Apply(i, q);
+      if (i >= first_motion) world.Apply(i, q);
       continue;
     }
     const std::shared_ptr<const Scene> here = world.SceneFor(i);
@@ -135,7 +138,14 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
       step.target = ToPendant(LineTarget(*here, spec, ik.Forward(q)));
       report.plan_ms = Ms(plan_start);
     }
-    const TaskStepCertificate c = CertifyTaskStep(here, step, q, certify);
+    std::string refusal;
+    const std::shared_ptr<const Scene> bounded = CertificationScene(world, i, step, q, &refusal);
+    TaskStepCertificate c;
+    if (bounded) {
+      c = CertifyTaskStep(bounded, step, q, certify);
+    } else {
+      c.refusal = refusal;
+    }
     report.certify_ms = c.certify_ms;
     out.reports.push_back(report);
     TaskStepCertificate recorded = c;
@@ -213,8 +223,21 @@ TaskVerification VerifyTask(const std::shared_ptr<const Scene>& scene, const Tas
     return out;
   }
   if (start_tolerance > 0) {
+    // The box in the world as the program starts: parts attached before the first motion are
+    // held, and about a grasp bounded as the first step is certified.
     TaskWorld world(scene, motion);
-    CollisionChecker checker(world.SceneFor(0), CheckerOptions{padding});
+    const std::size_t first = world.FirstMotionStep();
+    for (std::size_t i = 0; i < first; ++i) world.Apply(i, motion.start);
+    std::string refusal;
+    std::shared_ptr<const Scene> start_scene =
+        first < motion.steps.size()
+            ? CertificationScene(world, first, motion.steps[first], motion.start, &refusal)
+            : world.SceneFor(first);
+    if (!start_scene) {
+      out.refusal = refusal;
+      return out;
+    }
+    CollisionChecker checker(start_scene, CheckerOptions{padding});
     const BoxCertificate box =
         CertifyBox(checker, motion.start, start_tolerance + kStartGuardMargin, padding);
     out.guard_certified = box.certified;

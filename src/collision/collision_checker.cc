@@ -97,7 +97,7 @@ double CollisionChecker::Bound(const GeomPair& pair, double cap) {
   return ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), cap).lower;
 }
 
-bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) {
+bool CollisionChecker::BelowRaw(const GeomPair& pair, double margin, double* dist) {
   if (Beyond(pair, margin)) return false;
   Contact contact;
   // Contact itself (margin 0, or a depth below an earlier one): MuJoCo's narrow phase decides.
@@ -118,7 +118,7 @@ bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) 
   return true;
 }
 
-bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
+bool CollisionChecker::ClosestRaw(const GeomPair& pair, double margin, Contact* out) {
   if (Beyond(pair, margin)) return false;
   if (margin <= 0.0) return MujocoContact(pair, margin, out);
   ++distance_queries_;
@@ -136,6 +136,28 @@ bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out
     out->pos[k] = 0.5 * (d.p1[k] + d.p2[k]);
     out->normal[k] = d.normal[k];
   }
+  return true;
+}
+
+// A bounded pair (GeomPair::least below the padding) is measured as that much further: asked
+// whether it is below `margin`, it is asked of its own geometry at margin - shift.
+double CollisionChecker::Shift(const GeomPair& pair) const {
+  return pair.least < options_.padding ? options_.padding - pair.least : 0.0;
+}
+
+bool CollisionChecker::Below(const GeomPair& pair, double margin, double* dist) {
+  const double shift = Shift(pair);
+  if (shift == 0.0) return BelowRaw(pair, margin, dist);
+  if (!BelowRaw(pair, margin - shift, dist)) return false;
+  if (dist) *dist += shift;
+  return true;
+}
+
+bool CollisionChecker::Closest(const GeomPair& pair, double margin, Contact* out) {
+  const double shift = Shift(pair);
+  if (shift == 0.0) return ClosestRaw(pair, margin, out);
+  if (!ClosestRaw(pair, margin - shift, out)) return false;
+  out->dist += shift;
   return true;
 }
 
@@ -189,6 +211,10 @@ double CollisionChecker::PairDistance(std::size_t index, double cap) {
   // A configuration that is not a number has no distances: NaN, which no certificate takes.
   if (!finite_) return std::numeric_limits<double>::quiet_NaN();
   const GeomPair& pair = scene_->collision_pairs()[index];
+  if (const double shift = Shift(pair); shift > 0.0) {
+    double d = cap - shift;
+    return (BelowRaw(pair, cap - shift, &d) ? d : cap - shift) + shift;
+  }
   if (pair.rbound > 0) {
     // Each geom lies inside its bounding sphere, so the spheres' distance is a bound too.
     const mjtNum* p1 = data_->geom_xpos + 3 * pair.geom1;

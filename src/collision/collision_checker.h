@@ -95,6 +95,11 @@ class CollisionChecker {
   bool Closest(const GeomPair& pair, double margin, Contact* out);
   // The same question, for the distance alone (`dist` may be null: yes or no only).
   bool Below(const GeomPair& pair, double margin, double* dist);
+  // Below and Closest of the pair's own geometry, without its shift.
+  bool BelowRaw(const GeomPair& pair, double margin, double* dist);
+  bool ClosestRaw(const GeomPair& pair, double margin, Contact* out);
+  // How much further a bounded pair is counted (GeomPair::least): 0 for every other pair.
+  double Shift(const GeomPair& pair) const;
   // The bounding spheres are farther apart than `margin`.
   bool Beyond(const GeomPair& pair, double margin) const;
   // The pair's sound distance bound (refined up to `cap`).

@@ -90,6 +90,7 @@ SegmentPairs::SegmentPairs(const Scene& scene, const mjData* d) {
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const GeomPair& pair = pairs[i];
     if (!segment_like(pair.geom1) || !segment_like(pair.geom2)) continue;
+    if (std::isfinite(pair.least)) continue;  // a bounded pair: the checker shifts it
     int a = pair.geom1, b = pair.geom2;
     if (!moves(a)) std::swap(a, b);
     if (!moves(a)) continue;

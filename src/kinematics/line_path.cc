@@ -93,6 +93,18 @@ LinePath BuildLine(InverseKinematics& ik, const Scene& scene, const JointVector&
   out.length = (to.pos - from.pos).norm();
   const double turn = RotationVector(from.rot.transpose() * to.rot).norm();
   if (out.length <= 0 && turn <= 0) return refuse(0, "the line has no length");
+  // A turn of (nearly) pi: both ways round reach the target's orientation, and which one the
+  // controller takes is a rounding tie in its own numbers (its measured start pose, the target's
+  // printed digits); urplan could certify one way while the arm goes the other.
+  if (turn > kPi - kLineTurnTieMargin) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "the line turns the tool by %.6f rad, within %.4g rad of pi: the controller "
+                  "may turn either way round (a tie in its rounding); split the line into two "
+                  "that each turn less",
+                  turn, kLineTurnTieMargin);
+    return refuse(0, buf);
+  }
   const int steps = std::max(
       1, static_cast<int>(std::ceil(std::max(out.length / o.max_step, turn / o.max_turn))));
 

@@ -59,6 +59,13 @@ double SmallestSingularValue(const InverseKinematics& ik, const JointVector& q);
 // velocity in the base frame.
 Eigen::Matrix<double, 6, 1> LineTwist(const Pose& from, const Pose& to);
 
+// A line whose orientation turns by more than pi minus this (rad) is refused: at pi both ways
+// round are equally short and the controller's choice is a tie. The controller starts the line
+// from its measured pose; at rest each joint is within kStartGuardMargin (1e-4 rad, ten times the
+// servo's tracking error) of where urplan certified it, and six joints turn the tool by at most
+// 6e-4 rad; the target's printed digits add less than 1e-12. 1e-3 rad (0.057 deg) covers both.
+inline constexpr double kLineTurnTieMargin = 1e-3;
+
 // The line from the frame's pose at q0 to `to` (the base frame). Needs an arm with the closed
 // form (InverseKinematics::closed_form()); otherwise refused, saying so.
 LinePath BuildLine(InverseKinematics& ik, const Scene& scene, const JointVector& q0, const Pose& to,

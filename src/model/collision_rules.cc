@@ -47,6 +47,17 @@ CollisionRules::Verdict CollisionRules::Judge(int g1, int g2) const {
   return Verdict::kCollides;
 }
 
+CollisionRules::Verdict CollisionRules::JudgePlaced(int g1, int g2, int body1, int body2, int weld1,
+                                                    int weld2) const {
+  const mjModel* m = m_;
+  if (explicit_geoms_.count(Ordered(g1, g2))) return Verdict::kExplicit;
+  if (weld1 == weld2) return Verdict::kSameWeld;
+  if (excluded_bodies_.count(Ordered(body1, body2))) return Verdict::kExcluded;
+  const bool compatible = (m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
+                          (m->geom_contype[g2] & m->geom_conaffinity[g1]);
+  return compatible ? Verdict::kCollides : Verdict::kMasks;
+}
+
 const char* CollisionRules::Describe(Verdict v) {
   switch (v) {
     case Verdict::kExplicit:

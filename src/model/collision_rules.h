@@ -29,6 +29,11 @@ class CollisionRules {
   explicit CollisionRules(const mjModel* m);
 
   Verdict Judge(int g1, int g2) const;
+  // The same rules for a pair whose geoms are judged on other bodies than the model's (a placed
+  // geom, src/model/scene.h): `body1`, `body2` the bodies whose <exclude>s count (the geoms'
+  // own bodies in the model), `weld1`, `weld2` their rigid groups where they are now. No parent
+  // filter.
+  Verdict JudgePlaced(int g1, int g2, int body1, int body2, int weld1, int weld2) const;
   static bool Collides(Verdict v) { return v == Verdict::kExplicit || v == Verdict::kCollides; }
   static const char* Describe(Verdict v);
 

@@ -340,10 +340,10 @@ void Scene::BuildPairs(const SceneOptions& options) {
 
   geom_shapes_.clear();
   for (int g = 0; g < m->ngeom; ++g) geom_shapes_.push_back(ShapeOf(m, g));
-  auto add = [&](int g1, int g2) {
+  auto add = [&](int g1, int g2) -> bool {
     if (m->geom_type[g1] > m->geom_type[g2]) std::swap(g1, g2);
     mjfCollision collide = mjCOLLISIONFUNC[m->geom_type[g1]][m->geom_type[g2]];
-    if (!collide) return;  // MuJoCo has no test for these two types (e.g. plane-plane)
+    if (!collide) return false;  // MuJoCo has no test for these two types (e.g. plane-plane)
     for (int g : {g1, g2}) {
       if (geom_shapes_[g].core == CoreKind::kNone) {
         const int other = g == g1 ? g2 : g1;
@@ -368,47 +368,57 @@ void Scene::BuildPairs(const SceneOptions& options) {
       pair.motion_weight[i] = (reach1 > 0) == (reach2 > 0) ? 0.0 : reach1 + reach2;
     }
     pairs_.push_back(pair);
+    return true;
   };
 
-  // Carried geoms (GeomPlacement::attached) follow the attachment's rule, not MuJoCo's filter.
-  std::vector<const GeomPlacement*> carried(m->ngeom, nullptr), placed(m->ngeom, nullptr);
-  for (const GeomPlacement& p : placements_) {
-    placed[p.geom] = &p;
-    if (p.attached) carried[p.geom] = &p;
-  }
-  // The links that hold (or are about to hold, or just let go of) a placed geom are not checked
-  // against it.
-  auto exempt = [&](int g1, int g2) {
-    for (const auto& [p, other] : {std::pair{placed[g1], g2}, std::pair{placed[g2], g1}}) {
-      if (!p) continue;
-      const int body = m->geom_bodyid[other];
-      if (std::find(p->exempt_bodies.begin(), p->exempt_bodies.end(), body) !=
-          p->exempt_bodies.end()) {
-        return true;
-      }
-    }
-    return false;
-  };
-  auto carried_rule = [&](int g1, int g2) {
-    const GeomPlacement *p1 = carried[g1], *p2 = carried[g2];
-    if (p1 && p2 && p1->object == p2->object) return false;
-    return (m->geom_contype[g1] & m->geom_conaffinity[g2]) ||
-           (m->geom_contype[g2] & m->geom_conaffinity[g1]);
+  // Placed geoms (a task's parts: carried, released, or at home by a grasp) are judged as bodies
+  // of their own where they are now (GeomPlacement), with the <exclude>s of their bodies in the
+  // model.
+  std::vector<const GeomPlacement*> placed(m->ngeom, nullptr);
+  for (const GeomPlacement& p : placements_) placed[p.geom] = &p;
+  auto exempt_of = [&](const GeomPlacement* p, int other) {
+    if (!p) return false;
+    return std::find(p->exempt_bodies.begin(), p->exempt_bodies.end(), m->geom_bodyid[other]) !=
+           p->exempt_bodies.end();
   };
 
   pairs_.clear();
   for (int g1 = 0; g1 < m->ngeom; ++g1) {
     for (int g2 = g1 + 1; g2 < m->ngeom; ++g2) {
       if (geom_roles_[g1] != GeomRole::kArm && geom_roles_[g2] != GeomRole::kArm) continue;
-      if (exempt(g1, g2)) continue;
-      if (carried[g1] || carried[g2]) {
-        if (carried_rule(g1, g2)) add(g1, g2);
+      const GeomPlacement *p1 = placed[g1], *p2 = placed[g2];
+      const int b1 = original_body_[g1], b2 = original_body_[g2];
+      if (user_excluded.count({std::min(b1, b2), std::max(b1, b2)})) continue;
+      if (!p1 && !p2) {
+        if (CollisionRules::Collides(rules.Judge(g1, g2))) add(g1, g2);
         continue;
       }
-      if (!CollisionRules::Collides(rules.Judge(g1, g2))) continue;
-      const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-      if (user_excluded.count({std::min(b1, b2), std::max(b1, b2)})) continue;
-      add(g1, g2);
+      if (p1 && p2 && p1->object == p2->object) continue;
+      const int w1 = m->body_weldid[m->geom_bodyid[g1]], w2 = m->body_weldid[m->geom_bodyid[g2]];
+      if (!CollisionRules::Collides(rules.JudgePlaced(g1, g2, b1, b2, w1, w2))) continue;
+      // The gripper's links about a grasp: exempt, as far as the grasp bounds it.
+      double least = std::numeric_limits<double>::infinity();
+      bool skip = false;
+      for (const auto& [p, other] : {std::pair{p1, g2}, std::pair{p2, g1}}) {
+        if (!exempt_of(p, other)) continue;
+        if (!p->grasp_bounded) {
+          skip = true;
+          continue;
+        }
+        bool found = false;
+        for (const auto& [geom, value] : p->grasp_least) {
+          if (geom == other) {
+            least = std::min(least, value);
+            found = true;
+          }
+        }
+        if (!found) {
+          throw InputError(path_ + ": the grasp of '" + p->object + "' has no bound for geom '" +
+                           GeomName(other) + "' (internal: measure every pair at the grasp)");
+        }
+      }
+      if (skip) continue;
+      if (add(g1, g2) && std::isfinite(least)) pairs_.back().least = std::max(0.0, least);
     }
   }
 }

@@ -5,6 +5,7 @@
 #include <mujoco/mujoco.h>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +50,19 @@ enum class GeomRole {
 // the other geoms of the same object (`object`). Not attached: a static geom of `body` (the world
 // when released, its own body before it is picked up), paired by MuJoCo's rules as any other
 // except with `exempt_bodies` (the gripper, on the moves just before a grasp and after a release).
+//
+// Pairs are judged by MuJoCo's rules as if the object were a body of its own, `object`, welded
+// to `body` (src/model/collision_rules.h): explicit <pair>s always, never two geoms of the same
+// object, <exclude>s of the object's original bodies, never geoms of one rigid group (a carried
+// part and the links welded to the TCP's body keep their distance), contype/conaffinity. The
+// parent filter is not applied to placed geoms (a carried part is checked against the link
+// above the TCP's, which MuJoCo would skip for a child body).
+//
+// The exemption of `exempt_bodies` is a bound when `grasp_bounded`: each pair of this geom with a
+// geom of those bodies that the rules collide is kept at least `grasp_least` of that geom (the
+// distance measured at the grasp, src/certify/task_certifier.h), or the padding when less; a
+// pair without an entry is not collided by the rules. Without `grasp_bounded` the exemption is
+// a blank, for planning only (the certificate always bounds it).
 struct GeomPlacement {
   int geom = -1;
   int body = 0;
@@ -56,6 +70,8 @@ struct GeomPlacement {
   bool attached = false;
   std::string object;
   std::vector<int> exempt_bodies;
+  bool grasp_bounded = false;
+  std::vector<std::pair<int, double>> grasp_least;  // (geom of an exempt body, metres >= 0)
 };
 
 // A pair of geoms whose distance depends on the arm's configuration, ready for MuJoCo's
@@ -70,6 +86,11 @@ struct GeomPair {
   // relative to the other by more than sum_i motion_weight[i] * |dq_i| (metres). Joints that move
   // both geoms rigidly together weigh 0.
   JointVector motion_weight = JointVector::Zero();
+  // The least distance this pair must keep when it is below the checker's padding (a bounded
+  // grasp, GeomPlacement::grasp_least): the checker counts the pair's distance as that much
+  // further, so that every certificate asks it to keep `least` instead of the padding.
+  // Infinite: the padding, as for every other pair.
+  double least = std::numeric_limits<double>::infinity();
 };
 
 // A joint value outside its range.
