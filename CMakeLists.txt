@@ -79,6 +79,12 @@ find_library(MD_LIBRARY NAMES md)
 if(NOT MD_INCLUDE_DIR OR NOT MD_LIBRARY)
   message(FATAL_ERROR "libmd not found: install Debian's libmd-dev (tools/install_deps.sh)")
 endif()
+# The model cache's MAC (keyed BLAKE2b) and the user's cache key: libsodium (libsodium-dev).
+find_path(SODIUM_INCLUDE_DIR sodium.h)
+find_library(SODIUM_LIBRARY NAMES sodium)
+if(NOT SODIUM_INCLUDE_DIR OR NOT SODIUM_LIBRARY)
+  message(FATAL_ERROR "libsodium not found: install Debian's libsodium-dev (tools/install_deps.sh)")
+endif()
 # OMPL (optional): its planners side by side with ours. Debian's OMPL CMake config lists Boost
 # libraries that are not installed, so the header and library are found directly.
 find_path(OMPL_INCLUDE_DIR ompl/geometric/SimpleSetup.h PATH_SUFFIXES ompl-1.5 ompl)
@@ -183,9 +189,10 @@ urplan_layer(core src/core urplan_mujoco Eigen3::Eigen)
 target_compile_definitions(urplan_core PUBLIC URPLAN_VERSION="${PROJECT_VERSION}")
 urplan_layer(platform src/platform urplan_core "${MD_LIBRARY}" Threads::Threads)
 target_include_directories(urplan_platform SYSTEM PRIVATE "${MD_INCLUDE_DIR}")
-urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json "${TINYXML2_LIBRARY}")
+urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json "${TINYXML2_LIBRARY}"
+             "${SODIUM_LIBRARY}")
 # The model cache (src/model/model_cache.cc) reads MJCF for the files a model is made of.
-target_include_directories(urplan_model SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
+target_include_directories(urplan_model SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}" "${SODIUM_INCLUDE_DIR}")
 urplan_layer(kinematics src/kinematics urplan_model)
 urplan_layer(collision src/collision urplan_model)
 # The pair loops of the checker's hot path (explicit vector types): -O3 measured ~10 % faster than

@@ -4,6 +4,7 @@
 
 #include "cli/cli.h"
 #include "src/app/task.h"
+#include "src/io/script_stamp.h"
 #include "src/io/task_program.h"
 #include "src/model/task_file.h"
 #include "src/platform/atomic_file.h"
@@ -37,6 +38,8 @@ struct LoadedTask {
   std::shared_ptr<const Scene> scene;
   double padding = 0.001, tolerance = 0.0;
   bool result_file = false;
+  // A program: whether its stamped scene identity is the scene's ("" when it is).
+  std::string scene_mismatch;
 };
 LoadedTask LoadTaskInput(const TaskCliOptions& o) {
   LoadedTask out;
@@ -57,6 +60,9 @@ LoadedTask LoadTaskInput(const TaskCliOptions& o) {
   }
   if (!o.tcp.empty()) scene_options.tcp = o.tcp;
   out.scene = Scene::Load(scene_path, scene_options);
+  if (!out.result_file) {
+    out.scene_mismatch = SceneMismatch(CheckStamp(text), out.scene->identity(), scene_path);
+  }
   return out;
 }
 
@@ -151,6 +157,15 @@ int RunTaskVerify(const TaskCliOptions& o) {
                                 {"start_guard_certified", v.guard_certified},
                                 {"motion_steps", steps},
                                 {"certify_ms", v.certificate.certify_ms}};
+  if (!result_file) {
+    doc["scene_identity_matches"] = task.scene_mismatch.empty();
+    if (!task.scene_mismatch.empty()) {
+      const std::string note = "the program's header: " + task.scene_mismatch +
+                               "; certifying it in " + scene->path() + " (send --scene refuses it)";
+      doc["notes"] = {note};
+      std::cerr << "urplan task verify: " << note << "\n";
+    }
+  }
   if (!v.verified()) {
     doc["refusal"] = v.refusal;
     std::cerr << "urplan task verify: " << v.refusal << "\n";

@@ -233,7 +233,7 @@ std::vector<BadInput> Cases() {
       {"script_five_joints",
        {"verify", "--scene", kSeedScene, "@five_joints.script"},
        2,
-       "five_joints.script:25: expected ',' between joint positions (movej needs 6)"},
+       "five_joints.script:28: expected ',' between joint positions (movej needs 6)"},
       {"send_unknown_command",
        {"send", "@movel.script", "--host", "127.0.0.1"},
        2,

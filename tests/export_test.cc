@@ -50,7 +50,9 @@ TEST_F(Export, WritesTheVerifiedProgramThatReadsBackAsTheTrajectory) {
   const std::string text = testing::ReadFile(out);
   EXPECT_EQ(text.rfind("def urplan_program():\n", 0), 0u);
   EXPECT_THAT(text, HasSubstr("# scene: seed_workspace.xml\n"));
-  EXPECT_THAT(text, HasSubstr("# scene_sha256: " + doc["scene_sha256"].get<std::string>()));
+  EXPECT_THAT(text, HasSubstr("# scene_identity: " + doc["scene_identity"].get<std::string>()));
+  EXPECT_THAT(text, HasSubstr("# scene_file: "));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("# scene_sha256:")));
   EXPECT_THAT(text, HasSubstr("# planner: rrt-connect, seed 3\n"));
   EXPECT_THAT(text, HasSubstr("# min_clearance: "));
   EXPECT_THAT(text, HasSubstr("# movej: a=1 v=1 t=0 r=0; duration "));
@@ -87,7 +89,7 @@ TEST_F(Export, WritesTheVerifiedProgramThatReadsBackAsTheTrajectory) {
   ASSERT_EQ(v.exit_code, 0) << v.err;
   const auto report = nlohmann::json::parse(v.out);
   EXPECT_EQ(report["program"]["stamp"], "valid");
-  EXPECT_EQ(report["program"]["scene_sha256_matches"], true);
+  EXPECT_EQ(report["program"]["scene_identity_matches"], true);
   EXPECT_EQ(report["min_clearance"].get<double>(), doc["min_clearance"].get<double>());
   EXPECT_EQ(report["segments"].get<int>(), static_cast<int>(2 * path.size() - 2));
   EXPECT_NEAR(report["duration_s"].get<double>(), doc["duration_s"].get<double>(), 1e-12);
@@ -336,7 +338,8 @@ TEST_F(Export, SendDeliversTheExactBytesAndRefusesAnEditedProgram) {
   const auto other =
       RunCli({"send", out, "--host", "127.0.0.1", "--scene", SourcePath("mjcf/scenes/shelf.xml")});
   EXPECT_EQ(other.exit_code, 1);
-  EXPECT_THAT(other.err, HasSubstr("the scene changed"));
+  EXPECT_THAT(other.err, HasSubstr("it was verified in another scene"));
+  EXPECT_THAT(other.err, HasSubstr("nothing sent"));
 }
 
 TEST_F(Export, SendSaysWhenTheControllerCannotBeReached) {

@@ -120,12 +120,15 @@ std::size_t EntryCount(const std::filesystem::path& folder) {
 class ModelCache : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (const char* name : {"URPLAN_CACHE_DIR", "URPLAN_NO_CACHE"}) {
+    for (const char* name : {"URPLAN_CACHE_DIR", "URPLAN_NO_CACHE", "XDG_CONFIG_HOME"}) {
       const char* value = std::getenv(name);
       saved_.push_back({name, value ? std::optional<std::string>(value) : std::nullopt});
     }
     folder_ = dir_.path() / "cache";
     setenv("URPLAN_CACHE_DIR", folder_.c_str(), 1);
+    // This test's own cache key (the user's is not touched).
+    config_ = dir_.path() / "config";
+    setenv("XDG_CONFIG_HOME", config_.c_str(), 1);
     unsetenv("URPLAN_NO_CACHE");
     SetModelCacheEnabled(true);
   }
@@ -176,6 +179,7 @@ class ModelCache : public ::testing::Test {
 
   TempDir dir_;
   std::filesystem::path folder_;
+  std::filesystem::path config_;
   std::vector<std::pair<std::string, std::optional<std::string>>> saved_;
 };
 
@@ -232,7 +236,7 @@ TEST_F(ModelCache, EntryShorterThanItsHeaderIsRebuilt) {
 }
 
 TEST_F(ModelCache, CorruptPayloadByteIsRebuilt) {
-  ExpectRebuilt(SourcePath("mjcf/scenes/window.xml"), "corrupt entry (payload checksum mismatch)",
+  ExpectRebuilt(SourcePath("mjcf/scenes/window.xml"), "did not write, or damaged",
                 [](const std::string& e) {
                   std::fstream f(e, std::ios::in | std::ios::out | std::ios::binary);
                   f.seekg(-7, std::ios::end);
@@ -375,12 +379,15 @@ TEST_F(ModelCache, TextureFilesFollowTexturedirAndStrippath) {
                  "<mujoco><compiler texturedir=\"textures\" strippath=\"true\"/>"
                  "<asset><texture name=\"t\" type=\"cube\" fileright=\"x/a.png\"/></asset>"
                  "</mujoco>");
-  std::string why;
-  EXPECT_EQ(ModelCacheKey(main, &why), "");
-  EXPECT_THAT(why, HasSubstr("textures/a.png")) << "the texture was looked for elsewhere";
+  const ModelSource source = ReadModelSource(main);
+  ASSERT_EQ(source.files.size(), 2u);
+  EXPECT_TRUE(source.files[1].missing);
+  EXPECT_THAT(source.files[1].path, ::testing::EndsWith("tex/textures/a.png"))
+      << "the texture was looked for elsewhere";
+  EXPECT_EQ(source.files[1].role, "texture.fileright");
 }
 
-TEST_F(ModelCache, MissingReferencedFileCompilesUncached) {
+TEST_F(ModelCache, MissingReferencedFileIsMuJoCosToReport) {
   const std::string main =
       dir_.Write("missing/main.xml",
                  "<mujoco><asset><mesh name=\"m\" file=\"absent.stl\"/></asset>"
@@ -391,7 +398,6 @@ TEST_F(ModelCache, MissingReferencedFileCompilesUncached) {
   const ModelPtr m = LoadModelCached(main, &error, &note);
   EXPECT_FALSE(m);
   EXPECT_EQ(note.outcome, CacheOutcome::kFailed);
-  EXPECT_THAT(note.message, HasSubstr("absent.stl"));
   EXPECT_THAT(error, HasSubstr("absent.stl"));  // MuJoCo's own message
   EXPECT_EQ(ModelCacheCompileCount(), before + 1);
   EXPECT_EQ(EntryCount(folder_), 0u);
@@ -509,6 +515,132 @@ TEST_F(ModelCache, CliCacheCommandsAndNoCache) {
 
   const auto bare = RunCli({"cache"});
   EXPECT_EQ(bare.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// Issue 35: one model identity from the files to the robot, and a cache nobody else can feed.
+class ModelIdentityTest : public ModelCache {
+ protected:
+  // A model whose wall is in an included file.
+  std::string Walled(double wall_x) {
+    dir_.Write("walled/wall.xml", "<mujoco><worldbody><geom name=\"wall\" type=\"box\" pos=\"" +
+                                      std::to_string(wall_x) +
+                                      " 0 0\" size=\"0.1 0.1 0.1\"/></worldbody></mujoco>");
+    return dir_.Write("walled/main.xml",
+                      "<mujoco><include file=\"wall.xml\"/><worldbody><body name=\"b\"><joint "
+                      "type=\"hinge\"/><geom type=\"sphere\" size=\"0.05\"/></body></worldbody>"
+                      "</mujoco>");
+  }
+  static double WallX(const mjModel* m) {
+    return m->geom_pos[3 * mj_name2id(m, mjOBJ_GEOM, "wall")];
+  }
+};
+
+TEST_F(ModelIdentityTest, TheModelIsCompiledFromTheBytesItsIdentityHashed) {
+  const std::string main = Walled(1.0);
+  const ModelSource source = ReadModelSource(main);
+  ASSERT_FALSE(source.identity.empty());
+  ASSERT_EQ(source.files.size(), 2u);
+  EXPECT_EQ(source.files[1].role, "include");
+  EXPECT_EQ(source.files[1].name, "wall.xml");
+  // The included wall moves after the files were read: what is compiled is what was read.
+  Walled(0.3);
+  std::string error;
+  const ModelPtr compiled = CompileModelSource(main, source, &error);
+  ASSERT_TRUE(compiled) << error;
+  EXPECT_EQ(WallX(compiled.get()), 1.0);
+  // Read again, the identity and the model are the new files'.
+  const ModelSource now = ReadModelSource(main);
+  EXPECT_NE(now.identity, source.identity);
+  CacheNote note;
+  ModelIdentity identity;
+  const ModelPtr loaded = LoadModelCached(main, &error, &note, &identity);
+  ASSERT_TRUE(loaded) << error;
+  EXPECT_EQ(WallX(loaded.get()), 0.3);
+  EXPECT_EQ(identity.sha256, now.identity);
+  EXPECT_EQ(note.key, ModelCacheKey(now));
+  // Every file is in the VFS: with the files gone from disk, the bytes still compile.
+  std::filesystem::remove(dir_.path() / "walled/wall.xml");
+  const ModelPtr from_memory = CompileModelSource(main, now, &error);
+  ASSERT_TRUE(from_memory) << error;
+  EXPECT_EQ(WallX(from_memory.get()), 0.3);
+}
+
+TEST_F(ModelIdentityTest, TheIdentityIsTheFilesNotTheirFolder) {
+  const std::string main = Walled(1.0);
+  const std::string here = ReadModelSource(main).identity;
+  const std::string copy = dir_.Write("elsewhere/main.xml", testing::ReadFile(main));
+  dir_.Write("elsewhere/wall.xml", testing::ReadFile((dir_.path() / "walled/wall.xml").string()));
+  EXPECT_EQ(ReadModelSource(copy).identity, here);
+  dir_.Write("elsewhere/wall.xml", "<mujoco/>");
+  EXPECT_NE(ReadModelSource(copy).identity, here);
+}
+
+TEST_F(ModelIdentityTest, AnEntryAnotherUsersUrplanWroteIsRebuilt) {
+  const std::string main = Walled(1.0);
+  // Another user (another cache key) writes the entry into this folder.
+  setenv("XDG_CONFIG_HOME", (dir_.path() / "other_user").c_str(), 1);
+  Load(main, CacheOutcome::kMiss);
+  setenv("XDG_CONFIG_HOME", config_.c_str(), 1);
+  CacheNote note;
+  ::testing::internal::CaptureStderr();
+  const ModelPtr m = Load(main, CacheOutcome::kRebuilt, &note);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(err, HasSubstr("did not write"));
+  ASSERT_TRUE(m);
+  EXPECT_EQ(WallX(m.get()), 1.0);
+  // This user's key was made private on first use.
+  struct stat info;
+  ASSERT_EQ(stat((config_ / "urplan" / "cache.key").c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0600u);
+  EXPECT_EQ(info.st_size, 32);
+  Load(main, CacheOutcome::kHit);
+}
+
+TEST_F(ModelIdentityTest, AFolderOthersMayWriteIsNotUsed) {
+  const std::string main = Walled(1.0);
+  Load(main, CacheOutcome::kMiss);
+  ASSERT_EQ(chmod(folder_.c_str(), 0775), 0);
+  CacheNote note;
+  ::testing::internal::CaptureStderr();
+  Load(main, CacheOutcome::kUncached, &note);
+  ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(note.message, HasSubstr("group or others may write it (mode 0775)"));
+  EXPECT_THAT(note.message, HasSubstr("another user could write its entries"));
+  ASSERT_EQ(chmod(folder_.c_str(), 0700), 0);
+  Load(main, CacheOutcome::kHit);
+  // A folder above it that others may write (and not sticky) is as bad.
+  ASSERT_EQ(chmod(dir_.path().c_str(), 0777), 0);
+  CacheNote above;
+  ::testing::internal::CaptureStderr();
+  Load(main, CacheOutcome::kUncached, &above);
+  ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(above.message, HasSubstr("above it may be written by group or others"));
+  ASSERT_EQ(chmod(dir_.path().c_str(), 01777), 0);  // sticky, as /tmp: trusted
+  Load(main, CacheOutcome::kHit);
+  ASSERT_EQ(chmod(dir_.path().c_str(), 0700), 0);
+  // A key others may read is not a secret.
+  ASSERT_EQ(chmod((config_ / "urplan" / "cache.key").c_str(), 0644), 0);
+  CacheNote key;
+  ::testing::internal::CaptureStderr();
+  Load(main, CacheOutcome::kUncached, &key);
+  ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(key.message, HasSubstr("may be read or written by others"));
+  // Owned by another user (only root can make one here).
+  if (geteuid() == 0) {
+    ASSERT_EQ(chmod((config_ / "urplan" / "cache.key").c_str(), 0600), 0);
+    ASSERT_EQ(chown(folder_.c_str(), 4242, 4242), 0);
+    CacheNote theirs;
+    ::testing::internal::CaptureStderr();
+    Load(main, CacheOutcome::kUncached, &theirs);
+    ::testing::internal::GetCapturedStderr();
+    EXPECT_THAT(theirs.message, HasSubstr("belongs to another user (uid 4242)"));
+  }
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ packages=(
   libcli11-dev         # command-line parsing
   libnanoflann-dev     # k-d tree for nearest neighbours in the planners
   libmd-dev            # SHA-256 for the export header, verification stamp and model cache
-  libxxhash-dev        # the model cache's payload checksum (XXH3, header only)
+  libsodium-dev        # the model cache's MAC (keyed BLAKE2b) and the user's cache key
   libtinyxml2-dev      # reading MJCF for scene editing (the XML library MuJoCo uses)
   libompl-dev          # OMPL planners side by side in the benchmark (optional in the build)
   gnuplot-nox          # benchmark plots (PNG)

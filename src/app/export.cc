@@ -57,15 +57,13 @@ std::string FileName(const std::string& path, const char* fallback) {
 }
 
 std::vector<std::string> Header(const ProgramOptions& o, const Scene& scene,
-                                const TrajectoryFile& trajectory, const std::string& scene_sha,
-                                const VerifyReport& r) {
+                                const TrajectoryFile& trajectory, const VerifyReport& r) {
   const MoveParameters& m = o.verify.move;
   std::string closest =
       r.geom1 >= 0 ? " (" + scene.GeomName(r.geom1) + " vs " + scene.GeomName(r.geom2) + ")" : "";
   std::vector<std::string> lines = {
       "urplan export: the motion below was verified before it was written (urplan verify)",
       "scene: " + FileName(scene.path(), "(none)"),
-      std::string(kSceneShaComment.substr(2)) + scene_sha,
       "trajectory: " + FileName(trajectory.source, "(in memory)"),
       "planner: " + trajectory.PlannerSummary(),
       "min_clearance: " + Fixed(r.min_clearance, 6) + " m" + closest + ", required " +
@@ -91,6 +89,9 @@ std::vector<std::string> Header(const ProgramOptions& o, const Scene& scene,
       "the TCP of the controller must match the model's TCP '" + scene.tcp_name() +
           "' for the blend radius to mean what was verified",
   };
+  // The files the motion was verified in (the model's identity): send --scene compares them.
+  const std::vector<std::string> identity = IdentityComments(scene.identity());
+  lines.insert(lines.begin() + 2, identity.begin(), identity.end());
   if (!scene.user_excluded().empty()) {
     std::string pairs;
     for (const std::string& p : scene.user_excluded()) pairs += (pairs.empty() ? "" : ", ") + p;
@@ -110,7 +111,7 @@ nlohmann::ordered_json ExportedProgram::ToJson(const std::string& written) const
                                 {"blends_certified", report.blends},
                                 {"duration_s", report.duration},
                                 {"checks", report.checks},
-                                {"scene_sha256", scene_sha256}};
+                                {"scene_identity", scene_identity}};
   if (!stamp.empty()) doc["stamp"] = stamp;
   return doc;
 }
@@ -134,10 +135,10 @@ ExportedProgram ExportProgram(const std::shared_ptr<const Scene>& scene,
   out.report = Verify(scene, motion, ProgramVerifyOptions(o.verify));
   out.movej = motion.path.size();
   if (!out.report.verified) return out;
-  out.scene_sha256 = Sha256OfFile(scene->path());
+  out.scene_identity = scene->identity().sha256;
   std::string text;
   if (!o.bare) {
-    program.comments = Header(o, *scene, trajectory, out.scene_sha256, out.report);
+    program.comments = Header(o, *scene, trajectory, out.report);
     text = InsertStamp(WriteUrScript(program), "# the TCP of the controller");
   } else {
     text = WriteUrScript(program);

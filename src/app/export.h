@@ -30,9 +30,9 @@ struct ProgramOptions {
 struct ExportedProgram {
   bool verified = false;
   VerifyReport report;
-  std::string text;  // the program; empty unless verified
-  std::string scene_sha256;
-  std::string stamp;  // empty for a bare program
+  std::string text;            // the program; empty unless verified
+  std::string scene_identity;  // the model identity the program is stamped with
+  std::string stamp;           // empty for a bare program
   std::size_t movej = 0;
   // What `urplan export` prints once the text is written to `written`.
   nlohmann::ordered_json ToJson(const std::string& written) const;

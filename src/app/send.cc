@@ -222,11 +222,15 @@ SendOutcome SendProgram(const SendRequest& o) {
   }
   std::shared_ptr<const Scene> scene;
   if (!o.scene.empty()) {
-    const std::string sha = Sha256OfFile(o.scene);
-    if (sha != stamp.scene_sha256) {
-      return Refuse(out, o.program + " was verified in a scene with SHA-256 " + stamp.scene_sha256 +
-                             "; " + o.scene + " has " + sha + " (the scene changed); nothing sent");
+    // The scene's identity (every file it is made of, read once), against the program's.
+    std::string why;
+    const ModelSource source = ReadModelSource(o.scene, &why);
+    if (source.identity.empty()) {
+      throw InputError(o.scene + ": urplan cannot tell which files this model is made of (" + why +
+                       ")");
     }
+    const std::string mismatch = SceneMismatch(stamp, IdentityOf(source), o.scene);
+    if (!mismatch.empty()) return Refuse(out, o.program + ": " + mismatch + "; nothing sent");
     if (!o.no_pose_check) scene = Scene::Load(o.scene);
     if (scene && !scene->has_tcp()) scene.reset();  // no TCP to compare
   }

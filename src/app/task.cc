@@ -259,17 +259,19 @@ ExportedTask ExportTask(const std::shared_ptr<const Scene>& scene, const TaskRes
   }
   char padding[64];
   std::snprintf(padding, sizeof padding, "%.6g", result.padding);
-  const std::vector<std::string> header = {
+  std::vector<std::string> header = {
       "urplan task program: certified collision-free with " + std::string(padding) +
           " m padding, lines continuously, carried parts included",
       "task: " + result.task,
       "scene: " + result.scene,
-      std::string(kSceneShaComment.substr(2)) + Sha256OfFile(scene->path()),
       "the TCP of the controller must match the model's TCP '" + result.scene_options.tcp +
           "' for the lines to be what was certified",
       std::string(kStartGuardHeader) + ScriptNumber(start_tolerance) + " rad",
       "movel: the TCP moves on the straight line to the target, its orientation turning about "
       "one fixed axis, at a (m/s^2) and v (m/s); t=0, r=0 (it stops at the target)"};
+  // The files it was certified in (the model's identity): send --scene and task verify compare.
+  const std::vector<std::string> identity = IdentityComments(scene->identity());
+  header.insert(header.begin() + 3, identity.begin(), identity.end());
   const UrProgram program = TaskProgram(result.motion, name, start_tolerance, header);
   // The stamp binds the text to the scene it was certified in (send checks both).
   const std::string text = InsertStamp(WriteUrScript(program), "# the TCP of the controller");

@@ -78,12 +78,13 @@ MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene, V
         "the program has no start guard: its first movej goes to the start from wherever the "
         "arm is, unchecked (export without --no-start-guard, or send checks the arm's pose)");
   }
-  if (!stamp.scene_sha256.empty()) {
-    const bool same = stamp.scene_sha256 == Sha256OfFile(scene.path());
-    out.program["scene_sha256_matches"] = same;
-    if (!same) {
-      out.notes.push_back("the program's header names another scene (SHA-256 " +
-                          stamp.scene_sha256 + "); verifying it in " + scene.path());
+  if (stamp.status != StampCheck::Status::kAbsent || !stamp.scene.sha256.empty() ||
+      !stamp.scene_sha256.empty()) {
+    const std::string mismatch = SceneMismatch(stamp, scene.identity(), scene.path());
+    out.program["scene_identity_matches"] = mismatch.empty();
+    if (!mismatch.empty()) {
+      out.notes.push_back("the program's header: " + mismatch + "; verifying it in " +
+                          scene.path() + " (send --scene refuses it)");
     }
   }
   return out;
@@ -98,8 +99,16 @@ nlohmann::ordered_json VerifyReportJson(const Scene& scene, const VerifyReport& 
   }
   nlohmann::ordered_json geoms = nlohmann::ordered_json::array();
   if (r.geom1 >= 0) geoms = {scene.GeomName(r.geom1), scene.GeomName(r.geom2)};
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const ModelIdentity::File& f : scene.identity().files) {
+    files.push_back({{"role", f.role},
+                     {"name", f.name.empty() ? scene.path() : f.name},
+                     {"sha256", f.sha256.empty() ? nlohmann::ordered_json(nullptr)
+                                                 : nlohmann::ordered_json(f.sha256)}});
+  }
   nlohmann::ordered_json doc = {
       {"verified", r.verified},
+      {"scene", {{"path", scene.path()}, {"identity", scene.identity().sha256}, {"files", files}}},
       {"min_clearance", r.min_clearance_segment >= 0 ? r.min_clearance : 0.0},
       {"min_clearance_at",
        {{"segment", r.min_clearance_segment}, {"s", r.min_clearance_s}, {"geoms", geoms}}},

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <mujoco/mujoco.h>
+#include <pwd.h>
+#include <sodium.h>
 #include <strings.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -9,6 +11,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
@@ -28,35 +31,48 @@
 #include "src/platform/atomic_file.h"
 #include "src/platform/sha256.h"
 
-// xxHash (libxxhash-dev) as a header: no library to load.
-#define XXH_INLINE_ALL
-#include <xxhash.h>
-
 namespace urplan {
 namespace {
 
 // What the key is made of begins with this: a change of the entry's layout or of how files are
 // found changes it, so entries of an older urplan are never read as current.
-constexpr char kKeyFormat[] = "urplan model cache 2";
-// The entry's header: magic, format, key (64 hex digits), payload size, the payload's XXH3-128
-// checksum (32 hex digits). The key is a SHA-256 of the model's files (what decides which model
-// this is); the checksum only catches a damaged or truncated payload, at some 20 GB/s where a
-// SHA-256 of the 2 MB payload was a quarter of a warm command (libmd, ~330 MB/s).
+constexpr char kKeyFormat[] = "urplan model cache 3";
+// The entry's header: magic, format, key (64 hex digits), payload size, then a MAC (64 hex
+// digits): keyed BLAKE2b-256 (libsodium's crypto_generichash) of everything before it and the
+// payload, with the user's secret (CacheSecret). The key is the model's identity (which files);
+// the MAC says that this user's urplan wrote the entry: a payload altered by anyone else, with
+// any checksum recomputed, does not match it. BLAKE2b runs at ~1 GB/s: ~2 ms for a 2 MB scene.
 constexpr char kMagic[8] = {'u', 'r', 'p', 'l', 'M', 'J', 'B', '\n'};
-constexpr std::uint32_t kEntryFormat = 2;
+constexpr std::uint32_t kEntryFormat = 3;
 constexpr std::size_t kHexDigits = 64;
-constexpr std::size_t kChecksumDigits = 32;
-constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + kHexDigits + 8 + kChecksumDigits;
+constexpr std::size_t kMacBytes = 32;
+constexpr std::size_t kMacDigits = 2 * kMacBytes;
+constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + kHexDigits + 8 + kMacDigits;
+constexpr std::size_t kMacCovers = sizeof kMagic + 4 + kHexDigits + 8;  // header bytes before it
+constexpr std::size_t kSecretBytes = crypto_generichash_KEYBYTES;
 
-// The payload's checksum, as hex.
-std::string PayloadChecksum(std::string_view bytes) {
-  const XXH128_hash_t h = XXH3_128bits(bytes.data(), bytes.size());
+std::string Hex(const unsigned char* bytes, std::size_t n) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
-  for (const std::uint64_t word : {h.high64, h.low64}) {
-    for (int shift = 60; shift >= 0; shift -= 4) out += kHex[(word >> shift) & 15];
+  for (std::size_t i = 0; i < n; ++i) {
+    out += kHex[bytes[i] >> 4];
+    out += kHex[bytes[i] & 15];
   }
   return out;
+}
+
+// The MAC of an entry: the header before it, then the payload.
+std::string EntryMac(std::string_view head, std::string_view payload, const std::string& secret) {
+  crypto_generichash_state state;
+  crypto_generichash_init(&state, reinterpret_cast<const unsigned char*>(secret.data()),
+                          secret.size(), kMacBytes);
+  crypto_generichash_update(&state, reinterpret_cast<const unsigned char*>(head.data()),
+                            head.size());
+  crypto_generichash_update(&state, reinterpret_cast<const unsigned char*>(payload.data()),
+                            payload.size());
+  unsigned char mac[kMacBytes];
+  crypto_generichash_final(&state, mac, kMacBytes);
+  return Hex(mac, kMacBytes);
 }
 // The name of the entry's payload inside the in-memory VFS mj_loadModel reads.
 constexpr char kVfsName[] = "model.mjb";
@@ -123,22 +139,24 @@ std::string LengthPrefixed(std::string_view text) {
 //   absolute F only works for a model given without a folder, as in MuJoCo.
 // - mesh, hfield and skin files: <compiler meshdir>; texture files (file, fileright, ... of
 //   <texture>): <compiler texturedir>. Each through FullName, after dropping the folder part of
-//   the file when <compiler strippath="true"> (the default for URDF). The <compiler> that counts
-//   is the last one in the model with its includes; two that disagree on one of these attributes
-//   make the model uncached (a rule this walk would need to get exactly right).
+//   the file when <compiler strippath="true"> (the default for URDF). For each of these
+//   attributes the last <compiler> that sets it counts, in document order with the includes in
+//   place (measured on 2.2.2: two meshdirs, the second one is where the mesh is looked for).
 // - URDF (<robot>): <mesh filename=F> of every link, <mujoco><compiler> for meshdir and strippath.
-// A file that cannot be read, an element with a file attribute this walk does not know, XML that
-// is not well formed: Uncacheable (mj_loadXML then says what MuJoCo makes of it).
+// Every file is read once, here; the model is compiled from these bytes (CompileFromSource).
+// A referenced file that cannot be read is recorded as missing (MuJoCo says what it makes of
+// that). XML that is not well formed, an element with a file attribute this walk does not know:
+// Uncacheable (mj_loadXML then says what MuJoCo makes of it).
 class ModelFiles {
  public:
   explicit ModelFiles(const std::string& xml_path)
       : xml_path_(xml_path), model_folder_(FolderOf(xml_path)) {}
 
-  // The key: kKeyFormat, MuJoCo's version, then each file's role, name as written, size and
-  // SHA-256, the model file first.
-  std::string Key() {
-    const std::string bytes = Read(xml_path_);
-    Add("model", "", bytes);
+  ModelSource Source() {
+    ModelSource out;
+    std::string bytes;
+    if (!ReadFile(xml_path_, &bytes)) throw Uncacheable{xml_path_ + ": cannot be read"};
+    Add("model", StripFolder(xml_path_), xml_path_, bytes, false);
     tinyxml2::XMLDocument doc;
     const tinyxml2::XMLElement* root = Parse(doc, bytes, xml_path_);
     if (strcasecmp(root->Value(), "mujoco") == 0) {
@@ -164,12 +182,20 @@ class ModelFiles {
     for (const Reference& ref : references_) {
       const std::string file = strip ? StripFolder(ref.name) : ref.name;
       const std::string path = FullName(model_folder_, ref.textures ? texturedir : meshdir, file);
-      Add(ref.role, ref.name, Read(path));
+      std::string data;
+      const bool ok = ReadFile(path, &data);
+      Add(ref.role, ref.name, path, data, !ok);
     }
-    std::string text = std::string(kKeyFormat) + "\nmujoco " + std::to_string(mj_version()) +
-                       " mjtNum " + std::to_string(sizeof(mjtNum)) + "\n";
-    for (const std::string& part : parts_) text += part;
-    return Sha256Hex(text);
+    out.files = std::move(files_);
+    std::string text = "urplan model identity 1\n";
+    for (const ModelSourceFile& f : out.files) {
+      text +=
+          LengthPrefixed(f.role) + LengthPrefixed(f.role == "model" ? "" : f.name) +
+          (f.missing ? std::string("missing") : std::to_string(f.bytes.size()) + ":" + f.sha256) +
+          "\n";
+    }
+    out.identity = Sha256Hex(text);
+    return out;
   }
 
  private:
@@ -179,11 +205,12 @@ class ModelFiles {
     bool textures = false;
   };
 
-  std::string Read(const std::string& path) {
+  static bool ReadFile(const std::string& path, std::string* bytes) {
     try {
-      return ReadFileBytes(path);
-    } catch (const InputError& e) {
-      throw Uncacheable{e.what()};
+      *bytes = ReadFileBytes(path);
+      return true;
+    } catch (const InputError&) {
+      return false;
     }
   }
 
@@ -196,9 +223,18 @@ class ModelFiles {
     return root;
   }
 
-  void Add(const std::string& role, const std::string& name, const std::string& bytes) {
-    parts_.push_back(LengthPrefixed(role) + LengthPrefixed(name) + std::to_string(bytes.size()) +
-                     ":" + Sha256Hex(bytes) + "\n");
+  void Add(const std::string& role, const std::string& name, const std::string& path,
+           const std::string& bytes, bool missing) {
+    ModelSourceFile f;
+    f.role = role;
+    f.name = name;
+    f.path = path;
+    f.missing = missing;
+    if (!missing) {
+      f.bytes = bytes;
+      f.sha256 = Sha256Hex(bytes);
+    }
+    files_.push_back(std::move(f));
   }
 
   std::optional<std::string> Setting(const std::string& attribute) const {
@@ -215,13 +251,7 @@ class ModelFiles {
     }
     if (name == "compiler") {
       for (const char* attribute : {"meshdir", "texturedir", "strippath"}) {
-        const char* value = element->Attribute(attribute);
-        if (!value) continue;
-        const auto [it, added] = settings_.emplace(attribute, value);
-        if (!added && it->second != value) {
-          throw Uncacheable{std::string("two <compiler> elements with different ") + attribute +
-                            " (\"" + it->second + "\", \"" + value + "\")"};
-        }
+        if (const char* value = element->Attribute(attribute)) settings_[attribute] = value;
       }
     }
     for (const tinyxml2::XMLAttribute* a = element->FirstAttribute(); a; a = a->Next()) {
@@ -239,7 +269,7 @@ class ModelFiles {
         references_.push_back({name + "." + attribute, a->Value(), true});
       } else {
         throw Uncacheable{"<" + name + " " + attribute + "=...>: a file attribute of an element " +
-                          "the model cache does not know"};
+                          "urplan does not know"};
       }
     }
     for (const tinyxml2::XMLElement* child = element->FirstChildElement(); child;
@@ -254,8 +284,12 @@ class ModelFiles {
     if (depth >= kMaxIncludeDepth) throw Uncacheable{"includes nested too deep"};
     if (!included_.insert(file).second) throw Uncacheable{std::string(file) + ": included twice"};
     const std::string path = model_folder_ + file;
-    const std::string bytes = Read(path);
-    Add("include", file, bytes);
+    std::string bytes;
+    if (!ReadFile(path, &bytes)) {
+      Add("include", file, path, "", true);
+      return;
+    }
+    Add("include", file, path, bytes, false);
     // MuJoCo keeps the included root's children, not the root.
     auto doc = std::make_unique<tinyxml2::XMLDocument>();
     const tinyxml2::XMLElement* root = Parse(*doc, bytes, path);
@@ -268,11 +302,58 @@ class ModelFiles {
   std::string xml_path_;
   std::string model_folder_;
   bool strippath_default_ = false;
-  std::vector<std::string> parts_;
+  std::vector<ModelSourceFile> files_;
   std::vector<Reference> references_;
   std::map<std::string, std::string> settings_;
   std::set<std::string> included_;
 };
+
+// MuJoCo 2.2.2 knows a file of its VFS by its name without folders, in lower case
+// (engine_vfs.c; measured: a VFS of "main.xml", "inc.xml" and "box.stl" compiles a model whose
+// files are sub/inc.xml and meshes/Box.stl with none of them on disk).
+std::string VfsName(const std::string& path) {
+  std::string name = StripFolder(path);
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
+// mj_loadXML of the model from the bytes read (no file is read again: MuJoCo looks in the VFS
+// first, and every file that could be read is there). The VFS's entries point at the source's
+// bytes (no copy); it is freed here, not by mj_deleteVFS. Null with *error from MuJoCo.
+ModelPtr CompileFromSource(const std::string& xml_path, const ModelSource& source,
+                           std::string* error) {
+  const std::unique_ptr<mjVFS, void (*)(void*)> vfs(
+      static_cast<mjVFS*>(std::calloc(1, sizeof(mjVFS))), std::free);
+  if (!vfs) throw std::bad_alloc();
+  std::map<std::string, const ModelSourceFile*> names;
+  for (const ModelSourceFile& f : source.files) {
+    if (f.missing) continue;
+    const std::string name = VfsName(f.path);
+    const auto [it, added] = names.emplace(name, &f);
+    if (!added) {
+      if (it->second->sha256 == f.sha256) continue;  // the same bytes serve both
+      throw InputError(xml_path + ": two different files of the model, " + it->second->path +
+                       " and " + f.path + ", have the name '" + name +
+                       "': MuJoCo 2.2.2 compiles a model from memory knowing each file by its "
+                       "name alone (in lower case), so urplan cannot compile exactly the files it "
+                       "read; rename one of them");
+    }
+    if (name.size() >= mjMAXVFSNAME || vfs->nfile >= mjMAXVFS ||
+        f.bytes.size() > static_cast<std::size_t>(INT32_MAX)) {
+      throw InputError(xml_path + ": " + f.path +
+                       ": a file name or size, or a count of files, beyond MuJoCo's memory "
+                       "file system");
+    }
+    const int k = vfs->nfile++;
+    std::memcpy(vfs->filename[k], name.c_str(), name.size() + 1);
+    vfs->filesize[k] = static_cast<int>(f.bytes.size());
+    vfs->filedata[k] = const_cast<char*>(f.bytes.data());
+  }
+  char text[1024] = "";
+  ModelPtr model(mj_loadXML(xml_path.c_str(), vfs.get(), text, sizeof text));
+  if (!model && error) *error = text;
+  return model;
+}
 
 void PutU32(std::string& out, std::uint32_t value) {
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
@@ -332,7 +413,8 @@ ModelPtr ModelFromPayload(const char* payload, std::size_t size) {
 
 // The model in an entry, or null with *problem saying what is wrong with it (empty when there is
 // no entry).
-ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string* problem) {
+ModelPtr ReadEntry(const std::string& entry, const std::string& key, const std::string& secret,
+                   std::string* problem) {
   const int fd = open(entry.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     if (errno != ENOENT) *problem = std::string("unreadable entry (") + std::strerror(errno) + ")";
@@ -382,7 +464,7 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
   at += kHexDigits;
   const std::uint64_t size = GetLittleEndian(header, at, 8);
   at += 8;
-  const std::string digest(header.substr(at, kChecksumDigits));
+  const std::string mac(header.substr(at, kMacDigits));
   const std::uint64_t have = file_size - kHeaderBytes;
   if (have != size) {
     *problem = (have < size ? "truncated entry (" : "corrupt entry (") + std::to_string(have) +
@@ -394,8 +476,10 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
     return nullptr;
   }
   const char* payload = mapping.data() + kHeaderBytes;
-  if (PayloadChecksum(std::string_view(payload, size)) != digest) {
-    *problem = "corrupt entry (payload checksum mismatch)";
+  if (EntryMac(header.substr(0, kMacCovers), std::string_view(payload, size), secret) != mac) {
+    *problem =
+        "an entry this user's urplan did not write, or damaged (its MAC does not match the "
+        "user's cache key)";
     return nullptr;
   }
   ModelPtr model = ModelFromPayload(payload, size);
@@ -404,7 +488,7 @@ ModelPtr ReadEntry(const std::string& entry, const std::string& key, std::string
 }
 
 // Header and payload; the payload is written by mj_saveModel in place.
-std::string EntryBytes(const mjModel* m, const std::string& key) {
+std::string EntryBytes(const mjModel* m, const std::string& key, const std::string& secret) {
   const int size = mj_sizeModel(m);
   std::string out(kMagic, sizeof kMagic);
   PutU32(out, kEntryFormat);
@@ -413,8 +497,9 @@ std::string EntryBytes(const mjModel* m, const std::string& key) {
   const std::size_t digest_at = out.size();
   out.resize(kHeaderBytes + static_cast<std::size_t>(size));
   mj_saveModel(m, nullptr, out.data() + kHeaderBytes, size);
-  out.replace(digest_at, kChecksumDigits,
-              PayloadChecksum(std::string_view(out).substr(kHeaderBytes)));
+  out.replace(digest_at, kMacDigits,
+              EntryMac(std::string_view(out).substr(0, kMacCovers),
+                       std::string_view(out).substr(kHeaderBytes), secret));
   return out;
 }
 
@@ -430,6 +515,202 @@ void NoteFolderOnce(const std::string& folder, const std::string& text) {
 const char* Environment(const char* name) {
   const char* value = std::getenv(name);
   return value && *value ? value : nullptr;
+}
+
+// Why `folder` (an existing folder) is not one only this user can write, or "": it and each
+// folder above it must be owned by this user or root and not writable by group or others,
+// unless sticky (as /tmp is: no one can rename or remove another's folder there). The rule
+// ssh applies to its own folder.
+std::string Untrusted(const std::string& folder) {
+  std::error_code ec;
+  std::filesystem::path path = std::filesystem::absolute(folder, ec);
+  if (ec) return "its path cannot be made absolute";
+  const uid_t me = geteuid();
+  bool leaf = true;
+  for (std::filesystem::path p = path.lexically_normal();; p = p.parent_path()) {
+    if (p.filename().empty() && p != p.root_path()) p = p.parent_path();
+    struct stat info;
+    if (stat(p.c_str(), &info) != 0) return p.string() + " cannot be read";
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(info.st_mode & 07777));
+    if (leaf) {
+      if (!S_ISDIR(info.st_mode)) return "it is not a folder";
+      if (info.st_uid != me) {
+        return "it belongs to another user (uid " + std::to_string(info.st_uid) + ")";
+      }
+      if (info.st_mode & (S_IWGRP | S_IWOTH)) {
+        return "group or others may write it (mode " + std::string(mode) + ")";
+      }
+    } else if (info.st_uid != me && info.st_uid != 0) {
+      return p.string() + " above it belongs to another user (uid " + std::to_string(info.st_uid) +
+             ")";
+    } else if ((info.st_mode & (S_IWGRP | S_IWOTH)) && !(info.st_mode & S_ISVTX)) {
+      return p.string() + " above it may be written by group or others (mode " + mode + ")";
+    }
+    leaf = false;
+    if (p == p.root_path() || p.parent_path() == p) break;
+  }
+  return "";
+}
+
+// Makes `folder` and the folders above it that are missing, the last one private (0700).
+void MakePrivateFolder(const std::string& folder) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(folder, ec)) return;
+  const std::filesystem::path parent = std::filesystem::path(folder).parent_path();
+  if (!parent.empty()) CreateFolder(parent.string());
+  if (mkdir(folder.c_str(), 0700) != 0 && errno != EEXIST) {
+    throw InputError(folder + ": cannot be made: " + std::strerror(errno));
+  }
+}
+
+// Where the user's cache key lives: $XDG_CONFIG_HOME/urplan/cache.key (when absolute), else
+// $HOME/.config/urplan/cache.key; empty when neither is set.
+std::string SecretPath() {
+  if (const char* xdg = Environment("XDG_CONFIG_HOME"); xdg && xdg[0] == '/') {
+    return (std::filesystem::path(xdg) / "urplan" / "cache.key").string();
+  }
+  if (const char* home = Environment("HOME")) {
+    return (std::filesystem::path(home) / ".config" / "urplan" / "cache.key").string();
+  }
+  return "";
+}
+
+// The user's secret for the entries' MAC: 32 random bytes in a file of their own (0600, in a
+// folder only they can write), made on first use. Empty, with *why, when there is none to
+// trust.
+std::string CacheSecret(std::string* why) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const std::string path = SecretPath();
+  if (path.empty()) {
+    *why = "no place for the cache key (neither XDG_CONFIG_HOME nor HOME is set)";
+    return "";
+  }
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+    if (fd >= 0) {
+      struct stat info;
+      std::string secret(kSecretBytes, '\0');
+      const bool read_ok = fstat(fd, &info) == 0 && read(fd, secret.data(), kSecretBytes) ==
+                                                        static_cast<ssize_t>(kSecretBytes);
+      close(fd);
+      if (!read_ok || info.st_size != static_cast<off_t>(kSecretBytes)) {
+        *why = "the cache key " + path + " is not a " + std::to_string(kSecretBytes) +
+               "-byte key (remove it: urplan makes a new one)";
+        return "";
+      }
+      if (info.st_uid != geteuid() || (info.st_mode & 077)) {
+        *why = "the cache key " + path + " may be read or written by others (chmod 600 it)";
+        return "";
+      }
+      if (const std::string bad = Untrusted(folder); !bad.empty()) {
+        *why = "the cache key's folder " + folder + ": " + bad;
+        return "";
+      }
+      return secret;
+    }
+    if (errno != ENOENT) {
+      *why = "the cache key " + path + " cannot be read (" + std::strerror(errno) + ")";
+      return "";
+    }
+    // Made once: written to a private temporary, then linked into place (another process that
+    // made one first wins, and both read that one).
+    try {
+      MakePrivateFolder(folder);
+    } catch (const InputError& e) {
+      *why = e.what();
+      return "";
+    }
+    unsigned char bytes[kSecretBytes];
+    randombytes_buf(bytes, sizeof bytes);
+    std::string temporary = path + ".XXXXXX";
+    const int out = mkstemp(temporary.data());
+    if (out < 0) {
+      *why = "the cache key " + path + " cannot be made (" + std::strerror(errno) + ")";
+      return "";
+    }
+    const bool written = fchmod(out, 0600) == 0 &&
+                         write(out, bytes, sizeof bytes) == static_cast<ssize_t>(sizeof bytes);
+    close(out);
+    if (!written || (link(temporary.c_str(), path.c_str()) != 0 && errno != EEXIST)) {
+      unlink(temporary.c_str());
+      *why = "the cache key " + path + " cannot be made (" + std::strerror(errno) + ")";
+      return "";
+    }
+    unlink(temporary.c_str());
+  }
+  *why = "the cache key " + path + " cannot be made";
+  return "";
+}
+
+// The cache's part of LoadModelCached: the entry of n.key when this user's, else `compile` and a
+// new entry.
+template <typename Compile>
+ModelPtr LoadThroughCache(const std::string& xml_path, const ModelSource& source, CacheNote& n,
+                          Compile compile) {
+  (void)source;
+  n.outcome = CacheOutcome::kUncached;
+  const std::string folder = ModelCacheFolder();
+  if (folder.empty()) {
+    n.message =
+        "urplan: model cache: no folder for it (none of URPLAN_CACHE_DIR, XDG_CACHE_HOME, HOME is "
+        "set); going on without the cache";
+    NoteFolderOnce("", n.message);
+    return compile();
+  }
+  const auto without = [&](const std::string& reason) {
+    const std::string text = "urplan: model cache: " + reason +
+                             "; going on without the cache (--no-cache or URPLAN_NO_CACHE=1 "
+                             "turns it off, URPLAN_CACHE_DIR moves it)";
+    NoteFolderOnce(folder, text);
+    n.message = n.message.empty() ? text : n.message + "\n" + text;
+    n.outcome = CacheOutcome::kUncached;
+  };
+  std::string why;
+  const std::string secret = CacheSecret(&why);
+  if (secret.empty()) {
+    without(why);
+    return compile();
+  }
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(folder, ec);
+  if (exists) {
+    if (const std::string bad = Untrusted(folder); !bad.empty()) {
+      without(folder + ": " + bad + ": another user could write its entries");
+      return compile();
+    }
+  }
+  n.entry = (std::filesystem::path(folder) / (n.key + ".mjb")).string();
+  std::string problem;
+  if (exists) {
+    if (ModelPtr cached = ReadEntry(n.entry, n.key, secret, &problem)) {
+      n.outcome = CacheOutcome::kHit;
+      return cached;
+    }
+  }
+  if (!problem.empty()) {
+    n.message = "urplan: model cache: " + n.entry + ": " + problem + "; compiling " + xml_path;
+    std::fprintf(stderr, "%s\n", n.message.c_str());
+    unlink(n.entry.c_str());
+  }
+  ModelPtr model = compile();
+  if (!model) return model;
+  try {
+    MakePrivateFolder(folder);
+    if (const std::string bad = Untrusted(folder); !bad.empty()) {
+      without(folder + ": " + bad + ": another user could write its entries");
+      return model;
+    }
+    // No fsync: a crash may lose an entry, never leave a partial one under its name, and a load
+    // checks the payload's MAC anyway.
+    WriteFrameAtomically(n.entry, EntryBytes(model.get(), n.key, secret));
+    n.outcome = problem.empty() ? CacheOutcome::kMiss : CacheOutcome::kRebuilt;
+  } catch (const InputError& e) {
+    without(e.what());
+  }
+  return model;
 }
 
 }  // namespace
@@ -471,76 +752,96 @@ std::string ModelCacheFolder() {
   return "";
 }
 
-std::string ModelCacheKey(const std::string& xml_path, std::string* why) {
+ModelPtr CompileModelSource(const std::string& xml_path, const ModelSource& source,
+                            std::string* error) {
+  InstallMujocoHandlers();
+  return CompileFromSource(xml_path, source, error);
+}
+
+ModelSource ReadModelSource(const std::string& xml_path, std::string* why) {
   try {
-    return ModelFiles(xml_path).Key();
+    return ModelFiles(xml_path).Source();
   } catch (const Uncacheable& e) {
     if (why) *why = e.why;
-    return "";
+    return ModelSource();
   }
+}
+
+std::string ModelCacheKey(const ModelSource& source) {
+  if (source.identity.empty()) return "";
+  return Sha256Hex(std::string(kKeyFormat) + "\nmujoco " + std::to_string(mj_version()) +
+                   " mjtNum " + std::to_string(sizeof(mjtNum)) + "\n" + source.identity + "\n");
+}
+
+std::string ModelCacheKey(const std::string& xml_path, std::string* why) {
+  return ModelCacheKey(ReadModelSource(xml_path, why));
+}
+
+ModelIdentity IdentityOf(const ModelSource& source) {
+  ModelIdentity out;
+  out.sha256 = source.identity;
+  for (const ModelSourceFile& f : source.files) {
+    out.files.push_back({f.role, f.role == "model" ? "" : f.name, f.missing ? "" : f.sha256});
+  }
+  return out;
 }
 
 long ModelCacheCompileCount() { return g_compiles.load(); }
 
-ModelPtr LoadModelCached(const std::string& xml_path, std::string* error, CacheNote* note) {
+ModelPtr LoadModelCached(const std::string& xml_path, std::string* error, CacheNote* note,
+                         ModelIdentity* identity) {
   InstallMujocoHandlers();
   CacheNote local;
   CacheNote& n = note ? *note : local;
   n = CacheNote();
-  const auto compile = [&]() {
-    ++g_compiles;
-    char text[1024] = "";
-    ModelPtr model(mj_loadXML(xml_path.c_str(), nullptr, text, sizeof text));
-    if (!model) {
-      if (error) *error = text;
+  for (int attempt = 0;; ++attempt) {
+    std::string why;
+    const ModelSource source = ReadModelSource(xml_path, &why);
+    if (source.identity.empty()) {
+      // Not a model urplan can read as MuJoCo would: MuJoCo says why (it refuses every such
+      // model measured). Should it compile one, its files are unknown, and nothing is bound to it.
+      ++g_compiles;
+      char text[1024] = "";
+      ModelPtr model(mj_loadXML(xml_path.c_str(), nullptr, text, sizeof text));
       n.outcome = CacheOutcome::kFailed;
+      if (!model) {
+        if (error) *error = text;
+        return nullptr;
+      }
+      throw InputError(xml_path +
+                       ": urplan cannot tell exactly which files this model is made "
+                       "of (" +
+                       why + "), so no certificate could be bound to them");
+    }
+    if (identity) *identity = IdentityOf(source);
+    n.key = ModelCacheKey(source);
+    const auto compile = [&]() {
+      ++g_compiles;
+      ModelPtr model = CompileFromSource(xml_path, source, error);
+      if (!model) n.outcome = CacheOutcome::kFailed;
+      return model;
+    };
+    // A file that could not be read and can now: MuJoCo may have read it from disk, and the
+    // identity says it was missing. Read everything again.
+    const auto appeared = [&]() {
+      for (const ModelSourceFile& f : source.files) {
+        if (f.missing && access(f.path.c_str(), F_OK) == 0) return true;
+      }
+      return false;
+    };
+    ModelPtr model;
+    if (!ModelCacheEnabled()) {
+      n.outcome = CacheOutcome::kOff;
+      model = compile();
+    } else {
+      model = LoadThroughCache(xml_path, source, n, compile);
+    }
+    if (model && appeared()) {
+      if (attempt < 2) continue;
+      throw InputError(xml_path + ": files of the model keep appearing while it is compiled");
     }
     return model;
-  };
-  if (!ModelCacheEnabled()) {
-    n.outcome = CacheOutcome::kOff;
-    return compile();
   }
-  n.outcome = CacheOutcome::kUncached;
-  n.key = ModelCacheKey(xml_path, &n.message);
-  if (n.key.empty()) return compile();
-  const std::string folder = ModelCacheFolder();
-  if (folder.empty()) {
-    n.message =
-        "urplan: model cache: no folder for it (none of URPLAN_CACHE_DIR, XDG_CACHE_HOME, HOME is "
-        "set); going on without the cache";
-    NoteFolderOnce("", n.message);
-    return compile();
-  }
-  n.entry = (std::filesystem::path(folder) / (n.key + ".mjb")).string();
-
-  std::string problem;
-  if (ModelPtr cached = ReadEntry(n.entry, n.key, &problem)) {
-    n.outcome = CacheOutcome::kHit;
-    return cached;
-  }
-  if (!problem.empty()) {
-    n.message = "urplan: model cache: " + n.entry + ": " + problem + "; compiling " + xml_path;
-    std::fprintf(stderr, "%s\n", n.message.c_str());
-    unlink(n.entry.c_str());
-  }
-  ModelPtr model = compile();
-  if (!model) return model;
-  try {
-    CreateFolder(folder);
-    // No fsync: a crash may lose an entry, never leave a partial one under its name, and a load
-    // checks the payload's hash anyway.
-    WriteFrameAtomically(n.entry, EntryBytes(model.get(), n.key));
-    n.outcome = problem.empty() ? CacheOutcome::kMiss : CacheOutcome::kRebuilt;
-  } catch (const InputError& e) {
-    const std::string text = "urplan: model cache: " + std::string(e.what()) +
-                             "; going on without the cache (--no-cache or URPLAN_NO_CACHE=1 "
-                             "turns it off, URPLAN_CACHE_DIR moves it)";
-    NoteFolderOnce(folder, text);
-    n.message = n.message.empty() ? text : n.message + "\n" + text;
-    n.outcome = CacheOutcome::kUncached;
-  }
-  return model;
 }
 
 int ClearModelCache(const std::string& folder) {

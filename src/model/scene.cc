@@ -63,7 +63,8 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
 
   // MuJoCo's XML compiler, or the compiled model from the cache (src/model/model_cache.h).
   std::string error;
-  ModelPtr loaded = LoadModelCached(path, &error);
+  ModelIdentity identity;
+  ModelPtr loaded = LoadModelCached(path, &error, nullptr, &identity);
   if (!loaded) {
     std::string text = error;
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
@@ -89,6 +90,7 @@ std::shared_ptr<const Scene> Scene::Load(const std::string& path, const SceneOpt
   scene->query_model_->nconmax = 1;
   scene->query_model_->njmax = 1;
   scene->path_ = path;
+  scene->identity_ = std::move(identity);
   scene->original_body_.assign(model->geom_bodyid, model->geom_bodyid + model->ngeom);
   scene->original_pos_.assign(model->geom_pos, model->geom_pos + 3 * model->ngeom);
   scene->original_quat_.assign(model->geom_quat, model->geom_quat + 4 * model->ngeom);
@@ -137,6 +139,7 @@ std::shared_ptr<const Scene> Scene::Derive(const Scene& base,
   scene->query_model_->nconmax = base.query_model_->nconmax;
   scene->query_model_->njmax = base.query_model_->njmax;
   scene->path_ = base.path_;
+  scene->identity_ = base.identity_;
   {
     mjModel* m = scene->model_.get();  // its arrays are the query model's too
     // Every geom back where the model has it, then the placements.

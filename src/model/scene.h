@@ -16,6 +16,7 @@
 #include "src/core/pose.h"
 #include "src/core/types.h"
 #include "src/model/arm_kinematics.h"
+#include "src/model/model_cache.h"
 #include "src/model/mujoco_ptr.h"
 #include "src/model/tcp.h"
 
@@ -127,6 +128,9 @@ class Scene {
   // megabytes, all written when it is made.
   const mjModel* query_model() const { return query_model_.get(); }
   const std::string& path() const { return path_; }
+  // The files the model was compiled from and their SHA-256 (src/model/model_cache.h): what
+  // every certificate of this scene is bound to.
+  const ModelIdentity& identity() const { return identity_; }
 
   const std::array<int, kArmJoints>& joint_ids() const { return joint_ids_; }
   const std::array<int, kArmJoints>& qpos_addresses() const { return qpos_addresses_; }
@@ -223,6 +227,7 @@ class Scene {
   std::vector<mjtNum> original_pos_, original_quat_;
   std::vector<mjtByte> original_sameframe_;
   std::string path_;
+  ModelIdentity identity_;
   std::array<int, kArmJoints> joint_ids_{};
   std::array<int, kArmJoints> qpos_addresses_{};
   std::array<std::string, kArmJoints> joint_names_;
