@@ -85,6 +85,14 @@ find_library(SODIUM_LIBRARY NAMES sodium)
 if(NOT SODIUM_INCLUDE_DIR OR NOT SODIUM_LIBRARY)
   message(FATAL_ERROR "libsodium not found: install Debian's libsodium-dev (tools/install_deps.sh)")
 endif()
+# Reading URDF (scene new --robot X.urdf): urdfdom (liburdfdom-dev), which includes TinyXML's
+# header.
+find_path(URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h)
+find_library(URDFDOM_LIBRARY NAMES urdfdom_model)
+find_path(TINYXML_INCLUDE_DIR tinyxml.h)
+if(NOT URDFDOM_INCLUDE_DIR OR NOT URDFDOM_LIBRARY OR NOT TINYXML_INCLUDE_DIR)
+  message(FATAL_ERROR "urdfdom not found: install Debian's liburdfdom-dev (tools/install_deps.sh)")
+endif()
 # OMPL (optional): its planners side by side with ours. Debian's OMPL CMake config lists Boost
 # libraries that are not installed, so the header and library are found directly.
 find_path(OMPL_INCLUDE_DIR ompl/geometric/SimpleSetup.h PATH_SUFFIXES ompl-1.5 ompl)
@@ -231,7 +239,8 @@ endif()
 set_property(TARGET urplan_planning PROPERTY SOURCES ${_planning_sources})
 target_include_directories(urplan_planning SYSTEM PRIVATE "${NANOFLANN_INCLUDE_DIR}")
 urplan_layer(io src/io urplan_planning)
-urplan_layer(edit src/edit urplan_model "${TINYXML2_LIBRARY}")
+urplan_layer(edit src/edit urplan_model "${TINYXML2_LIBRARY}" "${URDFDOM_LIBRARY}")
+target_include_directories(urplan_edit SYSTEM PRIVATE "${URDFDOM_INCLUDE_DIR}" "${TINYXML_INCLUDE_DIR}")
 target_include_directories(urplan_edit SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 if(URPLAN_RENDER)
   # EGL is loaded when a context is first made (src/render/egl_context.cc), not linked: the

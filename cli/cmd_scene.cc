@@ -99,10 +99,19 @@ void RegisterNew(CLI::App& scene, Commands& commands) {
     std::string robot, obstacles, xyz = "0,0,0", out;
     double yaw_deg = 0;
     bool dry_run = false;
+    UrdfImportOptions urdf;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = scene.add_subcommand("new", "A new scene: the robot on a mount, and obstacles");
-  app->add_option("--robot", o->robot, "The robot's MJCF (e.g. mjcf/ur5.xml)")->required();
+  app->add_option("--robot", o->robot, "The robot's MJCF (e.g. mjcf/ur5.xml) or URDF")->required();
+  app->add_option("--srdf", o->urdf.srdf,
+                  "The URDF robot's SRDF: disable_collisions as excludes, checked as MoveIt "
+                  "checks (filterparent off)");
+  app->add_option("--package-path", o->urdf.package_paths,
+                  "A folder holding ROS packages, for package:// paths (repeatable; then "
+                  "ROS_PACKAGE_PATH, then the URDF's folder and those above it)");
+  app->add_flag("--visual", o->urdf.visual,
+                "Also the URDF's visual meshes MuJoCo can read (contype 0, group 1)");
   app->add_option("--obstacles", o->obstacles, "Obstacles: N x 7 CSV or JSON");
   app->add_option("--yaw-deg", o->yaw_deg, "Mount yaw about z [deg]")->capture_default_str();
   app->add_option("--xyz", o->xyz, "Mount position X,Y,Z [m]")->capture_default_str();
@@ -112,14 +121,16 @@ void RegisterNew(CLI::App& scene, Commands& commands) {
       {app, [o] {
          const std::vector<Obstacle> obstacles =
              o->obstacles.empty() ? std::vector<Obstacle>{} : ReadObstacles(o->obstacles);
-         const std::string text =
-             NewScene(o->robot, o->out, obstacles, DegToRad(o->yaw_deg), Point(o->xyz, "--xyz"));
+         std::vector<std::string> notes;
+         const std::string text = NewScene(o->robot, o->out, obstacles, DegToRad(o->yaw_deg),
+                                           Point(o->xyz, "--xyz"), o->urdf, &notes);
+         for (const std::string& note : notes) std::cerr << "urplan scene new: " << note << "\n";
          if (o->dry_run) {
            std::cout << text;
            return kExitOk;
          }
          WriteFileAtomically(o->out, text);
-         PrintJson({{"written", o->out}, {"obstacles", obstacles.size()}});
+         PrintJson({{"written", o->out}, {"obstacles", obstacles.size()}, {"notes", notes}});
          return kExitOk;
        }});
 }

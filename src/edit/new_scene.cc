@@ -16,9 +16,19 @@ namespace urplan {
 namespace fs = std::filesystem;
 
 std::string NewScene(const std::string& robot, const std::string& out,
-                     const std::vector<Obstacle>& obstacles, double yaw,
-                     const Eigen::Vector3d& pos) {
-  XmlText original = ReadMjcf(ReadFileBytes(robot), robot);
+                     const std::vector<Obstacle>& obstacles, double yaw, const Eigen::Vector3d& pos,
+                     const UrdfImportOptions& urdf, std::vector<std::string>* notes) {
+  std::string robot_text = ReadFileBytes(robot);
+  if (LooksLikeUrdf(robot_text)) {
+    UrdfImport imported = ImportUrdf(robot, FolderOf(robot).string(), urdf);
+    robot_text = std::move(imported.mjcf);
+    if (notes) *notes = std::move(imported.notes);
+  } else if (!urdf.srdf.empty()) {
+    throw InputError(robot +
+                     ": --srdf goes with a URDF robot (this one is MJCF: write its "
+                     "<contact><exclude>s in it)");
+  }
+  XmlText original = ReadMjcf(robot_text, robot);
   RewritePaths(original, FolderOf(robot), FolderOf(out));
   const XmlText text(original.Edited(), robot);
   const std::string& t = text.text();

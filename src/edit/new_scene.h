@@ -7,13 +7,16 @@
 #include <vector>
 
 #include "src/edit/obstacle.h"
+#include "src/edit/urdf_import.h"
 
 namespace urplan {
 
 // A new scene: the robot file's model (its top-level sections copied, paths rewritten for
-// `out`), its bodies inside a mount body at `pos` with `yaw`, and the obstacles; compiled.
+// `out`), its bodies inside a mount body at `pos` with `yaw`, and the obstacles; compiled. A URDF
+// robot is written as MJCF first (src/edit/urdf_import.h, with `urdf`'s SRDF and package
+// folders); what that changed or skipped goes to *notes.
 std::string NewScene(const std::string& robot, const std::string& out,
-                     const std::vector<Obstacle>& obstacles, double yaw,
-                     const Eigen::Vector3d& pos);
+                     const std::vector<Obstacle>& obstacles, double yaw, const Eigen::Vector3d& pos,
+                     const UrdfImportOptions& urdf = {}, std::vector<std::string>* notes = nullptr);
 
 }  // namespace urplan

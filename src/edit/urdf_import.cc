@@ -1,0 +1,406 @@
+#include "src/edit/urdf_import.h"
+
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "src/core/types.h"
+#include "src/platform/atomic_file.h"
+
+namespace urplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every double as the shortest text that reads back as the same double.
+std::string Num(double v) {
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+std::string Nums(std::initializer_list<double> values) {
+  std::string out;
+  for (const double v : values) out += (out.empty() ? "" : " ") + Num(v);
+  return out;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// A pose's attributes: pos and quat (w x y z), left out where they are the identity.
+std::string PoseAttributes(const urdf::Pose& p) {
+  std::string out;
+  if (p.position.x != 0 || p.position.y != 0 || p.position.z != 0) {
+    out += " pos=\"" + Nums({p.position.x, p.position.y, p.position.z}) + "\"";
+  }
+  const urdf::Rotation& r = p.rotation;
+  if (!(r.w == 1 && r.x == 0 && r.y == 0 && r.z == 0)) {
+    out += " quat=\"" + Nums({r.w, r.x, r.y, r.z}) + "\"";
+  }
+  return out;
+}
+
+std::vector<std::string> SplitPath(const char* value) {
+  std::vector<std::string> out;
+  if (!value) return out;
+  std::stringstream in(value);
+  std::string item;
+  while (std::getline(in, item, ':')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+class Writer {
+ public:
+  Writer(const std::string& urdf_path, const std::string& folder, const UrdfImportOptions& o)
+      : urdf_path_(urdf_path), folder_(folder), o_(o) {}
+
+  UrdfImport Run() {
+    const std::string text = ReadFileBytes(urdf_path_);
+    if (!LooksLikeUrdf(text)) throw InputError(urdf_path_ + ": not a URDF (no <robot> root)");
+    model_ = urdf::parseURDF(text);
+    if (!model_ || !model_->getRoot()) {
+      throw InputError(urdf_path_ + ": urdfdom cannot read it as a URDF (see its message above)");
+    }
+    std::string bodies;
+    Link(model_->getRoot(), nullptr, 2, &bodies);
+    std::string contact = Srdf();
+    UrdfImport out;
+    std::string& s = out.mjcf;
+    s += "<mujoco model=\"" + Escape(model_->getName()) + "\">\n";
+    s += "  <!-- Written by urplan from the URDF " + fs::path(urdf_path_).filename().string() +
+         (o_.srdf.empty() ? "" : " and the SRDF " + fs::path(o_.srdf).filename().string()) +
+         ": every number as urdfdom read it, at full precision. -->\n";
+    // balanceinertia: many URDFs' inertias break the triangle inequality MuJoCo checks; planning
+    // never uses them.
+    s += "  <compiler angle=\"radian\" balanceinertia=\"true\"/>\n";
+    if (!o_.srdf.empty()) {
+      s += "  <!-- MoveIt checks every link pair its SRDF does not disable, parent and child "
+           "included -->\n  <option>\n    <flag filterparent=\"disable\"/>\n  </option>\n";
+    }
+    if (!assets_.empty()) s += "  <asset>\n" + assets_ + "  </asset>\n";
+    s += contact;
+    s += "  <worldbody>\n" + bodies + "  </worldbody>\n</mujoco>\n";
+    out.notes = notes_;
+    return out;
+  }
+
+ private:
+  std::string MeshAsset(const urdf::Mesh& mesh, bool* readable) {
+    const std::string path = ResolveUrdfPath(mesh.filename, urdf_path_, o_.package_paths);
+    const std::string ext = fs::path(path).extension().string();
+    std::string lower;
+    for (const char c : ext)
+      lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    *readable = lower == ".stl" || lower == ".obj" || lower == ".msh";
+    const std::string key = path + "|" + Nums({mesh.scale.x, mesh.scale.y, mesh.scale.z});
+    if (const auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+    std::string name = fs::path(path).stem().string();
+    for (int k = 1; mesh_names_.count(name); ++k) {
+      name = fs::path(path).stem().string() + "_" + std::to_string(k);
+    }
+    mesh_names_.insert(name);
+    std::error_code ec;
+    fs::path relative = fs::relative(fs::absolute(path), fs::absolute(folder_), ec);
+    if (ec || relative.empty()) relative = fs::absolute(path);
+    if (*readable) {
+      assets_ += "    <mesh name=\"" + Escape(name) + "\" file=\"" + Escape(relative.string()) +
+                 "\"" +
+                 (mesh.scale.x == 1 && mesh.scale.y == 1 && mesh.scale.z == 1
+                      ? std::string()
+                      : " scale=\"" + Nums({mesh.scale.x, mesh.scale.y, mesh.scale.z}) + "\"") +
+                 "/>\n";
+    }
+    meshes_[key] = name;
+    return name;
+  }
+
+  // One geom's element, or "" when MuJoCo cannot read its mesh.
+  std::string Geom(const urdf::Geometry& g, const urdf::Pose& origin, const std::string& name,
+                   bool visual, const std::string& link) {
+    std::string attributes;
+    switch (g.type) {
+      case urdf::Geometry::SPHERE:
+        attributes =
+            "type=\"sphere\" size=\"" + Num(static_cast<const urdf::Sphere&>(g).radius) + "\"";
+        break;
+      case urdf::Geometry::BOX: {
+        const urdf::Vector3& d = static_cast<const urdf::Box&>(g).dim;
+        attributes = "type=\"box\" size=\"" + Nums({d.x / 2, d.y / 2, d.z / 2}) + "\"";
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& c = static_cast<const urdf::Cylinder&>(g);
+        attributes = "type=\"cylinder\" size=\"" + Nums({c.radius, c.length / 2}) + "\"";
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        bool readable = false;
+        const std::string mesh = MeshAsset(static_cast<const urdf::Mesh&>(g), &readable);
+        if (!readable) {
+          notes_.push_back("link '" + link + "': " + (visual ? "visual" : "collision") + " mesh " +
+                           static_cast<const urdf::Mesh&>(g).filename +
+                           " left out: MuJoCo 2.2.2 reads STL, OBJ and MSH meshes only");
+          return "";
+        }
+        attributes = "type=\"mesh\" mesh=\"" + Escape(mesh) + "\"";
+        break;
+      }
+    }
+    return "<geom name=\"" + Escape(name) + "\" " + attributes + PoseAttributes(origin) +
+           (visual ? " contype=\"0\" conaffinity=\"0\" group=\"1\"" : "") + "/>";
+  }
+
+  // The inertial in the link's frame: its tensor rotated into it (MJCF's fullinertia has no
+  // orientation of its own).
+  std::string Inertial(const urdf::Link& link, bool moving) {
+    if (!link.inertial) {
+      if (!moving) return "";
+      notes_.push_back("link '" + link.name +
+                       "' has no <inertial>: given 1 g and 1e-9 kg m^2 (MuJoCo needs a mass on "
+                       "a moving body; planning never uses it)");
+      return "<inertial pos=\"0 0 0\" mass=\"0.001\" diaginertia=\"1e-09 1e-09 1e-09\"/>";
+    }
+    const urdf::Inertial& in = *link.inertial;
+    const urdf::Rotation& r = in.origin.rotation;
+    const Eigen::Matrix3d rot = Eigen::Quaterniond(r.w, r.x, r.y, r.z).toRotationMatrix();
+    Eigen::Matrix3d inertia;
+    inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    const Eigen::Matrix3d i = rot * inertia * rot.transpose();
+    double mass = in.mass;
+    if (!(mass > 0)) {
+      if (!moving) return "";
+      notes_.push_back("link '" + link.name + "' has mass " + Num(in.mass) +
+                       ": given 1 g (MuJoCo needs a mass on a moving body)");
+      mass = 0.001;
+    }
+    const urdf::Vector3& p = in.origin.position;
+    std::string full = Nums({i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)});
+    if (!(i(0, 0) > 0 && i(1, 1) > 0 && i(2, 2) > 0)) full = "1e-09 1e-09 1e-09 0 0 0";
+    return "<inertial pos=\"" + Nums({p.x, p.y, p.z}) + "\" mass=\"" + Num(mass) +
+           "\" fullinertia=\"" + full + "\"/>";
+  }
+
+  void Link(const urdf::LinkConstSharedPtr& link, const urdf::JointConstSharedPtr& joint, int depth,
+            std::string* out) {
+    const std::string pad(2 * depth, ' ');
+    std::string joint_xml;
+    bool moving = false;
+    std::string attributes;
+    if (joint) {
+      attributes = PoseAttributes(joint->parent_to_joint_origin_transform);
+      const urdf::Vector3& a = joint->axis;
+      const std::string axis = " axis=\"" + Nums({a.x, a.y, a.z}) + "\"";
+      const std::string name = " name=\"" + Escape(joint->name) + "\"";
+      switch (joint->type) {
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::PRISMATIC: {
+          const char* type = joint->type == urdf::Joint::REVOLUTE ? "hinge" : "slide";
+          if (joint->mimic) {
+            notes_.push_back("joint '" + joint->name + "' mimics '" + joint->mimic->joint_name +
+                             "': fixed at 0 (a planned arm does not move its gripper)");
+            break;
+          }
+          moving = true;
+          joint_xml = "<joint" + name + " type=\"" + type + "\"" + axis;
+          if (joint->limits) {
+            joint_xml += " limited=\"true\" range=\"" +
+                         Nums({joint->limits->lower, joint->limits->upper}) + "\"";
+          }
+          joint_xml += "/>";
+          break;
+        }
+        case urdf::Joint::CONTINUOUS:
+          if (joint->mimic) {
+            notes_.push_back("joint '" + joint->name + "' mimics '" + joint->mimic->joint_name +
+                             "': fixed at 0");
+            break;
+          }
+          moving = true;
+          joint_xml = "<joint" + name + " type=\"hinge\"" + axis + " limited=\"false\"/>";
+          break;
+        case urdf::Joint::FIXED:
+          break;
+        default:
+          throw InputError(urdf_path_ + ": joint '" + joint->name +
+                           "' is floating or planar: urplan takes arms whose joints are "
+                           "revolute, continuous, prismatic or fixed");
+      }
+    }
+    *out += pad + "<body name=\"" + Escape(link->name) + "\"" + attributes + ">\n";
+    if (!joint_xml.empty()) *out += pad + "  " + joint_xml + "\n";
+    if (const std::string inertial = Inertial(*link, moving); !inertial.empty()) {
+      *out += pad + "  " + inertial + "\n";
+    }
+    std::set<std::string> names;
+    int k = 0;
+    for (const urdf::CollisionSharedPtr& c : link->collision_array) {
+      if (!c || !c->geometry) continue;
+      std::string name = c->name.empty() || names.count(c->name) || geom_names_.count(c->name)
+                             ? link->name + "_collision" + (k ? "_" + std::to_string(k) : "")
+                             : c->name;
+      ++k;
+      names.insert(name);
+      geom_names_.insert(name);
+      const std::string geom = Geom(*c->geometry, c->origin, name, false, link->name);
+      if (!geom.empty()) *out += pad + "  " + geom + "\n";
+    }
+    if (o_.visual) {
+      int v = 0;
+      for (const urdf::VisualSharedPtr& vis : link->visual_array) {
+        if (!vis || !vis->geometry) continue;
+        const std::string name = link->name + "_visual" + (v ? "_" + std::to_string(v) : "");
+        ++v;
+        geom_names_.insert(name);
+        const std::string geom = Geom(*vis->geometry, vis->origin, name, true, link->name);
+        if (!geom.empty()) *out += pad + "  " + geom + "\n";
+      }
+    }
+    for (const urdf::JointSharedPtr& child : link->child_joints) {
+      const urdf::LinkConstSharedPtr next = model_->getLink(child->child_link_name);
+      if (next) Link(next, child, depth + 1, out);
+    }
+    *out += pad + "</body>\n";
+  }
+
+  // The SRDF's disable_collisions as <exclude>s, each with its reason.
+  std::string Srdf() {
+    if (o_.srdf.empty()) return "";
+    const std::string text = ReadFileBytes(o_.srdf);
+    tinyxml2::XMLDocument doc;
+    doc.Parse(text.data(), text.size());
+    const tinyxml2::XMLElement* root = doc.RootElement();
+    if (doc.Error() || !root || std::string(root->Value()) != "robot") {
+      throw InputError(o_.srdf + ": not an SRDF (no <robot> root)");
+    }
+    const char* robot = root->Attribute("name");
+    if (robot && std::string(robot) != model_->getName()) {
+      throw InputError(o_.srdf + ": an SRDF of the robot '" + robot + "', and " + urdf_path_ +
+                       " is '" + model_->getName() + "'");
+    }
+    std::string out;
+    int skipped = 0;
+    for (const tinyxml2::XMLElement* e = root->FirstChildElement("disable_collisions"); e;
+         e = e->NextSiblingElement("disable_collisions")) {
+      const char* l1 = e->Attribute("link1");
+      const char* l2 = e->Attribute("link2");
+      const char* reason = e->Attribute("reason");
+      if (!l1 || !l2) {
+        throw InputError(o_.srdf + ":" + std::to_string(e->GetLineNum()) +
+                         ": <disable_collisions> needs link1 and link2");
+      }
+      if (!model_->getLink(l1) || !model_->getLink(l2)) {
+        ++skipped;
+        notes_.push_back(o_.srdf + ":" + std::to_string(e->GetLineNum()) + ": " +
+                         (!model_->getLink(l1) ? l1 : l2) + " is not a link of " +
+                         model_->getName() + ": that disable_collisions is skipped");
+        continue;
+      }
+      if (std::string(l1) == l2) continue;
+      out += "    <exclude body1=\"" + Escape(l1) + "\" body2=\"" + Escape(l2) + "\"/>" +
+             (reason ? "  <!-- " + Escape(reason) + " -->" : std::string()) + "\n";
+    }
+    (void)skipped;
+    if (out.empty()) return "";
+    return "  <contact>\n    <!-- the SRDF's disable_collisions -->\n" + out + "  </contact>\n";
+  }
+
+  std::string urdf_path_, folder_;
+  const UrdfImportOptions& o_;
+  urdf::ModelInterfaceSharedPtr model_;
+  std::string assets_;
+  std::map<std::string, std::string> meshes_;
+  std::set<std::string> mesh_names_, geom_names_;
+  std::vector<std::string> notes_;
+};
+
+}  // namespace
+
+bool LooksLikeUrdf(const std::string& text) {
+  tinyxml2::XMLDocument doc;
+  doc.Parse(text.data(), text.size());
+  return !doc.Error() && doc.RootElement() && std::string(doc.RootElement()->Value()) == "robot";
+}
+
+std::string ResolveUrdfPath(const std::string& uri, const std::string& urdf_path,
+                            const std::vector<std::string>& package_paths) {
+  std::error_code ec;
+  const fs::path urdf_folder = fs::absolute(fs::path(urdf_path), ec).parent_path();
+  static constexpr char kPackage[] = "package://";
+  static constexpr char kFile[] = "file://";
+  if (uri.rfind(kFile, 0) == 0) {
+    const std::string path = uri.substr(sizeof kFile - 1);
+    if (fs::is_regular_file(path, ec)) return path;
+    throw InputError(urdf_path + ": " + uri + ": no such file");
+  }
+  if (uri.rfind(kPackage, 0) != 0) {
+    const fs::path path = fs::path(uri).is_absolute() ? fs::path(uri) : urdf_folder / uri;
+    if (fs::is_regular_file(path, ec)) return path.lexically_normal().string();
+    throw InputError(urdf_path + ": mesh " + uri + ": no such file (" + path.string() + ")");
+  }
+  const std::string rest = uri.substr(sizeof kPackage - 1);
+  const std::size_t slash = rest.find('/');
+  const std::string package = rest.substr(0, slash);
+  const std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
+  std::vector<fs::path> roots;
+  for (const std::string& p : package_paths) roots.emplace_back(p);
+  for (const std::string& p : SplitPath(std::getenv("ROS_PACKAGE_PATH"))) roots.emplace_back(p);
+  for (fs::path p = urdf_folder; !p.empty(); p = p.parent_path()) {
+    roots.push_back(p);
+    if (p == p.root_path()) break;
+  }
+  std::vector<std::string> tried;
+  for (const fs::path& root : roots) {
+    for (const fs::path& candidate :
+         {root / package / inside, root.filename() == package ? root / inside : fs::path()}) {
+      if (candidate.empty()) continue;
+      tried.push_back(candidate.string());
+      if (fs::is_regular_file(candidate, ec)) return candidate.lexically_normal().string();
+    }
+  }
+  std::string folders;
+  for (std::size_t i = 0; i < tried.size() && i < 12; ++i) folders += (i ? ", " : "") + tried[i];
+  if (tried.size() > 12) folders += ", ...";
+  throw InputError(urdf_path + ": " + uri + ": the package '" + package +
+                   "' has no such file in any folder tried (" + folders +
+                   "); name the folder that holds the package with --package-path or "
+                   "ROS_PACKAGE_PATH");
+}
+
+UrdfImport ImportUrdf(const std::string& urdf_path, const std::string& folder,
+                      const UrdfImportOptions& options) {
+  return Writer(urdf_path, folder, options).Run();
+}
+
+}  // namespace urplan
