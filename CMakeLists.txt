@@ -93,6 +93,12 @@ find_path(TINYXML_INCLUDE_DIR tinyxml.h)
 if(NOT URDFDOM_INCLUDE_DIR OR NOT URDFDOM_LIBRARY OR NOT TINYXML_INCLUDE_DIR)
   message(FATAL_ERROR "urdfdom not found: install Debian's liburdfdom-dev (tools/install_deps.sh)")
 endif()
+# Reading MoveIt's planning scenes and requests (YAML): yaml-cpp (libyaml-cpp-dev).
+find_path(YAMLCPP_INCLUDE_DIR yaml-cpp/yaml.h)
+find_library(YAMLCPP_LIBRARY NAMES yaml-cpp)
+if(NOT YAMLCPP_INCLUDE_DIR OR NOT YAMLCPP_LIBRARY)
+  message(FATAL_ERROR "yaml-cpp not found: install Debian's libyaml-cpp-dev (tools/install_deps.sh)")
+endif()
 # OMPL (optional): its planners side by side with ours. Debian's OMPL CMake config lists Boost
 # libraries that are not installed, so the header and library are found directly.
 find_path(OMPL_INCLUDE_DIR ompl/geometric/SimpleSetup.h PATH_SUFFIXES ompl-1.5 ompl)
@@ -250,10 +256,11 @@ if(URPLAN_RENDER)
     $<TARGET_PROPERTY:OpenGL::EGL,INTERFACE_INCLUDE_DIRECTORIES>
     $<TARGET_PROPERTY:OpenGL::OpenGL,INTERFACE_INCLUDE_DIRECTORIES>)
   target_compile_definitions(urplan_render PUBLIC URPLAN_HAVE_RENDER=1)
-  urplan_layer(app src/app urplan_io urplan_edit urplan_render)
+  urplan_layer(app src/app urplan_io urplan_edit urplan_render "${YAMLCPP_LIBRARY}")
 else()
-  urplan_layer(app src/app urplan_io urplan_edit)
+  urplan_layer(app src/app urplan_io urplan_edit "${YAMLCPP_LIBRARY}")
 endif()
+target_include_directories(urplan_app SYSTEM PRIVATE "${YAMLCPP_INCLUDE_DIR}")
 # Everything a front end or a test links.
 add_library(urplan_library INTERFACE)
 target_link_libraries(urplan_library INTERFACE urplan_app)

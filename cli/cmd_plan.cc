@@ -4,6 +4,7 @@
 
 #include "cli/cli.h"
 #include "planners/registry.h"
+#include "src/app/moveit.h"
 #include "src/app/plan.h"
 #include "src/core/joint_input.h"
 
@@ -11,7 +12,7 @@ namespace urplan::cli {
 namespace {
 
 struct PlanOptions {
-  std::string problem, scene, start, goal, out, csv;
+  std::string problem, scene, start, goal, out, csv, request;
   bool degrees = false;
   // A goal pose: the text, its frame, millimetres, the frame it places, the branch.
   std::string goal_pose, frame = "base", site, goal_branch = "nearest";
@@ -50,7 +51,22 @@ int RunPlan(const PlanOptions& options) {
       goal_pose = GoalPoseRequest{*loaded.problem.goal_pose, loaded.problem.goal_branch};
       if (options.goal_branch_option->count() > 0) goal_pose->branch = options.goal_branch;
     }
+  } else if (!options.request.empty()) {
+    // A MoveIt motion plan request: its start and its first joint goal, by joint name.
+    const MoveItRequest r = ReadMoveItRequest(options.request);
+    for (const std::string& note : r.notes) std::cerr << "urplan plan: " << note << "\n";
+    scene = Scene::Load(options.scene, options.scene_flags.options());
+    start = options.start.empty()
+                ? ArmValues(*scene, r.start, options.request + ": start_state.joint_state")
+                : ParseJointList(options.start, options.degrees, "--start");
+    if (!goal_pose) {
+      goal = options.goal.empty()
+                 ? ArmValues(*scene, r.goals[0], options.request + ": goal_constraints[0]")
+                 : ParseJointList(options.goal, options.degrees, "--goal");
+    }
   } else {
+    if (options.start.empty())
+      throw InputError("--scene needs a start: --start Q (or --request R)");
     if (options.goal.empty() && !goal_pose) {
       throw InputError("--scene needs a goal: --goal Q or --goal-pose P");
     }
@@ -104,6 +120,10 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
   auto* problem =
       app->add_option("--problem", options->problem, "Problem JSON (scene, start, goal)");
   auto* scene = app->add_option("--scene", options->scene, "MJCF scene file");
+  auto* request = app->add_option("--request", options->request,
+                                  "A MoveIt motion plan request (YAML): its start_state and first "
+                                  "joint goal, by name (with --scene)");
+  request->needs(scene);
   auto* start = app->add_option("--start", options->start, "Start: six joint values (see --deg)");
   auto* goal = app->add_option("--goal", options->goal, "Goal: six joint values (see --deg)");
   auto* goal_pose = app->add_option(
@@ -124,8 +144,8 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
                       "Which inverse-kinematics solution of a pose goal: nearest (the start) or "
                       "any (rrt-connect grows toward all and takes the first reached)")
           ->capture_default_str();
-  scene->needs(start);
   start->needs(scene);
+  problem->excludes(request);
   goal->needs(scene);
   goal->excludes(goal_pose);
   problem->excludes(scene)->excludes(start)->excludes(goal);

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/cli.h"
+#include "src/app/moveit.h"
 #include "src/core/joint_input.h"
 #include "src/edit/new_scene.h"
 #include "src/edit/obstacle_io.h"
@@ -92,6 +93,33 @@ Eigen::Vector3d Point(const std::string& text, const std::string& what) {
 Eigen::Vector3d Euler(const std::string& text, const std::string& what) {
   const Eigen::Vector3d deg = ParsePoint(text, what);
   return {DegToRad(deg[0]), DegToRad(deg[1]), DegToRad(deg[2])};
+}
+
+void RegisterImportMoveIt(CLI::App& scene, Commands& commands) {
+  struct Options {
+    std::string yaml, robot, out;
+    UrdfImportOptions urdf;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* app = scene.add_subcommand(
+      "import-moveit", "A scene from a MoveIt planning scene (YAML) and the robot (URDF or MJCF)");
+  app->add_option("scene", o->yaml, "moveit_msgs/PlanningScene as YAML")->required();
+  app->add_option("--robot", o->robot, "The robot: URDF (with --srdf) or MJCF")->required();
+  app->add_option("--srdf", o->urdf.srdf, "The URDF robot's SRDF (as scene new)");
+  app->add_option("--package-path", o->urdf.package_paths,
+                  "Folders of ROS packages (as scene new)");
+  app->add_option("--out", o->out, "The scene file to write")->required();
+  commands.push_back({app, [o] {
+                        std::vector<std::string> notes;
+                        const std::string text =
+                            ImportMoveItScene(o->yaml, o->robot, o->out, o->urdf, &notes);
+                        for (const std::string& note : notes) {
+                          std::cerr << "urplan scene import-moveit: " << note << "\n";
+                        }
+                        WriteFileAtomically(o->out, text);
+                        PrintJson({{"written", o->out}, {"notes", notes}});
+                        return kExitOk;
+                      }});
 }
 
 void RegisterNew(CLI::App& scene, Commands& commands) {
@@ -473,6 +501,7 @@ void RegisterScene(CLI::App& root, Commands& commands) {
       "  urplan scene export lab.xml --format csv --capsules-only --no-names\n"
       "  urplan scene export lab.xml --format json");
   RegisterNew(*scene, commands);
+  RegisterImportMoveIt(*scene, commands);
   RegisterList(*scene, commands);
   RegisterEdits(*scene, commands);
 }
