@@ -429,7 +429,7 @@ std::vector<BadInput> Cases() {
       {"scene_unknown_subcommand",
        {"scene", "paint", "@mjcf/scenes/seed_workspace.xml"},
        2,
-       "urplan scene: unknown command 'paint'; commands are: new, list"},
+       "urplan scene: unknown command 'paint'; commands are: new, import-moveit, list"},
       // Benchmarks.
       {"bench_unknown_planner",
        {"bench", "--problem", kSeedProblem, "--planners", "astar", "--out", "@b"},
