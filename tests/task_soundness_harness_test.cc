@@ -355,7 +355,9 @@ TEST(TaskSoundnessHarness, NoTaskCertificateMuJoCoContradictsWithRandomCarriedPa
   Rng rng(seed_env ? std::strtoull(seed_env, nullptr, 10) : 35);
   Tally t;
   long long samples = 0;
-  for (int i = 0; i < models; ++i) {
+  // Models refused at load or start (a random start can put the part in an obstacle) do not
+  // count: as many are generated as it takes for `models` to be judged.
+  for (int i = 0; t.models - t.refused_models < models && i < 10 * models; ++i) {
     RunModel(rng, steps, &t);
     samples += t.samples;
     t.samples = 0;

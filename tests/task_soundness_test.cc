@@ -157,7 +157,8 @@ TEST_F(CellTask, APartsWeldedChildBodyIsCarriedWithIt) {
         <geom name="fin_plate" type="box" size="0.01 0.004 0.02" contype="1" conaffinity="1"/>
       </body>
     </body>)");
-  TaskWorld world(scene_, Resolve(above_part_, Through()));
+  const TaskMotion through = Resolve(above_part_, Through());  // TaskWorld keeps a reference
+  TaskWorld world(scene_, through);
   const std::vector<int>& geoms = world.Geoms("part");
   EXPECT_EQ(geoms.size(), 2u);
   const TaskCertificate c = CertifyTask(scene_, Resolve(above_part_, Through()));
@@ -185,7 +186,8 @@ TEST_F(CellTask, APartWithAJointInsideOrHeldByAnEqualityIsRefused) {
       </body>
     </body>)");
   try {
-    TaskWorld world(scene_, Resolve(above_part_, steps));
+    const TaskMotion motion = Resolve(above_part_, steps);
+    TaskWorld world(scene_, motion);
     ADD_FAILURE() << "a part with a hinge inside was accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'lid_hinge'"));
@@ -197,7 +199,8 @@ TEST_F(CellTask, APartWithAJointInsideOrHeldByAnEqualityIsRefused) {
     </body>)",
        R"(<equality><weld name="glue" body1="part"/></equality>)");
   try {
-    TaskWorld world(scene_, Resolve(above_part_, steps));
+    const TaskMotion motion = Resolve(above_part_, steps);
+    TaskWorld world(scene_, motion);
     ADD_FAILURE() << "a part welded to the world by an equality was accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("equality 'glue'"));
@@ -207,18 +210,21 @@ TEST_F(CellTask, APartWithAJointInsideOrHeldByAnEqualityIsRefused) {
       <freejoint/>
       <geom name="part_block" type="box" size="0.02 0.02 0.03"/>
     </body>)");
-  EXPECT_NO_THROW(TaskWorld(scene_, Resolve(above_part_, steps)));
+  const TaskMotion free_part = Resolve(above_part_, steps);
+  EXPECT_NO_THROW(TaskWorld(scene_, free_part));
 }
 
 TEST_F(CellTask, AGripperLinkMustBeRigidWithTheTcp) {
   Cell(kPart);
   try {
-    TaskWorld world(scene_, Resolve(above_part_, {Attach("part", {"wrist_2_link"})}));
+    const TaskMotion motion = Resolve(above_part_, {Attach("part", {"wrist_2_link"})});
+    TaskWorld world(scene_, motion);
     ADD_FAILURE() << "a gripper link with a joint to the TCP was accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("gripper link 'wrist_2_link' is not rigid with the TCP"));
   }
-  EXPECT_NO_THROW(TaskWorld(scene_, Resolve(above_part_, {Attach("part", {"wrist_3_link"})})));
+  const TaskMotion rigid = Resolve(above_part_, {Attach("part", {"wrist_3_link"})});
+  EXPECT_NO_THROW(TaskWorld(scene_, rigid));
 }
 
 TEST_F(CellTask, TheGraspExemptsTheGripperOnlyAsDeepAsAtTheGrasp) {
@@ -237,9 +243,9 @@ TEST_F(CellTask, TheGraspExemptsTheGripperOnlyAsDeepAsAtTheGrasp) {
   const TaskCertificate ok = CertifyTask(scene_, Resolve(above_part_, away));
   EXPECT_TRUE(ok.certified) << ok.refusal;
   // The bound is the grasp's distance: the retreat's pair keeps at least 0.09 mm.
-  TaskWorld world(scene_, Resolve(above_part_, away));
-  JointVector q = above_part_;
   const TaskMotion motion = Resolve(above_part_, away);
+  TaskWorld world(scene_, motion);  // it keeps a reference to the motion
+  JointVector q = above_part_;
   for (std::size_t i = 0; i < 4; ++i) {
     if (motion.steps[i].kind == Kind::kLine) {
       std::string why;
