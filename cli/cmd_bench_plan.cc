@@ -41,6 +41,10 @@ int RunBenchPlan(BenchPlanOptions options) {
         jobs.push_back({planner, path, &problem, scene, static_cast<std::uint64_t>(run + 1)});
       }
       const std::vector<RunRecord> records = RunJobs(jobs, options.time_limit, 1, false, nullptr);
+      // One problem asked for: an invalid start or goal is bad input (a suite counts it).
+      for (const RunRecord& r : records) {
+        if (!r.message.empty()) throw InputError(path + ": " + r.message);
+      }
       std::vector<const RunRecord*> runs;
       for (const RunRecord& r : records) runs.push_back(&r);
       const auto r = Aggregate(runs, options.time_limit);

@@ -297,3 +297,50 @@ TEST(Bench, BadInput) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// A suite goes on past a problem whose start is in collision (issue 36): counted as invalid in
+// results.json, named in the report, and the other problems planned.
+TEST(Bench, ASuiteCountsAnInvalidProblemAndGoesOn) {
+  testing::TempDir dir;
+  const std::string scene = SourcePath("mjcf/scenes/seed_workspace.xml");
+  dir.Write("suite/seed.json", "{\"scene\": \"" + scene +
+                                   "\", \"start_deg\": [-150, -80, 75, -85, -90, 0], "
+                                   "\"goal_deg\": [-275, -80, 75, -85, -90, 0]}");
+  // The upper arm straight down into the table.
+  dir.Write("suite/into_table.json", "{\"scene\": \"" + scene +
+                                         "\", \"start_deg\": [0, 90, 0, 0, 0, 0], "
+                                         "\"goal_deg\": [-275, -80, 75, -85, -90, 0]}");
+  const std::string out = (dir.path() / "out").string();
+  const auto r = RunCli({"bench", "--suite", (dir.path() / "suite").string(), "--planners",
+                         "rrt-connect", "--runs", "2", "--no-plots", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["problems"], 2);
+  EXPECT_EQ(summary["invalid_problems"], 1);
+  const auto results = nlohmann::json::parse(testing::ReadFile(out + "/results.json"));
+  int invalid = 0, solved_valid = 0;
+  for (const auto& row : results["results"]) {
+    if (row["problem"].get<std::string>().find("into_table") != std::string::npos) {
+      invalid += row["invalid_runs"].get<int>();
+      EXPECT_EQ(row["success_rate"].get<double>(), 0.0);
+    } else {
+      EXPECT_EQ(row["invalid_runs"], 0);
+      solved_valid += row["success_rate"].get<double>() == 1.0;
+    }
+  }
+  EXPECT_EQ(invalid, 2);
+  EXPECT_EQ(solved_valid, 1);
+  EXPECT_THAT(testing::ReadFile(out + "/report.md"), HasSubstr("## Invalid problems"));
+  EXPECT_THAT(testing::ReadFile(out + "/report.md"), HasSubstr("into_table"));
+  // One problem asked of `bench plan` stays bad input.
+  const auto one =
+      RunCli({"bench", "plan", "--problem", (dir.path() / "suite/into_table.json").string(),
+              "--planners", "rrt-connect", "--runs", "1"});
+  EXPECT_EQ(one.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace urplan

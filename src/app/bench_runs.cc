@@ -39,15 +39,17 @@ std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_li
         po.time_limit = time_limit;
         const PlanResult r =
             PlanPath(job.planner, job.scene, job.problem->start, job.problem->goal, po);
-        if (r.status == PlanStatus::kInvalidStart || r.status == PlanStatus::kInvalidGoal) {
-          throw InputError(job.problem_path + ": " + r.message);
-        }
         RunRecord& rec = records[i];
         rec.planner = job.planner;
         rec.problem = job.problem_path;
         rec.seed = job.seed;
         rec.status = r.status;
         rec.stats = r.stats;
+        // A start or goal in collision or outside the limits: the run counts as invalid (as
+        // benchmarks count such problems), and the sweep goes on.
+        if (r.status == PlanStatus::kInvalidStart || r.status == PlanStatus::kInvalidGoal) {
+          rec.message = r.message;
+        }
         if (r.status == PlanStatus::kSolved) {
           // Timed as `urplan plan` times its result (the report's movej a = v = 1).
           const auto t0 = std::chrono::steady_clock::now();
@@ -92,8 +94,12 @@ nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, doub
   std::vector<double> iterations, escapes, clearance, verify_ms, all_ms, queries, timing_ms;
   // Per phase: ms, checks, distance queries.
   std::vector<double> phase_values[3][3];
-  int solved = 0, verified = 0;
+  int solved = 0, verified = 0, invalid = 0;
   for (const RunRecord* r : runs) {
+    if (r->status == PlanStatus::kInvalidStart || r->status == PlanStatus::kInvalidGoal) {
+      ++invalid;
+      continue;
+    }
     all_ms.push_back(r->stats.total_ms);
     if (r->status != PlanStatus::kSolved) continue;
     ++solved;
@@ -133,6 +139,7 @@ nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, doub
   return {{"planner", runs.empty() ? "" : runs[0]->planner},
           {"problem", runs.empty() ? "" : runs[0]->problem},
           {"runs", runs.size()},
+          {"invalid_runs", invalid},
           {"success_rate", solved / n},
           {"median_plan_ms", Quantile(plan_ms, 0.5)},
           {"median_ms", Quantile(total_ms, 0.5)},

@@ -19,6 +19,7 @@ struct RunRecord {
   PlannerStats stats;
   bool verified = false;  // the post-processed path, by urplan verify's rules
   double verify_ms = 0.0;
+  std::string message;  // an invalid start or goal: why
 };
 
 struct BenchJob {

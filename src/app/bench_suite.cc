@@ -6,6 +6,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <map>
 
 #include "planners/ompl_planner.h"
 #include "planners/registry.h"
@@ -105,8 +106,20 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
                                  "reproducible per seed"},
                                 {"results", results}};
   WriteFileAtomically((fs::path(o.out) / "results.json").string(), doc.dump(2) + "\n");
-  WriteFileAtomically((fs::path(o.out) / "report.md").string(),
-                      Report(results, problem_paths, planners, o));
+  // Problems whose start or goal is invalid: counted, named, and left out of the times.
+  std::map<std::string, std::string> invalid;
+  for (const RunRecord& r : records) {
+    if (!r.message.empty()) invalid.emplace(r.problem, r.message);
+  }
+  std::string report = Report(results, problem_paths, planners, o);
+  if (!invalid.empty()) {
+    report += "\n## Invalid problems\n\nStart or goal in collision or outside the limits: " +
+              std::to_string(invalid.size()) + " of " + std::to_string(problem_paths.size()) +
+              " problems (solved / valid / total: valid excludes them).\n\n";
+    for (const auto& [problem, why] : invalid)
+      report += "- " + ShortName(problem) + ": " + why + "\n";
+  }
+  WriteFileAtomically((fs::path(o.out) / "report.md").string(), report);
   CreateFolder((fs::path(o.out) / "ompl").string());
   for (const auto& p : problem_paths) {
     WriteFileAtomically((fs::path(o.out) / "ompl" / (ShortName(p) + ".log")).string(),
@@ -119,6 +132,7 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
   }
   out.summary = nlohmann::ordered_json({{"out", o.out},
                                         {"problems", problem_paths.size()},
+                                        {"invalid_problems", invalid.size()},
                                         {"planners", planners},
                                         {"runs", records.size()},
                                         {"seconds", seconds}});
