@@ -292,26 +292,29 @@ std::string ImportMoveItScene(const std::string& scene_yaml, const std::string& 
                               std::vector<std::string>* notes) {
   const MoveItScene moveit = ReadMoveItScene(scene_yaml);
   std::vector<std::string> robot_notes;
-  // The robot alone first: where the frames the objects name are.
-  const std::string bare =
-      NewScene(robot, out, {}, 0.0, Eigen::Vector3d::Zero(), urdf, &robot_notes);
+  // Where the frames the objects name are: the robot's scene compiled alone, only when an
+  // object is in a frame other than the world.
   ModelPtr model;
   DataPtr data;
+  auto frames = [&]() {
+    if (model) return;
+    const std::string bare =
+        NewScene(robot, out, {}, 0.0, Eigen::Vector3d::Zero(), urdf, &robot_notes);
+    InstallMujocoHandlers();
+    const std::string temp = TemporaryBeside(out, "frames", bare);
+    char error[1000] = "";
+    model.reset(mj_loadXML(temp.c_str(), nullptr, error, sizeof error));
+    unlink(temp.c_str());
+    if (!model) throw InputError(out + ": the robot's scene does not compile: " + error);
+    data = MakeData(model.get());
+    mj_kinematics(model.get(), data.get());
+  };
   std::vector<Obstacle> obstacles;
   for (const MoveItScene::Object& object : moveit.objects) {
     Obstacle o = object.obstacle;
     const std::string& frame = object.frame;
     if (!frame.empty() && frame != "world" && frame != "/world") {
-      if (!model) {
-        InstallMujocoHandlers();
-        const std::string temp = TemporaryBeside(out, "frames", bare);
-        char error[1000] = "";
-        model.reset(mj_loadXML(temp.c_str(), nullptr, error, sizeof error));
-        unlink(temp.c_str());
-        if (!model) throw InputError(out + ": the robot's scene does not compile: " + error);
-        data = MakeData(model.get());
-        mj_kinematics(model.get(), data.get());
-      }
+      frames();
       const std::string body_name = frame[0] == '/' ? frame.substr(1) : frame;
       const int body = mj_name2id(model.get(), mjOBJ_BODY, body_name.c_str());
       if (body < 0) {
@@ -336,12 +339,13 @@ std::string ImportMoveItScene(const std::string& scene_yaml, const std::string& 
     }
     obstacles.push_back(o);
   }
+  const std::string text =
+      NewScene(robot, out, obstacles, 0.0, Eigen::Vector3d::Zero(), urdf, &robot_notes);
   if (notes) {
     *notes = robot_notes;
     notes->insert(notes->end(), moveit.notes.begin(), moveit.notes.end());
   }
-  if (obstacles.empty()) return bare;
-  return NewScene(robot, out, obstacles, 0.0, Eigen::Vector3d::Zero(), urdf, nullptr);
+  return text;
 }
 
 }  // namespace urplan

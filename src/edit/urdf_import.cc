@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "src/core/types.h"
+#include "src/edit/mjcf_file.h"
+#include "src/edit/xml_text.h"
 #include "src/platform/atomic_file.h"
 
 namespace urplan {
@@ -19,53 +21,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Every double as the shortest text that reads back as the same double.
-std::string Num(double v) {
-  char buf[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-std::string Nums(std::initializer_list<double> values) {
-  std::string out;
-  for (const double v : values) out += (out.empty() ? "" : " ") + Num(v);
-  return out;
-}
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 // A pose's attributes: pos and quat (w x y z), left out where they are the identity.
 std::string PoseAttributes(const urdf::Pose& p) {
   std::string out;
   if (p.position.x != 0 || p.position.y != 0 || p.position.z != 0) {
-    out += " pos=\"" + Nums({p.position.x, p.position.y, p.position.z}) + "\"";
+    out += " pos=\"" + Numbers({p.position.x, p.position.y, p.position.z}) + "\"";
   }
   const urdf::Rotation& r = p.rotation;
   if (!(r.w == 1 && r.x == 0 && r.y == 0 && r.z == 0)) {
-    out += " quat=\"" + Nums({r.w, r.x, r.y, r.z}) + "\"";
+    out += " quat=\"" + Numbers({r.w, r.x, r.y, r.z}) + "\"";
   }
   return out;
 }
@@ -98,7 +62,7 @@ class Writer {
     std::string contact = Srdf();
     UrdfImport out;
     std::string& s = out.mjcf;
-    s += "<mujoco model=\"" + Escape(model_->getName()) + "\">\n";
+    s += "<mujoco model=\"" + XmlText::Escape(model_->getName()) + "\">\n";
     s += "  <!-- Written by urplan from the URDF " + fs::path(urdf_path_).filename().string() +
          (o_.srdf.empty() ? "" : " and the SRDF " + fs::path(o_.srdf).filename().string()) +
          ": every number as urdfdom read it, at full precision. -->\n";
@@ -124,7 +88,7 @@ class Writer {
     for (const char c : ext)
       lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     *readable = lower == ".stl" || lower == ".obj" || lower == ".msh";
-    const std::string key = path + "|" + Nums({mesh.scale.x, mesh.scale.y, mesh.scale.z});
+    const std::string key = path + "|" + Numbers({mesh.scale.x, mesh.scale.y, mesh.scale.z});
     if (const auto it = meshes_.find(key); it != meshes_.end()) return it->second;
     std::string name = fs::path(path).stem().string();
     for (int k = 1; mesh_names_.count(name); ++k) {
@@ -135,11 +99,11 @@ class Writer {
     fs::path relative = fs::relative(fs::absolute(path), fs::absolute(folder_), ec);
     if (ec || relative.empty()) relative = fs::absolute(path);
     if (*readable) {
-      assets_ += "    <mesh name=\"" + Escape(name) + "\" file=\"" + Escape(relative.string()) +
-                 "\"" +
+      assets_ += "    <mesh name=\"" + XmlText::Escape(name) + "\" file=\"" +
+                 XmlText::Escape(relative.string()) + "\"" +
                  (mesh.scale.x == 1 && mesh.scale.y == 1 && mesh.scale.z == 1
                       ? std::string()
-                      : " scale=\"" + Nums({mesh.scale.x, mesh.scale.y, mesh.scale.z}) + "\"") +
+                      : " scale=\"" + Numbers({mesh.scale.x, mesh.scale.y, mesh.scale.z}) + "\"") +
                  "/>\n";
     }
     meshes_[key] = name;
@@ -153,16 +117,16 @@ class Writer {
     switch (g.type) {
       case urdf::Geometry::SPHERE:
         attributes =
-            "type=\"sphere\" size=\"" + Num(static_cast<const urdf::Sphere&>(g).radius) + "\"";
+            "type=\"sphere\" size=\"" + Number(static_cast<const urdf::Sphere&>(g).radius) + "\"";
         break;
       case urdf::Geometry::BOX: {
         const urdf::Vector3& d = static_cast<const urdf::Box&>(g).dim;
-        attributes = "type=\"box\" size=\"" + Nums({d.x / 2, d.y / 2, d.z / 2}) + "\"";
+        attributes = "type=\"box\" size=\"" + Numbers({d.x / 2, d.y / 2, d.z / 2}) + "\"";
         break;
       }
       case urdf::Geometry::CYLINDER: {
         const auto& c = static_cast<const urdf::Cylinder&>(g);
-        attributes = "type=\"cylinder\" size=\"" + Nums({c.radius, c.length / 2}) + "\"";
+        attributes = "type=\"cylinder\" size=\"" + Numbers({c.radius, c.length / 2}) + "\"";
         break;
       }
       case urdf::Geometry::MESH: {
@@ -174,11 +138,11 @@ class Writer {
                            " left out: MuJoCo 2.2.2 reads STL, OBJ and MSH meshes only");
           return "";
         }
-        attributes = "type=\"mesh\" mesh=\"" + Escape(mesh) + "\"";
+        attributes = "type=\"mesh\" mesh=\"" + XmlText::Escape(mesh) + "\"";
         break;
       }
     }
-    return "<geom name=\"" + Escape(name) + "\" " + attributes + PoseAttributes(origin) +
+    return "<geom name=\"" + XmlText::Escape(name) + "\" " + attributes + PoseAttributes(origin) +
            (visual ? " contype=\"0\" conaffinity=\"0\" group=\"1\"" : "") + "/>";
   }
 
@@ -201,14 +165,14 @@ class Writer {
     double mass = in.mass;
     if (!(mass > 0)) {
       if (!moving) return "";
-      notes_.push_back("link '" + link.name + "' has mass " + Num(in.mass) +
+      notes_.push_back("link '" + link.name + "' has mass " + Number(in.mass) +
                        ": given 1 g (MuJoCo needs a mass on a moving body)");
       mass = 0.001;
     }
     const urdf::Vector3& p = in.origin.position;
-    std::string full = Nums({i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)});
+    std::string full = Numbers({i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)});
     if (!(i(0, 0) > 0 && i(1, 1) > 0 && i(2, 2) > 0)) full = "1e-09 1e-09 1e-09 0 0 0";
-    return "<inertial pos=\"" + Nums({p.x, p.y, p.z}) + "\" mass=\"" + Num(mass) +
+    return "<inertial pos=\"" + Numbers({p.x, p.y, p.z}) + "\" mass=\"" + Number(mass) +
            "\" fullinertia=\"" + full + "\"/>";
   }
 
@@ -221,8 +185,8 @@ class Writer {
     if (joint) {
       attributes = PoseAttributes(joint->parent_to_joint_origin_transform);
       const urdf::Vector3& a = joint->axis;
-      const std::string axis = " axis=\"" + Nums({a.x, a.y, a.z}) + "\"";
-      const std::string name = " name=\"" + Escape(joint->name) + "\"";
+      const std::string axis = " axis=\"" + Numbers({a.x, a.y, a.z}) + "\"";
+      const std::string name = " name=\"" + XmlText::Escape(joint->name) + "\"";
       switch (joint->type) {
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::PRISMATIC: {
@@ -236,7 +200,7 @@ class Writer {
           joint_xml = "<joint" + name + " type=\"" + type + "\"" + axis;
           if (joint->limits) {
             joint_xml += " limited=\"true\" range=\"" +
-                         Nums({joint->limits->lower, joint->limits->upper}) + "\"";
+                         Numbers({joint->limits->lower, joint->limits->upper}) + "\"";
           }
           joint_xml += "/>";
           break;
@@ -258,7 +222,7 @@ class Writer {
                            "revolute, continuous, prismatic or fixed");
       }
     }
-    *out += pad + "<body name=\"" + Escape(link->name) + "\"" + attributes + ">\n";
+    *out += pad + "<body name=\"" + XmlText::Escape(link->name) + "\"" + attributes + ">\n";
     if (!joint_xml.empty()) *out += pad + "  " + joint_xml + "\n";
     if (const std::string inertial = Inertial(*link, moving); !inertial.empty()) {
       *out += pad + "  " + inertial + "\n";
@@ -310,7 +274,6 @@ class Writer {
                        " is '" + model_->getName() + "'");
     }
     std::string out;
-    int skipped = 0;
     for (const tinyxml2::XMLElement* e = root->FirstChildElement("disable_collisions"); e;
          e = e->NextSiblingElement("disable_collisions")) {
       const char* l1 = e->Attribute("link1");
@@ -321,17 +284,16 @@ class Writer {
                          ": <disable_collisions> needs link1 and link2");
       }
       if (!model_->getLink(l1) || !model_->getLink(l2)) {
-        ++skipped;
         notes_.push_back(o_.srdf + ":" + std::to_string(e->GetLineNum()) + ": " +
                          (!model_->getLink(l1) ? l1 : l2) + " is not a link of " +
                          model_->getName() + ": that disable_collisions is skipped");
         continue;
       }
       if (std::string(l1) == l2) continue;
-      out += "    <exclude body1=\"" + Escape(l1) + "\" body2=\"" + Escape(l2) + "\"/>" +
-             (reason ? "  <!-- " + Escape(reason) + " -->" : std::string()) + "\n";
+      out += "    <exclude body1=\"" + XmlText::Escape(l1) + "\" body2=\"" + XmlText::Escape(l2) +
+             "\"/>" + (reason ? "  <!-- " + XmlText::Escape(reason) + " -->" : std::string()) +
+             "\n";
     }
-    (void)skipped;
     if (out.empty()) return "";
     return "  <contact>\n    <!-- the SRDF's disable_collisions -->\n" + out + "  </contact>\n";
   }

@@ -184,7 +184,7 @@ class ModelFiles {
       const std::string path = FullName(model_folder_, ref.textures ? texturedir : meshdir, file);
       std::string data;
       const bool ok = ReadFile(path, &data);
-      Add(ref.role, ref.name, path, data, !ok);
+      Add(ref.role, ref.name, path, std::move(data), !ok);
     }
     out.files = std::move(files_);
     std::string text = "urplan model identity 1\n";
@@ -224,15 +224,15 @@ class ModelFiles {
   }
 
   void Add(const std::string& role, const std::string& name, const std::string& path,
-           const std::string& bytes, bool missing) {
+           std::string bytes, bool missing) {
     ModelSourceFile f;
     f.role = role;
     f.name = name;
     f.path = path;
     f.missing = missing;
     if (!missing) {
-      f.bytes = bytes;
       f.sha256 = Sha256Hex(bytes);
+      f.bytes = std::move(bytes);
     }
     files_.push_back(std::move(f));
   }
@@ -648,9 +648,7 @@ std::string CacheSecret(std::string* why) {
 // The cache's part of LoadModelCached: the entry of n.key when this user's, else `compile` and a
 // new entry.
 template <typename Compile>
-ModelPtr LoadThroughCache(const std::string& xml_path, const ModelSource& source, CacheNote& n,
-                          Compile compile) {
-  (void)source;
+ModelPtr LoadThroughCache(const std::string& xml_path, CacheNote& n, Compile compile) {
   n.outcome = CacheOutcome::kUncached;
   const std::string folder = ModelCacheFolder();
   if (folder.empty()) {
@@ -834,7 +832,7 @@ ModelPtr LoadModelCached(const std::string& xml_path, std::string* error, CacheN
       n.outcome = CacheOutcome::kOff;
       model = compile();
     } else {
-      model = LoadThroughCache(xml_path, source, n, compile);
+      model = LoadThroughCache(xml_path, n, compile);
     }
     if (model && appeared()) {
       if (attempt < 2) continue;
