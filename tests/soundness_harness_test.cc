@@ -23,19 +23,17 @@
 #include "src/collision/collision_checker.h"
 #include "src/kinematics/kinematics.h"
 #include "src/model/mujoco_ptr.h"
+#include "tests/harness_random.h"
 #include "tests/mujoco_judge.h"
 #include "tests/test_util.h"
 
 namespace urplan {
 namespace {
 
-using Rng = std::mt19937_64;
-
-double Uniform(Rng& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-int Pick(Rng& rng, int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); }
-bool Chance(Rng& rng, double p) { return Uniform(rng, 0, 1) < p; }
+using testing::Chance;
+using testing::Pick;
+using testing::Rng;
+using testing::Uniform;
 
 std::string Num(double v) {
   char buf[32];

@@ -23,33 +23,30 @@
 #include "src/app/task.h"
 #include "src/certify/task_certifier.h"
 #include "src/collision/collision_checker.h"
+#include "src/edit/mjcf_file.h"
 #include "src/kinematics/inverse_kinematics.h"
 #include "src/kinematics/line_path.h"
 #include "src/model/task_file.h"
+#include "tests/harness_random.h"
 #include "tests/mujoco_judge.h"
 #include "tests/test_util.h"
 
 namespace urplan {
 namespace {
 
-using Rng = std::mt19937_64;
+using testing::Rng;
 using Kind = TaskMotionStep::Kind;
 
-double Uniform(Rng& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-int Pick(Rng& rng, int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); }
-bool Chance(Rng& rng, double p) { return Uniform(rng, 0, 1) < p; }
+using testing::Chance;
+using testing::Pick;
+using testing::Uniform;
 
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+std::string Vec(const Eigen::Vector3d& v) {
+  return Number(v[0]) + " " + Number(v[1]) + " " + Number(v[2]);
 }
-std::string Vec(const Eigen::Vector3d& v) { return Num(v[0]) + " " + Num(v[1]) + " " + Num(v[2]); }
 std::string Quat(const Eigen::Matrix3d& r) {
   const Eigen::Quaterniond q(r);
-  return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
+  return Number(q.w()) + " " + Number(q.x()) + " " + Number(q.y()) + " " + Number(q.z());
 }
 Eigen::Matrix3d RandomRotation(Rng& rng, double max_angle) {
   Eigen::Vector3d axis(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
@@ -66,15 +63,15 @@ std::string RandomGeom(Rng& rng, const std::string& name, const Eigen::Vector3d&
       " pos=\"" + Vec(pos) + "\" quat=\"" + Quat(RandomRotation(rng, kPi)) + "\"";
   switch (Pick(rng, 3)) {
     case 0:
-      return "<geom name=\"" + name + "\" type=\"box\" size=\"" + Num(Uniform(rng, 0.006, 0.02)) +
-             " " + Num(Uniform(rng, 0.006, 0.02)) + " " + Num(Uniform(rng, 0.006, 0.02)) + "\"" +
-             where + masks + "/>";
+      return "<geom name=\"" + name + "\" type=\"box\" size=\"" +
+             Number(Uniform(rng, 0.006, 0.02)) + " " + Number(Uniform(rng, 0.006, 0.02)) + " " +
+             Number(Uniform(rng, 0.006, 0.02)) + "\"" + where + masks + "/>";
     case 1:
       return "<geom name=\"" + name + "\" type=\"sphere\" size=\"" +
-             Num(Uniform(rng, 0.006, 0.02)) + "\"" + where + masks + "/>";
+             Number(Uniform(rng, 0.006, 0.02)) + "\"" + where + masks + "/>";
     default:
       return "<geom name=\"" + name + "\" type=\"capsule\" size=\"" +
-             Num(Uniform(rng, 0.004, 0.012)) + " " + Num(Uniform(rng, 0.005, 0.025)) + "\"" +
+             Number(Uniform(rng, 0.004, 0.012)) + " " + Number(Uniform(rng, 0.005, 0.025)) + "\"" +
              where + masks + "/>";
   }
 }
@@ -142,9 +139,9 @@ void RunModel(Rng& rng, int steps, Tally* t) {
   const bool main_collides = !Chance(rng, 0.3);
   t->contype0 += main_collides ? 0 : 1;
   std::string inner = "<geom name=\"part_main\" type=\"box\" size=\"" +
-                      Num(Uniform(rng, 0.01, 0.03)) + " " + Num(Uniform(rng, 0.01, 0.03)) + " " +
-                      Num(hz) + "\"" + (main_collides ? "" : " contype=\"0\" conaffinity=\"0\"") +
-                      "/>";
+                      Number(Uniform(rng, 0.01, 0.03)) + " " + Number(Uniform(rng, 0.01, 0.03)) +
+                      " " + Number(hz) + "\"" +
+                      (main_collides ? "" : " contype=\"0\" conaffinity=\"0\"") + "/>";
   const int children = Pick(rng, 3);
   t->child_bodies += children;
   for (int c = 0; c < children; ++c) {
@@ -240,7 +237,7 @@ void RunModel(Rng& rng, int steps, Tally* t) {
   auto report = [&](const std::string& what, double depth) {
     ++t->false_certificates;
     t->failures.push_back("model " + std::to_string(t->models) + ": " + what + " certified, " +
-                          "MuJoCo finds contact " + Num(depth * 1e3) + " mm deep\n" + scene_xml);
+                          "MuJoCo finds contact " + Number(depth * 1e3) + " mm deep\n" + scene_xml);
   };
   TaskCertifyOptions options;
   options.padding = kPadding;
@@ -305,7 +302,7 @@ void RunModel(Rng& rng, int steps, Tally* t) {
         JointVector at;
         if (!LineJoints(ik, from, to, c.branch, near, static_cast<double>(k) / n, &at)) {
           t->failures.push_back("a certified line has no joints at s = " +
-                                Num(static_cast<double>(k) / n));
+                                Number(static_cast<double>(k) / n));
           ++t->false_certificates;
           break;
         }
@@ -316,7 +313,7 @@ void RunModel(Rng& rng, int steps, Tally* t) {
       if ((near - c.end).cwiseAbs().maxCoeff() > 1e-6) {
         ++t->false_certificates;
         t->failures.push_back("a line's certified end differs from its path's end by " +
-                              Num((near - c.end).cwiseAbs().maxCoeff()) + " rad");
+                              Number((near - c.end).cwiseAbs().maxCoeff()) + " rad");
       }
     }
     if (worst < -kTolerance) report(std::string(TaskStepKindName(step.kind)) + " step", worst);
@@ -342,7 +339,7 @@ void RunModel(Rng& rng, int steps, Tally* t) {
       for (int i = 0; i < kArmJoints; ++i)
         p[i] += k < 64 ? ((k >> i) & 1 ? h : -h) : Uniform(rng, -h, h);
       const double depth = judge.Depth(p);
-      if (depth < -kTolerance) report("start guard box of " + Num(tolerance) + " rad", depth);
+      if (depth < -kTolerance) report("start guard box of " + Number(tolerance) + " rad", depth);
     }
   }
   t->samples = judge.samples();
