@@ -178,7 +178,9 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       "  urplan plan --scene mjcf/scenes/seed_workspace.xml --deg \\\n"
       "      --start -150,-80,75,-85,-90,0 --goal -275,-80,75,-85,-90,0 --out t.json\n"
       "  urplan plan --problem mjcf/problems/seed.json --goal-pose 'p[0.2,-0.4,0.3,0,3.14,0]' \\\n"
-      "      --goal-branch any --out pose.json");
+      "      --goal-branch any --out pose.json\n"
+      "  urplan plan --request tests/data/moveit/ur5_cell_request.yaml --scene cell.xml \\\n"
+      "      --out cell.json");
   commands.push_back({app, [options] { return RunPlan(*options); }});
 }
 

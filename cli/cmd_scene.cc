@@ -109,6 +109,10 @@ void RegisterImportMoveIt(CLI::App& scene, Commands& commands) {
   app->add_option("--package-path", o->urdf.package_paths,
                   "Folders of ROS packages (as scene new)");
   app->add_option("--out", o->out, "The scene file to write")->required();
+  app->footer(
+      "Example:\n"
+      "  urplan scene import-moveit tests/data/moveit/ur5_cell_scene.yaml --robot mjcf/ur5.xml "
+      "--out cell.xml");
   commands.push_back({app, [o] {
                         std::vector<std::string> notes;
                         const std::string text =
@@ -488,6 +492,9 @@ void RegisterScene(CLI::App& root, Commands& commands) {
   scene->footer(
       "Examples:\n"
       "  urplan scene new --robot mjcf/ur5.xml --obstacles obs.csv --yaw-deg 22.5 --out lab.xml\n"
+      "  urplan scene new --robot ur5.urdf --srdf ur5.srdf --package-path ~/ws/src --out ur5.xml\n"
+      "  urplan scene import-moveit tests/data/moveit/ur5_cell_scene.yaml --robot mjcf/ur5.xml \\\n"
+      "      --out cell.xml\n"
       "  urplan scene list lab.xml --json\n"
       "  urplan scene add-capsule lab.xml --from 0.4,0,0 --to 0.4,0,0.5 --radius 0.05 --name post\n"
       "  urplan scene add-box lab.xml --pos 0.5,0,0.2 --size 0.1,0.2,0.05 --euler 0,0,30 --name "
