@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "src/app/moveit_yaml.h"
 #include "src/edit/mjcf_file.h"
 #include "src/edit/new_scene.h"
 #include "src/model/mujoco_handlers.h"
@@ -15,88 +16,7 @@
 namespace urplan {
 namespace {
 
-// A key's place in messages: "world.collision_objects[2].primitives[0].dimensions".
-struct Where {
-  std::string file;
-  std::string key;
-  Where operator/(const std::string& child) const { return {file, key + "." + child}; }
-  Where operator[](std::size_t i) const { return {file, key + "[" + std::to_string(i) + "]"}; }
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw InputError(file + ": " + key + ": " + what);
-  }
-};
-
-YAML::Node Load(const std::string& path) {
-  const std::string text = ReadFileBytes(path);
-  try {
-    YAML::Node doc = YAML::Load(text);
-    if (!doc.IsMap()) throw InputError(path + ": not a YAML mapping (a MoveIt message)");
-    return doc;
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ": not YAML: line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-}
-
-double Number(const YAML::Node& n, const Where& w) {
-  if (!n || !n.IsScalar()) w.Fail("expected a number");
-  try {
-    const double v = n.as<double>();
-    if (!std::isfinite(v)) w.Fail("expected a finite number, got " + n.as<std::string>());
-    return v;
-  } catch (const YAML::Exception&) {
-    w.Fail("expected a number, got '" + n.as<std::string>() + "'");
-  }
-}
-
-std::vector<double> Numbers(const YAML::Node& n, const Where& w) {
-  if (!n || !n.IsSequence()) w.Fail("expected a list of numbers");
-  std::vector<double> out;
-  for (std::size_t i = 0; i < n.size(); ++i) out.push_back(Number(n[i], w[i]));
-  return out;
-}
-
-// geometry_msgs/Point: {x, y, z} or [x, y, z].
-Eigen::Vector3d Point(const YAML::Node& n, const Where& w) {
-  if (n && n.IsSequence()) {
-    const std::vector<double> v = Numbers(n, w);
-    if (v.size() != 3) w.Fail("expected 3 numbers [x, y, z], got " + std::to_string(v.size()));
-    return {v[0], v[1], v[2]};
-  }
-  if (!n || !n.IsMap()) w.Fail("expected a point {x, y, z}");
-  return {Number(n["x"], w / "x"), Number(n["y"], w / "y"), Number(n["z"], w / "z")};
-}
-
-// geometry_msgs/Quaternion: {x, y, z, w} or [x, y, z, w]; unit within 1e-6 (then normalised).
-Eigen::Quaterniond Orientation(const YAML::Node& n, const Where& w) {
-  double x, y, z, qw;
-  if (n && n.IsSequence()) {
-    const std::vector<double> v = Numbers(n, w);
-    if (v.size() != 4) w.Fail("expected 4 numbers [x, y, z, w], got " + std::to_string(v.size()));
-    x = v[0], y = v[1], z = v[2], qw = v[3];
-  } else {
-    if (!n || !n.IsMap()) w.Fail("expected a quaternion {x, y, z, w}");
-    x = Number(n["x"], w / "x"), y = Number(n["y"], w / "y"), z = Number(n["z"], w / "z");
-    qw = Number(n["w"], w / "w");
-  }
-  Eigen::Quaterniond q(qw, x, y, z);
-  if (std::abs(q.norm() - 1) > 1e-6) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", q.norm());
-    w.Fail(std::string("a quaternion of norm ") + buf + ", not a unit one (1 within 1e-6)");
-  }
-  return q.normalized();
-}
-
-// geometry_msgs/Pose; an absent pose is the identity.
-Eigen::Isometry3d PoseOf(const YAML::Node& n, const Where& w) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  if (!n) return t;
-  if (!n.IsMap()) w.Fail("expected a pose {position, orientation}");
-  if (n["position"]) t.translation() = Point(n["position"], w / "position");
-  if (n["orientation"])
-    t.linear() = Orientation(n["orientation"], w / "orientation").toRotationMatrix();
-  return t;
-}
+using namespace moveit_yaml;
 
 // shape_msgs/SolidPrimitive's type: its number or name.
 std::string PrimitiveType(const YAML::Node& n, const Where& w) {
@@ -149,21 +69,6 @@ Obstacle Primitive(const std::string& type, const std::vector<double>& d,
   }
   CheckObstacle(o, w.file + ": " + w.key);
   return o;
-}
-
-JointValues JointState(const YAML::Node& n, const Where& w) {
-  JointValues out;
-  if (!n) return out;
-  const YAML::Node names = n["name"], positions = n["position"];
-  if (!names || !names.IsSequence()) (w / "name").Fail("expected a list of joint names");
-  const std::vector<double> values = Numbers(positions, w / "position");
-  if (values.size() != names.size()) {
-    (w / "position")
-        .Fail(std::to_string(values.size()) + " positions for " + std::to_string(names.size()) +
-              " names");
-  }
-  for (std::size_t i = 0; i < names.size(); ++i) out[names[i].as<std::string>()] = values[i];
-  return out;
 }
 
 }  // namespace
@@ -231,60 +136,6 @@ MoveItScene ReadMoveItScene(const std::string& path) {
     }
   }
   return out;
-}
-
-MoveItRequest ReadMoveItRequest(const std::string& path) {
-  const YAML::Node doc = Load(path);
-  if (!doc["start_state"] && !doc["goal_constraints"]) {
-    throw InputError(path +
-                     ": not a motion plan request (moveit_msgs/MotionPlanRequest has "
-                     "start_state and goal_constraints)");
-  }
-  MoveItRequest out;
-  if (doc["group_name"]) out.group = doc["group_name"].as<std::string>();
-  if (doc["start_state"] && doc["start_state"]["joint_state"]) {
-    out.start = JointState(doc["start_state"]["joint_state"], {path, "start_state.joint_state"});
-  }
-  const YAML::Node goals = doc["goal_constraints"];
-  if (!goals || !goals.IsSequence() || goals.size() == 0) {
-    Where{path, "goal_constraints"}.Fail("expected a list of goal constraint sets");
-  }
-  for (std::size_t i = 0; i < goals.size(); ++i) {
-    const Where w = Where{path, "goal_constraints"}[i];
-    const YAML::Node joints = goals[i]["joint_constraints"];
-    if (!joints || !joints.IsSequence() || joints.size() == 0) {
-      (w / "joint_constraints")
-          .Fail("no joint constraints (position and orientation goals are not read yet)");
-    }
-    JointValues goal;
-    for (std::size_t k = 0; k < joints.size(); ++k) {
-      const Where jw = (w / "joint_constraints")[k];
-      if (!joints[k]["joint_name"]) (jw / "joint_name").Fail("expected a joint name");
-      goal[joints[k]["joint_name"].as<std::string>()] =
-          Number(joints[k]["position"], jw / "position");
-    }
-    out.goals.push_back(goal);
-  }
-  if (out.goals.size() > 1) {
-    out.notes.push_back(path + ": " + std::to_string(out.goals.size()) +
-                        " goal constraint sets: the first is planned to");
-  }
-  return out;
-}
-
-JointVector ArmValues(const Scene& scene, const JointValues& values, const std::string& what) {
-  JointVector q;
-  std::string missing;
-  for (int i = 0; i < kArmJoints; ++i) {
-    const auto it = values.find(scene.joint_names()[i]);
-    if (it == values.end()) {
-      missing += (missing.empty() ? "" : ", ") + scene.joint_names()[i];
-      continue;
-    }
-    q[i] = it->second;
-  }
-  if (!missing.empty()) throw InputError(what + ": no value for the arm's joints " + missing);
-  return q;
 }
 
 std::string ImportMoveItScene(const std::string& scene_yaml, const std::string& robot,
