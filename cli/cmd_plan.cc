@@ -4,7 +4,7 @@
 
 #include "cli/cli.h"
 #include "planners/registry.h"
-#include "src/app/moveit.h"
+#include "src/app/moveit_request.h"
 #include "src/app/plan.h"
 #include "src/core/joint_input.h"
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/app/moveit.h"
+#include "src/app/moveit_request.h"
 #include "src/collision/collision_checker.h"
 #include "src/io/trajectory_file.h"
 #include "src/model/scene.h"

@@ -35,20 +35,6 @@ struct MoveItScene {
 // not unit, a wrong count of dimensions.
 MoveItScene ReadMoveItScene(const std::string& path);
 
-struct MoveItRequest {
-  std::string group;
-  JointValues start;               // start_state.joint_state
-  std::vector<JointValues> goals;  // goal_constraints[k].joint_constraints, by name
-  std::vector<std::string> notes;
-};
-// Throws InputError naming the file and key for a YAML that is not a request, a goal set with
-// no joint constraints (position and orientation goals are not read yet), a non-finite value.
-MoveItRequest ReadMoveItRequest(const std::string& path);
-
-// The arm's six values from values by name (other joints ignored); throws InputError naming
-// `what` and each arm joint that is missing.
-JointVector ArmValues(const Scene& scene, const JointValues& values, const std::string& what);
-
 // `scene new` with the planning scene's objects as obstacles (ids as geom names), the robot a
 // URDF (with `urdf`'s SRDF and packages) or an MJCF file. Objects in a frame other than the world
 // are placed where the robot's body of that name is, when it is fixed to the world; otherwise

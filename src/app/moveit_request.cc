@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "src/app/moveit.h"
+#include "src/app/moveit_request.h"
 #include "src/app/moveit_yaml.h"
 
 namespace urplan {
