@@ -102,8 +102,11 @@ void RegisterImportMoveIt(CLI::App& scene, Commands& commands) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = scene.add_subcommand(
-      "import-moveit", "A scene from a MoveIt planning scene (YAML) and the robot (URDF or MJCF)");
-  app->add_option("scene", o->yaml, "moveit_msgs/PlanningScene as YAML")->required();
+      "import-moveit",
+      "A scene from a MoveIt planning scene (YAML or .scene text) and the robot (URDF or MJCF)");
+  app->add_option("scene", o->yaml,
+                  "moveit_msgs/PlanningScene as YAML, or MoveIt's .scene text (by the extension)")
+      ->required();
   app->add_option("--robot", o->robot, "The robot: URDF (with --srdf) or MJCF")->required();
   app->add_option("--srdf", o->urdf.srdf, "The URDF robot's SRDF (as scene new)");
   app->add_option("--package-path", o->urdf.package_paths,

@@ -79,4 +79,20 @@ void CheckObstacle(const Obstacle& o, const std::string& what) {
   }
 }
 
+std::string ObstacleGeometry(const Obstacle& o) {
+  if (HasSegment(o.type)) {
+    return "fromto=\"" + Numbers({o.from[0], o.from[1], o.from[2], o.to[0], o.to[1], o.to[2]}) +
+           "\" size=\"" + Number(o.radius) + "\"";
+  }
+  if (o.type == ObstacleType::kSphere) {
+    return "pos=\"" + Numbers({o.pos[0], o.pos[1], o.pos[2]}) + "\" size=\"" + Number(o.radius) +
+           "\"";
+  }
+  // A quaternion as written, normalised only when it is not a unit one already.
+  const Eigen::Vector4d q = std::abs(o.quat.norm() - 1) < 1e-12 ? o.quat : o.quat.normalized();
+  return "pos=\"" + Numbers({o.pos[0], o.pos[1], o.pos[2]}) + "\" size=\"" +
+         Numbers({o.size[0], o.size[1], o.size[2]}) + "\" quat=\"" +
+         Numbers({q[0], q[1], q[2], q[3]}) + "\"";
+}
+
 }  // namespace urplan

@@ -45,4 +45,9 @@ bool HasSegment(ObstacleType t);
 // InputError starting with `what`.
 void CheckObstacle(const Obstacle& o, const std::string& what);
 
+// The attributes that place and size the geom in MJCF, as urplan writes them: fromto and size
+// (capsules, cylinders), pos and size (spheres), pos, size and quat (boxes; a quat, not euler, so
+// that it means the same whatever the file's compiler angle and eulerseq).
+std::string ObstacleGeometry(const Obstacle& o);
+
 }  // namespace urplan

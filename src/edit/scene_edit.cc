@@ -215,22 +215,8 @@ std::string SceneFile::FreeName() const {
 
 std::string SceneFile::ObstacleLine(const Obstacle& o) const {
   // The type is written even with class="obstacle": the class's default type is a capsule.
-  std::string geometry;
-  if (HasSegment(o.type)) {
-    geometry = "fromto=\"" + Numbers({o.from[0], o.from[1], o.from[2], o.to[0], o.to[1], o.to[2]}) +
-               "\" size=\"" + Number(o.radius) + "\"";
-  } else if (o.type == ObstacleType::kSphere) {
-    geometry =
-        "pos=\"" + Numbers({o.pos[0], o.pos[1], o.pos[2]}) + "\" size=\"" + Number(o.radius) + "\"";
-  } else {
-    // quat, not euler: it means the same whatever the file's compiler angle and eulerseq.
-    const Eigen::Vector4d q = UnitQuat(o.quat);
-    geometry = "pos=\"" + Numbers({o.pos[0], o.pos[1], o.pos[2]}) + "\" size=\"" +
-               Numbers({o.size[0], o.size[1], o.size[2]}) + "\" quat=\"" +
-               Numbers({q[0], q[1], q[2], q[3]}) + "\"";
-  }
   return "<geom name=\"" + o.name + "\"" + (obstacle_class_ ? " class=\"obstacle\"" : "") +
-         " type=\"" + TypeName(o.type) + "\" " + geometry +
+         " type=\"" + TypeName(o.type) + "\" " + ObstacleGeometry(o) +
          (obstacle_class_ ? "" : " rgba=\"0.8 0.35 0.3 0.9\"") + "/>";
 }
 
