@@ -399,6 +399,30 @@ TEST(MoveItSceneParts, AnAttachedObjectMovesWithItsLinkAndCollides) {
             "wrist_3_link");
 }
 
+TEST(MoveItSceneParts, AnAttachedObjectOnTheMoveItRobotFromUrdf) {
+  const std::string urdf = testing::SharedModel("ur5_robotiq85/ur5.urdf");
+  if (urdf.empty()) GTEST_SKIP() << "../shared/models is absent";
+  testing::TempDir dir;
+  // A scene written from a URDF has no <default>: MuJoCo 2.2.2 then knows no class "main".
+  const std::string yaml = dir.Write(
+      "held.yaml",
+      "robot_state:\n  attached_collision_objects:\n    - link_name: robotiq_85_base_link\n"
+      "      touch_links: [robotiq_85_base_link]\n      object:\n        id: held\n        "
+      "header: {frame_id: robotiq_85_base_link}\n        primitives: [{type: box, dimensions: "
+      "[0.05, 0.05, 0.1]}]\n        primitive_poses: [{position: [0.15, 0, 0]}]\n");
+  const std::string scene = (dir.path() / "held.xml").string();
+  const auto r = RunCli({"scene", "import-moveit", yaml, "--robot", urdf, "--srdf",
+                         testing::SharedModel("ur5_robotiq85/ur5.srdf"), "--out", scene});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  SceneOptions o;
+  o.tcp = "robotiq_85_base_link";
+  const auto s = Scene::Load(scene, o);
+  const int body = mj_name2id(s->model(), mjOBJ_BODY, "held");
+  ASSERT_GE(body, 0);
+  EXPECT_STREQ(mj_id2name(s->model(), mjOBJ_BODY, s->model()->body_parentid[body]),
+               "robotiq_85_base_link");
+}
+
 TEST(MoveItSceneParts, SceneTextInBothFormatsGivesTheYamlsGeoms) {
   testing::TempDir dir;
   const Imported yaml = Import(dir, kBin, "yaml");

@@ -139,6 +139,8 @@ std::string AddSceneParts(const std::string& input, const std::string& out, cons
   }
   if (!worldbody) throw InputError(out + ": no <worldbody>");
   const XmlText::Tag& root = x.tags().at(0);
+  bool defaults = false;
+  for (const auto& t : x.tags()) defaults = defaults || t.name == "default";
   if (!parts.meshes.empty()) {
     const fs::path folder = MeshFolder(x, out);
     std::string section = "<asset>\n";
@@ -149,8 +151,10 @@ std::string AddSceneParts(const std::string& input, const std::string& out, cons
   for (const PartBody& b : parts.bodies) {
     const XmlText::Tag* parent = b.parent.empty() ? worldbody : FindBody(x, b.parent);
     const std::string indent(2 * (parent->depth + 2), ' ');
-    // childclass="main": the parent's childclass (a robot's) must not restyle the parts.
-    std::string body = "<body" + Attr("name", b.name) + " childclass=\"main\">\n";
+    // childclass="main": a parent's childclass (a robot's) must not restyle the parts. MuJoCo
+    // 2.2.2 knows the class "main" only in a model with a <default> (measured).
+    std::string body =
+        "<body" + Attr("name", b.name) + (defaults ? " childclass=\"main\"" : "") + ">\n";
     if (!b.comment.empty()) body += indent + "<!-- " + b.comment + " -->\n";
     for (const PartGeom& g : b.geoms) body += indent + GeomLine(g) + "\n";
     x.InsertChildLine(*parent, body + std::string(2 * (parent->depth + 1), ' ') + "</body>");
