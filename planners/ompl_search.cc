@@ -15,6 +15,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
+#include <cmath>
 #include <mutex>
 
 #include "planners/ompl_planner.h"
@@ -124,9 +125,14 @@ class OmplSearch : public SearchAlgorithm {
                                ? 86400.0
                                : 0.8 * std::chrono::duration<double>(deadline - now).count();
     // The deadline, and the (global, shared) time check: OMPL's own is a wall-clock duration.
+    // A CPU-time limit likewise: 80 % of this thread's CPU time left.
+    const double cpu_left = context.stop.cpu_seconds_left();
+    const StopCondition cpu = std::isfinite(cpu_left)
+                                  ? StopCondition::AfterThreadCpu(0.8 * cpu_left)
+                                  : StopCondition::Never();
     const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
         ob::timedPlannerTerminationCondition(std::max(seconds, 0.0)),
-        ob::PlannerTerminationCondition([&] { return context.TimeUp(); }));
+        ob::PlannerTerminationCondition([&] { return context.TimeUp() || cpu(); }));
     const ob::PlannerStatus status = setup.solve(ptc);
     ob::PlannerData data(si);
     setup.getPlannerData(data);

@@ -100,7 +100,9 @@ PlanResult Solve(SearchAlgorithm& algorithm_ref, const JointVector& start,
   if (all_goals.empty()) throw std::invalid_argument("Solve: no goal");
   const JointVector& goal = all_goals.front();
   const auto t0 = Clock::now();
-  const StopCondition stop = StopCondition::After(options.time_limit) || options.stop;
+  StopCondition stop = StopCondition::After(options.time_limit) || options.stop;
+  if (options.cpu_time_limit > 0)
+    stop = stop || StopCondition::AfterThreadCpu(options.cpu_time_limit);
   SearchAlgorithm* const algorithm = &algorithm_ref;
   CheckerOptions padded_options;
   padded_options.padding = options.padding;

@@ -36,6 +36,9 @@ const char* ToString(PlanStatus status);
 struct PlannerOptions {
   std::uint64_t seed = 1;
   double time_limit = 5.0;  // seconds, for the whole call, post-processing included
+  // Seconds of CPU time of the thread that calls (StopCondition::AfterThreadCpu), for the whole
+  // call, beside the wall-clock time_limit: the same work is done on a busy machine. 0: none.
+  double cpu_time_limit = 0.0;
   std::int64_t max_iterations = 1000000;
   double resolution = kPi / 180.0;  // edge resolution: radians of the fastest-moving joint
   double padding = 0.001;           // metres of clearance planned around every geom

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <random>
+#include <thread>
 
 #include "planners/planner.h"
 #include "planners/registry.h"
@@ -96,6 +99,81 @@ TEST(Solve, TakesTheAlgorithmAndTheGenerator) {
   other.rrt_connect.step = 0.05;
   const PlanResult stepped = PlanPath("rrt-connect", scene, problem.start, problem.goal, other);
   EXPECT_NE(stepped.stats.nodes, named.stats.nodes);
+}
+
+// StopCondition::AfterThreadCpu: no verdict depends on a clock; each asserts a bound that holds
+// whenever the stop happened (the thread spent at least the limit).
+TEST(ThreadCpuLimit, StopsOnlyOnceTheThreadHasSpentIt) {
+  const double limit = 0.05;
+  const double before = StopCondition::ThreadCpuSeconds();
+  const StopCondition stop = StopCondition::AfterThreadCpu(limit);
+  EXPECT_LE(stop.cpu_seconds_left(), limit);
+  long long polls = 0;
+  volatile double sink = 0;
+  while (!stop()) {
+    for (int i = 0; i < 1000; ++i) sink = sink + std::sqrt(static_cast<double>(i));
+    ++polls;
+  }
+  // It stopped, so the thread spent at least the limit (whatever the wall clock did meanwhile).
+  EXPECT_GE(StopCondition::ThreadCpuSeconds() - before, limit);
+  EXPECT_GT(polls, 0);
+  EXPECT_LE(stop.cpu_seconds_left(), 0.0);
+}
+
+TEST(ThreadCpuLimit, AtOnceForNothingAndComposes) {
+  EXPECT_TRUE(StopCondition::AfterThreadCpu(0.0)());
+  EXPECT_TRUE(StopCondition::AfterThreadCpu(-1.0)());
+  EXPECT_TRUE(StopCondition::AfterThreadCpu(std::numeric_limits<double>::quiet_NaN())());
+  EXPECT_FALSE(StopCondition::AfterThreadCpu(1e6)());
+  EXPECT_TRUE(std::isinf(StopCondition::Never().cpu_seconds_left()));
+  // With a deadline or a predicate: the earlier CPU limit is kept, either side.
+  const StopCondition both = StopCondition::After(1e6) || StopCondition::AfterThreadCpu(1e6);
+  EXPECT_FALSE(both());
+  EXPECT_LE(both.cpu_seconds_left(), 1e6);
+  EXPECT_TRUE((StopCondition::AfterThreadCpu(1e6) || StopCondition::AfterThreadCpu(0.0))());
+  EXPECT_TRUE((StopCondition::AfterThreadCpu(0.0) || StopCondition::AfterThreadCpu(1e6))());
+  // Made on another thread: it reads that thread's clock, which has stopped spending.
+  StopCondition other;
+  std::thread([&] { other = StopCondition::AfterThreadCpu(1e6); }).join();
+  EXPECT_FALSE(other.cpu_seconds_left() < 0);  // NaN or positive, never spent by this thread
+}
+
+// A search that spins until told to stop: the planner frame gives it the CPU-time limit of
+// PlannerOptions::cpu_time_limit (the wall-clock limit a safety net far above).
+class SpinUntilStopped : public SearchAlgorithm {
+ public:
+  SearchOutcome Search(const SearchContext& context) override {
+    cpu_left_at_start = context.stop.cpu_seconds_left();
+    volatile double sink = 0;
+    while (!context.TimeUp()) {
+      for (int i = 0; i < 1000; ++i) sink = sink + std::sqrt(static_cast<double>(i));
+    }
+    SearchOutcome out;
+    out.status = PlanStatus::kTimeout;
+    return out;
+  }
+  double cpu_left_at_start = 0;
+};
+
+TEST(ThreadCpuLimit, PlannerOptionsReachTheSearch) {
+  const Problem problem = LoadProblem(testing::SourcePath("mjcf/problems/seed.json"));
+  const auto scene = Scene::Load(problem.scene_path);
+  PlannerOptions options;
+  options.time_limit = testing::kSafetyNetSeconds;
+  options.cpu_time_limit = 0.05;
+  SpinUntilStopped search;
+  std::mt19937_64 rng(1);
+  const double before = StopCondition::ThreadCpuSeconds();
+  const PlanResult r = Solve(search, problem.start, {problem.goal}, scene, options, rng);
+  EXPECT_EQ(r.status, PlanStatus::kTimeout);
+  EXPECT_GE(StopCondition::ThreadCpuSeconds() - before, options.cpu_time_limit);
+  EXPECT_LE(search.cpu_left_at_start, options.cpu_time_limit);
+  // Without it, the search sees no CPU limit.
+  options.cpu_time_limit = 0;
+  options.stop = StopCondition::When([] { return true; });
+  SpinUntilStopped unlimited;
+  (void)Solve(unlimited, problem.start, {problem.goal}, scene, options, rng);
+  EXPECT_TRUE(std::isinf(unlimited.cpu_left_at_start));
 }
 
 }  // namespace
