@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 
 #include "cli/cli.h"
 #include "planners/registry.h"
@@ -16,6 +17,8 @@ struct BenchPlanOptions {
   std::vector<std::string> planners;
   int runs = 50;
   double time_limit = 5.0;
+  double cpu_time_limit = 0.0;
+  CLI::Option* time_limit_option = nullptr;
   bool json = false;
 };
 
@@ -26,6 +29,13 @@ int RunBenchPlan(BenchPlanOptions options) {
   }
   if (options.planners.empty()) options.planners = DefaultPlannerNames();
   for (const auto& p : options.planners) MakeSearchAlgorithm(p);  // unknown names fail first
+  RunLimits limits;
+  limits.time_limit = options.time_limit;
+  limits.cpu_time_limit = options.cpu_time_limit;
+  // A CPU-time limit alone: no wall-clock limit, so that a busy machine gives the same answers.
+  if (options.cpu_time_limit > 0 && options.time_limit_option->count() == 0) {
+    limits.time_limit = std::numeric_limits<double>::infinity();
+  }
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   if (!options.json) {
     std::printf("%-12s %-28s %5s %7s %9s %9s %9s %9s %9s %8s %8s %13s %9s\n", "planner", "problem",
@@ -40,14 +50,14 @@ int RunBenchPlan(BenchPlanOptions options) {
       for (int run = 0; run < options.runs; ++run) {
         jobs.push_back({planner, path, &problem, scene, static_cast<std::uint64_t>(run + 1)});
       }
-      const std::vector<RunRecord> records = RunJobs(jobs, options.time_limit, 1, false, nullptr);
+      const std::vector<RunRecord> records = RunJobs(jobs, limits, 1, false, nullptr);
       // One problem asked for: an invalid start or goal is bad input (a suite counts it).
       for (const RunRecord& r : records) {
         if (!r.message.empty()) throw InputError(path + ": " + r.message);
       }
       std::vector<const RunRecord*> runs;
       for (const RunRecord& r : records) runs.push_back(&r);
-      const auto r = Aggregate(runs, options.time_limit);
+      const auto r = Aggregate(runs, limits.time_limit, limits.cpu_time_limit);
       results.push_back(r);
       if (!options.json) {
         std::printf(
@@ -81,9 +91,15 @@ void RegisterBenchPlan(CLI::App& bench, Commands& commands) {
   app->add_option("--runs", options->runs, "Seeds 1..N per planner and problem")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  app->add_option("--time-limit", options->time_limit, "Seconds per run")
-      ->check(CLI::Range(0.001, 3600.0))
-      ->capture_default_str();
+  options->time_limit_option =
+      app->add_option("--time-limit", options->time_limit,
+                      "Wall-clock seconds per run (off when only --cpu-time-limit is given)")
+          ->check(CLI::Range(0.001, 3600.0))
+          ->capture_default_str();
+  app->add_option("--cpu-time-limit", options->cpu_time_limit,
+                  "CPU seconds of the planning thread per run, beside the wall clock's: the same "
+                  "answers on a busy machine")
+      ->check(CLI::Range(0.001, 3600.0));
   app->add_flag("--json", options->json, "Print the figures as JSON");
   app->footer(
       "Examples:\n"

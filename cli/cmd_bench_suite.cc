@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 
 #include "cli/cli.h"
 #include "planners/ompl_planner.h"
@@ -30,6 +31,11 @@ int RunSuite(const SuiteOptions& o) {
   });
   for (const std::string& note : out.notes) std::cerr << "urplan bench: " << note << "\n";
   PrintJson(out.summary);
+  if (out.signal) {
+    std::cerr << "urplan bench: interrupted; results.json and report.md hold the "
+              << out.summary["runs"].get<std::size_t>() << " runs that finished\n";
+    return 128 + out.signal;
+  }
   return kExitOk;
 }
 
@@ -39,6 +45,14 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
   auto o = std::make_shared<SuiteOptions>();
   bench.add_option("--suite", o->suites, "Folder of problem JSON files (repeatable; recursive)");
   bench.add_option("--problem", o->problems, "Problem JSON (repeatable)");
+  bench.add_option("--moveit", o->moveit,
+                   "A MotionBenchMaker folder: SCENARIO/sceneNNNN.yaml + requestNNNN.yaml (or one "
+                   "scenario's folder); needs --robot");
+  bench.add_option("--robot", o->robot,
+                   "--moveit's robot: an MJCF file or a URDF (with --srdf, --package-path)");
+  bench.add_option("--srdf", o->urdf.srdf, "The URDF robot's SRDF (as scene new)");
+  bench.add_option("--package-path", o->urdf.package_paths,
+                   "Folders of ROS packages for package:// paths (repeatable; as scene new)");
   bench
       .add_option("--planners", o->planners,
                   "Comma-separated planners (default: ours and, when built with OMPL, "
@@ -47,29 +61,52 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
   bench.add_option("--runs", o->runs, "Seeds 1..N per planner and problem")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  bench.add_option("--time-limit", o->time_limit, "Seconds per run")
-      ->check(CLI::Range(0.001, 3600.0))
-      ->capture_default_str();
+  CLI::Option* time_limit =
+      bench
+          .add_option("--time-limit", o->time_limit,
+                      "Wall-clock seconds per run (off when only --cpu-time-limit is given)")
+          ->check(CLI::Range(0.001, 3600.0))
+          ->capture_default_str();
+  bench
+      .add_option("--cpu-time-limit", o->cpu_time_limit,
+                  "CPU seconds of the planning thread per run, beside the wall clock's: the same "
+                  "answers on a busy machine")
+      ->check(CLI::Range(0.001, 3600.0));
   bench.add_option("--threads", o->threads, "Runs in parallel (one checker each)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  bench.add_option("--out", o->out, "Folder for results.json, report.md, plots/, ompl/*.log");
+  bench.add_option("--out", o->out,
+                   "Folder for results.json, report.md, plots/, ompl/*.log (and scenes/)");
   bench.add_flag("--no-plots", o->no_plots, "Skip the gnuplot PNGs");
   bench.add_option("--baseline", o->baseline,
                    "An earlier results.json: report.md adds a before -> after table");
   bench.footer(
+      "report.md and results.json hold a table per problem and one per scenario (a problem's\n"
+      "folder): solved / valid / total runs per planner, median and p95 of the whole call, the\n"
+      "search, smoothing and certification, path length and waypoints. A problem whose start or\n"
+      "goal is invalid, or whose MoveIt scene or request cannot be read, is counted invalid and\n"
+      "the runs go on. Ctrl-C stops the runs in progress and writes what finished, marked\n"
+      "\"interrupted\": true (exit 130).\n\n"
       "Examples:\n"
       "  urplan bench --suite mjcf/problems --runs 20 --threads 2 --out bench/\n"
       "  urplan bench --problem mjcf/problems/seed.json --planners rrt-connect,ompl:RRTConnect "
       "--runs 50 --out seed_bench/\n"
+      "  urplan bench --moveit mbm/ --robot ur5.urdf --srdf ur5.srdf --package-path ~/ws/src \\\n"
+      "    --planners rrt-connect --runs 1 --cpu-time-limit 5 --out mbm_bench/\n"
       "  urplan bench checker --scene mjcf/scenes/seed_workspace.xml");
-  commands.push_back({&bench, [o] {
+  commands.push_back({&bench, [o, time_limit] {
                         if (o->out.empty()) {
                           throw InputError(
                               "urplan bench needs --out DIR (or a subcommand: " +
                               std::string("checker, plan, verify, play, ik, generate)"));
                         }
-                        return RunSuite(*o);
+                        SuiteOptions options = *o;
+                        // A CPU-time limit alone: no wall-clock limit, so that a busy machine
+                        // gives the same answers.
+                        if (options.cpu_time_limit > 0 && time_limit->count() == 0) {
+                          options.time_limit = std::numeric_limits<double>::infinity();
+                        }
+                        return RunSuite(options);
                       }});
 }
 

@@ -1,6 +1,7 @@
 // urplan plan: a collision-free path from start to goal, written as trajectory JSON (and CSV).
 #include <cstdio>
 #include <iostream>
+#include <limits>
 
 #include "cli/cli.h"
 #include "planners/registry.h"
@@ -52,18 +53,23 @@ int RunPlan(const PlanOptions& options) {
       if (options.goal_branch_option->count() > 0) goal_pose->branch = options.goal_branch;
     }
   } else if (!options.request.empty()) {
-    // A MoveIt motion plan request: its start and its first joint goal, by joint name.
+    // A MoveIt motion plan request: its start and goals, by joint name (src/app/moveit_request.h).
     const MoveItRequest r = ReadMoveItRequest(options.request);
-    for (const std::string& note : r.notes) std::cerr << "urplan plan: " << note << "\n";
-    scene = Scene::Load(options.scene, options.scene_flags.options());
-    start = options.start.empty()
-                ? ArmValues(*scene, r.start, options.request + ": start_state.joint_state")
-                : ParseJointList(options.start, options.degrees, "--start");
-    if (!goal_pose) {
-      goal = options.goal.empty()
-                 ? ArmValues(*scene, r.goals[0], options.request + ": goal_constraints[0]")
-                 : ParseJointList(options.goal, options.degrees, "--goal");
+    SceneOptions scene_options = options.scene_flags.options();
+    scene = Scene::Load(options.scene, scene_options);
+    std::vector<std::string> notes = r.notes;
+    const Problem p = ProblemFromMoveItRequest(r, *scene, options.scene, &notes);
+    for (const std::string& note : notes) std::cerr << "urplan plan: " << note << "\n";
+    start =
+        options.start.empty() ? p.start : ParseJointList(options.start, options.degrees, "--start");
+    if (!goal_pose && !options.goal.empty()) {
+      goal = ParseJointList(options.goal, options.degrees, "--goal");
+    } else if (!goal_pose) {
+      goal = p.goal;
+      request.more_goals = p.more_goals;
+      if (p.goal_pose) goal_pose = GoalPoseRequest{*p.goal_pose, "nearest"};
     }
+    request.problem_path = options.request;
   } else {
     if (options.start.empty())
       throw InputError("--scene needs a start: --start Q (or --request R)");
@@ -158,6 +164,15 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
   app->add_option("--time-limit", po.time_limit, "Seconds for the whole call")
       ->check(CLI::Range(0.001, 86400.0))
       ->capture_default_str();
+  app->add_option("--cpu-time-limit", po.cpu_time_limit,
+                  "CPU seconds of the planning thread for the whole call, beside --time-limit "
+                  "(alone, it turns the wall-clock limit off): the same answer on a busy machine")
+      ->check(CLI::Range(0.001, 86400.0))
+      ->each([&po, app](const std::string&) {
+        if (app->get_option("--time-limit")->count() == 0) {
+          po.time_limit = std::numeric_limits<double>::infinity();
+        }
+      });
   app->add_option("--resolution-deg", options->resolution_deg,
                   "Edge resolution: degrees of the fastest-moving joint between checks")
       ->check(CLI::Range(1e-4, 90.0))

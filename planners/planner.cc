@@ -157,14 +157,30 @@ PlanResult Solve(SearchAlgorithm& algorithm_ref, const JointVector& start,
   }
   std::vector<JointVector> goals = {goal};
   if (algorithm->MultipleGoals()) goals = all_goals;
-  for (std::size_t i = 0; i < goals.size(); ++i) {
-    const std::string what = goals.size() == 1 ? "goal" : "goal " + std::to_string(i + 1);
-    if (auto why = ProblemWithEndpoint(what, goals[i], exact, options.padding); !why.empty()) {
-      return finish(PlanStatus::kInvalidGoal, why);
+  // Several goals are alternatives: the invalid ones are left out, and only when every one is
+  // invalid is the goal invalid (the first one's reason given).
+  {
+    std::vector<JointVector> valid;
+    std::string first_why;
+    for (std::size_t i = 0; i < goals.size(); ++i) {
+      const std::string what = goals.size() == 1 ? "goal" : "goal " + std::to_string(i + 1);
+      auto why = ProblemWithEndpoint(what, goals[i], exact, options.padding);
+      if (why.empty()) {
+        valid.push_back(goals[i]);
+      } else if (first_why.empty()) {
+        first_why = why;
+      }
     }
+    if (valid.empty()) {
+      return finish(PlanStatus::kInvalidGoal, goals.size() == 1
+                                                  ? first_why
+                                                  : "all " + std::to_string(goals.size()) +
+                                                        " goals are invalid; " + first_why);
+    }
+    goals = std::move(valid);
   }
 
-  SearchContext context{start, goal, options, motion, rng, stop, goals};
+  SearchContext context{start, goals.front(), options, motion, rng, stop, goals};
   SearchOutcome outcome = algorithm->Search(context);
   end_phase(result.stats.search);
   result.stats.plan_ms = result.stats.search.ms;

@@ -101,7 +101,7 @@ TEST(Bench, TheApplicationLayerRunsAggregatesAndLogs) {
   }
   int progress = 0;
   const std::vector<RunRecord> records =
-      RunJobs(jobs, testing::kSafetyNetSeconds, 2, true, [&](int done, int total) {
+      RunJobs(jobs, RunLimits{testing::kSafetyNetSeconds}, 2, true, [&](int done, int total) {
         EXPECT_EQ(total, 4);
         progress = std::max(progress, done);
       });

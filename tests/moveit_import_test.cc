@@ -65,7 +65,7 @@ TEST(MoveItScene, ImportPlanAndVerifyFromARequest) {
   const Path path = LoadTrajectory(out, *s);
   const MoveItRequest request = ReadMoveItRequest(kRequest);
   EXPECT_EQ(path.front(), ArmValues(*s, request.start, "start"));
-  EXPECT_EQ(path.back(), ArmValues(*s, request.goals[0], "goal"));
+  EXPECT_EQ(path.back(), ProblemFromMoveItRequest(request, *s, "", nullptr).goal);
   EXPECT_EQ(RunCli({"verify", "--scene", scene, out}).exit_code, 0);
 }
 

@@ -104,6 +104,12 @@ CliResult CliProcess::Wait() {
   return result;
 }
 
+bool CliProcess::Exited() const {
+  siginfo_t info{};
+  return pid_ > 0 && waitid(P_PID, pid_, &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == pid_;
+}
+
 std::string CliProcess::Stderr() const { return ReadFile(dir_.path() / "stderr"); }
 
 CliResult RunCli(const std::vector<std::string>& args) { return CliProcess(args).Wait(); }

@@ -84,6 +84,8 @@ class CliProcess {
   void Signal(int signal);
   CliResult Wait();
   std::string Stderr() const;  // so far
+  // Whether the process has ended (it is not reaped: Wait still gives its status).
+  bool Exited() const;
 
  private:
   TempDir dir_;

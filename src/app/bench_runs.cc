@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <thread>
 
+#include "src/app/plan.h"
 #include "src/certify/verifier.h"
 #include "src/core/timing.h"
 
@@ -20,26 +22,45 @@ double Quantile(std::vector<double> values, double q) {
   return values[lo] + (at - lo) * (values[hi] - values[lo]);
 }
 
-std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_limit, int threads,
-                               bool verify, const std::function<void(int, int)>& progress) {
+std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, const RunLimits& limits,
+                               int threads, bool verify,
+                               const std::function<void(int, int)>& progress) {
   std::vector<RunRecord> records(jobs.size());
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   std::exception_ptr error;
   std::mutex error_mutex;
+  auto interrupted = [&limits] { return limits.interrupted && limits.interrupted(); };
   auto work = [&] {
     while (true) {
       const std::size_t i = next++;
       if (i >= jobs.size()) return;
+      if (interrupted()) continue;  // no new run starts; the record stays unfinished
       try {
         const BenchJob& job = jobs[i];
+        const Problem& problem = *job.problem;
         PlannerOptions po;
         po.seed = job.seed;
-        po.time_limit = time_limit;
-        const PlanResult r =
-            PlanPath(job.planner, job.scene, job.problem->start, job.problem->goal, po);
+        po.time_limit = limits.time_limit;
+        po.cpu_time_limit = limits.cpu_time_limit;
+        if (limits.interrupted) po.stop = StopCondition::When(limits.interrupted);
+        PlanResult r;
+        if (problem.goal_pose) {
+          // A pose goal as urplan plan takes it: its inverse-kinematics solutions first.
+          PlanRequest request;
+          request.planner = job.planner;
+          request.options = po;
+          request.goal_pose = GoalPoseRequest{*problem.goal_pose, problem.goal_branch};
+          r = Plan(job.scene, problem.start, problem.goal, request).result;
+        } else {
+          std::vector<JointVector> goals = {problem.goal};
+          goals.insert(goals.end(), problem.more_goals.begin(), problem.more_goals.end());
+          r = PlanPath(job.planner, job.scene, problem.start, goals, po);
+        }
+        if (interrupted()) continue;  // stopped by it, or ended beside it: not counted
         RunRecord& rec = records[i];
+        rec.finished = true;
         rec.planner = job.planner;
         rec.problem = job.problem_path;
         rec.seed = job.seed;
@@ -61,8 +82,17 @@ std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_li
         if (verify && r.status == PlanStatus::kSolved) {
           const auto t0 = std::chrono::steady_clock::now();
           VerifyOptions vo;
-          vo.start = job.problem->start;
-          vo.goal = job.problem->goal;
+          vo.start = problem.start;
+          // The goal the path reached: one of the problem's goals (within 1e-9 rad), or a pose
+          // goal's inverse-kinematics solution.
+          vo.goal = problem.goal;
+          if (problem.goal_pose) {
+            vo.goal = r.path.back();
+          } else {
+            for (const JointVector& g : problem.more_goals) {
+              if ((g - r.path.back()).cwiseAbs().maxCoeff() <= 1e-9) vo.goal = g;
+            }
+          }
           rec.verified = Verify(job.scene, r.path, vo).verified;
           rec.verify_ms =
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
@@ -89,7 +119,12 @@ std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_li
   return records;
 }
 
-nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, double time_limit) {
+nlohmann::ordered_json FiniteOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, double time_limit,
+                                 double cpu_time_limit) {
   std::vector<double> plan_ms, total_ms, checks, length, waypoints, raw_length, raw_waypoints;
   std::vector<double> iterations, escapes, clearance, verify_ms, all_ms, queries, timing_ms;
   // Per phase: ms, checks, distance queries.
@@ -160,7 +195,8 @@ nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, doub
           {"median_min_clearance", Quantile(clearance, 0.5)},
           {"verified_rate", solved ? static_cast<double>(verified) / solved : 0.0},
           {"median_verify_ms", Quantile(verify_ms, 0.5)},
-          {"time_limit_s", time_limit}};
+          {"time_limit_s", FiniteOrNull(time_limit)},
+          {"cpu_time_limit_s", cpu_time_limit}};
 }
 
 }  // namespace urplan

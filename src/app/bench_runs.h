@@ -19,7 +19,13 @@ struct RunRecord {
   PlannerStats stats;
   bool verified = false;  // the post-processed path, by urplan verify's rules
   double verify_ms = 0.0;
-  std::string message;  // an invalid start or goal: why
+  // An invalid start or goal, or a problem that could not be read (`unreadable`): why. Either
+  // counts the run as invalid (status kInvalidStart for an unreadable problem).
+  std::string message;
+  bool unreadable = false;
+  // Whether the run ran to its end: false for a run interrupted (RunLimits::interrupted) or
+  // never started because of it.
+  bool finished = false;
 };
 
 struct BenchJob {
@@ -30,14 +36,31 @@ struct BenchJob {
   std::uint64_t seed = 1;
 };
 
+// The limits of each run.
+struct RunLimits {
+  double time_limit = 5.0;      // wall-clock seconds per run (infinity: none)
+  double cpu_time_limit = 0.0;  // CPU seconds of the thread that plans, per run (0: none)
+  // Polled by the runs (from their threads; must be safe to call from any): once it says yes,
+  // the runs in progress stop, their records are not `finished`, and no further run starts.
+  std::function<bool()> interrupted;
+};
+
 // Runs every job (`threads` at a time); the records come back in the jobs' order. `progress` is
-// called (from one thread at a time) after each run with (done, total).
-std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, double time_limit, int threads,
-                               bool verify, const std::function<void(int, int)>& progress);
+// called (from one thread at a time) after each finished run with (done, total). A problem with
+// a goal pose plans to its inverse-kinematics solution nearest the start (as urplan plan);
+// with more_goals, planners that grow toward several goals plan to any of them.
+std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, const RunLimits& limits,
+                               int threads, bool verify,
+                               const std::function<void(int, int)>& progress);
 
 double Quantile(std::vector<double> values, double q);
 
 // The figures of one planner on one problem over its runs (the record of bench plan --json).
-nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, double time_limit);
+// `time_limit` (infinity: none, written as null) and `cpu_time_limit` (0: none) are recorded.
+nlohmann::ordered_json Aggregate(const std::vector<const RunRecord*>& runs, double time_limit,
+                                 double cpu_time_limit = 0.0);
+
+// A number for results.json: null when it is not finite (a wall-clock limit that is off).
+nlohmann::ordered_json FiniteOrNull(double value);
 
 }  // namespace urplan

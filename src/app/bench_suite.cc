@@ -4,14 +4,20 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "planners/ompl_planner.h"
 #include "planners/registry.h"
+#include "src/app/bench_moveit.h"
 #include "src/app/plan.h"
+#include "src/model/mujoco_handlers.h"
 #include "src/platform/atomic_file.h"
+#include "src/platform/interrupt.h"
 
 namespace urplan {
 namespace {
@@ -31,48 +37,143 @@ std::vector<std::string> SuiteProblems(const SuiteOptions& o) {
     if (found.empty()) throw InputError("--suite " + dir + " holds no problem (.json)");
     out.insert(out.end(), found.begin(), found.end());
   }
-  if (out.empty()) throw InputError("give --suite DIR or --problem P.json");
+  if (out.empty() && o.moveit.empty()) {
+    throw InputError("give --suite DIR, --problem P.json or --moveit DIR --robot ROBOT");
+  }
   return out;
 }
+
+// One problem of the run: a problem file's, loaded before any run, or a MoveIt benchmark's,
+// loaded when its turn comes (its scene written and compiled) and released after its runs.
+struct SuiteProblem {
+  std::string path;  // the problem file, or the MoveIt request
+  std::string scenario;
+  std::optional<MoveItBenchProblem> moveit;
+  Problem problem;
+  std::shared_ptr<const Scene> scene;
+};
 
 }  // namespace
 
 SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, double)>& progress) {
   if (!o.baseline.empty()) o.baseline_results = ReadBaseline(o.baseline);
-  const std::vector<std::string> problem_paths = SuiteProblems(o);
+  if (!o.moveit.empty() && o.robot.empty()) {
+    throw InputError("--moveit " + o.moveit + " needs --robot ROBOT (an MJCF scene or a URDF)");
+  }
+  if (o.moveit.empty() && !o.robot.empty()) throw InputError("--robot is for --moveit DIR");
+  std::vector<SuiteProblem> problems;
+  for (const std::string& p : SuiteProblems(o)) {
+    SuiteProblem sp;
+    sp.path = p;
+    sp.scenario = fs::path(p).parent_path().filename().string();
+    problems.push_back(std::move(sp));
+  }
+  if (!o.moveit.empty()) {
+    for (const MoveItBenchProblem& m : FindMoveItProblems(o.moveit)) {
+      SuiteProblem sp;
+      sp.path = m.request_yaml;
+      sp.scenario = m.scenario;
+      sp.moveit = m;
+      problems.push_back(std::move(sp));
+    }
+  }
   std::vector<std::string> planners = o.planners;
   if (planners.empty()) {
     planners = DefaultPlannerNames();
     for (const auto& n : OmplPlannerNames()) planners.push_back(n);
   }
   for (const auto& p : planners) MakeSearchAlgorithm(p);  // unknown names fail before any work
-  std::vector<Problem> problems;
-  std::vector<std::shared_ptr<const Scene>> scenes;
-  for (const auto& p : problem_paths) {
-    problems.push_back(LoadProblem(p));
-    scenes.push_back(Scene::Load(problems.back().scene_path, problems.back().scene_options));
+  for (SuiteProblem& sp : problems) {
+    if (sp.moveit) continue;
+    sp.problem = LoadProblem(sp.path);
+    sp.scene = Scene::Load(sp.problem.scene_path, sp.problem.scene_options);
   }
+  if (!o.moveit.empty()) CheckMoveItRobot(o.robot, o.urdf);
   CreateFolder(o.out);  // before the runs: a bad --out fails at once
-  std::vector<BenchJob> jobs;
-  for (std::size_t i = 0; i < problems.size(); ++i) {
-    for (const auto& planner : planners) {
-      for (int run = 0; run < o.runs; ++run) {
-        jobs.push_back({planner, problem_paths[i], &problems[i], scenes[i],
-                        static_cast<std::uint64_t>(run + 1)});
-      }
-    }
+  std::vector<std::string> problem_paths, scenario_of;
+  for (const SuiteProblem& sp : problems) {
+    problem_paths.push_back(sp.path);
+    scenario_of.push_back(sp.scenario);
   }
+
   const auto t0 = std::chrono::steady_clock::now();
   const std::time_t now = std::time(nullptr);
   char started[64];
   std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
-  const std::vector<RunRecord> records =
-      RunJobs(jobs, o.time_limit, o.threads, true, [&](int done, int total) {
+  // Ctrl-C (and SIGTERM, SIGHUP): recorded by the handler, polled by the runs.
+  const CooperativeInterrupts cooperative;
+  RunLimits limits;
+  limits.time_limit = o.time_limit;
+  limits.cpu_time_limit = o.cpu_time_limit;
+  limits.interrupted = [] { return PendingInterrupt() != 0; };
+  const int total = static_cast<int>(problems.size() * planners.size()) * o.runs;
+  int done_before = 0;
+  int scenes_compiled = 0;
+  std::vector<RunRecord> records;
+  // Problems that could not be read (a MoveIt scene or request): why.
+  std::map<std::string, std::string> unreadable;
+  std::map<std::string, std::vector<std::string>> problem_notes;
+  for (SuiteProblem& sp : problems) {
+    if (limits.interrupted()) break;
+    std::string why;
+    if (sp.moveit) {
+      const fs::path folder = fs::path(o.out) / "scenes" / sp.scenario;
+      try {
+        CreateFolder(folder.string());
+        MoveItBenchScene loaded =
+            LoadMoveItProblem(*sp.moveit, o.robot, o.urdf,
+                              (folder / ("scene" + sp.moveit->number + ".xml")).string());
+        ++scenes_compiled;
+        sp.scene = std::move(loaded.scene);
+        sp.problem = std::move(loaded.problem);
+        if (!loaded.notes.empty()) problem_notes[sp.path] = loaded.notes;
+      } catch (const InputError& e) {
+        why = e.what();
+      } catch (const MujocoError& e) {
+        why = std::string("MuJoCo: ") + e.what();
+      }
+    }
+    std::vector<BenchJob> jobs;
+    for (const auto& planner : planners) {
+      for (int run = 0; run < o.runs; ++run) {
+        jobs.push_back(
+            {planner, sp.path, &sp.problem, sp.scene, static_cast<std::uint64_t>(run + 1)});
+      }
+    }
+    std::vector<RunRecord> these;
+    if (why.empty()) {
+      these = RunJobs(jobs, limits, o.threads, true, [&](int done, int) {
         if (progress) {
-          progress(done, total,
+          progress(done_before + done, total,
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         }
       });
+    } else {
+      // Counted as invalid, every run of it, as benchmarks count a problem they cannot pose.
+      unreadable[sp.path] = why;
+      for (const BenchJob& job : jobs) {
+        RunRecord r;
+        r.planner = job.planner;
+        r.problem = job.problem_path;
+        r.seed = job.seed;
+        r.status = PlanStatus::kInvalidStart;
+        r.message = why;
+        r.unreadable = true;
+        r.finished = true;
+        these.push_back(r);
+      }
+      if (progress) {
+        progress(done_before + static_cast<int>(jobs.size()), total,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+    }
+    done_before += static_cast<int>(jobs.size());
+    for (RunRecord& r : these) {
+      if (r.finished) records.push_back(std::move(r));
+    }
+    if (sp.moveit) sp.scene.reset();  // its runs are done: one scene in memory at a time
+  }
+  const int signal = PendingInterrupt();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -84,48 +185,83 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
       for (const RunRecord& r : records) {
         if (r.problem != p || r.planner != planner) continue;
         runs.push_back(&r);
-        nlohmann::ordered_json run = {{"seed", r.seed}, {"status", ToString(r.status)}};
+        nlohmann::ordered_json run = {{"seed", r.seed},
+                                      {"status", r.unreadable ? "unreadable" : ToString(r.status)}};
         run.update(ToJson(r.stats, true));
         run["verified"] = r.verified;
         per_run.push_back(run);
       }
-      nlohmann::ordered_json agg = Aggregate(runs, o.time_limit);
+      nlohmann::ordered_json agg = Aggregate(runs, o.time_limit, o.cpu_time_limit);
+      // An interrupted benchmark's problems that no run reached still name themselves.
+      agg["planner"] = planner;
+      agg["problem"] = p;
       agg["runs_detail"] = per_run;
       results.push_back(agg);
     }
   }
+  const nlohmann::ordered_json scenarios =
+      ScenarioResults(records, problem_paths, scenario_of, planners);
   nlohmann::ordered_json doc = {{"format", "urplan-bench"},
                                 {"version", 1},
+                                {"interrupted", signal != 0},
                                 {"runs", o.runs},
                                 {"threads", o.threads},
-                                {"time_limit_s", o.time_limit},
+                                {"time_limit_s", FiniteOrNull(o.time_limit)},
+                                {"cpu_time_limit_s", o.cpu_time_limit},
                                 {"seconds", seconds},
+                                {"runs_planned", total},
+                                {"runs_finished", records.size()},
                                 {"deterministic_note",
                                  "our planners give the same result per seed at any thread "
                                  "count; OMPL's generator is process-global, so its runs are not "
-                                 "reproducible per seed"},
-                                {"results", results}};
+                                 "reproducible per seed"}};
+  if (!o.moveit.empty()) {
+    nlohmann::ordered_json notes = nlohmann::ordered_json::object();
+    for (const auto& [problem, lines] : problem_notes) notes[ShortName(problem)] = lines;
+    doc["moveit"] = {{"folder", o.moveit},
+                     {"robot", o.robot},
+                     {"scenes_compiled", scenes_compiled},
+                     {"notes", notes}};
+  }
+  doc["scenarios"] = scenarios;
+  doc["results"] = results;
   WriteFileAtomically((fs::path(o.out) / "results.json").string(), doc.dump(2) + "\n");
-  // Problems whose start or goal is invalid: counted, named, and left out of the times.
-  std::map<std::string, std::string> invalid;
+  // Problems whose start or goal is invalid, or that could not be read: counted, named, and
+  // left out of the times.
+  std::map<std::string, std::string> invalid = unreadable;
   for (const RunRecord& r : records) {
     if (!r.message.empty()) invalid.emplace(r.problem, r.message);
   }
-  std::string report = Report(results, problem_paths, planners, o);
+  std::string report;
+  if (signal) {
+    report += "**Interrupted** (" +
+              std::string(signal == SIGINT    ? "SIGINT"
+                          : signal == SIGTERM ? "SIGTERM"
+                                              : "SIGHUP") +
+              "): " + std::to_string(records.size()) + " of " + std::to_string(total) +
+              " runs finished; the tables hold those.\n\n";
+  }
+  report += Report(results, problem_paths, planners, o);
+  report += ScenarioReport(scenarios);
   if (!invalid.empty()) {
-    report += "\n## Invalid problems\n\nStart or goal in collision or outside the limits: " +
-              std::to_string(invalid.size()) + " of " + std::to_string(problem_paths.size()) +
-              " problems (solved / valid / total: valid excludes them).\n\n";
+    report +=
+        "\n## Invalid problems\n\nStart or goal in collision or outside the limits, or a "
+        "scene or request that could not be read: " +
+        std::to_string(invalid.size()) + " of " + std::to_string(problem_paths.size()) +
+        " problems (solved / valid / total: valid excludes them).\n\n";
     for (const auto& [problem, why] : invalid)
       report += "- " + ShortName(problem) + ": " + why + "\n";
   }
   WriteFileAtomically((fs::path(o.out) / "report.md").string(), report);
   CreateFolder((fs::path(o.out) / "ompl").string());
   for (const auto& p : problem_paths) {
-    WriteFileAtomically((fs::path(o.out) / "ompl" / (ShortName(p) + ".log")).string(),
+    std::string file = ShortName(p);
+    std::replace(file.begin(), file.end(), '/', '_');
+    WriteFileAtomically((fs::path(o.out) / "ompl" / (file + ".log")).string(),
                         OmplLog(p, planners, records, o, seconds, started));
   }
   SuiteOutcome out;
+  out.signal = signal;
   if (!o.no_plots) {
     const std::string note = Plots(o.out, records, results, problem_paths, planners);
     if (!note.empty()) out.notes.push_back(note);
@@ -135,7 +271,9 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
                                         {"invalid_problems", invalid.size()},
                                         {"planners", planners},
                                         {"runs", records.size()},
-                                        {"seconds", seconds}});
+                                        {"seconds", seconds},
+                                        {"interrupted", signal != 0}});
+  if (!o.moveit.empty()) out.summary["scenes_compiled"] = scenes_compiled;
   return out;
 }
 

@@ -10,38 +10,71 @@
 #include <vector>
 
 #include "src/app/bench_runs.h"
+#include "src/edit/urdf_import.h"
 
 namespace urplan {
 
 struct SuiteOptions {
   std::vector<std::string> suites, problems, planners;
   int runs = 20, threads = 1;
-  double time_limit = 5.0;
+  double time_limit = 5.0;      // wall-clock seconds per run (infinity: none)
+  double cpu_time_limit = 0.0;  // CPU seconds of the thread that plans, per run (0: none)
   std::string out;
   bool no_plots = false;
   // An earlier run's results.json: report.md compares with it (before -> after).
   std::string baseline;
   nlohmann::ordered_json baseline_results;  // its "results", read before any run
+  // A benchmark folder as MotionBenchMaker writes it (src/app/bench_moveit.h), on `robot` (MJCF
+  // or URDF, with `urdf`'s SRDF and package folders).
+  std::string moveit, robot;
+  UrdfImportOptions urdf;
 };
 
 // What a whole bench run gives the front end to print: the summary ({"out", "problems",
-// "planners", "runs", "seconds"}) and notes for the user (plots that could not be made).
+// "invalid_problems", "planners", "runs", "seconds", "interrupted"}) and notes for the user
+// (plots that could not be made). `signal`: the signal (SIGINT, SIGTERM, SIGHUP) that stopped the
+// runs, or 0 when every run finished.
 struct SuiteOutcome {
   nlohmann::ordered_json summary;
   std::vector<std::string> notes;
+  int signal = 0;
 };
 
-// Runs every planner on every problem of o.suites and o.problems over seeds 1..o.runs on
-// o.threads threads, verifies every solved path, and writes o.out/results.json, report.md,
-// ompl/PROBLEM.log and plots/. `progress` (may be empty) is called after each run with (done,
-// total, seconds so far). InputError for bad options, files or planner names, before any run.
+// Runs every planner on every problem of o.suites, o.problems and o.moveit over seeds 1..o.runs
+// on o.threads threads, verifies every solved path, and writes o.out/results.json, report.md,
+// ompl/PROBLEM.log, plots/ and, for o.moveit, scenes/SCENARIO/sceneNNNN.xml. A problem whose
+// start or goal is invalid, or (o.moveit) whose scene or request cannot be read, is counted
+// invalid and the runs go on. `progress` (may be empty) is called after each run with (done,
+// total, seconds so far). InputError for bad options, files, a bad robot or planner names, before
+// any run. SIGINT, SIGTERM or SIGHUP stop the runs in progress and start no more; what finished
+// is written, marked "interrupted" (SuiteOutcome::signal).
 SuiteOutcome RunBenchSuite(SuiteOptions o,
                            const std::function<void(int, int, double)>& progress = {});
 
-// A problem's name in tables, plots and logs: its file name without the extension.
+// A problem's name in tables, plots and logs: its file name without the extension; for a MoveIt
+// request (.yaml), SCENARIO/requestNNNN (its folder's name too: every scenario has a
+// request0001).
 inline std::string ShortName(const std::string& problem) {
-  return std::filesystem::path(problem).stem().string();
+  const std::filesystem::path path(problem);
+  if (path.extension() == ".yaml") {
+    return path.parent_path().filename().string() + "/" + path.stem().string();
+  }
+  return path.stem().string();
 }
+
+// The figures per scenario and planner (a scenario's problems: those of `scenario_of` with its
+// name, given in the problems' order): "scenario", "planner", "problems", "total" runs, "valid"
+// (start, goal, scene and request fine), "solved", "verified", "unreadable"; over the solved runs
+// the median and p95 of the whole call, search, smoothing and certification ("call_ms",
+// "search_ms", "smoothing_ms", "certification_ms": {"median", "p95"}), "length" and
+// "waypoints" ({"median", "p95"}).
+nlohmann::ordered_json ScenarioResults(const std::vector<RunRecord>& records,
+                                       const std::vector<std::string>& problems,
+                                       const std::vector<std::string>& scenario_of,
+                                       const std::vector<std::string>& planners);
+
+// report.md's table of ScenarioResults: solved / valid / total per scenario and planner.
+std::string ScenarioReport(const nlohmann::ordered_json& scenarios);
 
 // ompl/PROBLEM.log: the runs of one problem in the .log format of ompl::tools::Benchmark (which
 // ompl_benchmark_statistics.py and Planner Arena read); `seconds` the time all runs took,

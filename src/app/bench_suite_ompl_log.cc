@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <thread>
@@ -42,11 +43,14 @@ std::string OmplLog(const std::string& problem, const std::vector<std::string>& 
   out << "0 experiment properties\n";
   out << "Running on " << host << "\n";
   out << "Starting at " << started << "\n";
+  // The limit that binds: the wall clock's, or the CPU time's when there is no wall-clock limit.
+  const double limit = std::isfinite(o.time_limit) ? o.time_limit : o.cpu_time_limit;
   out << "<<<|\nurplan bench: problem " << problem << ", " << o.runs << " seeds, time limit "
-      << o.time_limit << " s, " << o.threads << " threads\n|>>>\n";
+      << o.time_limit << " s, CPU time limit " << o.cpu_time_limit << " s (0: none), " << o.threads
+      << " threads\n|>>>\n";
   out << "<<<|\n" << std::thread::hardware_concurrency() << " hardware threads\n|>>>\n";
   out << "1 is the random seed\n";
-  out << o.time_limit << " seconds per run\n";
+  out << limit << " seconds per run\n";
   out << "4096 MB per run\n";
   out << o.runs << " runs per planner\n";
   out << seconds << " seconds spent to collect the data\n";
@@ -98,7 +102,7 @@ std::string OmplLog(const std::string& problem, const std::vector<std::string>& 
           solved ? real(s.min_clearance) : "",
           solved ? real(s.raw_length) : "",
           solved ? "1" : "0",
-          std::to_string(OmplStatus(r->status)),
+          std::to_string(r->unreadable ? 0 : OmplStatus(r->status)),
           real(s.total_ms / 1000.0)};
       for (const auto& v : values) out << v << "; ";
       out << "\n";

@@ -1,5 +1,6 @@
 // urplan bench: report.md, tables per problem and a comparison (src/app/bench_suite.h).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -16,6 +17,23 @@ std::string Fmt(const char* format, double v) {
   return buf;
 }
 
+// "time limit 5 s", "CPU time limit 2 s (no wall-clock limit)", or both.
+std::string Limits(const SuiteOptions& o) {
+  std::ostringstream s;
+  if (std::isfinite(o.time_limit)) s << "time limit " << o.time_limit << " s";
+  if (o.cpu_time_limit > 0) {
+    s << (std::isfinite(o.time_limit) ? ", " : "") << "CPU time limit " << o.cpu_time_limit
+      << " s of the planning thread"
+      << (std::isfinite(o.time_limit) ? "" : " (no wall-clock limit)");
+  }
+  if (!std::isfinite(o.time_limit) && !(o.cpu_time_limit > 0)) s << "no time limit";
+  return s.str();
+}
+
+nlohmann::ordered_json Spread(const std::vector<double>& v) {
+  return {{"median", Quantile(v, 0.5)}, {"p95", Quantile(v, 0.95)}};
+}
+
 }  // namespace
 
 std::string Report(const nlohmann::ordered_json& results, const std::vector<std::string>& problems,
@@ -23,7 +41,7 @@ std::string Report(const nlohmann::ordered_json& results, const std::vector<std:
   std::ostringstream md;
   md << "# urplan benchmark\n\n"
      << planners.size() << " planners, " << problems.size() << " problems, " << o.runs
-     << " seeds each, time limit " << o.time_limit << " s, " << o.threads << " threads. Times in "
+     << " seeds each, " << Limits(o) << ", " << o.threads << " threads. Times in "
      << "ms: `search`, `smooth` (post-processing) and `certify` (certification of the segments "
      << "not certified before) are the phases' medians, `median`/`p90` the whole call. Lengths "
      << "in radians (joint space), raw → post-processed.\n\n";
@@ -145,6 +163,83 @@ std::string Report(const nlohmann::ordered_json& results, const std::vector<std:
   }
   md << "\nEvery solved path was certified collision-free segment by segment before it counted; "
         "`verified` re-checks it with `urplan verify` (start, goal, limits, speeds).\n";
+  return md.str();
+}
+
+nlohmann::ordered_json ScenarioResults(const std::vector<RunRecord>& records,
+                                       const std::vector<std::string>& problems,
+                                       const std::vector<std::string>& scenario_of,
+                                       const std::vector<std::string>& planners) {
+  std::map<std::string, std::string> scenario;  // problem -> scenario
+  std::vector<std::string> order;               // scenarios as they come
+  std::map<std::string, int> problem_count;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    scenario[problems[i]] = scenario_of[i];
+    if (problem_count[scenario_of[i]]++ == 0) order.push_back(scenario_of[i]);
+  }
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const std::string& name : order) {
+    for (const std::string& planner : planners) {
+      int total = 0, valid = 0, solved = 0, verified = 0, unreadable = 0;
+      std::vector<double> call, search, smoothing, certification, length, waypoints;
+      for (const RunRecord& r : records) {
+        if (r.planner != planner || scenario[r.problem] != name) continue;
+        ++total;
+        unreadable += r.unreadable;
+        if (r.status == PlanStatus::kInvalidStart || r.status == PlanStatus::kInvalidGoal) continue;
+        ++valid;
+        if (r.status != PlanStatus::kSolved) continue;
+        ++solved;
+        verified += r.verified;
+        call.push_back(r.stats.total_ms);
+        search.push_back(r.stats.search.ms);
+        smoothing.push_back(r.stats.smoothing.ms);
+        certification.push_back(r.stats.certification.ms);
+        length.push_back(r.stats.length);
+        waypoints.push_back(r.stats.waypoints);
+      }
+      out.push_back({{"scenario", name},
+                     {"planner", planner},
+                     {"problems", problem_count[name]},
+                     {"total", total},
+                     {"valid", valid},
+                     {"solved", solved},
+                     {"verified", verified},
+                     {"unreadable", unreadable},
+                     {"call_ms", Spread(call)},
+                     {"search_ms", Spread(search)},
+                     {"smoothing_ms", Spread(smoothing)},
+                     {"certification_ms", Spread(certification)},
+                     {"length", Spread(length)},
+                     {"waypoints", Spread(waypoints)}});
+    }
+  }
+  return out;
+}
+
+std::string ScenarioReport(const nlohmann::ordered_json& scenarios) {
+  std::ostringstream md;
+  md << "\n## Per scenario\n\n"
+     << "Runs per scenario and planner: `solved / valid / total` (valid: start, goal, scene and "
+        "request fine), as MotionBenchMaker and VAMP report; times in ms over the solved runs "
+        "(median, p95) of the whole call, the search, the post-processing and the certification; "
+        "median path length (rad, joint space) and waypoints.\n\n"
+     << "| scenario | planner | solved / valid / total | call | call p95 | search | search p95 | "
+        "smooth | smooth p95 | certify | certify p95 | length | waypoints |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : scenarios) {
+    auto ms = [&](const char* key, const char* which) {
+      return Fmt("%.2f", s[key][which].get<double>());
+    };
+    md << "| " << s["scenario"].get<std::string>() << " | " << s["planner"].get<std::string>()
+       << " | " << s["solved"].get<int>() << " / " << s["valid"].get<int>() << " / "
+       << s["total"].get<int>() << " | " << ms("call_ms", "median") << " | " << ms("call_ms", "p95")
+       << " | " << ms("search_ms", "median") << " | " << ms("search_ms", "p95") << " | "
+       << ms("smoothing_ms", "median") << " | " << ms("smoothing_ms", "p95") << " | "
+       << ms("certification_ms", "median") << " | " << ms("certification_ms", "p95") << " | "
+       << ms("length", "median") << " | " << Fmt("%.0f", s["waypoints"]["median"].get<double>())
+       << " |\n";
+  }
   return md.str();
 }
 

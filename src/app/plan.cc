@@ -10,6 +10,7 @@ namespace urplan {
 
 nlohmann::ordered_json PlannerJson(const std::string& name, const PlannerOptions& o) {
   nlohmann::ordered_json out = {{"name", name}, {"seed", o.seed}, {"time_limit_s", o.time_limit}};
+  if (o.cpu_time_limit > 0) out["cpu_time_limit_s"] = o.cpu_time_limit;
   // Every setting the planner takes, as its registry entry describes it: its key, its value.
   class Values : public SettingsVisitor {
    public:
@@ -110,6 +111,9 @@ PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& s
   PlanOutcome out;
   out.trajectory = MakeTrajectoryFile(*scene, {});
   std::vector<JointVector> goals = {goal};
+  if (multiple_goals && !request.goal_pose) {
+    goals.insert(goals.end(), request.more_goals.begin(), request.more_goals.end());
+  }
   std::vector<int> branches;
   IkReport report;
   if (request.goal_pose) {
@@ -150,7 +154,7 @@ PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& s
   t.problem["scene"] = scene->path();
   t.problem["start"] = JointsJson(start);
   const JointVector& reached = r.path.back();
-  t.problem["goal"] = JointsJson(request.goal_pose ? reached : goal);
+  t.problem["goal"] = JointsJson(request.goal_pose || goals.size() > 1 ? reached : goal);
   if (request.goal_pose) {
     // The goal reached (the path ends on one exactly; the nearest, to be safe).
     std::size_t k = 0;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "planners/registry.h"
 #include "src/core/pose.h"
@@ -39,6 +40,10 @@ struct PlanRequest {
   PlannerOptions options;
   std::string problem_path;                  // recorded in the file's "problem" when not empty
   std::optional<GoalPoseRequest> goal_pose;  // when set, Plan's `goal` is not used
+  // Goals besides Plan's `goal` (a MoveIt request's other goal sets): the path ends on any of
+  // them with a planner that grows toward several goals (SearchAlgorithm::MultipleGoals); the
+  // others plan to `goal` alone.
+  std::vector<JointVector> more_goals;
 };
 
 struct PlanOutcome {

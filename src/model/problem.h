@@ -25,6 +25,10 @@ struct Problem {
   SceneOptions scene_options;
   JointVector start = JointVector::Zero();
   JointVector goal = JointVector::Zero();  // zero when the goal is a pose
+  // Further goals (a MoveIt request's other goal constraint sets): the path may end on any of
+  // `goal` and these, for the planners that grow toward several goals at once
+  // (SearchAlgorithm::MultipleGoals); the others plan to `goal`.
+  std::vector<JointVector> more_goals;
   std::optional<PoseTarget> goal_pose;
   std::string goal_branch = "nearest";  // with goal_pose: "nearest" or "any"
   bool degrees = false;                 // whether the file gave degrees (for messages)
