@@ -55,7 +55,7 @@ int RunPlan(const PlanOptions& options) {
   } else if (!options.request.empty()) {
     // A MoveIt motion plan request: its start and goals, by joint name (src/app/moveit_request.h).
     const MoveItRequest r = ReadMoveItRequest(options.request);
-    SceneOptions scene_options = options.scene_flags.options();
+    const SceneOptions scene_options = RequestSceneOptions(r, options.scene_flags.options());
     scene = Scene::Load(options.scene, scene_options);
     std::vector<std::string> notes = r.notes;
     const Problem p = ProblemFromMoveItRequest(r, *scene, options.scene, &notes);

@@ -100,8 +100,8 @@ TEST(Bench, TheApplicationLayerRunsAggregatesAndLogs) {
     jobs.push_back({"rrt-connect", path, &problem, scene, seed});
   }
   int progress = 0;
-  const std::vector<RunRecord> records =
-      RunJobs(jobs, RunLimits{testing::kSafetyNetSeconds}, 2, true, [&](int done, int total) {
+  const std::vector<RunRecord> records = RunJobs(
+      jobs, RunLimits{testing::kSafetyNetSeconds, 0.0, {}}, 2, true, [&](int done, int total) {
         EXPECT_EQ(total, 4);
         progress = std::max(progress, done);
       });

@@ -361,7 +361,11 @@ TEST(InverseKinematics, UnreachablePosesSayWhy) {
 }
 
 TEST(InverseKinematics, RefusesAFrameTheArmDoesNotMove) {
-  auto scene = Scene::Load(SourcePath("mjcf/ur5.xml"), SceneOptions{{}, "wrist_2_link", {}});
+  auto scene = Scene::Load(SourcePath("mjcf/ur5.xml"), [] {
+    SceneOptions o;
+    o.tcp = "wrist_2_link";
+    return o;
+  }());
   try {
     InverseKinematics ik(scene, scene->tcp());
     FAIL() << "accepted";

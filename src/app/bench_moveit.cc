@@ -101,8 +101,8 @@ MoveItBenchScene LoadMoveItProblem(const MoveItBenchProblem& problem, const std:
   const std::string text =
       ImportMoveItScene(problem.scene_yaml, robot, scene_out, urdf, &out.notes);
   WriteFileAtomically(scene_out, text);
-  out.scene = Scene::Load(scene_out);
   const MoveItRequest request = ReadMoveItRequest(problem.request_yaml);
+  out.scene = Scene::Load(scene_out, RequestSceneOptions(request, {}));
   out.notes.insert(out.notes.end(), request.notes.begin(), request.notes.end());
   out.problem = ProblemFromMoveItRequest(request, *out.scene, scene_out, &out.notes);
   out.problem.path = problem.request_yaml;

@@ -189,6 +189,14 @@ std::string Fixed(double v) {
 
 }  // namespace
 
+SceneOptions RequestSceneOptions(const MoveItRequest& request, SceneOptions options) {
+  if (options.joint_names.empty() && options.group.empty() && !request.group.empty()) {
+    options.group = request.group;
+    options.group_required = false;
+  }
+  return options;
+}
+
 Problem ProblemFromMoveItRequest(const MoveItRequest& request, const Scene& scene,
                                  const std::string& scene_path, std::vector<std::string>* notes) {
   const std::string& file = request.path;

@@ -53,14 +53,18 @@ struct MoveItRequest {
 // visibility constraint, a non-finite value, a negative tolerance, a non-unit quaternion.
 MoveItRequest ReadMoveItRequest(const std::string& path);
 
+// The scene options for a request: `options`, with the request's group_name as the arm's joint
+// group when no joints are named (and the model has that group: else the arm is auto-detected).
+SceneOptions RequestSceneOptions(const MoveItRequest& request, SceneOptions options);
+
 // A request for a scene as a problem (src/model/problem.h): the start from start_state by name
 // (joints the arm lacks ignored, missing arm joints refused); each joint goal set the arm's six
 // values (a value outside the limits moved onto the limit when the tolerance allows it), the first
 // as `goal`, the others as `more_goals`; or, when the first set is a pose, `goal_pose` (the link
 // as the frame placed, its offset as BODY:X,Y,Z; the position and orientation in the world).
-// InputError naming `request.path` and the key: a joint constraint on a joint the model lacks,
-// constraints on joints other than the arm's that are not at their value, pose goal frames that
-// are not fixed to the world, joint and pose goal sets mixed. Notes receive what was adapted.
+// InputError naming `request.path` and the key: a joint constraint on a joint the model lacks, pose
+// goal frames that are not fixed to the world, a pose goal among several goal sets. Notes receive
+// what was adapted.
 Problem ProblemFromMoveItRequest(const MoveItRequest& request, const Scene& scene,
                                  const std::string& scene_path, std::vector<std::string>* notes);
 

@@ -4,6 +4,8 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -57,9 +59,11 @@ class Writer {
     if (!model_ || !model_->getRoot()) {
       throw InputError(urdf_path_ + ": urdfdom cannot read it as a URDF (see its message above)");
     }
+    ReadSrdf();
     std::string bodies;
     Link(model_->getRoot(), nullptr, 2, &bodies);
     std::string contact = Srdf();
+    const std::string groups = Groups(), keys = GroupStates();
     UrdfImport out;
     std::string& s = out.mjcf;
     s += "<mujoco model=\"" + XmlText::Escape(model_->getName()) + "\">\n";
@@ -74,7 +78,7 @@ class Writer {
            "included -->\n  <option>\n    <flag filterparent=\"disable\"/>\n  </option>\n";
     }
     if (!assets_.empty()) s += "  <asset>\n" + assets_ + "  </asset>\n";
-    s += contact;
+    s += contact + groups + keys;
     s += "  <worldbody>\n" + bodies + "  </worldbody>\n</mujoco>\n";
     out.notes = notes_;
     return out;
@@ -222,10 +226,25 @@ class Writer {
                            "revolute, continuous, prismatic or fixed");
       }
     }
-    *out += pad + "<body name=\"" + XmlText::Escape(link->name) + "\"" + attributes + ">\n";
+    // A root link named "world" (MoveIt configurations' virtual link) is MuJoCo's world itself:
+    // no body of its own (MuJoCo refuses a second body of that name); its children hang from
+    // what holds the robot.
+    const bool world = !joint && link->name == "world";
+    if (world) {
+      notes_.push_back(
+          "link 'world' (the URDF's root) is the scene's world: its children are "
+          "placed on the robot's mount");
+    } else {
+      *out += pad + "<body name=\"" + XmlText::Escape(link->name) + "\"" + attributes + ">\n";
+    }
     if (!joint_xml.empty()) *out += pad + "  " + joint_xml + "\n";
-    if (const std::string inertial = Inertial(*link, moving); !inertial.empty()) {
+    if (const std::string inertial = world ? "" : Inertial(*link, moving); !inertial.empty()) {
       *out += pad + "  " + inertial + "\n";
+    }
+    if (moving) qpos_joints_.push_back(joint->name);
+    if (!world && link->name == tcp_link_) {
+      *out += pad + "  <site name=\"tcp\"/>  <!-- the SRDF's end effector " +
+              XmlText::Escape(tcp_effector_) + " is on this link -->\n";
     }
     std::set<std::string> names;
     int k = 0;
@@ -253,19 +272,19 @@ class Writer {
     }
     for (const urdf::JointSharedPtr& child : link->child_joints) {
       const urdf::LinkConstSharedPtr next = model_->getLink(child->child_link_name);
-      if (next) Link(next, child, depth + 1, out);
+      if (next) Link(next, child, world ? depth : depth + 1, out);
     }
-    *out += pad + "</body>\n";
+    if (!world) *out += pad + "</body>\n";
   }
 
-  // The SRDF's disable_collisions as <exclude>s, each with its reason.
-  std::string Srdf() {
-    if (o_.srdf.empty()) return "";
-    const std::string text = ReadFileBytes(o_.srdf);
-    tinyxml2::XMLDocument doc;
-    doc.Parse(text.data(), text.size());
-    const tinyxml2::XMLElement* root = doc.RootElement();
-    if (doc.Error() || !root || std::string(root->Value()) != "robot") {
+  // The SRDF, read before the bodies are written: its robot's name checked, its end effector's
+  // parent link (the default TCP, a site "tcp") found.
+  void ReadSrdf() {
+    if (o_.srdf.empty()) return;
+    srdf_text_ = ReadFileBytes(o_.srdf);
+    srdf_.Parse(srdf_text_.data(), srdf_text_.size());
+    const tinyxml2::XMLElement* root = srdf_.RootElement();
+    if (srdf_.Error() || !root || std::string(root->Value()) != "robot") {
       throw InputError(o_.srdf + ": not an SRDF (no <robot> root)");
     }
     const char* robot = root->Attribute("name");
@@ -273,19 +292,54 @@ class Writer {
       throw InputError(o_.srdf + ": an SRDF of the robot '" + robot + "', and " + urdf_path_ +
                        " is '" + model_->getName() + "'");
     }
+    for (const tinyxml2::XMLElement* e = root->FirstChildElement("end_effector"); e;
+         e = e->NextSiblingElement("end_effector")) {
+      const char* parent = e->Attribute("parent_link");
+      const char* name = e->Attribute("name");
+      if (!parent) continue;
+      if (!model_->getLink(parent)) {
+        notes_.push_back(At(e) + ": end effector's parent_link " + parent + " is not a link of " +
+                         model_->getName() + ": skipped");
+        continue;
+      }
+      if (!tcp_link_.empty()) {
+        notes_.push_back(At(e) + ": end effector " + (name ? name : "") + ": the first one, " +
+                         tcp_effector_ + " on " + tcp_link_ + ", is the TCP");
+        continue;
+      }
+      if (model_->getLink("tcp")) {
+        notes_.push_back(At(e) + ": the URDF has a link 'tcp', which is the TCP; the end " +
+                         "effector's parent_link " + parent + " is not made one");
+        continue;
+      }
+      tcp_link_ = parent;
+      tcp_effector_ = name ? name : "";
+      notes_.push_back("the TCP (site 'tcp') is the origin of " + tcp_link_ +
+                       ", the SRDF's end effector " + tcp_effector_ + "'s parent link");
+    }
+  }
+
+  std::string At(const tinyxml2::XMLElement* e) const {
+    return o_.srdf + ":" + std::to_string(e->GetLineNum());
+  }
+
+  const tinyxml2::XMLElement* SrdfRoot() const {
+    return o_.srdf.empty() ? nullptr : srdf_.RootElement();
+  }
+
+  // The SRDF's disable_collisions as <exclude>s, each with its reason.
+  std::string Srdf() {
+    const tinyxml2::XMLElement* root = SrdfRoot();
+    if (!root) return "";
     std::string out;
     for (const tinyxml2::XMLElement* e = root->FirstChildElement("disable_collisions"); e;
          e = e->NextSiblingElement("disable_collisions")) {
       const char* l1 = e->Attribute("link1");
       const char* l2 = e->Attribute("link2");
       const char* reason = e->Attribute("reason");
-      if (!l1 || !l2) {
-        throw InputError(o_.srdf + ":" + std::to_string(e->GetLineNum()) +
-                         ": <disable_collisions> needs link1 and link2");
-      }
+      if (!l1 || !l2) throw InputError(At(e) + ": <disable_collisions> needs link1 and link2");
       if (!model_->getLink(l1) || !model_->getLink(l2)) {
-        notes_.push_back(o_.srdf + ":" + std::to_string(e->GetLineNum()) + ": " +
-                         (!model_->getLink(l1) ? l1 : l2) + " is not a link of " +
+        notes_.push_back(At(e) + ": " + (!model_->getLink(l1) ? l1 : l2) + " is not a link of " +
                          model_->getName() + ": that disable_collisions is skipped");
         continue;
       }
@@ -298,6 +352,159 @@ class Writer {
     return "  <contact>\n    <!-- the SRDF's disable_collisions -->\n" + out + "  </contact>\n";
   }
 
+  // The moving joints of an SRDF <group> (its <joint>s, <link>s' parent joints, <chain>s and
+  // subgroups), in the model's order; fixed and mimic joints left out, unknown names noted.
+  std::vector<std::string> GroupJoints(const tinyxml2::XMLElement* group, int depth) {
+    std::set<std::string> in;
+    const tinyxml2::XMLElement* root = SrdfRoot();
+    auto add_joint = [&](const std::string& name) {
+      if (std::find(qpos_joints_.begin(), qpos_joints_.end(), name) != qpos_joints_.end()) {
+        in.insert(name);
+      }
+    };
+    for (const tinyxml2::XMLElement* e = group->FirstChildElement(); e;
+         e = e->NextSiblingElement()) {
+      const std::string tag = e->Value();
+      const char* name = e->Attribute("name");
+      if (tag == "joint" && name) {
+        if (!model_->getJoint(name)) {
+          notes_.push_back(At(e) + ": " + name + " is not a joint of " + model_->getName() +
+                           ": left out of the group");
+        }
+        add_joint(name);
+      } else if (tag == "link" && name) {
+        const urdf::LinkConstSharedPtr link = model_->getLink(name);
+        if (!link) {
+          notes_.push_back(At(e) + ": " + name + " is not a link of " + model_->getName() +
+                           ": left out of the group");
+        } else if (link->parent_joint) {
+          add_joint(link->parent_joint->name);
+        }
+      } else if (tag == "chain") {
+        const char* base = e->Attribute("base_link");
+        const char* tip = e->Attribute("tip_link");
+        if (!base || !tip || !model_->getLink(base) || !model_->getLink(tip)) {
+          notes_.push_back(At(e) + ": a chain whose base_link or tip_link " + "is not a link of " +
+                           model_->getName() + ": left out of the group");
+          continue;
+        }
+        bool reached = false;
+        std::vector<std::string> joints;
+        for (urdf::LinkConstSharedPtr l = model_->getLink(tip); l; l = l->getParent()) {
+          if (l->name == base) {
+            // SRDF: a chain is its links, endpoints included, and every link's parent joint (so
+            // the base link's own too).
+            if (l->parent_joint) joints.push_back(l->parent_joint->name);
+            reached = true;
+            break;
+          }
+          if (l->parent_joint) joints.push_back(l->parent_joint->name);
+        }
+        if (!reached) {
+          notes_.push_back(At(e) + ": " + base + " is not above " + tip +
+                           ": that chain is left out of the group");
+          continue;
+        }
+        for (const std::string& j : joints) add_joint(j);
+      } else if (tag == "group" && name && root && depth < 16) {
+        for (const tinyxml2::XMLElement* g = root->FirstChildElement("group"); g;
+             g = g->NextSiblingElement("group")) {
+          if (g->Attribute("name") && std::string(g->Attribute("name")) == name) {
+            for (const std::string& j : GroupJoints(g, depth + 1)) in.insert(j);
+          }
+        }
+      }
+    }
+    std::vector<std::string> out;
+    for (const std::string& j : qpos_joints_) {
+      if (in.count(j)) out.push_back(j);
+    }
+    return out;
+  }
+
+  // The SRDF's groups as custom texts "group:NAME" (src/model/scene.h reads them).
+  std::string Groups() {
+    const tinyxml2::XMLElement* root = SrdfRoot();
+    if (!root) return "";
+    std::string out;
+    for (const tinyxml2::XMLElement* g = root->FirstChildElement("group"); g;
+         g = g->NextSiblingElement("group")) {
+      const char* name = g->Attribute("name");
+      if (!name) continue;
+      const std::vector<std::string> joints = GroupJoints(g, 0);
+      if (joints.empty()) {
+        notes_.push_back(At(g) + ": group " + name + " moves no joint of the model: left out");
+        continue;
+      }
+      std::string data;
+      for (const std::string& j : joints) data += (data.empty() ? "" : " ") + j;
+      groups_[name] = joints;
+      out += "    <text name=\"" + XmlText::Escape(std::string("group:") + name) + "\" data=\"" +
+             XmlText::Escape(data) + "\"/>\n";
+    }
+    if (out.empty()) return "";
+    return "  <!-- the SRDF's groups: their moving joints, base to tip -->\n  <custom>\n" + out +
+           "  </custom>\n";
+  }
+
+  // The SRDF's group_states as <key>s: the state's joints at their values, every other joint at
+  // 0. A name used by two groups' states is GROUP/NAME for the second.
+  std::string GroupStates() {
+    const tinyxml2::XMLElement* root = SrdfRoot();
+    if (!root || qpos_joints_.empty()) return "";
+    std::string out;
+    std::set<std::string> names;
+    for (const tinyxml2::XMLElement* s = root->FirstChildElement("group_state"); s;
+         s = s->NextSiblingElement("group_state")) {
+      const char* name = s->Attribute("name");
+      const char* group = s->Attribute("group");
+      if (!name) continue;
+      std::vector<double> qpos(qpos_joints_.size(), 0.0);
+      int set = 0;
+      for (const tinyxml2::XMLElement* j = s->FirstChildElement("joint"); j;
+           j = j->NextSiblingElement("joint")) {
+        const char* joint = j->Attribute("name");
+        const char* value = j->Attribute("value");
+        const auto it =
+            joint ? std::find(qpos_joints_.begin(), qpos_joints_.end(), joint) : qpos_joints_.end();
+        if (it == qpos_joints_.end()) {
+          if (joint && !model_->getJoint(joint)) {
+            notes_.push_back(At(j) + ": " + joint + " is not a joint of " + model_->getName() +
+                             ": left out of the state " + name);
+          }
+          continue;
+        }
+        char* end = nullptr;
+        const double v = value ? std::strtod(value, &end) : 0.0;
+        if (!value || end == value || *end != '\0' || !std::isfinite(v)) {
+          throw InputError(At(j) + ": group_state " + name + ": joint " + joint +
+                           ": value must be a finite number, got '" + (value ? value : "") + "'");
+        }
+        qpos[static_cast<std::size_t>(it - qpos_joints_.begin())] = v;
+        ++set;
+      }
+      if (set == 0) {
+        notes_.push_back(At(s) + ": group_state " + name + " (group " + (group ? group : "") +
+                         ") sets no moving joint of the model: left out");
+        continue;
+      }
+      std::string key = name;
+      if (!names.insert(key).second) {
+        key = std::string(group ? group : "") + "/" + name;
+        if (!names.insert(key).second) {
+          notes_.push_back(At(s) + ": group_state " + key + " twice: the first is kept");
+          continue;
+        }
+      }
+      std::string values;
+      for (const double v : qpos) values += (values.empty() ? "" : " ") + Number(v);
+      out += "    <key name=\"" + XmlText::Escape(key) + "\" qpos=\"" + values + "\"/>\n";
+    }
+    if (out.empty()) return "";
+    return "  <!-- the SRDF's group_states (\"start\": \"NAME\" in a problem) -->\n  <keyframe>\n" +
+           out + "  </keyframe>\n";
+  }
+
   std::string urdf_path_, folder_;
   const UrdfImportOptions& o_;
   urdf::ModelInterfaceSharedPtr model_;
@@ -305,6 +512,11 @@ class Writer {
   std::map<std::string, std::string> meshes_;
   std::set<std::string> mesh_names_, geom_names_;
   std::vector<std::string> notes_;
+  std::string srdf_text_;
+  tinyxml2::XMLDocument srdf_;
+  std::string tcp_link_, tcp_effector_;
+  std::vector<std::string> qpos_joints_;  // the moving joints, in the model's (qpos) order
+  std::map<std::string, std::vector<std::string>> groups_;
 };
 
 }  // namespace

@@ -89,6 +89,12 @@ SceneOptions ReadSceneOptions(const json& doc, const std::string& path) {
       options.joint_names.push_back(j.get<std::string>());
     }
   }
+  if (doc.contains("group")) {
+    if (!doc["group"].is_string()) {
+      throw InputError(path + ": field 'group' must be the name of a joint group (an SRDF's)");
+    }
+    options.group = doc["group"].get<std::string>();
+  }
   // "tcp_site" keeps its name from when the TCP could only be a site; it takes what --tcp takes.
   if (doc.contains("tcp_site")) {
     if (!doc["tcp_site"].is_string()) {
@@ -142,8 +148,35 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
   if (scene.is_relative()) scene = std::filesystem::path(path).parent_path() / scene;
   problem.scene_path = scene.lexically_normal().string();
   bool start_deg = false, goal_deg = false;
-  problem.start = ReadConfiguration(doc, "start", path, &start_deg);
-  if (doc.contains("goal_pose")) {
+  problem.scene_options = ReadSceneOptions(doc, path);
+  // A configuration by name ("start": "home"): the scene's <key> of that name, so the scene is
+  // loaded here (through the model cache) for a problem that names one.
+  std::shared_ptr<const Scene> loaded;
+  auto named = [&](const std::string& field) {
+    const std::string name = doc[field].get<std::string>();
+    if (!loaded) loaded = Scene::Load(problem.scene_path, problem.scene_options);
+    if (const auto q = loaded->NamedConfiguration(name)) return *q;
+    const std::vector<std::string> names = loaded->ConfigurationNames();
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw InputError(path + ": field '" + field + "': " + problem.scene_path +
+                     " has no configuration named '" + name + "' (" +
+                     (names.empty() ? std::string("it has none; an SRDF's group_states come in "
+                                                  "with scene new --srdf, or write a <key>")
+                                    : "it has: " + known) +
+                     ")");
+  };
+  const bool start_named = doc.contains("start") && doc["start"].is_string();
+  problem.start = start_named ? named("start") : ReadConfiguration(doc, "start", path, &start_deg);
+  if (start_named && doc.contains("start_deg")) {
+    throw InputError(path + ": give exactly one of 'start_deg' (degrees) or 'start' (radians)");
+  }
+  if (doc.contains("goal") && doc["goal"].is_string() && !doc.contains("goal_pose")) {
+    if (doc.contains("goal_deg")) {
+      throw InputError(path + ": give exactly one of 'goal_deg' (degrees) or 'goal' (radians)");
+    }
+    problem.goal = named("goal");
+  } else if (doc.contains("goal_pose")) {
     if (doc.contains("goal") || doc.contains("goal_deg")) {
       throw InputError(path + ": give one goal: 'goal_pose' or 'goal_deg' or 'goal', not two");
     }
@@ -154,7 +187,6 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
     problem.goal = ReadConfiguration(doc, "goal", path, &goal_deg);
   }
   problem.degrees = start_deg || goal_deg;
-  problem.scene_options = ReadSceneOptions(doc, path);
   return problem;
 }
 

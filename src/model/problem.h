@@ -1,8 +1,10 @@
 // A planning problem as a JSON file: the scene, and start and goal configurations.
 //   {"scene": "../scenes/seed_workspace.xml", "start_deg": [6], "goal_deg": [6]}
-// ("start"/"goal" in radians instead; optional "joints": [6 names], "tcp_site": the TCP as --tcp
-// takes it, a site name or "BODY:X,Y,Z"; "exclude": [["BODY", "BODY"], ...] or ["BODY:BODY"],
-// body pairs urplan does not check, SceneOptions::exclude). The goal may be a TCP pose instead:
+// ("start"/"goal" in radians instead, or the name of one of the scene's configurations, its
+// <key>s: "start": "home"; optional "joints": [6 names] or "group": "manipulator", "tcp_site": the
+// TCP as --tcp takes it, a site name or "BODY:X,Y,Z"; "exclude": [["BODY", "BODY"], ...] or
+// ["BODY:BODY"], body pairs urplan does not check, SceneOptions::exclude). The goal may be a TCP
+// pose instead:
 //   "goal_pose": "p[x, y, z, rx, ry, rz]" (or six numbers), in the arm's base frame, or
 //   "goal_pose": {"pose": "p[...]" or [6], "frame": "base"|"world", "mm": false,
 //                 "site": "flange" (default: the TCP), "branch": "nearest"|"any"}.

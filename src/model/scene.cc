@@ -181,6 +181,44 @@ const GeomPlacement* Scene::placement(int geom) const {
   return nullptr;
 }
 
+std::vector<std::string> ModelGroups(const mjModel* m) {
+  std::vector<std::string> out;
+  for (int t = 0; t < m->ntext; ++t) {
+    const std::string name = m->names + m->name_textadr[t];
+    if (name.rfind(kGroupTextPrefix, 0) == 0)
+      out.push_back(name.substr(sizeof kGroupTextPrefix - 1));
+  }
+  return out;
+}
+
+std::vector<std::string> GroupJoints(const mjModel* m, const std::string& group) {
+  const int t = mj_name2id(m, mjOBJ_TEXT, (kGroupTextPrefix + group).c_str());
+  std::vector<std::string> out;
+  if (t < 0) return out;
+  std::istringstream words(std::string(m->text_data + m->text_adr[t]));
+  for (std::string w; words >> w;) out.push_back(w);
+  return out;
+}
+
+std::optional<JointVector> Scene::NamedConfiguration(const std::string& name) const {
+  const mjModel* m = model_.get();
+  const int k = mj_name2id(m, mjOBJ_KEY, name.c_str());
+  if (k < 0) return std::nullopt;
+  JointVector q;
+  for (int i = 0; i < kArmJoints; ++i) q[i] = m->key_qpos[k * m->nq + qpos_addresses_[i]];
+  return q;
+}
+
+std::vector<std::string> Scene::ConfigurationNames() const {
+  const mjModel* m = model_.get();
+  std::vector<std::string> out;
+  for (int k = 0; k < m->nkey; ++k) {
+    const char* name = m->names + m->name_keyadr[k];
+    if (*name) out.push_back(name);
+  }
+  return out;
+}
+
 void Scene::FindBase(const mjData* d) {
   const mjModel* m = query_model_.get();
   base_body_ = m->body_parentid[m->jnt_bodyid[joint_ids_[0]]];
@@ -201,13 +239,29 @@ void Scene::FindArm(const SceneOptions& options) {
     }
   }
 
-  std::vector<int> chain;
-  if (!options.joint_names.empty()) {
-    if (options.joint_names.size() != kArmJoints) {
-      throw InputError(std::to_string(options.joint_names.size()) +
-                       " arm joints named; expected 6, base to tip");
+  std::vector<std::string> names = options.joint_names;
+  if (names.empty() && !options.group.empty()) {
+    names = GroupJoints(m, options.group);
+    if (names.empty() && options.group_required) {
+      const std::vector<std::string> groups = ModelGroups(m);
+      throw InputError("the model has no joint group '" + options.group + "' (" +
+                       (groups.empty() ? std::string("it has none: an SRDF's groups come in with "
+                                                     "scene new --robot URDF --srdf SRDF")
+                                       : "its groups: " + JoinNames(groups)) +
+                       ")");
     }
-    for (const auto& name : options.joint_names) {
+    if (!names.empty() && names.size() != kArmJoints) {
+      throw InputError("the joint group '" + options.group + "' has " +
+                       std::to_string(names.size()) + " joints (" + JoinNames(names) +
+                       "); the arm is 6 hinges, base to tip");
+    }
+  }
+  std::vector<int> chain;
+  if (!names.empty()) {
+    if (names.size() != kArmJoints) {
+      throw InputError(std::to_string(names.size()) + " arm joints named; expected 6, base to tip");
+    }
+    for (const auto& name : names) {
       const int j = mj_name2id(m, mjOBJ_JOINT, name.c_str());
       if (j < 0) {
         throw InputError("no joint named '" + name +

@@ -32,7 +32,19 @@ struct SceneOptions {
   // models that cannot say <contact><exclude> (URDF), e.g. a base and shoulder that overlap at
   // the joint. Each is recorded in the scene (Scene::user_excluded) and in what it certifies.
   std::vector<std::pair<std::string, std::string>> exclude;
+  // Or a joint group of the model (an SRDF's <group>, written by scene new --srdf as the custom
+  // text "group:NAME"), used when joint_names is empty. A group the model lacks is an InputError
+  // when `group_required`, else the arm is auto-detected (a MoveIt request's group_name).
+  std::string group;
+  bool group_required = true;
 };
+
+// The custom texts that name joint groups: "group:NAME" with the joints' names, base to tip,
+// separated by spaces.
+inline constexpr char kGroupTextPrefix[] = "group:";
+// The model's joint groups; the joints of one (empty when the model has no such group).
+std::vector<std::string> ModelGroups(const mjModel* m);
+std::vector<std::string> GroupJoints(const mjModel* m, const std::string& group);
 
 // "BODY:BODY" as --exclude and a problem's "exclude" take it; throws InputError naming `what`.
 std::pair<std::string, std::string> ParseBodyPair(const std::string& text, const std::string& what);
@@ -146,6 +158,12 @@ class Scene {
   std::string DescribeViolation(const LimitViolation& v, bool degrees) const;
   // Throws InputError "<what>: <every violation described>" when q is outside the limits.
   void RequireWithinLimits(const JointVector& q, const std::string& what, bool degrees) const;
+
+  // A named configuration: the arm's values in the model's <key> of that name (an SRDF's
+  // group_state, written by scene new --srdf); nullopt when there is none. ConfigurationNames
+  // lists the named keys.
+  std::optional<JointVector> NamedConfiguration(const std::string& name) const;
+  std::vector<std::string> ConfigurationNames() const;
 
   // Writes q into qpos (other joints keep their values).
   void SetArmQpos(const JointVector& q, mjtNum* qpos) const;
