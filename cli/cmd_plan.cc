@@ -127,8 +127,9 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       app->add_option("--problem", options->problem, "Problem JSON (scene, start, goal)");
   auto* scene = app->add_option("--scene", options->scene, "MJCF scene file");
   auto* request = app->add_option("--request", options->request,
-                                  "A MoveIt motion plan request (YAML): its start_state and first "
-                                  "joint goal, by name (with --scene)");
+                                  "A MoveIt motion plan request (YAML): its start_state by joint "
+                                  "name and its goal_constraints (joint goals, any of several, or "
+                                  "a link's pose; with --scene; group_name picks an SRDF group)");
   request->needs(scene);
   auto* start = app->add_option("--start", options->start, "Start: six joint values (see --deg)");
   auto* goal = app->add_option("--goal", options->goal, "Goal: six joint values (see --deg)");
