@@ -12,6 +12,7 @@
 #include <string>
 
 #include "src/collision/collision_checker.h"
+#include "src/io/trajectory_file.h"
 #include "src/model/scene.h"
 #include "tests/test_util.h"
 
@@ -162,6 +163,194 @@ TEST_F(UrdfImportTest, BadUrdfAndSrdfAreRefusedNamingTheFile) {
   const std::string text = testing::ReadFile(out);
   EXPECT_THAT(text, HasSubstr("<exclude body1=\"l1\" body2=\"l2\"/>  <!-- Adjacent -->"));
   EXPECT_THAT(text, HasSubstr("filterparent=\"disable\""));
+}
+
+// An SRDF for tests/data/urdf_arm/arm6.urdf, as MoveIt's Setup Assistant writes one: a chain
+// group, a joints group (with a joint the URDF lacks), a chain from a moving link, a group of a
+// link the URDF lacks, group states (one naming a joint the URDF lacks), an end effector, the
+// adjacent links' disable_collisions, and the elements urplan ignores.
+std::string Arm6Srdf(const std::string& home_wrist_3 = "0.123456789012345678") {
+  return R"(<?xml version="1.0"?>
+<robot name="arm6">
+  <virtual_joint name="fixed_base" type="fixed" parent_frame="world" child_link="base_link"/>
+  <group name="manipulator">
+    <chain base_link="base_link" tip_link="tool0"/>
+  </group>
+  <group name="wrist">
+    <joint name="wrist_1_joint"/>
+    <joint name="wrist_2_joint"/>
+    <joint name="wrist_3_joint"/>
+    <joint name="gripper_joint"/>
+  </group>
+  <group name="from_upper_arm">
+    <chain base_link="upper_arm_link" tip_link="wrist_3_link"/>
+  </group>
+  <group name="hand">
+    <link name="camera_link"/>
+  </group>
+  <group_state name="home" group="manipulator">
+    <joint name="shoulder_pan_joint" value="2.4434609527920612"/>
+    <joint name="shoulder_lift_joint" value="-1.0471975511965976"/>
+    <joint name="elbow_joint" value="1.0471975511965976"/>
+    <joint name="wrist_1_joint" value="-1.5707963267948966"/>
+    <joint name="wrist_2_joint" value="-1.5707963267948966"/>
+    <joint name="wrist_3_joint" value=")" +
+         home_wrist_3 + R"("/>
+  </group_state>
+  <group_state name="away" group="manipulator">
+    <joint name="shoulder_pan_joint" value="3.839724354387525"/>
+    <joint name="shoulder_lift_joint" value="-1.0471975511965976"/>
+    <joint name="elbow_joint" value="1.0471975511965976"/>
+    <joint name="wrist_1_joint" value="-1.5707963267948966"/>
+    <joint name="wrist_2_joint" value="-1.5707963267948966"/>
+    <joint name="wrist_3_joint" value="0"/>
+    <joint name="finger_joint" value="0.2"/>
+  </group_state>
+  <end_effector name="tool" parent_link="tool0" group="hand"/>
+  <passive_joint name="gripper_joint"/>
+  <disable_collisions link1="base_link" link2="shoulder_link" reason="Adjacent"/>
+  <disable_collisions link1="shoulder_link" link2="upper_arm_link" reason="Adjacent"/>
+  <disable_collisions link1="upper_arm_link" link2="forearm_link" reason="Adjacent"/>
+  <disable_collisions link1="forearm_link" link2="wrist_1_link" reason="Adjacent"/>
+  <disable_collisions link1="wrist_1_link" link2="wrist_2_link" reason="Adjacent"/>
+  <disable_collisions link1="wrist_2_link" link2="wrist_3_link" reason="Adjacent"/>
+  <disable_collisions link1="wrist_3_link" link2="camera_link" reason="Never"/>
+</robot>
+)";
+}
+
+std::string CustomText(const mjModel* m, const std::string& name) {
+  const int t = mj_name2id(m, mjOBJ_TEXT, name.c_str());
+  return t < 0 ? "(none)" : std::string(m->text_data + m->text_adr[t]);
+}
+
+TEST(UrdfImportSrdf, GroupsStatesAndTheEndEffectorComeIn) {
+  testing::TempDir dir;
+  const std::string srdf = dir.Write("arm6.srdf", Arm6Srdf());
+  const std::string out = (dir.path() / "arm6.xml").string();
+  const auto r =
+      RunCli({"scene", "new", "--robot", testing::SourcePath("tests/data/urdf_arm/arm6.urdf"),
+              "--srdf", srdf, "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Names the model lacks: notes, not failures.
+  EXPECT_THAT(r.err, HasSubstr("gripper_joint is not a joint of arm6: left out of the group"));
+  EXPECT_THAT(r.err, HasSubstr("camera_link is not a link of arm6: left out of the group"));
+  EXPECT_THAT(r.err, HasSubstr("group hand moves no joint of the model: left out"));
+  EXPECT_THAT(r.err, HasSubstr("finger_joint is not a joint of arm6: left out of the state away"));
+  EXPECT_THAT(r.err, HasSubstr("camera_link is not a link of arm6"));
+  const auto scene = Scene::Load(out);
+  const mjModel* m = scene->model();
+  EXPECT_EQ(CustomText(m, "group:manipulator"),
+            "shoulder_pan_joint shoulder_lift_joint elbow_joint wrist_1_joint wrist_2_joint "
+            "wrist_3_joint");
+  EXPECT_EQ(CustomText(m, "group:wrist"), "wrist_1_joint wrist_2_joint wrist_3_joint");
+  // A chain's joints are its links' parent joints except the base link's (as MoveIt builds it).
+  EXPECT_EQ(CustomText(m, "group:from_upper_arm"),
+            "elbow_joint wrist_1_joint wrist_2_joint wrist_3_joint");
+  EXPECT_EQ(CustomText(m, "group:hand"), "(none)");
+  EXPECT_EQ(ModelGroups(m), (std::vector<std::string>{"manipulator", "wrist", "from_upper_arm"}));
+  // The states as keys, at full precision; the model's joints are the arm's six.
+  ASSERT_EQ(m->nq, 6);
+  EXPECT_EQ(scene->ConfigurationNames(), (std::vector<std::string>{"home", "away"}));
+  const int home = mj_name2id(m, mjOBJ_KEY, "home");
+  ASSERT_GE(home, 0);
+  const double expected[6] = {2.4434609527920612,  -1.0471975511965976, 1.0471975511965976,
+                              -1.5707963267948966, -1.5707963267948966, 0.123456789012345678};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(m->key_qpos[home * m->nq + i], expected[i], 1e-12) << i;
+  EXPECT_EQ((*scene->NamedConfiguration("home"))[5], m->key_qpos[home * m->nq + 5]);
+  EXPECT_FALSE(scene->NamedConfiguration("nowhere"));
+  // The end effector's parent link carries the site tcp, at its origin.
+  const int tcp = mj_name2id(m, mjOBJ_SITE, "tcp");
+  ASSERT_GE(tcp, 0);
+  EXPECT_STREQ(m->names + m->name_bodyadr[m->site_bodyid[tcp]], "tool0");
+  EXPECT_EQ(Eigen::Vector3d(m->site_pos + 3 * tcp), Eigen::Vector3d::Zero());
+  // The URDF's root link "world" is the world: no body of that name besides MuJoCo's own.
+  EXPECT_EQ(mj_name2id(m, mjOBJ_BODY, "world"), 0);
+
+  // A problem by group and configuration names: the path starts at the key exactly.
+  const std::string problem = dir.Write(
+      "p.json",
+      R"({"scene": "arm6.xml", "group": "manipulator", "start": "home", "goal": "away"})");
+  const std::string traj = (dir.path() / "t.json").string();
+  const auto planned = RunCli({"plan", "--problem", problem, "--time-limit",
+                               std::to_string(testing::kSafetyNetSeconds), "--out", traj});
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  const Path path = LoadTrajectory(traj, *scene);
+  EXPECT_EQ(path.front(), *scene->NamedConfiguration("home"));
+  EXPECT_EQ(path.back(), *scene->NamedConfiguration("away"));
+
+  // An unknown configuration name, an unknown group: exit 2, naming them; nothing written.
+  const std::string other = (dir.path() / "u.json").string();
+  auto bad =
+      RunCli({"plan", "--problem", dir.Write("p2.json", R"({"scene": "arm6.xml", "start": "nowhere",
+                                              "goal": "away"})"),
+              "--out", other});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("field 'start'"));
+  EXPECT_THAT(bad.err, HasSubstr("no configuration named 'nowhere' (it has: home, away)"));
+  bad = RunCli({"plan", "--problem",
+                dir.Write("p3.json", R"({"scene": "arm6.xml", "start": "home", "goal": "up"})"),
+                "--out", other});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("field 'goal'"));
+  EXPECT_THAT(bad.err, HasSubstr("no configuration named 'up'"));
+  bad = RunCli({"plan", "--problem",
+                dir.Write("p4.json",
+                          R"({"scene": "arm6.xml", "group": "arms", "start": [0, -1, 1, -1, -1, 0],
+                               "goal": [0.5, -1, 1, -1, -1, 0]})"),
+                "--out", other});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("no joint group 'arms'"));
+  EXPECT_THAT(bad.err, HasSubstr("its groups: manipulator, wrist, from_upper_arm"));
+  // A group of four joints is not an arm.
+  bad = RunCli({"plan", "--problem",
+                dir.Write("p5.json", R"({"scene": "arm6.xml", "group": "from_upper_arm",
+                                         "start": [0, -1, 1, -1, -1, 0], "goal": [0.5, -1, 1, -1, -1, 0]})"),
+                "--out", other});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("the joint group 'from_upper_arm' has 4 joints"));
+  EXPECT_FALSE(std::filesystem::exists(other));
+}
+
+TEST(UrdfImportSrdf, AGroupStateValueThatIsNotANumberIsRefused) {
+  testing::TempDir dir;
+  const std::string srdf = dir.Write("arm6.srdf", Arm6Srdf("0.1rad"));
+  const std::string out = (dir.path() / "arm6.xml").string();
+  const auto r =
+      RunCli({"scene", "new", "--robot", testing::SourcePath("tests/data/urdf_arm/arm6.urdf"),
+              "--srdf", srdf, "--out", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr(srdf + ":"));
+  EXPECT_THAT(r.err, HasSubstr("group_state home: joint wrist_3_joint: value must be a finite "
+                               "number, got '0.1rad'"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(UrdfImportShared, TheMoveItRobotsSrdfGivesItsArmGroupAndHome) {
+  const std::string urdf = testing::SharedModel("ur5_robotiq85/ur5.urdf");
+  if (urdf.empty()) GTEST_SKIP() << "../shared/models/ur5_robotiq85 is absent";
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "ur5_robotiq85.xml").string();
+  const auto r = RunCli({"scene", "new", "--robot", urdf, "--srdf",
+                         testing::SharedModel("ur5_robotiq85/ur5.srdf"), "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  SceneOptions o;
+  o.group = "manipulator";
+  const auto scene = Scene::Load(out, o);
+  EXPECT_EQ(GroupJoints(scene->model(), "manipulator"),
+            (std::vector<std::string>{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                                      "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"}));
+  EXPECT_EQ(std::vector<std::string>(scene->joint_names().begin(), scene->joint_names().end()),
+            GroupJoints(scene->model(), "manipulator"));
+  JointVector home;
+  home << 0, -1.57, 0, -1.57, 0, 0;
+  ASSERT_TRUE(scene->NamedConfiguration("home"));
+  EXPECT_EQ(*scene->NamedConfiguration("home"), home);
+  // The end effector's parent link (ee_link) carries the site tcp.
+  const mjModel* m = scene->model();
+  const int tcp = mj_name2id(m, mjOBJ_SITE, "tcp");
+  ASSERT_GE(tcp, 0);
+  EXPECT_STREQ(m->names + m->name_bodyadr[m->site_bodyid[tcp]], "ee_link");
 }
 
 TEST(UrdfImportShared, TheMoveItRobotWithItsSrdfIsCheckedAsMoveItChecksIt) {

@@ -392,9 +392,8 @@ class Writer {
         std::vector<std::string> joints;
         for (urdf::LinkConstSharedPtr l = model_->getLink(tip); l; l = l->getParent()) {
           if (l->name == base) {
-            // SRDF: a chain is its links, endpoints included, and every link's parent joint (so
-            // the base link's own too).
-            if (l->parent_joint) joints.push_back(l->parent_joint->name);
+            // A chain's joints are its links' parent joints except the base link's (the SRDF
+            // specification; MoveIt's RobotModel builds chains so).
             reached = true;
             break;
           }
