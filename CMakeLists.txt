@@ -340,7 +340,7 @@ if(URPLAN_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB URPLAN_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cc)
   set(URPLAN_RENDER_TESTS tests/render_test.cc tests/play_test.cc tests/user_arms_render_test.cc
-    tests/task_play_test.cc)
+    tests/task_play_test.cc tests/moveit_e2e_render_test.cc)
   list(TRANSFORM URPLAN_RENDER_TESTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
   if(NOT URPLAN_RENDER)
     list(REMOVE_ITEM URPLAN_TEST_SOURCES ${URPLAN_RENDER_TESTS})
