@@ -98,7 +98,6 @@ PlanResult Solve(SearchAlgorithm& algorithm_ref, const JointVector& start,
                  const std::shared_ptr<const Scene>& scene, const PlannerOptions& options,
                  std::mt19937_64& rng) {
   if (all_goals.empty()) throw std::invalid_argument("Solve: no goal");
-  const JointVector& goal = all_goals.front();
   const auto t0 = Clock::now();
   StopCondition stop = StopCondition::After(options.time_limit) || options.stop;
   if (options.cpu_time_limit > 0)
@@ -155,10 +154,10 @@ PlanResult Solve(SearchAlgorithm& algorithm_ref, const JointVector& start,
   if (auto why = ProblemWithEndpoint("start", start, exact, options.padding); !why.empty()) {
     return finish(PlanStatus::kInvalidStart, why);
   }
-  std::vector<JointVector> goals = {goal};
-  if (algorithm->MultipleGoals()) goals = all_goals;
+  std::vector<JointVector> goals = all_goals;
   // Several goals are alternatives: the invalid ones are left out, and only when every one is
-  // invalid is the goal invalid (the first one's reason given).
+  // invalid is the goal invalid (the first one's reason given). A search that grows toward one
+  // goal takes the first valid one.
   {
     std::vector<JointVector> valid;
     std::string first_why;
@@ -178,6 +177,7 @@ PlanResult Solve(SearchAlgorithm& algorithm_ref, const JointVector& start,
                                                         " goals are invalid; " + first_why);
     }
     goals = std::move(valid);
+    if (!algorithm->MultipleGoals()) goals.resize(1);
   }
 
   SearchContext context{start, goals.front(), options, motion, rng, stop, goals};

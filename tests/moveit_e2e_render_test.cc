@@ -52,7 +52,9 @@ TEST(MoveItE2eRender, AnImportedSceneAndPlannedRequestPlay) {
   const Image first = ReadPng(frames + "/frame_00000.png");
   EXPECT_EQ(first.width, 160);
   EXPECT_EQ(first.height, 120);
-  EXPECT_GT(Colours(first), 50u) << "a blank or flat frame";
+  // A flat frame (nothing drawn, or one colour over all) has one or two colours; this one, 46 at
+  // 160 x 120 on Mesa.
+  EXPECT_GT(Colours(first), 10u) << "a blank or flat frame";
   char last[64];
   std::snprintf(last, sizeof last, "/frame_%05d.png", doc["frames"].get<int>() - 1);
   EXPECT_NE(first.rgb, ReadPng(frames + last).rgb) << "the arm did not move";

@@ -191,12 +191,11 @@ TEST_F(MoveItRequestTest, SeveralGoalSetsAreAlternatives) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(LoadTrajectory(out, *scene).back(), free);
   EXPECT_NE(free, in_collision);
-  // A planner of one goal plans to the first: here in collision, an invalid goal.
-  const std::string none = (tmp_.path() / "none.json").string();
-  r = Plan(kTwoGoals, none, "rrt");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("goal"));
-  EXPECT_FALSE(std::filesystem::exists(none));
+  // A planner of one goal plans to the first valid one: here the second.
+  const std::string one = (tmp_.path() / "one.json").string();
+  r = Plan(kTwoGoals, one, "rrt");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(LoadTrajectory(one, *scene).back(), free);
   // Both free (the free set, then it with another pan angle): rrt ends on the first.
   std::string text = testing::ReadFile(kTwoGoals);
   const std::size_t sets = text.find("  - name: into_the_post"),
@@ -218,6 +217,7 @@ TEST_F(MoveItRequestTest, SeveralGoalSetsAreAlternatives) {
   text = testing::ReadFile(kTwoGoals);
   const std::string collide_set = text.substr(sets, second - sets);
   text.replace(sets, end - sets, collide_set + collide_set);
+  const std::string none = (tmp_.path() / "none.json").string();
   r = Plan(tmp_.Write("neither.yaml", text), none);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("all 2 goals are invalid"));

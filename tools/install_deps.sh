@@ -17,6 +17,7 @@ packages=(
   libsodium-dev        # the model cache's MAC (keyed BLAKE2b) and the user's cache key
   libtinyxml2-dev      # reading MJCF for scene editing (the XML library MuJoCo uses)
   liburdfdom-dev       # reading URDF robots (scene new --robot X.urdf)
+  libconsole-bridge-dev  # urdfdom's messages, kept as notes
   libyaml-cpp-dev      # reading MoveIt planning scenes and requests (YAML)
   libompl-dev          # OMPL planners side by side in the benchmark (optional in the build)
   gnuplot-nox          # benchmark plots (PNG)

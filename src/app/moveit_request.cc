@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "src/app/moveit_yaml.h"
 #include "src/model/mujoco_ptr.h"
@@ -181,9 +182,13 @@ Pose FixedFrame(const Scene& scene, const std::string& frame, const std::string&
   return p;
 }
 
+// The shortest text that reads back as v.
 std::string Fixed(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
 }
 

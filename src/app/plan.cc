@@ -111,7 +111,7 @@ PlanOutcome Plan(const std::shared_ptr<const Scene>& scene, const JointVector& s
   PlanOutcome out;
   out.trajectory = MakeTrajectoryFile(*scene, {});
   std::vector<JointVector> goals = {goal};
-  if (multiple_goals && !request.goal_pose) {
+  if (!request.goal_pose) {
     goals.insert(goals.end(), request.more_goals.begin(), request.more_goals.end());
   }
   std::vector<int> branches;

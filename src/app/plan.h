@@ -40,9 +40,9 @@ struct PlanRequest {
   PlannerOptions options;
   std::string problem_path;                  // recorded in the file's "problem" when not empty
   std::optional<GoalPoseRequest> goal_pose;  // when set, Plan's `goal` is not used
-  // Goals besides Plan's `goal` (a MoveIt request's other goal sets): the path ends on any of
-  // them with a planner that grows toward several goals (SearchAlgorithm::MultipleGoals); the
-  // others plan to `goal` alone.
+  // Goals besides Plan's `goal` (a MoveIt request's other goal sets), alternatives: a planner
+  // that grows toward several goals (SearchAlgorithm::MultipleGoals) takes every valid one, the
+  // others the first valid one.
   std::vector<JointVector> more_goals;
 };
 

@@ -1,5 +1,6 @@
 #include "src/edit/urdf_import.h"
 
+#include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -47,6 +48,22 @@ std::vector<std::string> SplitPath(const char* value) {
   return out;
 }
 
+// urdfdom's messages (console_bridge), while it reads a URDF: kept, each once, instead of printed
+// (a bench reads the same URDF for every scene).
+class UrdfdomMessages : public console_bridge::OutputHandler {
+ public:
+  UrdfdomMessages() { console_bridge::useOutputHandler(this); }
+  ~UrdfdomMessages() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfdomMessages(const UrdfdomMessages&) = delete;
+  UrdfdomMessages& operator=(const UrdfdomMessages&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel, const char*, int) override {
+    if (std::find(messages.begin(), messages.end(), text) == messages.end()) {
+      messages.push_back(text);
+    }
+  }
+  std::vector<std::string> messages;
+};
+
 class Writer {
  public:
   Writer(const std::string& urdf_path, const std::string& folder, const UrdfImportOptions& o)
@@ -55,9 +72,17 @@ class Writer {
   UrdfImport Run() {
     const std::string text = ReadFileBytes(urdf_path_);
     if (!LooksLikeUrdf(text)) throw InputError(urdf_path_ + ": not a URDF (no <robot> root)");
-    model_ = urdf::parseURDF(text);
-    if (!model_ || !model_->getRoot()) {
-      throw InputError(urdf_path_ + ": urdfdom cannot read it as a URDF (see its message above)");
+    {
+      UrdfdomMessages messages;
+      model_ = urdf::parseURDF(text);
+      std::string said;
+      for (const std::string& m : messages.messages) said += (said.empty() ? "" : "; ") + m;
+      if (!model_ || !model_->getRoot()) {
+        throw InputError(urdf_path_ + ": urdfdom cannot read it as a URDF" +
+                         (said.empty() ? std::string() : ": " + said));
+      }
+      for (const std::string& m : messages.messages)
+        notes_.push_back(urdf_path_ + ": urdfdom: " + m);
     }
     ReadSrdf();
     std::string bodies;

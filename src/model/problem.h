@@ -29,7 +29,7 @@ struct Problem {
   JointVector goal = JointVector::Zero();  // zero when the goal is a pose
   // Further goals (a MoveIt request's other goal constraint sets): the path may end on any of
   // `goal` and these, for the planners that grow toward several goals at once
-  // (SearchAlgorithm::MultipleGoals); the others plan to `goal`.
+  // (SearchAlgorithm::MultipleGoals); the others plan to the first valid one.
   std::vector<JointVector> more_goals;
   std::optional<PoseTarget> goal_pose;
   std::string goal_branch = "nearest";  // with goal_pose: "nearest" or "any"
