@@ -204,9 +204,11 @@ target_compile_definitions(urplan_core PUBLIC URPLAN_VERSION="${PROJECT_VERSION}
 urplan_layer(platform src/platform urplan_core "${MD_LIBRARY}" Threads::Threads)
 target_include_directories(urplan_platform SYSTEM PRIVATE "${MD_INCLUDE_DIR}")
 urplan_layer(model src/model urplan_platform nlohmann_json::nlohmann_json "${TINYXML2_LIBRARY}"
-             "${SODIUM_LIBRARY}")
-# The model cache (src/model/model_cache.cc) reads MJCF for the files a model is made of.
-target_include_directories(urplan_model SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}" "${SODIUM_INCLUDE_DIR}")
+             "${SODIUM_LIBRARY}" "${YAMLCPP_LIBRARY}")
+# The model cache (src/model/model_cache.cc) reads MJCF for the files a model is made of; a
+# problem may be a MoveIt request (src/model/moveit_request.cc, YAML).
+target_include_directories(urplan_model SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}" "${SODIUM_INCLUDE_DIR}"
+                           "${YAMLCPP_INCLUDE_DIR}")
 urplan_layer(kinematics src/kinematics urplan_model)
 urplan_layer(collision src/collision urplan_model)
 # The pair loops of the checker's hot path (explicit vector types): -O3 measured ~10 % faster than

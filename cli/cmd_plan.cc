@@ -5,9 +5,9 @@
 
 #include "cli/cli.h"
 #include "planners/registry.h"
-#include "src/app/moveit_request.h"
 #include "src/app/plan.h"
 #include "src/core/joint_input.h"
+#include "src/model/moveit_request.h"
 
 namespace urplan::cli {
 namespace {
@@ -47,13 +47,15 @@ int RunPlan(const PlanOptions& options) {
     scene = loaded.scene;
     start = loaded.problem.start;
     goal = loaded.problem.goal;
+    request.more_goals = loaded.problem.more_goals;
     request.problem_path = loaded.problem.path;
     if (!goal_pose && loaded.problem.goal_pose) {
       goal_pose = GoalPoseRequest{*loaded.problem.goal_pose, loaded.problem.goal_branch};
       if (options.goal_branch_option->count() > 0) goal_pose->branch = options.goal_branch;
     }
   } else if (!options.request.empty()) {
-    // A MoveIt motion plan request: its start and goals, by joint name (src/app/moveit_request.h).
+    // A MoveIt motion plan request: its start and goals, by joint name
+    // (src/model/moveit_request.h).
     const MoveItRequest r = ReadMoveItRequest(options.request);
     const SceneOptions scene_options = RequestSceneOptions(r, options.scene_flags.options());
     scene = Scene::Load(options.scene, scene_options);

@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "src/app/moveit.h"
-#include "src/app/moveit_request.h"
 #include "src/collision/collision_checker.h"
 #include "src/io/trajectory_file.h"
+#include "src/model/moveit_request.h"
 #include "src/model/scene.h"
 #include "tests/test_util.h"
 

@@ -3,7 +3,7 @@
 // UR5 (mjcf/ur5.xml in ur5_cell_scene.yaml) and the URDF arm (tests/data/urdf_arm/arm6.urdf): a
 // link's pose as the goal, frames fixed to the world composed, several goal sets as alternatives,
 // joint goals on a limit within their tolerance, and bad requests refused.
-#include "src/app/moveit_request.h"
+#include "src/model/moveit_request.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -222,6 +222,31 @@ TEST_F(MoveItRequestTest, SeveralGoalSetsAreAlternatives) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("all 2 goals are invalid"));
   EXPECT_FALSE(std::filesystem::exists(none));
+}
+
+TEST_F(MoveItRequestTest, AProblemFileNamesARequestAndVerifiesAgainstItsGoalSets) {
+  // The two-goal request through a problem file: planned to the free set, and verify --problem
+  // takes either set as the goal (the first is in collision).
+  const std::string problem = tmp_.Write(
+      "p.json", "{\"scene\": \"" + scene_path_ + "\", \"request\": \"" + kTwoGoals + "\"}");
+  const std::string out = (tmp_.path() / "t.json").string();
+  auto r = RunCli({"plan", "--problem", problem, "--time-limit", kNoClock, "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto scene = Scene::Load(scene_path_);
+  const Problem p = LoadProblem(problem);
+  ASSERT_EQ(p.more_goals.size(), 1u);
+  EXPECT_EQ(LoadTrajectory(out, *scene).back(), p.more_goals[0]);
+  EXPECT_EQ(LoadTrajectory(out, *scene).front(), p.start);
+  r = RunCli({"verify", "--scene", scene_path_, "--problem", problem, out});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  // A start beside the request is refused, naming both.
+  const std::string both =
+      tmp_.Write("both.json", "{\"scene\": \"" + scene_path_ + "\", \"request\": \"" + kTwoGoals +
+                                  "\", \"start\": [0, 0, 0, 0, 0, 0]}");
+  r = RunCli({"plan", "--problem", both, "--out", (tmp_.path() / "no.json").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("field 'start' beside 'request'"));
+  EXPECT_FALSE(std::filesystem::exists(tmp_.path() / "no.json"));
 }
 
 TEST_F(MoveItRequestTest, AJointGoalBeyondALimitWithinItsToleranceIsPlannedOnTheLimit) {

@@ -8,9 +8,9 @@
 #include <regex>
 
 #include "src/app/moveit.h"
-#include "src/app/moveit_request.h"
 #include "src/core/types.h"
 #include "src/edit/new_scene.h"
+#include "src/model/moveit_request.h"
 #include "src/platform/atomic_file.h"
 
 namespace urplan {

@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <set>
 
-#include "src/app/moveit_yaml.h"
 #include "src/edit/mjcf_file.h"
 #include "src/edit/new_scene.h"
 #include "src/edit/scene_parts.h"
+#include "src/model/moveit_yaml.h"
 #include "src/model/mujoco_handlers.h"
 #include "src/model/mujoco_ptr.h"
 #include "src/platform/atomic_file.h"

@@ -12,12 +12,10 @@
 #include "src/core/types.h"
 #include "src/edit/obstacle.h"
 #include "src/edit/urdf_import.h"
+#include "src/model/moveit_request.h"
 #include "src/model/scene.h"
 
 namespace urplan {
-
-// Joint values by name.
-using JointValues = std::map<std::string, double>;
 
 struct MoveItScene {
   // shape_msgs/Mesh (inline vertices and triangles), or a mesh file (a `resource`).

@@ -28,6 +28,7 @@ void ApplyProblem(const Problem& problem, const Scene& scene, VerifyOptions* opt
         TargetFrame(scene, site.empty() ? problem.scene_options.tcp : site)};
   } else {
     options->goal = problem.goal;
+    options->more_goals = problem.more_goals;
   }
 }
 

@@ -124,7 +124,9 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const ProgramMoti
     add("start", "the first waypoint is not the problem's start");
   }
   auto is_goal = [&](const JointVector& q) {
-    return (q - *options.goal).cwiseAbs().maxCoeff() <= 1e-9;
+    if ((q - *options.goal).cwiseAbs().maxCoeff() <= 1e-9) return true;
+    return std::any_of(options.more_goals.begin(), options.more_goals.end(),
+                       [&](const JointVector& g) { return (q - g).cwiseAbs().maxCoeff() <= 1e-9; });
   };
   if (options.goal && !options.goal_anywhere && !is_goal(path.back())) {
     add("goal", "the last waypoint is not the problem's goal");

@@ -22,6 +22,7 @@ struct VerifyOptions {
   double max_speed = kPi;                  // rad/s, every UR5 joint
   double max_accel = 15.0;                 // rad/s^2, the limit we check against (an option)
   std::optional<JointVector> start, goal;  // must match when given (1e-9 rad)
+  std::vector<JointVector> more_goals;     // with `goal`: alternatives to it (any one matches)
   bool goal_anywhere = false;              // the goal may be any waypoint (a program that returns)
   // A goal given as a pose: the waypoint (the last, or any with goal_anywhere) must put `frame`
   // at `pose` (the arm's base frame) within 1e-6 m and 1e-6 rad.

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/core/joint_input.h"
+#include "src/model/moveit_request.h"
 #include "src/platform/atomic_file.h"
 
 namespace urplan {
@@ -166,6 +167,27 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
                                     : "it has: " + known) +
                      ")");
   };
+  if (doc.contains("request")) {
+    // A MoveIt motion plan request gives the start and goals (src/model/moveit_request.h).
+    if (!doc["request"].is_string()) {
+      throw InputError(path + ": field 'request' must be the path of a MoveIt request (YAML)");
+    }
+    for (const char* key : {"start", "start_deg", "goal", "goal_deg", "goal_pose"}) {
+      if (doc.contains(key)) {
+        throw InputError(path + ": field '" + key +
+                         "' beside 'request': the request gives the start and goals");
+      }
+    }
+    std::filesystem::path request = doc["request"].get<std::string>();
+    if (request.is_relative()) request = std::filesystem::path(path).parent_path() / request;
+    const MoveItRequest r = ReadMoveItRequest(request.lexically_normal().string());
+    const SceneOptions options = RequestSceneOptions(r, problem.scene_options);
+    const std::shared_ptr<const Scene> scene = Scene::Load(problem.scene_path, options);
+    Problem from = ProblemFromMoveItRequest(r, *scene, problem.scene_path, nullptr);
+    from.path = path;
+    from.scene_options = options;
+    return from;
+  }
   const bool start_named = doc.contains("start") && doc["start"].is_string();
   problem.start = start_named ? named("start") : ReadConfiguration(doc, "start", path, &start_deg);
   if (start_named && doc.contains("start_deg")) {

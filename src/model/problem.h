@@ -8,6 +8,8 @@
 //   "goal_pose": "p[x, y, z, rx, ry, rz]" (or six numbers), in the arm's base frame, or
 //   "goal_pose": {"pose": "p[...]" or [6], "frame": "base"|"world", "mm": false,
 //                 "site": "flange" (default: the TCP), "branch": "nearest"|"any"}.
+// Or the start and goals from a MoveIt motion plan request, "request": "request0001.yaml"
+// (src/model/moveit_request.h; relative to the problem file; no start or goal beside it).
 #pragma once
 
 #include <memory>

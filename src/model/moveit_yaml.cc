@@ -1,4 +1,4 @@
-#include "src/app/moveit_yaml.h"
+#include "src/model/moveit_yaml.h"
 
 #include <cmath>
 #include <cstdio>

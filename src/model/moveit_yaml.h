@@ -1,4 +1,4 @@
-// What the MoveIt readers share (src/app/moveit.cc, src/app/moveit_request.cc): a key's place in
+// What the MoveIt readers share (src/app/moveit.cc, src/model/moveit_request.cc): a key's place in
 // messages, and the geometry_msgs and sensor_msgs pieces as YAML.
 #pragma once
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "src/app/moveit.h"
+#include "src/model/moveit_request.h"
 
 namespace urplan::moveit_yaml {
 

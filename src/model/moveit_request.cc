@@ -1,11 +1,11 @@
-#include "src/app/moveit_request.h"
+#include "src/model/moveit_request.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-#include "src/app/moveit_yaml.h"
+#include "src/model/moveit_yaml.h"
 #include "src/model/mujoco_ptr.h"
 
 namespace urplan {

@@ -3,16 +3,19 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "src/app/moveit.h"
 #include "src/core/types.h"
 #include "src/model/problem.h"
 #include "src/model/scene.h"
 
 namespace urplan {
+
+// Joint values by name.
+using JointValues = std::map<std::string, double>;
 
 // moveit_msgs/JointConstraint: the goal is reached within [position - below, position + above].
 struct MoveItJointGoal {
