@@ -306,8 +306,8 @@ class Writer {
   // parent link (the default TCP, a site "tcp") found.
   void ReadSrdf() {
     if (o_.srdf.empty()) return;
-    srdf_text_ = ReadFileBytes(o_.srdf);
-    srdf_.Parse(srdf_text_.data(), srdf_text_.size());
+    const std::string text = ReadFileBytes(o_.srdf);
+    srdf_.Parse(text.data(), text.size());
     const tinyxml2::XMLElement* root = srdf_.RootElement();
     if (srdf_.Error() || !root || std::string(root->Value()) != "robot") {
       throw InputError(o_.srdf + ": not an SRDF (no <robot> root)");
@@ -462,7 +462,6 @@ class Writer {
       }
       std::string data;
       for (const std::string& j : joints) data += (data.empty() ? "" : " ") + j;
-      groups_[name] = joints;
       out += "    <text name=\"" + XmlText::Escape(std::string("group:") + name) + "\" data=\"" +
              XmlText::Escape(data) + "\"/>\n";
     }
@@ -536,11 +535,9 @@ class Writer {
   std::map<std::string, std::string> meshes_;
   std::set<std::string> mesh_names_, geom_names_;
   std::vector<std::string> notes_;
-  std::string srdf_text_;
   tinyxml2::XMLDocument srdf_;
   std::string tcp_link_, tcp_effector_;
   std::vector<std::string> qpos_joints_;  // the moving joints, in the model's (qpos) order
-  std::map<std::string, std::vector<std::string>> groups_;
 };
 
 }  // namespace

@@ -158,13 +158,11 @@ Problem ParseProblem(const std::string& text, const std::string& path) {
     if (!loaded) loaded = Scene::Load(problem.scene_path, problem.scene_options);
     if (const auto q = loaded->NamedConfiguration(name)) return *q;
     const std::vector<std::string> names = loaded->ConfigurationNames();
-    std::string known;
-    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
     throw InputError(path + ": field '" + field + "': " + problem.scene_path +
                      " has no configuration named '" + name + "' (" +
                      (names.empty() ? std::string("it has none; an SRDF's group_states come in "
                                                   "with scene new --srdf, or write a <key>")
-                                    : "it has: " + known) +
+                                    : "it has: " + JoinNames(names)) +
                      ")");
   };
   if (doc.contains("request")) {
