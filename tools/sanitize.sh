@@ -26,13 +26,19 @@ case "$mode" in
     # Seeds*, UrdfPlanning.*: 80 + 40 plans, each verified and exported through the CLI, minutes at
     # ASan's speed); the same code runs under ASan in the seed-problem planner tests, and the
     # distance tests (GeomDistance*, CertifyProperty*) run with fewer cases.
-    skip='PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|UserArmsProblem\.PlansTwentySeeds|UrdfPlanning\.'
+    # And the shared MoveIt robot's end-to-end runs (MoveItE2e*: its meshes planned, verified and
+    # benched through the CLI, 110 s a scenario at ASan's speed where ../shared is present); the
+    # same import, request, plan and verify code runs under ASan on the project's own MoveIt
+    # fixtures (MoveItScene.*, MoveItRequestTest.*, BenchMoveIt.*).
+    skip='PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|UserArmsProblem\.PlansTwentySeeds|UrdfPlanning\.|MoveItE2e'
     # Tests whose urplan runs open an EGL context run second, with ASan and UBSan but without
     # LeakSanitizer: its leak check at exit stops the world with ptrace, and beside Mesa llvmpipe's
     # worker threads the tracer itself crashes ("Tracer caught signal 11 ... LeakSanitizer has
     # encountered a fatal error", exit 1), more often the more loaded the machine is (CI saw
-    # Play.VideoWhenFfmpegIsInstalled and Play.DynamicPlayback... fail twice in a row).
-    egl='Play\.|Render\.|EglContext\.|UserArmsRender\.|Interrupt\.Playback|/play_'
+    # Play.VideoWhenFfmpegIsInstalled and Play.DynamicPlayback... fail twice in a row, and
+    # MujocoHandlers.PlayReportsInternalErrorWithStatus3 once). Every test whose CLI plays or
+    # renders belongs here (TaskPlay. and MoveItE2eRender. match 'Play\.' and 'Render\.').
+    egl='Play\.|Render\.|EglContext\.|UserArmsRender\.|Interrupt\.Playback|/play_|MujocoHandlers\.Play'
     ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 -E "$skip|$egl"
     ASAN_OPTIONS="detect_leaks=0:abort_on_error=0" \
       ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 600 -R "$egl" -E "$skip"
