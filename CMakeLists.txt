@@ -47,8 +47,8 @@ if(URPLAN_NATIVE)
 endif()
 
 # --- MuJoCo 2.2.2 -------------------------------------------------------------------------------
-# Debian's mujocoConfig.cmake points at /usr/include/libqhull_r/, which is not installed, so the
-# header and library are found directly and wrapped in a target of our own.
+# Debian's mujocoConfig.cmake points at /usr/include/libqhull_r/, which libmujoco-dev does not
+# install, so the header and library are found directly and wrapped in a target of our own.
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
 find_library(MUJOCO_LIBRARY NAMES mujoco)
 if(NOT MUJOCO_INCLUDE_DIR OR NOT MUJOCO_LIBRARY)
@@ -251,7 +251,16 @@ find_library(CONSOLE_BRIDGE_LIBRARY NAMES console_bridge)  # urdfdom's messages 
 if(NOT CONSOLE_BRIDGE_LIBRARY)
   message(FATAL_ERROR "console_bridge not found: install Debian's libconsole-bridge-dev (tools/install_deps.sh)")
 endif()
-urplan_layer(edit src/edit urplan_model "${TINYXML2_LIBRARY}" "${URDFDOM_LIBRARY}" "${CONSOLE_BRIDGE_LIBRARY}")
+# Convex pieces of collision meshes (urplan model decompose): Qhull's reentrant library
+# (libqhull-dev).
+find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h)
+find_library(QHULL_LIBRARY NAMES qhull_r)
+if(NOT QHULL_INCLUDE_DIR OR NOT QHULL_LIBRARY)
+  message(FATAL_ERROR "Qhull not found: install Debian's libqhull-dev (tools/install_deps.sh)")
+endif()
+urplan_layer(edit src/edit urplan_model "${TINYXML2_LIBRARY}" "${URDFDOM_LIBRARY}" "${CONSOLE_BRIDGE_LIBRARY}"
+             "${QHULL_LIBRARY}")
+target_include_directories(urplan_edit SYSTEM PRIVATE "${QHULL_INCLUDE_DIR}")
 target_include_directories(urplan_edit SYSTEM PRIVATE "${URDFDOM_INCLUDE_DIR}" "${TINYXML_INCLUDE_DIR}")
 target_include_directories(urplan_edit SYSTEM PRIVATE "${TINYXML2_INCLUDE_DIR}")
 if(URPLAN_RENDER)

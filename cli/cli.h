@@ -42,6 +42,8 @@ void RegisterScene(CLI::App& root, Commands& commands);
 void RegisterTask(CLI::App& root, Commands& commands);
 // `urplan cache path` and `urplan cache clear` (src/model/model_cache.h).
 void RegisterCache(CLI::App& root, Commands& commands);
+// `urplan model decompose` (src/edit/decompose_model.h).
+void RegisterModel(CLI::App& root, Commands& commands);
 // Tasks through `urplan export` and `urplan verify`: whether a file is a task result or a task
 // program, and the task commands' work for it.
 bool IsTaskInput(const std::string& path);

@@ -147,6 +147,9 @@ void RegisterNew(CLI::App& scene, Commands& commands) {
                   "ROS_PACKAGE_PATH, then the URDF's folder and those above it)");
   app->add_flag("--visual", o->urdf.visual,
                 "Also the URDF's visual meshes MuJoCo can read (contype 0, group 1)");
+  app->add_flag("--hulls{false}", o->urdf.decompose,
+                "Collide each URDF collision mesh as MuJoCo's convex hull of it (by default one "
+                "far from convex is collided as convex pieces: urplan model decompose)");
   app->add_option("--obstacles", o->obstacles, "Obstacles: N x 7 CSV or JSON");
   app->add_option("--yaw-deg", o->yaw_deg, "Mount yaw about z [deg]")->capture_default_str();
   app->add_option("--xyz", o->xyz, "Mount position X,Y,Z [m]")->capture_default_str();

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   RegisterScene(app, commands);
   RegisterTask(app, commands);
   RegisterCache(app, commands);
+  RegisterModel(app, commands);
 #ifdef URPLAN_HAVE_RENDER
   RegisterPlay(app, commands);
 #endif

@@ -27,6 +27,21 @@ std::string Millimetres(double metres) {
   return buf;
 }
 
+// For a contact with a mesh geom: that MuJoCo collides it as its convex hull, and the command
+// that collides it as convex pieces instead (a piece of a decomposed mesh, "NAME_pieceK", is one).
+std::string HullHint(const mjModel* m, int g1, int g2) {
+  for (int g : {g1, g2}) {
+    if (m->geom_type[g] != mjGEOM_MESH) continue;
+    const char* name = mj_id2name(m, mjOBJ_MESH, m->geom_dataid[g]);
+    const std::string mesh = name ? name : "";
+    if (mesh.find("_piece") != std::string::npos) continue;
+    return "; the contact is with the convex hull of mesh '" + mesh +
+           "' (MuJoCo collides a mesh as its hull): if the mesh is not convex, `urplan model "
+           "decompose SCENE --out PIECES.xml` collides it as convex pieces that contain it";
+  }
+  return "";
+}
+
 // Why `q` cannot be a start or goal, or empty when it can.
 std::string ProblemWithEndpoint(const std::string& what, const JointVector& q,
                                 CollisionChecker& exact, double padding) {
@@ -39,7 +54,8 @@ std::string ProblemWithEndpoint(const std::string& what, const JointVector& q,
   if (!contacts.empty()) {
     const Contact& c = contacts.front();
     return what + " is in collision: " + scene.GeomName(c.geom1) + " vs " +
-           scene.GeomName(c.geom2) + " (" + Millimetres(-c.dist) + " deep)";
+           scene.GeomName(c.geom2) + " (" + Millimetres(-c.dist) + " deep)" +
+           HullHint(scene.model(), c.geom1, c.geom2);
   }
   Contact nearest;
   const double clearance = exact.Clearance(q, padding + 1e-3, &nearest);

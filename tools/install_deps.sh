@@ -19,6 +19,7 @@ packages=(
   liburdfdom-dev       # reading URDF robots (scene new --robot X.urdf)
   libconsole-bridge-dev  # urdfdom's messages, kept as notes
   libyaml-cpp-dev      # reading MoveIt planning scenes and requests (YAML)
+  libqhull-dev         # convex pieces of collision meshes (urplan model decompose)
   libompl-dev          # OMPL planners side by side in the benchmark (optional in the build)
   gnuplot-nox          # benchmark plots (PNG)
   libegl-dev libegl-mesa0 libgl-dev  # headless rendering (EGL, Mesa's surfaceless platform)

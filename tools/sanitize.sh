@@ -27,10 +27,11 @@ case "$mode" in
     # ASan's speed); the same code runs under ASan in the seed-problem planner tests, and the
     # distance tests (GeomDistance*, CertifyProperty*) run with fewer cases.
     # And the shared MoveIt robot's end-to-end runs (MoveItE2e*: its meshes planned, verified and
-    # benched through the CLI, 110 s a scenario at ASan's speed where ../shared is present); the
-    # same import, request, plan and verify code runs under ASan on the project's own MoveIt
-    # fixtures (MoveItScene.*, MoveItRequestTest.*, BenchMoveIt.*).
-    skip='PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|UserArmsProblem\.PlansTwentySeeds|UrdfPlanning\.|MoveItE2e'
+    # benched through the CLI, 110 s a scenario at ASan's speed where ../shared is present;
+    # ConvexPiecesShared.*: its twenty meshes decomposed four times); the same import, request,
+    # plan, verify and decomposition code runs under ASan on the project's own fixtures
+    # (MoveItScene.*, MoveItRequestTest.*, BenchMoveIt.*, ConvexPieces.*).
+    skip='PlannerOnSeed\.(SolvesTwentySeeds|SameSeedSamePath).*/Rrt( |$)|UserArmsProblem\.PlansTwentySeeds|UrdfPlanning\.|MoveItE2e|ConvexPiecesShared'
     # Tests whose urplan runs open an EGL context run second, with ASan and UBSan but without
     # LeakSanitizer: its leak check at exit stops the world with ptrace, and beside Mesa llvmpipe's
     # worker threads the tracer itself crashes ("Tracer caught signal 11 ... LeakSanitizer has

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "src/core/types.h"
+#include "src/edit/decompose_model.h"
 #include "src/edit/mjcf_file.h"
 #include "src/edit/scene_edit.h"
 #include "src/platform/atomic_file.h"
@@ -19,7 +20,8 @@ std::string NewScene(const std::string& robot, const std::string& out,
                      const std::vector<Obstacle>& obstacles, double yaw, const Eigen::Vector3d& pos,
                      const UrdfImportOptions& urdf, std::vector<std::string>* notes) {
   std::string robot_text = ReadFileBytes(robot);
-  if (LooksLikeUrdf(robot_text)) {
+  const bool from_urdf = LooksLikeUrdf(robot_text);
+  if (from_urdf) {
     UrdfImport imported = ImportUrdf(robot, FolderOf(robot).string(), urdf);
     robot_text = std::move(imported.mjcf);
     if (notes) *notes = std::move(imported.notes);
@@ -89,6 +91,11 @@ std::string NewScene(const std::string& robot, const std::string& out,
        "\" quat=\"" + Numbers({std::cos(yaw / 2), 0, 0, std::sin(yaw / 2)}) + "\">\n";
   s += robot_bodies + "    </body>\n  </worldbody>\n</mujoco>\n";
   CompileAt(s, out);
+  if (from_urdf && urdf.decompose) {
+    DecomposedModel pieces = DecomposeMjcf(s, out, urdf.pieces);
+    s = std::move(pieces.mjcf);
+    if (notes) notes->insert(notes->end(), pieces.notes.begin(), pieces.notes.end());
+  }
   if (obstacles.empty()) return s;
   // Obstacles go in through the editor, with its names and checks.
   const std::string temp = TemporaryBeside(out, "new", s);

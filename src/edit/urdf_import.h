@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "src/edit/convex_pieces.h"
+
 namespace urplan {
 
 struct UrdfImportOptions {
@@ -16,6 +18,10 @@ struct UrdfImportOptions {
   std::vector<std::string> package_paths;
   std::string srdf;     // an SRDF of the robot, or empty
   bool visual = false;  // also the <visual> meshes MuJoCo can read (STL, OBJ), as contype 0 geoms
+  // Collision meshes far from convex collided as convex pieces (src/edit/decompose_model.h, by
+  // urplan scene new); false keeps MuJoCo's single hull of each.
+  bool decompose = true;
+  DecomposeOptions pieces;
 };
 
 struct UrdfImport {
