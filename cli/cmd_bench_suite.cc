@@ -53,6 +53,9 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
   bench.add_option("--srdf", o->urdf.srdf, "The URDF robot's SRDF (as scene new)");
   bench.add_option("--package-path", o->urdf.package_paths,
                    "Folders of ROS packages for package:// paths (repeatable; as scene new)");
+  bench.add_flag("--hulls{false}", o->urdf.decompose,
+                 "--moveit's URDF robot: collide each collision mesh as its convex hull (as "
+                 "scene new)");
   bench
       .add_option("--planners", o->planners,
                   "Comma-separated planners (default: ours and, when built with OMPL, "

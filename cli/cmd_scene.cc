@@ -111,6 +111,8 @@ void RegisterImportMoveIt(CLI::App& scene, Commands& commands) {
   app->add_option("--srdf", o->urdf.srdf, "The URDF robot's SRDF (as scene new)");
   app->add_option("--package-path", o->urdf.package_paths,
                   "Folders of ROS packages (as scene new)");
+  app->add_flag("--hulls{false}", o->urdf.decompose,
+                "Collide each URDF collision mesh as its convex hull (as scene new)");
   app->add_option("--out", o->out, "The scene file to write")->required();
   app->footer(
       "Example:\n"

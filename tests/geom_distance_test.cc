@@ -355,3 +355,49 @@ TEST(GeomDistanceCases, CapStopsRefinementOnly) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// A mesh's shape holds its hull's vertices (MuJoCo's convex graph): in every direction their
+// support is that of all the mesh's vertices, so every bound on the shape holds for the mesh.
+TEST(MeshShape, HullVerticesHaveTheSupportOfAllTheMeshsVertices) {
+  int meshes = 0, fewer = 0;
+  // A cube's corners with points inside it and on a face: only the corners are the hull's.
+  testing::TempDir dir;
+  const std::string inner = dir.Write(
+      "inner.xml",
+      "<mujoco><asset><mesh name=\"m\" vertex=\"0 0 0  1 0 0  0 1 0  1 1 0  0 0 1  1 0 1  0 1 1  "
+      "1 1 1  0.5 0.5 0.5  0.2 0.3 0.4  0.5 0.5 1\"/></asset><worldbody><geom type=\"mesh\" "
+      "mesh=\"m\"/></worldbody></mujoco>");
+  for (const std::string& file : {testing::SourcePath("tests/data/mesh_arm/mesh_cell.xml"),
+                                  testing::SourcePath("tests/data/mesh_arm/mesh_arm.xml"), inner}) {
+    char error[1000] = "";
+    const ModelPtr m(mj_loadXML(file.c_str(), nullptr, error, sizeof error));
+    ASSERT_TRUE(m) << error;
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_type[g] != mjGEOM_MESH) continue;
+      const GeomShape s = ShapeOf(m.get(), g);
+      const int mesh = m->geom_dataid[g];
+      const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+      ++meshes;
+      fewer += static_cast<int>(s.vertices.size()) < m->mesh_vertnum[mesh];
+      for (int k = 0; k < 200; ++k) {
+        const Vector3d d(n(rng), n(rng), n(rng));
+        double all = -INFINITY, hull = -INFINITY;
+        for (int i = 0; i < m->mesh_vertnum[mesh]; ++i) {
+          all = std::max(all, d.dot(Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2])));
+        }
+        for (const Vector3d& p : s.vertices) hull = std::max(hull, d.dot(p));
+        EXPECT_EQ(hull, all) << file << " geom " << g;
+      }
+    }
+  }
+  EXPECT_GE(meshes, 4);
+  EXPECT_GE(fewer, 1);  // the cube's inner points are left out
+}
+
+}  // namespace
+}  // namespace urplan

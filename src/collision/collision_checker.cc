@@ -15,9 +15,36 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOp
   mj_kinematics(scene_->query_model(), data_.get());
   segments_ = std::make_unique<SegmentPairs>(*scene_, data_.get());
   if (segments_->empty()) segments_.reset();
-  for (std::size_t i = 0; i < scene_->collision_pairs().size(); ++i) {
+  const auto& pairs = scene_->collision_pairs();
+  slab_.assign(pairs.size(), Eigen::Vector3d::Zero());
+  slabbable_.assign(pairs.size(), false);
+  auto bounded = [](CoreKind k) {
+    return k != CoreKind::kPlane && k != CoreKind::kHField && k != CoreKind::kNone;
+  };
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (!segments_ || !segments_->covers(i)) uncovered_.push_back(i);
+    const CoreKind k1 = scene_->geom_shape(pairs[i].geom1).core;
+    const CoreKind k2 = scene_->geom_shape(pairs[i].geom2).core;
+    // Worth it where a support costs less than MuJoCo's narrow phase: a hull on either side.
+    slabbable_[i] = bounded(k1) && bounded(k2) && (k1 == CoreKind::kHull || k2 == CoreKind::kHull);
   }
+}
+
+double CollisionChecker::SlabBound(const GeomPair& pair) {
+  const std::size_t i = static_cast<std::size_t>(&pair - scene_->collision_pairs().data());
+  if (!slabbable_[i]) return -std::numeric_limits<double>::infinity();
+  // Only along a direction GJK found: the centres' line seldom separates a pair whose bounding
+  // spheres overlap, and a hull's support is a pass over its vertices.
+  Eigen::Vector3d n = slab_[i];
+  if (n.isZero()) return -std::numeric_limits<double>::infinity();
+  const double length = n.norm();
+  if (!(length > 0)) return -std::numeric_limits<double>::infinity();
+  n /= length;
+  const PlacedShape a = Placed(pair.geom1), b = Placed(pair.geom2);
+  // A lies below the plane n.x = n.CoreSupport(a, n) (+ its radius), B above n.x =
+  // n.CoreSupport(b, -n) (- its radius): the slab between them is the bound (geom_distance.h).
+  return n.dot(CoreSupport(b, -n)) - n.dot(CoreSupport(a, n)) - a.shape->radius - b.shape->radius -
+         kBoundRoundingSlack;
 }
 
 void CollisionChecker::SetConfiguration(const JointVector& q) {
@@ -94,11 +121,16 @@ double CollisionChecker::Bound(const GeomPair& pair, double cap) {
                             data_->geom_xmat + 9 * pair.geom1, s2,
                             data_->geom_xpos + 3 * pair.geom2, data_->geom_xmat + 9 * pair.geom2);
   }
-  return ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), cap).lower;
+  const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), cap);
+  const std::size_t i = static_cast<std::size_t>(&pair - scene_->collision_pairs().data());
+  if (slabbable_[i] && !d.normal.isZero()) slab_[i] = d.normal;
+  return d.lower;
 }
 
 bool CollisionChecker::BelowRaw(const GeomPair& pair, double margin, double* dist) {
   if (Beyond(pair, margin)) return false;
+  // A slab at least the margin wide, and wide enough that MuJoCo would not be asked: clear.
+  if (SlabBound(pair) >= std::max(margin, kJudgeBand)) return false;
   Contact contact;
   // Contact itself (margin 0, or a depth below an earlier one): MuJoCo's narrow phase decides.
   if (margin <= 0.0) {
@@ -120,9 +152,14 @@ bool CollisionChecker::BelowRaw(const GeomPair& pair, double margin, double* dis
 
 bool CollisionChecker::ClosestRaw(const GeomPair& pair, double margin, Contact* out) {
   if (Beyond(pair, margin)) return false;
+  if (SlabBound(pair) >= std::max(margin, kJudgeBand)) return false;
   if (margin <= 0.0) return MujocoContact(pair, margin, out);
   ++distance_queries_;
   const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), margin);
+  if (const std::size_t i = static_cast<std::size_t>(&pair - scene_->collision_pairs().data());
+      slabbable_[i] && !d.normal.isZero()) {
+    slab_[i] = d.normal;
+  }
   Contact contact;
   if (d.lower < kJudgeBand && MujocoContact(pair, 0.0, &contact) && contact.dist < d.lower) {
     *out = contact;

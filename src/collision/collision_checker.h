@@ -9,6 +9,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -102,8 +103,13 @@ class CollisionChecker {
   double Shift(const GeomPair& pair) const;
   // The bounding spheres are farther apart than `margin`.
   bool Beyond(const GeomPair& pair, double margin) const;
-  // The pair's sound distance bound (refined up to `cap`).
+  // The pair's sound distance bound (refined up to `cap`); a GJK direction found is kept as the
+  // pair's slab direction.
   double Bound(const GeomPair& pair, double cap);
+  // A sound lower bound from the slab along the pair's last separating direction (or the line
+  // between the geoms' centres): the gap between the two shapes' support planes, less their radii.
+  // -infinity for a pair whose shapes have no bounded support (planes, height fields).
+  double SlabBound(const GeomPair& pair);
   // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
   bool MujocoContact(const GeomPair& pair, double margin, Contact* out);
   PlacedShape Placed(int geom) const;
@@ -120,6 +126,10 @@ class CollisionChecker {
   // The sphere and capsule pairs, measured four at a time (null when there are none).
   std::unique_ptr<SegmentPairs> segments_;
   std::vector<std::size_t> uncovered_;  // the pairs segments_ does not cover
+  // Per pair: the last direction (world, geom1 towards geom2) GJK separated it along, zero
+  // before any; whether its shapes have bounded supports (a slab can bound it).
+  std::vector<Eigen::Vector3d> slab_;
+  std::vector<bool> slabbable_;
 };
 
 }  // namespace urplan

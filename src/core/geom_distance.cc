@@ -286,9 +286,28 @@ GeomShape ShapeOf(const mjModel* m, int g) {
       s.core = CoreKind::kHull;
       const float* vert = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
       const int n = m->mesh_vertnum[mesh];
-      s.vertices.reserve(n);
-      for (int i = 0; i < n; ++i) {
-        s.vertices.emplace_back(vert[3 * i], vert[3 * i + 1], vert[3 * i + 2]);
+      // The hull's vertices, as MuJoCo's convex graph lists them (graph[0] of them, their ids at
+      // graph + 2 + graph[0]): the same support in every direction as all of the mesh's vertices,
+      // at a fraction of the cost (the stock UR5 forearm's STL: 3150 vertices, its hull ~100).
+      // All of them when there is no graph or it names a vertex the mesh lacks.
+      const int adr = m->mesh_graphadr[mesh];
+      bool hull = adr >= 0 && m->mesh_graph[adr] > 0 && m->mesh_graph[adr] <= n;
+      if (hull) {
+        const int* ids = m->mesh_graph + adr + 2 + m->mesh_graph[adr];
+        for (int i = 0; i < m->mesh_graph[adr]; ++i) hull = hull && ids[i] >= 0 && ids[i] < n;
+        if (hull) {
+          s.vertices.reserve(m->mesh_graph[adr]);
+          for (int i = 0; i < m->mesh_graph[adr]; ++i) {
+            const float* v = vert + 3 * ids[i];
+            s.vertices.emplace_back(v[0], v[1], v[2]);
+          }
+        }
+      }
+      if (!hull) {
+        s.vertices.reserve(n);
+        for (int i = 0; i < n; ++i) {
+          s.vertices.emplace_back(vert[3 * i], vert[3 * i + 1], vert[3 * i + 2]);
+        }
       }
       if (s.vertices.empty()) s.core = CoreKind::kNone;
       break;

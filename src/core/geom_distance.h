@@ -48,7 +48,7 @@ struct GeomShape {
   double radius = 0.0;                             // sphere / capsule rounding
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box half sizes; cylinder (r, r, h);
                                                    // ellipsoid radii; segment (0, 0, h)
-  std::vector<Eigen::Vector3d> vertices;           // hull: the mesh's vertices (local frame)
+  std::vector<Eigen::Vector3d> vertices;  // hull: its vertices (local frame; MuJoCo's hull graph)
   // Height field: a grid of nrow x ncol elevations (metres, row r at y = -half.y + r * dy, column
   // c at x = -half.x + c * dx) over [-half.x, half.x] x [-half.y, half.y], solid down to
   // -half.z (MuJoCo's hfield_size: x, y, z_top, z_bottom).

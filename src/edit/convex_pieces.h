@@ -38,7 +38,7 @@ struct TriangleMesh {
 
 struct DecomposeOptions {
   int max_pieces = 8;      // at most this many pieces (1: the hull)
-  double min_gain = 0.02;  // a cut must remove this fraction of the whole hull's volume
+  double min_gain = 0.05;  // a cut must remove this fraction of the whole hull's volume
   int cuts_per_axis = 7;   // candidate planes per axis, evenly across the piece
 };
 
