@@ -1,5 +1,6 @@
 // A differential soundness harness: random six-hinge arms (random link lengths, joint offsets and
-// axes, references, several hinges on one body, random geom types on the links, base and tool,
+// axes, references, several hinges on one body, random geom types on the links, base and tool
+// (meshes among them: random point clouds, collided as their hulls),
 // random obstacles, random filters: contype/conaffinity, <exclude>, explicit <pair>,
 // filterparent) and grazing segments (a point bisected to 0-2 mm of contact, then a segment
 // through it, one joint or several, at times on whole degrees). Every certificate urplan gives
@@ -43,9 +44,11 @@ std::string Num(double v) {
 std::string Vec(double a, double b, double c) { return Num(a) + " " + Num(b) + " " + Num(c); }
 
 // A random geom of a random type about `centre` (for links: along the segment centre-tip).
+// A mesh is a random cloud of 6 to 20 points (MuJoCo collides its hull; points inside it are
+// left out of the shape), its asset added to `assets`.
 std::string RandomGeom(Rng& rng, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
-                       const std::string& name, const std::string& filter) {
-  const int type = Pick(rng, 5);
+                       const std::string& name, const std::string& filter, std::string& assets) {
+  const int type = Pick(rng, 6);
   const double r = Uniform(rng, 0.01, 0.04);
   const Eigen::Vector3d mid = (from + to) / 2;
   std::string g = "<geom name=\"" + name + "\" " + filter;
@@ -68,6 +71,18 @@ std::string RandomGeom(Rng& rng, const Eigen::Vector3d& from, const Eigen::Vecto
       g += " type=\"cylinder\" size=\"" + Num(r) + "\" fromto=\"" + Vec(from[0], from[1], from[2]) +
            " " + Vec(to[0], to[1], to[2]) + "\"";
       break;
+    case 5: {
+      std::string vertex;
+      const int n = 6 + Pick(rng, 15);
+      for (int i = 0; i < n; ++i) {
+        vertex += (i ? "  " : "") + Vec(Uniform(rng, -0.04, 0.04), Uniform(rng, -0.04, 0.04),
+                                        Uniform(rng, -0.04, 0.04));
+      }
+      assets += "    <mesh name=\"" + name + "_mesh\" vertex=\"" + vertex + "\"/>\n";
+      g += " type=\"mesh\" mesh=\"" + name + "_mesh\" pos=\"" + Vec(mid[0], mid[1], mid[2]) + "\"" +
+           euler;
+      break;
+    }
     default:
       g += " type=\"ellipsoid\" size=\"" +
            Vec(Uniform(rng, 0.01, 0.05), Uniform(rng, 0.01, 0.05), Uniform(rng, 0.01, 0.05)) +
@@ -105,6 +120,7 @@ std::string GenerateModel(Rng& rng) {
   if (no_filterparent) x << "  <option><flag filterparent=\"disable\"/></option>\n";
   x << "  <worldbody>\n";
   std::vector<std::string> obstacles, link_geoms, bodies;
+  std::string assets;  // the meshes' (written after the world)
   const int nobs = 3 + Pick(rng, 6);
   for (int i = 0; i < nobs; ++i) {
     const double radius = Uniform(rng, 0.25, 0.8), angle = Uniform(rng, -kPi, kPi);
@@ -113,11 +129,12 @@ std::string GenerateModel(Rng& rng) {
     const Eigen::Vector3d d(Uniform(rng, -0.2, 0.2), Uniform(rng, -0.2, 0.2),
                             Uniform(rng, -0.2, 0.2));
     const std::string name = "obs" + std::to_string(i);
-    x << "    " << RandomGeom(rng, c - d, c + d, name, Filter(rng)) << "\n";
+    x << "    " << RandomGeom(rng, c - d, c + d, name, Filter(rng), assets) << "\n";
     obstacles.push_back(name);
   }
   x << "    <body name=\"base\">\n      "
-    << RandomGeom(rng, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.04), "base_geom", "")
+    << RandomGeom(rng, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.04), "base_geom", "",
+                  assets)
     << "\n";
   bodies.push_back("base");
   // Six hinges over bodies; a hinge shares the previous one's body at times.
@@ -143,7 +160,8 @@ std::string GenerateModel(Rng& rng) {
       for (int k = 0; k < 1 + Pick(rng, 2); ++k) {
         const std::string g = name + "_g" + std::to_string(k);
         x << "        "
-          << RandomGeom(rng, Eigen::Vector3d(0, 0, Uniform(rng, 0.03, 0.06)), tip, g, Filter(rng))
+          << RandomGeom(rng, Eigen::Vector3d(0, 0, Uniform(rng, 0.03, 0.06)), tip, g, Filter(rng),
+                        assets)
           << "\n";
         link_geoms.push_back(g);
       }
@@ -159,7 +177,7 @@ std::string GenerateModel(Rng& rng) {
   }
   // The tool: a box or another shape, and the TCP.
   const Eigen::Vector3d tool(0, 0, Uniform(rng, 0.05, 0.2));
-  x << "        " << RandomGeom(rng, Eigen::Vector3d(0, 0, 0.02), tool, "tool", Filter(rng))
+  x << "        " << RandomGeom(rng, Eigen::Vector3d(0, 0, 0.02), tool, "tool", Filter(rng), assets)
     << "\n";
   x << "        <site name=\"tcp\" pos=\"" << Vec(tool[0], tool[1], tool[2]) << "\"/>\n";
   for (int i = 0; i < open; ++i) x << "      </body>\n";
@@ -179,6 +197,7 @@ std::string GenerateModel(Rng& rng) {
                "\"/>\n";
   }
   if (!contact.empty()) x << "  <contact>\n" << contact << "  </contact>\n";
+  if (!assets.empty()) x << "  <asset>\n" << assets << "  </asset>\n";
   x << "</mujoco>\n";
   return x.str();
 }
