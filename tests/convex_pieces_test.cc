@@ -234,6 +234,12 @@ TEST(ConvexPieces, ModelDecomposeWritesPiecesThatFreeTheNotch) {
   EXPECT_THAT(text, HasSubstr("file=\"../meshes/ell.stl\""));  // paths rewritten for its folder
   EXPECT_THAT(text, HasSubstr("name=\"ell_geom_piece0\""));
   EXPECT_THAT(text, HasSubstr("margin=\"0.001\""));  // the contact attributes copied
+  // At a limit of one piece the hull is kept, and the note says it was the limit.
+  const auto one = RunCli({"model", "decompose", scene, "--out", out, "--max-pieces", "1"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_THAT(one.err, HasSubstr("mesh 'ell' of body 'link': its hull is 1.17x its volume; kept "
+                                 "as its hull (the limit of 1 piece: more would fit it more "
+                                 "tightly)"));
   // Bad input: a URDF, an unknown option, a model that does not compile; nothing written.
   const std::string bad = (dir.path() / "out/bad.xml").string();
   EXPECT_EQ(RunCli({"model", "decompose", scene, "--out", bad, "--max-pieces", "0"}).exit_code, 2);

@@ -237,6 +237,12 @@ Decomposition DecomposeMesh(const TriangleMesh& mesh, const DecomposeOptions& op
     pieces[best] = std::move(below);
     pieces.push_back(std::move(above));
   }
+  if (static_cast<int>(pieces.size()) >= options.max_pieces) {
+    for (Piece& p : pieces) {
+      if (!p.searched) FindCut(p, options);
+      out.at_limit = out.at_limit || p.gain >= needed;
+    }
+  }
   for (Piece& p : pieces) out.pieces.push_back(std::move(p.hull));
   return out;
 }

@@ -46,7 +46,8 @@ struct Decomposition {
   std::vector<ConvexHull> pieces;  // one piece (the hull) when no cut gains enough
   double hull_volume = 0.0;        // the single hull's
   double mesh_volume = 0.0;  // what the closed mesh encloses (0: its faces disagree on outside)
-  std::string problem;  // why the mesh cannot be decomposed (pieces then empty): degenerate, open
+  std::string problem;    // why the mesh cannot be decomposed (pieces then empty): degenerate, open
+  bool at_limit = false;  // stopped at max_pieces while a cut would still have gained enough
 };
 
 // The mesh's convex pieces. A mesh with no volume, with an edge not shared by exactly two

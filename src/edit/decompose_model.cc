@@ -169,9 +169,14 @@ DecomposedModel DecomposeMjcf(const std::string& text, const std::string& at,
       return d.mesh_volume > 0 ? Times(volume / d.mesh_volume) + " its volume"
                                : Times(volume / d.hull_volume) + " its hull's volume";
     };
+    const std::string limit = d.at_limit ? " (the limit of " + std::to_string(options.max_pieces) +
+                                               (options.max_pieces == 1 ? " piece" : " pieces") +
+                                               ": more would fit it more tightly)"
+                                         : "";
     if (d.pieces.size() == 1) {
       out.notes.push_back(label + ": its hull is " + fit(d.hull_volume) +
-                          " and no cut gains enough; kept as its hull");
+                          (d.at_limit ? "; kept as its hull" + limit
+                                      : " and no cut gains enough; kept as its hull"));
       out.meshes.push_back(report);
       continue;
     }
@@ -212,8 +217,8 @@ DecomposedModel DecomposeMjcf(const std::string& text, const std::string& at,
     }
     xml.SetAttribute(tag, "contype", "0");
     xml.SetAttribute(tag, "conaffinity", "0");
-    out.notes.push_back(label + ": " + std::to_string(d.pieces.size()) + " convex pieces, " +
-                        fit(report.pieces_volume) +
+    out.notes.push_back(label + ": " + std::to_string(d.pieces.size()) + " convex pieces" + limit +
+                        ", " + fit(report.pieces_volume) +
                         (d.mesh_volume > 0
                              ? " (its hull: " + Times(d.hull_volume / d.mesh_volume) + ")"
                              : " (its faces disagree on outside)"));
