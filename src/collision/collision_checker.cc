@@ -30,15 +30,23 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const Scene> scene, CheckerOp
   }
 }
 
+std::size_t CollisionChecker::IndexOf(const GeomPair& pair) const {
+  return static_cast<std::size_t>(&pair - scene_->collision_pairs().data());
+}
+
+void CollisionChecker::KeepDirection(const GeomPair& pair, const DistanceResult& d) {
+  const std::size_t i = IndexOf(pair);
+  if (slabbable_[i] && !d.normal.isZero()) slab_[i] = d.normal;
+}
+
 double CollisionChecker::SlabBound(const GeomPair& pair) {
-  const std::size_t i = static_cast<std::size_t>(&pair - scene_->collision_pairs().data());
+  const std::size_t i = IndexOf(pair);
   if (!slabbable_[i]) return -std::numeric_limits<double>::infinity();
   // Only along a direction GJK found: the centres' line seldom separates a pair whose bounding
   // spheres overlap, and a hull's support is a pass over its vertices.
   Eigen::Vector3d n = slab_[i];
-  if (n.isZero()) return -std::numeric_limits<double>::infinity();
   const double length = n.norm();
-  if (!(length > 0)) return -std::numeric_limits<double>::infinity();
+  if (!(length > 0)) return -std::numeric_limits<double>::infinity();  // none found yet
   n /= length;
   const PlacedShape a = Placed(pair.geom1), b = Placed(pair.geom2);
   // A lies below the plane n.x = n.CoreSupport(a, n) (+ its radius), B above n.x =
@@ -122,8 +130,7 @@ double CollisionChecker::Bound(const GeomPair& pair, double cap) {
                             data_->geom_xpos + 3 * pair.geom2, data_->geom_xmat + 9 * pair.geom2);
   }
   const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), cap);
-  const std::size_t i = static_cast<std::size_t>(&pair - scene_->collision_pairs().data());
-  if (slabbable_[i] && !d.normal.isZero()) slab_[i] = d.normal;
+  KeepDirection(pair, d);
   return d.lower;
 }
 
@@ -156,10 +163,7 @@ bool CollisionChecker::ClosestRaw(const GeomPair& pair, double margin, Contact* 
   if (margin <= 0.0) return MujocoContact(pair, margin, out);
   ++distance_queries_;
   const DistanceResult d = ShapeDistance(Placed(pair.geom1), Placed(pair.geom2), margin);
-  if (const std::size_t i = static_cast<std::size_t>(&pair - scene_->collision_pairs().data());
-      slabbable_[i] && !d.normal.isZero()) {
-    slab_[i] = d.normal;
-  }
+  KeepDirection(pair, d);
   Contact contact;
   if (d.lower < kJudgeBand && MujocoContact(pair, 0.0, &contact) && contact.dist < d.lower) {
     *out = contact;

@@ -106,10 +106,14 @@ class CollisionChecker {
   // The pair's sound distance bound (refined up to `cap`); a GJK direction found is kept as the
   // pair's slab direction.
   double Bound(const GeomPair& pair, double cap);
-  // A sound lower bound from the slab along the pair's last separating direction (or the line
-  // between the geoms' centres): the gap between the two shapes' support planes, less their radii.
-  // -infinity for a pair whose shapes have no bounded support (planes, height fields).
+  // A sound lower bound from the slab along the pair's last separating direction: the gap between
+  // the two shapes' support planes, less their radii. -infinity before GJK has found a direction,
+  // and for a pair without a hull or with an unbounded shape (planes, height fields).
   double SlabBound(const GeomPair& pair);
+  // Keeps GJK's separating direction as the pair's slab direction.
+  void KeepDirection(const GeomPair& pair, const DistanceResult& d);
+  // The pair's place in Scene::collision_pairs() (`pair` is one of them).
+  std::size_t IndexOf(const GeomPair& pair) const;
   // MuJoCo's narrow phase for one pair: the closest contact with dist < margin, if any.
   bool MujocoContact(const GeomPair& pair, double margin, Contact* out);
   PlacedShape Placed(int geom) const;

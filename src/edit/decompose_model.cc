@@ -1,7 +1,5 @@
 #include "src/edit/decompose_model.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -16,11 +14,9 @@ namespace {
 
 // The compiled model of `text` as the file `at`.
 ModelPtr CompileText(const std::string& text, const std::string& at) {
-  const std::string temp = TemporaryBeside(at, "decompose", text);
-  char error[1024] = "";
-  ModelPtr m(mj_loadXML(temp.c_str(), nullptr, error, sizeof error));
-  unlink(temp.c_str());
-  if (!m) throw InputError(at + ": does not compile, MuJoCo says: " + std::string(error));
+  std::string error;
+  ModelPtr m = CompiledAt(text, at, &error);
+  if (!m) throw InputError(at + ": does not compile, MuJoCo says: " + error);
   return m;
 }
 
@@ -122,7 +118,8 @@ DecomposedModel DecomposeMjcf(const std::string& text, const std::string& at,
     const int mesh = m->geom_dataid[g], body = m->geom_bodyid[g];
     MeshPieces report;
     report.mesh = Name(m.get(), mjOBJ_MESH, mesh);
-    report.body = body == 0 ? "world" : Name(m.get(), mjOBJ_BODY, body);
+    const std::string body_name = body == 0 ? "" : Name(m.get(), mjOBJ_BODY, body);
+    report.body = body == 0 ? "world" : body_name;
     const std::string label = "mesh '" + report.mesh + "' of body '" + report.body + "'";
     auto keep = [&](const std::string& why) {
       report.problem = why;
@@ -130,7 +127,6 @@ DecomposedModel DecomposeMjcf(const std::string& text, const std::string& at,
       out.meshes.push_back(report);
     };
     // Its element: the body's k-th child geom, k its place among the body's compiled geoms.
-    const std::string body_name = body == 0 ? "" : Name(m.get(), mjOBJ_BODY, body);
     const auto bt = body_tag.find(body_name);
     if (body != 0 && body_name.empty()) {
       keep("its body has no name to find it by in the file");

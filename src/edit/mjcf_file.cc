@@ -120,12 +120,20 @@ std::string TemporaryBeside(const std::string& out, const std::string& tag,
   return temp;
 }
 
-void CompileAt(const std::string& text, const std::string& out) {
+ModelPtr CompiledAt(const std::string& text, const std::string& out, std::string* error) {
   const std::string temp = TemporaryBeside(out, "check", text);
-  char error[1024] = "";
-  const ModelPtr m(mj_loadXML(temp.c_str(), nullptr, error, sizeof error));
+  char buffer[1024] = "";
+  ModelPtr m(mj_loadXML(temp.c_str(), nullptr, buffer, sizeof buffer));
   unlink(temp.c_str());
-  if (!m) throw InputError("the edited scene does not compile, MuJoCo says: " + std::string(error));
+  if (!m && error) *error = buffer;
+  return m;
+}
+
+void CompileAt(const std::string& text, const std::string& out) {
+  std::string error;
+  if (!CompiledAt(text, out, &error)) {
+    throw InputError("the edited scene does not compile, MuJoCo says: " + error);
+  }
 }
 
 }  // namespace urplan

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "src/edit/xml_text.h"
+#include "src/model/mujoco_ptr.h"
 
 namespace urplan {
 
@@ -36,5 +37,8 @@ std::string TemporaryBeside(const std::string& out, const std::string& tag,
 // Compiles MJCF text as the file `out` would be (a temporary file beside it); throws
 // InputError with MuJoCo's message.
 void CompileAt(const std::string& text, const std::string& out);
+// The model MJCF text compiles to as the file `out` would, or null with MuJoCo's message in
+// *error (what CompileAt checks).
+ModelPtr CompiledAt(const std::string& text, const std::string& out, std::string* error);
 
 }  // namespace urplan
