@@ -362,7 +362,7 @@ namespace {
 // A mesh's shape holds its hull's vertices (MuJoCo's convex graph): in every direction their
 // support is that of all the mesh's vertices, so every bound on the shape holds for the mesh.
 TEST(MeshShape, HullVerticesHaveTheSupportOfAllTheMeshsVertices) {
-  int meshes = 0, fewer = 0;
+  int meshes = 0, fewer = 0, climbed = 0;
   // A cube's corners with points inside it and on a face: only the corners are the hull's.
   testing::TempDir dir;
   const std::string inner = dir.Write(
@@ -392,11 +392,91 @@ TEST(MeshShape, HullVerticesHaveTheSupportOfAllTheMeshsVertices) {
         }
         for (const Vector3d& p : s.vertices) hull = std::max(hull, d.dot(p));
         EXPECT_EQ(hull, all) << file << " geom " << g;
+        if (!s.neighbours.empty()) {
+          // Climbing the hull's edges reaches the same support.
+          ++climbed;
+          EXPECT_NEAR(s.vertices[HullSupportVertex(s, d)].dot(d), all, 1e-12)
+              << file << " geom " << g;
+        }
       }
     }
   }
   EXPECT_GE(meshes, 4);
   EXPECT_GE(fewer, 1);  // the cube's inner points are left out
+  EXPECT_GE(climbed, 4 * 200);
+}
+
+// The capsule that covers a shape (CoverOf) holds its every vertex, and, for the curved ones,
+// points sampled on their surfaces; around vertices it is no wider than their bounding sphere.
+TEST(CoverCapsule, ContainsTheShape) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto distance_to_segment = [](const CoverCapsule& c, const Vector3d& p) {
+    const Vector3d a = c.centre - c.half, e = 2.0 * c.half;
+    const double ee = e.squaredNorm();
+    const double t = ee > 0 ? std::clamp((p - a).dot(e) / ee, 0.0, 1.0) : 0.0;
+    return (p - (a + t * e)).norm();
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    GeomShape s;
+    std::vector<Vector3d> surface;
+    const Vector3d half(0.01 + std::abs(u(rng)), 0.01 + std::abs(u(rng)), 0.01 + std::abs(u(rng)));
+    switch (trial % 4) {
+      case 0: {  // a point cloud, elongated along a random direction
+        s.core = CoreKind::kHull;
+        const Vector3d axis = Vector3d(n(rng), n(rng), n(rng)).normalized();
+        for (int k = 0; k < 40; ++k) {
+          s.vertices.push_back(3.0 * u(rng) * axis + 0.3 * Vector3d(u(rng), u(rng), u(rng)));
+        }
+        surface = s.vertices;
+        break;
+      }
+      case 1:
+        s.core = CoreKind::kBox;
+        s.half = half;
+        for (int k = 0; k < 8; ++k) {
+          surface.emplace_back(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
+                               k & 4 ? half.z() : -half.z());
+        }
+        break;
+      case 2: {
+        s.core = CoreKind::kCylinder;
+        s.half = Vector3d(half.x(), half.x(), half.z());
+        for (int k = 0; k < 200; ++k) {
+          const double a = 3.14159 * u(rng);
+          surface.emplace_back(half.x() * std::cos(a), half.x() * std::sin(a),
+                               k % 2 ? half.z() : -half.z());
+        }
+        break;
+      }
+      default: {
+        s.core = CoreKind::kEllipsoid;
+        s.half = half;
+        for (int k = 0; k < 200; ++k) {
+          surface.push_back(half.cwiseProduct(Vector3d(n(rng), n(rng), n(rng)).normalized()));
+        }
+        break;
+      }
+    }
+    s.radius = trial % 3 == 0 ? 0.05 : 0.0;
+    const CoverCapsule c = CoverOf(s);
+    ASSERT_TRUE(c.ok) << trial;
+    Vector3d mean = Vector3d::Zero();
+    for (const Vector3d& p : surface) mean += p / static_cast<double>(surface.size());
+    double farthest = 0.0;
+    for (const Vector3d& p : surface) {
+      EXPECT_LE(distance_to_segment(c, p) + s.radius, c.radius) << trial;
+      farthest = std::max(farthest, (p - mean).norm());
+    }
+    // Of vertices (a hull's, a box's corners): no wider than their bounding sphere about the mean.
+    if (trial % 4 <= 1) {
+      EXPECT_LE(c.radius, farthest + s.radius + 1e-6) << trial;
+    }
+  }
+  GeomShape plane;
+  plane.core = CoreKind::kPlane;
+  EXPECT_FALSE(CoverOf(plane).ok);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
-// The checker's batched sphere and capsule pairs (src/collision/segment_pairs.h): their bounds
-// never exceed the true distance, equal SegmentPairBound where they measure segment to segment,
-// and the checker's answers (IsValid, PairDistances) are those of its pair-by-pair path.
+// The checker's batched sphere and capsule pairs (src/collision/segment_pairs.h), and the pairs it
+// screens by covers and box faces: their bounds never exceed the true distance, equal
+// SegmentPairBound where they measure segment to segment, and the checker's answers (IsValid,
+// PairDistances) are those of its pair-by-pair path.
 #include "src/collision/segment_pairs.h"
 
 #include <gtest/gtest.h>
@@ -94,8 +95,9 @@ TEST_P(SegmentPairsTest, BoundsAreSoundAndExactWhereMeasured) {
   SegmentPairs pairs(*scene, checker.data());
   ASSERT_FALSE(pairs.empty());
   std::mt19937_64 rng(7);
-  int measured = 0, near = 0;
-  for (int n = 0; n < 1500; ++n) {
+  int measured = 0, near = 0, screened = 0, screened_near = 0;
+  const bool meshes = GetParam().find("mesh_cell") != std::string::npos;
+  for (int n = 0; n < (meshes ? 400 : 1500); ++n) {
     checker.Place(SampleUniform(*scene, rng));
     const mjData* d = checker.data();
     const double cull = n % 3 == 0 ? 1e-3 : (n % 3 == 1 ? 0.2 : 1e9);
@@ -113,7 +115,10 @@ TEST_P(SegmentPairsTest, BoundsAreSoundAndExactWhereMeasured) {
       const double bound = pairs.slot_bound(k);
       ASSERT_LE(bound, truth + 1e-12) << scene->GeomName(pair.geom1) << " vs "
                                       << scene->GeomName(pair.geom2) << " at n = " << n;
-      if (bound < cull) {
+      if (!pairs.slot_exact(k)) {
+        ++screened;
+        screened_near += truth < 0.05;
+      } else if (bound < cull) {
         // Measured segment to segment: SegmentPairBound's value.
         ASSERT_NEAR(bound, scalar, 1e-12)
             << scene->GeomName(pair.geom1) << " vs " << scene->GeomName(pair.geom2);
@@ -122,8 +127,14 @@ TEST_P(SegmentPairsTest, BoundsAreSoundAndExactWhereMeasured) {
       near += truth < 0.02;
     }
   }
-  EXPECT_GT(measured, 100);
-  EXPECT_GT(near, 50);  // the case that matters is exercised
+  if (meshes) {
+    // Meshes, boxes, cylinders and an ellipsoid: screened by covers and box faces.
+    EXPECT_GT(screened, 5000);
+    EXPECT_GT(screened_near, 100);
+  } else {
+    EXPECT_GT(measured, 100);
+    EXPECT_GT(near, 50);  // the case that matters is exercised
+  }
 }
 
 TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
@@ -161,7 +172,8 @@ TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SegmentPairsTest,
                          ::testing::Values("pairs_arm", "mjcf/scenes/seed_workspace.xml",
-                                           "mjcf/scenes/cluttered.xml"),
+                                           "mjcf/scenes/cluttered.xml",
+                                           "tests/data/mesh_arm/mesh_cell.xml"),
                          [](const auto& info) {
                            std::string name = info.param;
                            for (char& c : name) {

@@ -36,7 +36,9 @@ std::size_t CollisionChecker::IndexOf(const GeomPair& pair) const {
 
 void CollisionChecker::KeepDirection(const GeomPair& pair, const DistanceResult& d) {
   const std::size_t i = IndexOf(pair);
-  if (slabbable_[i] && !d.normal.isZero()) slab_[i] = d.normal;
+  // In geom1's frame: a pair that one joint turns (a link and the next but one) keeps the
+  // direction that separates it from one configuration to the next.
+  if (slabbable_[i] && !d.normal.isZero()) slab_[i] = Placed(pair.geom1).rot.transpose() * d.normal;
 }
 
 double CollisionChecker::SlabBound(const GeomPair& pair) {
@@ -44,11 +46,10 @@ double CollisionChecker::SlabBound(const GeomPair& pair) {
   if (!slabbable_[i]) return -std::numeric_limits<double>::infinity();
   // Only along a direction GJK found: the centres' line seldom separates a pair whose bounding
   // spheres overlap, and a hull's support is a pass over its vertices.
-  Eigen::Vector3d n = slab_[i];
-  const double length = n.norm();
+  const double length = slab_[i].norm();
   if (!(length > 0)) return -std::numeric_limits<double>::infinity();  // none found yet
-  n /= length;
   const PlacedShape a = Placed(pair.geom1), b = Placed(pair.geom2);
+  const Eigen::Vector3d n = a.rot * (slab_[i] / length);
   // A lies below the plane n.x = n.CoreSupport(a, n) (+ its radius), B above n.x =
   // n.CoreSupport(b, -n) (- its radius): the slab between them is the bound (geom_distance.h).
   return n.dot(CoreSupport(b, -n)) - n.dot(CoreSupport(a, n)) - a.shape->radius - b.shape->radius -
@@ -139,8 +140,10 @@ bool CollisionChecker::BelowRaw(const GeomPair& pair, double margin, double* dis
   // A slab at least the margin wide, and wide enough that MuJoCo would not be asked: clear.
   if (SlabBound(pair) >= std::max(margin, kJudgeBand)) return false;
   Contact contact;
-  // Contact itself (margin 0, or a depth below an earlier one): MuJoCo's narrow phase decides.
+  // Contact itself (margin 0, or a depth below an earlier one): MuJoCo's narrow phase decides,
+  // unless urplan's bound finds the pair clear of the band (and keeps the direction it found).
   if (margin <= 0.0) {
+    if (slabbable_[IndexOf(pair)] && Bound(pair, kJudgeBand) >= kJudgeBand) return false;
     if (!MujocoContact(pair, margin, &contact)) return false;
     if (dist) *dist = contact.dist;
     return true;
@@ -282,9 +285,11 @@ void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
   for (std::size_t k = 0; k < segments_->slots(); ++k) {
     const int i = segments_->slot_pair(k);
     if (i < 0) continue;
-    // Within the band where MuJoCo judges contact, its depth may be below the bound.
+    // Within the band where MuJoCo judges contact, its depth may be below the bound. A cover's
+    // bound is looser than the pair's: it stands only where it reaches max_distance.
     const double bound = segments_->slot_bound(k);
-    (*out)[i] = bound >= kJudgeBand ? bound : PairDistance(i, max_distance);
+    const double enough = segments_->slot_exact(k) ? kJudgeBand : max_distance;
+    (*out)[i] = bound >= enough ? bound : PairDistance(i, max_distance);
   }
   for (const std::size_t i : uncovered_) (*out)[i] = PairDistance(i, max_distance);
 }

@@ -130,7 +130,7 @@ class CollisionChecker {
   // The sphere and capsule pairs, measured four at a time (null when there are none).
   std::unique_ptr<SegmentPairs> segments_;
   std::vector<std::size_t> uncovered_;  // the pairs segments_ does not cover
-  // Per pair: the last direction (world, geom1 towards geom2) GJK separated it along, zero
+  // Per pair: the last direction (geom1's frame, towards geom2) GJK separated it along, zero
   // before any; whether its shapes have bounded supports (a slab can bound it).
   std::vector<Eigen::Vector3d> slab_;
   std::vector<bool> slabbable_;

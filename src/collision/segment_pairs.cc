@@ -1,5 +1,7 @@
 #include "src/collision/segment_pairs.h"
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #if defined(__SSE2__) || defined(__AVX__)
@@ -18,17 +20,6 @@ constexpr double kTiny = 1e-24;
 
 // 1 / |e|^2 for a segment of that length squared; 0 for a point.
 double InverseOrZero(double length2) { return length2 > kTiny ? 1.0 / length2 : 0.0; }
-
-// The segment of a placed segment-like geom: its start and its direction (end - start).
-void SegmentOf(const mjData* d, int geom, double half, double* p, double* e) {
-  const double* c = d->geom_xpos + 3 * geom;
-  const double* r = d->geom_xmat + 9 * geom;
-  for (int k = 0; k < 3; ++k) {
-    const double axis = half * r[3 * k + 2];  // the geom's z axis: the matrix's third column
-    p[k] = c[k] - axis;
-    e[k] = 2.0 * axis;
-  }
-}
 
 // kLanes doubles in one value (GCC's and Clang's vector extension): +, -, *, / and comparisons
 // act lane by lane. Four with AVX (URPLAN_NATIVE on a machine that has it), else two (SSE2).
@@ -70,6 +61,26 @@ inline Lanes Sqrt(Lanes x) {
 
 }  // namespace
 
+void SegmentPairs::SegmentOf(const mjData* d, const Source& s, double* p, double* e) {
+  if (s.own) {
+    const double* c = d->geom_xpos + 3 * s.geom;
+    const double* r = d->geom_xmat + 9 * s.geom;
+    for (int k = 0; k < 3; ++k) {
+      const double axis = s.half * r[3 * k + 2];  // the geom's z axis: the matrix's third column
+      p[k] = c[k] - axis;
+      e[k] = 2.0 * axis;
+    }
+    return;
+  }
+  const double* x = d->xpos + 3 * s.body;
+  const double* r = d->xmat + 9 * s.body;
+  for (int k = 0; k < 3; ++k) {
+    const double* row = r + 3 * k;
+    p[k] = x[k] + row[0] * s.p[0] + row[1] * s.p[1] + row[2] * s.p[2];
+    e[k] = row[0] * s.e[0] + row[1] * s.e[1] + row[2] * s.e[2];
+  }
+}
+
 void SegmentPairs::SetPartner(std::size_t k, const double* p, const double* e) {
   px_[k] = p[0];
   py_[k] = p[1];
@@ -80,62 +91,128 @@ void SegmentPairs::SetPartner(std::size_t k, const double* p, const double* e) {
 }
 
 SegmentPairs::SegmentPairs(const Scene& scene, const mjData* d) {
+  const mjModel* m = scene.query_model();
   const auto& pairs = scene.collision_pairs();
   covered_.assign(pairs.size(), false);
   auto moves = [&](int geom) { return scene.geom_reach(geom).maxCoeff() > 0.0; };
-  auto segment_like = [&](int geom) { return IsSegmentLike(scene.geom_shape(geom).core); };
-  // Pairs under their first moving geom, in the order of the pairs.
-  std::vector<std::vector<std::pair<int, int>>> by_geom(scene.model()->ngeom);  // (pair, partner)
+  // Each geom's source: its own segment, or its cover's in its body's frame (none: not here).
+  std::vector<Source> sources(m->ngeom);
+  std::vector<bool> has_source(m->ngeom, false);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const GeomShape& shape = scene.geom_shape(g);
+    Source& s = sources[g];
+    s.geom = g;
+    if (IsSegmentLike(shape.core)) {
+      s.half = shape.half.z();
+      s.radius = shape.radius;
+      has_source[g] = true;
+      continue;
+    }
+    const CoverCapsule cover = CoverOf(shape);
+    if (!cover.ok) continue;
+    // The cover in the body's frame: geom_pos + R(geom_quat) (centre -+ half).
+    double rot[9];
+    mju_quat2Mat(rot, m->geom_quat + 4 * g);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(rot);
+    const Eigen::Vector3d pos(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
+    const Eigen::Vector3d start = pos + r * (cover.centre - cover.half);
+    const Eigen::Vector3d dir = r * (2.0 * cover.half);
+    s.own = false;
+    s.body = m->geom_bodyid[g];
+    s.half = cover.half.norm();
+    s.radius = cover.radius;
+    for (int k = 0; k < 3; ++k) {
+      s.p[k] = start[k];
+      s.e[k] = dir[k];
+    }
+    has_source[g] = true;
+  }
+  // Pairs under their first moving geom, in the order of the pairs; static boxes apart.
+  std::vector<std::vector<std::pair<int, int>>> by_geom(m->ngeom);  // (pair, partner)
+  std::vector<std::vector<std::pair<int, int>>> boxes_of(m->ngeom);
   std::vector<int> order;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const GeomPair& pair = pairs[i];
-    if (!segment_like(pair.geom1) || !segment_like(pair.geom2)) continue;
     if (std::isfinite(pair.least)) continue;  // a bounded pair: the checker shifts it
     int a = pair.geom1, b = pair.geom2;
     if (!moves(a)) std::swap(a, b);
-    if (!moves(a)) continue;
+    if (!moves(a) || !has_source[a]) continue;
+    const bool box = !moves(b) && scene.geom_shape(b).core == CoreKind::kBox;
+    if (!box && !has_source[b]) continue;
     covered_[i] = true;
-    if (by_geom[a].empty()) order.push_back(a);
-    by_geom[a].emplace_back(static_cast<int>(i), b);
+    if (by_geom[a].empty() && boxes_of[a].empty()) order.push_back(a);
+    (box ? boxes_of : by_geom)[a].emplace_back(static_cast<int>(i), b);
   }
   // |e|^2 and its inverse are the segment's length squared, (2 half)^2, whatever its pose.
-  auto add_slot = [&](int pair, double half, double radii, const double* p, const double* e) {
+  auto add_slot = [&](int pair, double half, double radii, bool exact, const double* p,
+                      const double* e) {
     for (auto* v : {&px_, &py_, &pz_, &ex_, &ey_, &ez_}) v->push_back(0.0);
     const double length2 = 4.0 * half * half;
     ee_.push_back(length2);
     inv_ee_.push_back(InverseOrZero(length2));
     radii_.push_back(radii);
     pair_.push_back(pair);
+    exact_.push_back(exact);
     SetPartner(pair_.size() - 1, p, e);
   };
   const double far[3] = {1e9, 1e9, 1e9}, none[3] = {0, 0, 0};  // padding: a point far away
+  std::vector<int> moving_index(m->ngeom, -1);
   for (const int a : order) {
     Group group;
-    group.geom = a;
-    const GeomShape& shape_a = scene.geom_shape(a);
-    group.half = shape_a.half.z();
+    group.source = sources[a];
+    group.half = group.source.half;
     group.length2 = 4.0 * group.half * group.half;
     group.inv_length2 = InverseOrZero(group.length2);
     group.begin = pair_.size();
     for (const auto& [index, b] : by_geom[a]) {
-      const GeomShape& shape = scene.geom_shape(b);
+      const Source& partner = sources[b];
       double p[3], e[3];
-      SegmentOf(d, b, shape.half.z(), p, e);
-      if (moves(b)) moving_.push_back({pair_.size(), b, shape.half.z()});
-      add_slot(index, shape.half.z(), shape_a.radius + shape.radius, p, e);
+      SegmentOf(d, partner, p, e);
+      if (moves(b)) {
+        if (moving_index[b] < 0) {
+          moving_index[b] = static_cast<int>(moving_sources_.size());
+          moving_sources_.push_back(partner);
+        }
+        moving_.push_back({pair_.size(), static_cast<std::size_t>(moving_index[b])});
+      }
+      add_slot(index, partner.half, group.source.radius + partner.radius,
+               group.source.own && partner.own, p, e);
     }
-    while (pair_.size() % kLanes != 0) add_slot(-1, 0.0, 0.0, far, none);
+    while (pair_.size() % kLanes != 0) add_slot(-1, 0.0, 0.0, true, far, none);
     group.end = pair_.size();
     groups_.push_back(group);
   }
+  // The static boxes' slots after every group's segment slots.
+  for (Group& group : groups_) {
+    group.box_begin = boxes_.size();
+    for (const auto& [index, b] : boxes_of[group.source.geom]) {
+      BoxPartner box;
+      box.slot = pair_.size();
+      const GeomShape& shape = scene.geom_shape(b);
+      for (int k = 0; k < 3; ++k) {
+        box.centre[k] = d->geom_xpos[3 * b + k];
+        box.half[k] = shape.half[k];
+        // Row k of the transpose: the box's k-th axis, column k of geom_xmat.
+        for (int j = 0; j < 3; ++j) box.axes[3 * k + j] = d->geom_xmat[9 * b + 3 * j + k];
+      }
+      box.radii = group.source.radius + shape.radius;
+      boxes_.push_back(box);
+      add_slot(index, 0.0, box.radii, false, far, none);
+    }
+    group.box_end = boxes_.size();
+  }
   bound_.assign(pair_.size(), std::numeric_limits<double>::infinity());
+  moving_segments_.assign(6 * moving_sources_.size(), 0.0);
 }
 
 void SegmentPairs::Compute(const mjData* d, double cull, bool values) {
+  for (std::size_t k = 0; k < moving_sources_.size(); ++k) {
+    double* segment = moving_segments_.data() + 6 * k;
+    SegmentOf(d, moving_sources_[k], segment, segment + 3);
+  }
   for (const MovingPartner& m : moving_) {
-    double p[3], e[3];
-    SegmentOf(d, m.geom, m.half, p, e);
-    SetPartner(m.slot, p, e);
+    const double* segment = moving_segments_.data() + 6 * m.source;
+    SetPartner(m.slot, segment, segment + 3);
   }
   // kLanes slots at a time (a group's slots come in multiples of kLanes). First the distance from
   // the group's
@@ -155,12 +232,29 @@ void SegmentPairs::Compute(const mjData* d, double cull, bool values) {
   };
   for (const Group& group : groups_) {
     double p1[3], d1[3];
-    SegmentOf(d, group.geom, group.half, p1, d1);
+    SegmentOf(d, group.source, p1, d1);
     const double p1x = p1[0], p1y = p1[1], p1z = p1[2];
     const double d1x = d1[0], d1y = d1[1], d1z = d1[2];
     const double cx = p1x + 0.5 * d1x, cy = p1y + 0.5 * d1y, cz = p1z + 0.5 * d1z;
     const double half = group.half, a = group.length2, inv_a = group.inv_length2;
     const bool a_point = a <= kTiny;
+    for (std::size_t j = group.box_begin; j < group.box_end; ++j) {
+      const BoxPartner& box = boxes_[j];
+      // The segment's ends in the box's frame; the largest over the six faces of the nearer end's
+      // height above the face.
+      const double u[3] = {p1x - box.centre[0], p1y - box.centre[1], p1z - box.centre[2]};
+      double beyond = -std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 3; ++k) {
+        const double* axis = box.axes + 3 * k;
+        const double s0 = axis[0] * u[0] + axis[1] * u[1] + axis[2] * u[2];
+        const double s1 = s0 + (axis[0] * d1x + axis[1] * d1y + axis[2] * d1z);
+        const double lo = s0 < s1 ? s0 : s1, hi = s0 < s1 ? s1 : s0;
+        beyond = std::max(beyond, std::max(lo - box.half[k], -hi - box.half[k]));
+      }
+      const double bound = beyond - box.radii - kRoundingSlack;
+      bound_[box.slot] = bound;
+      if (bound < cull) below_.push_back(box.slot);
+    }
     for (std::size_t k = group.begin; k < group.end; k += kLanes) {
       const Lanes p2x = Load(px_, k), p2y = Load(py_, k), p2z = Load(pz_, k);
       const Lanes d2x = Load(ex_, k), d2y = Load(ey_, k), d2z = Load(ez_, k);

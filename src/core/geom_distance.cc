@@ -252,6 +252,51 @@ std::string GeomTypeName(int type) {
   }
 }
 
+// The hull's edges from MuJoCo's convex graph (numvert, numface, vert_edgeadr[numvert],
+// vert_globalid[numvert], then each vertex's neighbours as local ids, each list ended by -1):
+// none unless every list lies in the mesh's graph and names only hull vertices.
+static void HullNeighbours(const mjModel* m, int mesh, GeomShape* s) {
+  const int adr = m->mesh_graphadr[mesh];
+  int end = m->nmeshgraph;
+  for (int k = 0; k < m->nmesh; ++k) {
+    if (m->mesh_graphadr[k] > adr && m->mesh_graphadr[k] < end) end = m->mesh_graphadr[k];
+  }
+  const int* graph = m->mesh_graph + adr;
+  const int n = graph[0], length = end - adr;
+  if (n < 4 || 2 + 2 * n > length) return;
+  const int* edge_adr = graph + 2;
+  const int* edges = graph + 2 + 2 * n;
+  const int edges_length = length - (2 + 2 * n);
+  std::vector<int> begin, list;
+  begin.reserve(n + 1);
+  for (int v = 0; v < n; ++v) {
+    begin.push_back(static_cast<int>(list.size()));
+    int i = edge_adr[v];
+    if (i < 0) return;
+    for (;; ++i) {
+      if (i >= edges_length) return;  // a list that runs past the graph
+      const int w = edges[i];
+      if (w == -1) break;
+      if (w < 0 || w >= n || w == v) return;
+      list.push_back(w);
+    }
+    if (static_cast<int>(list.size()) == begin.back()) return;  // a vertex without an edge
+  }
+  begin.push_back(static_cast<int>(list.size()));
+  s->neighbour_begin = std::move(begin);
+  s->neighbours = std::move(list);
+  s->extremes.clear();
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double sign : {1.0, -1.0}) {
+      int best = 0;
+      for (int v = 1; v < n; ++v) {
+        if (sign * s->vertices[v][axis] > sign * s->vertices[best][axis]) best = v;
+      }
+      s->extremes.push_back(best);
+    }
+  }
+}
+
 GeomShape ShapeOf(const mjModel* m, int g) {
   GeomShape s;
   const mjtNum* size = m->geom_size + 3 * g;
@@ -301,6 +346,7 @@ GeomShape ShapeOf(const mjModel* m, int g) {
             const float* v = vert + 3 * ids[i];
             s.vertices.emplace_back(v[0], v[1], v[2]);
           }
+          HullNeighbours(m, mesh, &s);
         }
       }
       if (!hull) {
@@ -332,6 +378,33 @@ GeomShape ShapeOf(const mjModel* m, int g) {
   return s;
 }
 
+int HullSupportVertex(const GeomShape& shape, const Vector3d& l) {
+  int at = shape.extremes[0];
+  double best = shape.vertices[at].dot(l);
+  for (std::size_t k = 1; k < shape.extremes.size(); ++k) {
+    const double x = shape.vertices[shape.extremes[k]].dot(l);
+    if (x > best) {
+      best = x;
+      at = shape.extremes[k];
+    }
+  }
+  // Up the hull's edges while a neighbour is farther: each step is strictly better, so it ends.
+  for (bool moved = true; moved;) {
+    moved = false;
+    const int from = at;
+    for (int i = shape.neighbour_begin[from]; i < shape.neighbour_begin[from + 1]; ++i) {
+      const int w = shape.neighbours[i];
+      const double x = shape.vertices[w].dot(l);
+      if (x > best) {
+        best = x;
+        at = w;
+        moved = true;
+      }
+    }
+  }
+  return at;
+}
+
 Vector3d CoreSupport(const PlacedShape& s, const Vector3d& d) {
   const GeomShape& shape = *s.shape;
   const Vector3d l = s.rot.transpose() * d;
@@ -361,6 +434,10 @@ Vector3d CoreSupport(const PlacedShape& s, const Vector3d& d) {
       break;
     }
     case CoreKind::kHull: {
+      if (!shape.neighbours.empty()) {
+        local = shape.vertices[HullSupportVertex(shape, l)];
+        break;
+      }
       double best = -std::numeric_limits<double>::infinity();
       for (const Vector3d& v : shape.vertices) {
         const double x = v.dot(l);
@@ -464,6 +541,86 @@ DistanceResult ShapeDistance(const PlacedShape& a, const PlacedShape& b, double 
   out.p1 = core.c1 + a.shape->radius * out.normal;
   out.p2 = core.c2 - b.shape->radius * out.normal;
   return out;
+}
+
+}  // namespace urplan
+
+namespace urplan {
+
+CoverCapsule CoverOf(const GeomShape& s) {
+  CoverCapsule cover;
+  std::vector<Eigen::Vector3d> points;
+  switch (s.core) {
+    case CoreKind::kHull:
+      points = s.vertices;
+      break;
+    case CoreKind::kBox:
+    case CoreKind::kCylinder:
+    case CoreKind::kEllipsoid:
+      // The corners of the box around the shape (a cylinder's (r, r, h), an ellipsoid's radii).
+      for (int k = 0; k < 8; ++k) {
+        points.emplace_back((k & 1 ? 1 : -1) * s.half.x(), (k & 2 ? 1 : -1) * s.half.y(),
+                            (k & 4 ? 1 : -1) * s.half.z());
+      }
+      break;
+    default:
+      return cover;
+  }
+  if (points.empty()) return cover;
+  for (const Eigen::Vector3d& v : points) {
+    if (!v.allFinite()) return cover;
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : points) mean += v;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& v : points) scatter += (v - mean) * (v - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(scatter);
+  std::vector<Eigen::Vector3d> axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                       Eigen::Vector3d::UnitZ()};
+  if (pca.info() == Eigen::Success) {
+    for (int k = 0; k < 3; ++k) axes.push_back(pca.eigenvectors().col(k).normalized());
+  }
+  double best_volume = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& u : axes) {
+    if (!u.allFinite() || !(u.norm() > 0.5)) continue;
+    // The radius that holds every point about the axis, then the shortest segment at that radius.
+    double r2 = 0.0;
+    for (const Eigen::Vector3d& v : points) {
+      const Eigen::Vector3d w = v - mean;
+      r2 = std::max(r2, (w - u.dot(w) * u).squaredNorm());
+    }
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& v : points) {
+      const Eigen::Vector3d w = v - mean;
+      const double t = u.dot(w);
+      const double reach = std::sqrt(std::max(0.0, r2 - (w - t * u).squaredNorm()));
+      lo = std::min(lo, t + reach);
+      hi = std::max(hi, t - reach);
+    }
+    if (lo > hi) lo = hi = 0.5 * (lo + hi);
+    const Eigen::Vector3d a = mean + lo * u, b = mean + hi * u;
+    // The radius measured again from the segment chosen: it holds every point whatever the
+    // rounding above.
+    const Eigen::Vector3d e = b - a;
+    const double ee = e.squaredNorm();
+    double radius = 0.0;
+    for (const Eigen::Vector3d& v : points) {
+      const double t = ee > 0 ? std::clamp((v - a).dot(e) / ee, 0.0, 1.0) : 0.0;
+      radius = std::max(radius, (v - (a + t * e)).norm());
+    }
+    radius = radius * (1.0 + 1e-12) + s.radius + kBoundRoundingSlack;
+    const double volume = radius * radius * (std::sqrt(ee) + 4.0 / 3.0 * radius);
+    if (volume < best_volume) {
+      best_volume = volume;
+      cover.ok = true;
+      cover.centre = 0.5 * (a + b);
+      cover.half = 0.5 * e;
+      cover.radius = radius;
+    }
+  }
+  return cover;
 }
 
 }  // namespace urplan

@@ -49,6 +49,12 @@ struct GeomShape {
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box half sizes; cylinder (r, r, h);
                                                    // ellipsoid radii; segment (0, 0, h)
   std::vector<Eigen::Vector3d> vertices;  // hull: its vertices (local frame; MuJoCo's hull graph)
+  // Hull: each vertex's neighbours on the hull (vertex i's are neighbours[neighbour_begin[i] ..
+  // neighbour_begin[i + 1]]), from MuJoCo's convex graph; empty when it has none. The support
+  // then climbs from the best of `extremes` (the vertices farthest along +-x, +-y, +-z) to a
+  // vertex no neighbour beats, which on a convex hull is the farthest.
+  std::vector<int> neighbour_begin, neighbours;
+  std::vector<int> extremes;
   // Height field: a grid of nrow x ncol elevations (metres, row r at y = -half.y + r * dy, column
   // c at x = -half.x + c * dx) over [-half.x, half.x] x [-half.y, half.y], solid down to
   // -half.z (MuJoCo's hfield_size: x, y, z_top, z_bottom).
@@ -92,11 +98,26 @@ inline constexpr double kBoundRoundingSlack = 1e-9;
 // arrays (geom_xpos: 3, geom_xmat: 9, row-major), without the nearest points: for hot loops.
 double SegmentPairBound(const GeomShape& a, const double* pos_a, const double* mat_a,
                         const GeomShape& b, const double* pos_b, const double* mat_b);
+// A capsule that contains a bounded convex shape (box, cylinder, ellipsoid, hull, with its
+// radius), in the shape's own frame: the segment centre +- half, and the radius. Containing the
+// shape's vertices (a hull's, or the corners of the box around a cylinder or an ellipsoid) with
+// the radius rounded up, it contains the shape: a capsule is convex. Of the capsules along the
+// shape's principal axes and its frame's axes, the one of least volume.
+struct CoverCapsule {
+  bool ok = false;  // false for the other kinds (points, segments, planes, height fields)
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+CoverCapsule CoverOf(const GeomShape& s);
+
 inline bool IsSegmentLike(CoreKind k) { return k == CoreKind::kPoint || k == CoreKind::kSegment; }
 
 // The shapes' support point (world) in direction d: the point of the core (without the radius)
 // that maximises d.x.
 Eigen::Vector3d CoreSupport(const PlacedShape& s, const Eigen::Vector3d& d);
+// A hull with neighbours (GeomShape::neighbours): the vertex farthest along `local` (the shape's
+// frame), by climbing the hull's edges.
+int HullSupportVertex(const GeomShape& shape, const Eigen::Vector3d& local);
 
 // "sphere", "capsule", ... for messages.
 std::string GeomTypeName(int type);
