@@ -147,7 +147,18 @@ TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
     EXPECT_EQ(rec["verified_rate"].get<double>(), 1.0);
   }
   EXPECT_EQ(seen.size(), 4u);
+  // Each problem's checker beside MuJoCo's floor, measured in the same run.
+  ASSERT_EQ(doc["checker"].size(), 2u);
+  for (const char* name : {"seed", "seed_moved"}) {
+    const auto& c = doc["checker"][name];
+    EXPECT_EQ(c["pairs"].get<int>(), 94) << name;
+    EXPECT_GT(c["valid_fraction"].get<double>(), 0.05) << name;
+    for (const char* key : {"check_us", "floor_us", "times_floor", "distances_us"}) {
+      EXPECT_GT(c[key].get<double>(), 0.0) << name << " " << key;
+    }
+  }
   const std::string report = testing::ReadFile(out + "/report.md");
+  EXPECT_THAT(report, HasSubstr("## Checker per problem"));
   EXPECT_THAT(report, HasSubstr("## seed_moved"));
   EXPECT_THAT(report, HasSubstr("## Comparison"));
   std::map<std::string, std::vector<int>> statuses;

@@ -123,7 +123,11 @@ CheckerBenchResult BenchChecker(const CheckerBenchRequest& request) {
   if (!(request.seconds > 0) || !std::isfinite(request.seconds)) {
     throw InputError("bench checker: seconds must be a positive number");
   }
-  const auto scene = Scene::Load(request.scene, request.scene_options);
+  return MeasureChecker(Scene::Load(request.scene, request.scene_options), request);
+}
+
+CheckerBenchResult MeasureChecker(const std::shared_ptr<const Scene>& scene,
+                                  const CheckerBenchRequest& request) {
   std::mt19937_64 rng(request.seed);
   std::vector<JointVector> configs(request.configs), valid_configs;
   CollisionChecker checker(scene);

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -43,6 +44,10 @@ struct CheckerBenchResult {
 // Loads the scene, draws the configurations and measures (best of three rounds each, the time
 // split evenly). InputError for a scene that cannot be loaded or a bad request.
 CheckerBenchResult BenchChecker(const CheckerBenchRequest& request);
+// The same on a scene already loaded (request.scene and scene_options unused): `urplan bench`
+// measures each problem's scene so.
+CheckerBenchResult MeasureChecker(const std::shared_ptr<const Scene>& scene,
+                                  const CheckerBenchRequest& request);
 
 // bench verify: verification time and checks of post-processed rrt-connect paths, seeds 1..runs,
 // of a problem.

@@ -13,6 +13,7 @@
 
 #include "planners/ompl_planner.h"
 #include "planners/registry.h"
+#include "src/app/bench_micro.h"
 #include "src/app/bench_moveit.h"
 #include "src/app/plan.h"
 #include "src/model/mujoco_handlers.h"
@@ -54,6 +55,28 @@ struct SuiteProblem {
 };
 
 }  // namespace
+
+nlohmann::ordered_json CheckerCosts(const std::shared_ptr<const Scene>& scene) {
+  CheckerBenchRequest request;
+  request.configs = 400;
+  request.seed = 1;
+  request.seconds = 0.2;
+  const CheckerBenchResult r = MeasureChecker(scene, request);
+  const nlohmann::ordered_json& f = r.figures;
+  const bool valid = r.valid_configs > 0;
+  auto us = [&](const char* key) {
+    const double rate = f[std::string(valid ? "valid_" : "") + key].get<double>();
+    return rate > 0 ? 1e6 / rate : 0.0;
+  };
+  const double check = us("checks_per_s"), floor = us("floor_checks_per_s");
+  return {{"pairs", f["pairs"]},
+          {"valid_fraction", f["valid_fraction"]},
+          {"check_us", check},
+          {"floor_us", floor},
+          {"times_floor", check > 0 ? floor / check : 0.0},
+          {"distances_us", us("distances_per_s")},
+          {"margin_floor_us", us("margin_floor_per_s")}};
+}
 
 SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, double)>& progress) {
   if (!o.baseline.empty()) o.baseline_results = ReadBaseline(o.baseline);
@@ -113,6 +136,8 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
   // Problems that could not be read (a MoveIt scene or request): why.
   std::map<std::string, std::string> unreadable;
   std::map<std::string, std::vector<std::string>> problem_notes;
+  // Per problem: what its scene's checker costs, beside MuJoCo's floor (CheckerCosts).
+  std::map<std::string, nlohmann::ordered_json> checker_costs;
   for (SuiteProblem& sp : problems) {
     if (limits.interrupted()) break;
     std::string why;
@@ -166,6 +191,9 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
         progress(done_before + static_cast<int>(jobs.size()), total,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
+    }
+    if (why.empty() && sp.scene && !limits.interrupted()) {
+      checker_costs[sp.path] = CheckerCosts(sp.scene);
     }
     done_before += static_cast<int>(jobs.size());
     for (RunRecord& r : these) {
@@ -223,6 +251,13 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
                      {"scenes_compiled", scenes_compiled},
                      {"notes", notes}};
   }
+  nlohmann::ordered_json checker = nlohmann::ordered_json::object();
+  for (const auto& p : problem_paths) {
+    if (const auto it = checker_costs.find(p); it != checker_costs.end()) {
+      checker[ShortName(p)] = it->second;
+    }
+  }
+  doc["checker"] = checker;
   doc["scenarios"] = scenarios;
   doc["results"] = results;
   WriteFileAtomically((fs::path(o.out) / "results.json").string(), doc.dump(2) + "\n");
@@ -243,6 +278,7 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
   }
   report += Report(results, problem_paths, planners, o);
   report += ScenarioReport(scenarios);
+  report += CheckerReport(checker);
   if (!invalid.empty()) {
     report +=
         "\n## Invalid problems\n\nStart or goal in collision or outside the limits, or a "

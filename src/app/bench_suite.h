@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -75,6 +76,16 @@ nlohmann::ordered_json ScenarioResults(const std::vector<RunRecord>& records,
 
 // report.md's table of ScenarioResults: solved / valid / total per scenario and planner.
 std::string ScenarioReport(const nlohmann::ordered_json& scenarios);
+
+// What a scene's checker costs, measured as `bench checker` does on 400 random configurations
+// (seed 1) in 0.2 s: {"pairs", "valid_fraction", "check_us" (IsValid per configuration),
+// "floor_us" (mj_kinematics + mj_collision), "times_floor" (floor_us / check_us),
+// "distances_us" (every pair's bound up to 0.2 m), "margin_floor_us" (MuJoCo's narrow phase at
+// that margin)}, on the valid configurations (all of them where none is valid).
+nlohmann::ordered_json CheckerCosts(const std::shared_ptr<const Scene>& scene);
+
+// report.md's table of the problems' CheckerCosts (keyed by ShortName); "" when there are none.
+std::string CheckerReport(const nlohmann::ordered_json& checker);
 
 // ompl/PROBLEM.log: the runs of one problem in the .log format of ompl::tools::Benchmark (which
 // ompl_benchmark_statistics.py and Planner Arena read); `seconds` the time all runs took,

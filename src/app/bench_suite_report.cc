@@ -243,6 +243,30 @@ std::string ScenarioReport(const nlohmann::ordered_json& scenarios) {
   return md.str();
 }
 
+std::string CheckerReport(const nlohmann::ordered_json& checker) {
+  if (checker.empty()) return "";
+  std::ostringstream md;
+  md << "\n## Checker per problem\n\n"
+     << "Each problem's scene measured as `urplan bench checker` does, on its valid random "
+        "configurations (400 drawn, seed 1), in the same run: microseconds per configuration of "
+        "urplan's validity check and of MuJoCo's floor (`mj_kinematics` + `mj_collision`), how "
+        "many times faster than the floor the check is, and the certifier's distance query "
+        "(every pair's sound bound up to 0.2 m) beside MuJoCo's narrow phase at that margin.\n\n"
+     << "| problem | pairs | valid | check µs | floor µs | × floor | distances µs | "
+        "margin floor µs |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, c] : checker.items()) {
+    md << "| " << name << " | " << c["pairs"].get<int>() << " | "
+       << Fmt("%.0f %%", 100.0 * c["valid_fraction"].get<double>()) << " | "
+       << Fmt("%.2f", c["check_us"].get<double>()) << " | "
+       << Fmt("%.2f", c["floor_us"].get<double>()) << " | "
+       << Fmt("%.2f", c["times_floor"].get<double>()) << " | "
+       << Fmt("%.1f", c["distances_us"].get<double>()) << " | "
+       << Fmt("%.1f", c["margin_floor_us"].get<double>()) << " |\n";
+  }
+  return md.str();
+}
+
 nlohmann::ordered_json ReadBaseline(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read the baseline");
