@@ -145,7 +145,7 @@ TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
     CollisionChecker checker(scene, options);
     std::mt19937_64 rng(11);
     std::vector<double> batch;
-    int valid = 0, invalid = 0;
+    int valid = 0, invalid = 0, stood = 0;
     for (int n = 0; n < 1500; ++n) {
       const JointVector q = SampleUniform(*scene, rng);
       // Within (pair by pair) lists every pair closer than the padding; at padding 0 MuJoCo's
@@ -155,10 +155,20 @@ TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
       reference ? ++valid : ++invalid;
       checker.PairDistances(q, 0.2, &batch);
       checker.Place(q);
+      const double stands = CollisionChecker::kCoverStands * 0.2;
       for (std::size_t i = 0; i < batch.size(); ++i) {
         const double single = checker.PairDistance(i, 0.2);
-        // Both are lower bounds; below the cap they are the same measure.
-        if (single < 0.2 || batch[i] < 0.2) {
+        // Both are lower bounds; below the cap they are the same measure, except a pair whose
+        // covers stand far enough apart: their bound, no more than the true distance.
+        if (batch[i] >= stands && batch[i] < 0.2) {
+          const GeomPair& pair = scene->collision_pairs()[i];
+          const mjData* d = checker.data();
+          const double truth =
+              testing::ReferenceDistance(testing::ReferenceShape(Placed(*scene, d, pair.geom1)),
+                                         testing::ReferenceShape(Placed(*scene, d, pair.geom2)));
+          ASSERT_LE(batch[i], truth + 1e-12) << i << " at n = " << n;
+          ++stood;
+        } else if (single < 0.2 || batch[i] < 0.2) {
           ASSERT_NEAR(batch[i], single, 1e-12) << i << " at n = " << n;
         } else {
           ASSERT_GE(batch[i], 0.2 - 1e-12);
@@ -167,6 +177,9 @@ TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
     }
     EXPECT_GT(valid, 50) << padding;
     EXPECT_GT(invalid, 50) << padding;
+    if (GetParam().find("mesh_cell") != std::string::npos) {
+      EXPECT_GT(stood, 100) << padding;
+    }
   }
 }
 

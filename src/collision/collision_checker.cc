@@ -286,9 +286,10 @@ void CollisionChecker::PairDistances(const JointVector& q, double max_distance,
     const int i = segments_->slot_pair(k);
     if (i < 0) continue;
     // Within the band where MuJoCo judges contact, its depth may be below the bound. A cover's
-    // bound is looser than the pair's: it stands only where it reaches max_distance.
+    // bound is looser than the pair's: it stands where it reaches half of max_distance (a pair
+    // that far gives a certifier's walk a long stride either way), else the pair is measured.
     const double bound = segments_->slot_bound(k);
-    const double enough = segments_->slot_exact(k) ? kJudgeBand : max_distance;
+    const double enough = segments_->slot_exact(k) ? kJudgeBand : kCoverStands * max_distance;
     (*out)[i] = bound >= enough ? bound : PairDistance(i, max_distance);
   }
   for (const std::size_t i : uncovered_) (*out)[i] = PairDistance(i, max_distance);
