@@ -87,7 +87,7 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
       "report.md and results.json hold a table per problem and one per scenario (a problem's\n"
       "folder): solved / valid / total runs per planner, median and p95 of the whole call, the\n"
       "search, smoothing and certification, path length and waypoints; and per problem what its\n"
-      "scene's checker costs beside MuJoCo's floor (as bench checker, 400 configurations, 0.2 s).\n"
+      "scene's checker costs beside MuJoCo's floor (as bench checker, 200 configurations, 0.1 s).\n"
       "A problem whose start or\n"
       "goal is invalid, or whose MoveIt scene or request cannot be read, is counted invalid and\n"
       "the runs go on. Ctrl-C stops the runs in progress and writes what finished, marked\n"

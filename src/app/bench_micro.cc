@@ -139,7 +139,9 @@ CheckerBenchResult MeasureChecker(const std::shared_ptr<const Scene>& scene,
   }
   // Random configurations (most end at the first colliding pair), then valid ones only (every
   // pair is looked at: the case that planners' edge checks mostly hit).
-  const Rates all = Measure(scene, configs, request.seconds);
+  const Rates all = request.valid_only && !valid_configs.empty()
+                        ? Rates{}
+                        : Measure(scene, configs, request.seconds);
   const Rates valid =
       valid_configs.empty() ? Rates{} : Measure(scene, valid_configs, request.seconds);
   CheckerBenchResult result;

@@ -26,6 +26,9 @@ struct CheckerBenchRequest {
   int configs = 20000;         // random configurations per pass (>= 1)
   std::uint64_t seed = 1;      // of the random configurations
   double seconds = 1.0;        // measuring time in all (> 0), split over both sets
+  // Only the valid configurations (the random ones too where none is valid): the figures of
+  // all of them are then 0.
+  bool valid_only = false;
 };
 
 struct CheckerBenchResult {

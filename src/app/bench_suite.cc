@@ -58,9 +58,10 @@ struct SuiteProblem {
 
 nlohmann::ordered_json CheckerCosts(const std::shared_ptr<const Scene>& scene) {
   CheckerBenchRequest request;
-  request.configs = 400;
+  request.configs = 200;
   request.seed = 1;
-  request.seconds = 0.2;
+  request.seconds = 0.1;
+  request.valid_only = true;
   const CheckerBenchResult r = MeasureChecker(scene, request);
   const nlohmann::ordered_json& f = r.figures;
   const bool valid = r.valid_configs > 0;

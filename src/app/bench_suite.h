@@ -77,8 +77,8 @@ nlohmann::ordered_json ScenarioResults(const std::vector<RunRecord>& records,
 // report.md's table of ScenarioResults: solved / valid / total per scenario and planner.
 std::string ScenarioReport(const nlohmann::ordered_json& scenarios);
 
-// What a scene's checker costs, measured as `bench checker` does on 400 random configurations
-// (seed 1) in 0.2 s: {"pairs", "valid_fraction", "check_us" (IsValid per configuration),
+// What a scene's checker costs, measured as `bench checker` does on 200 random configurations
+// (seed 1) in 0.1 s: {"pairs", "valid_fraction", "check_us" (IsValid per configuration),
 // "floor_us" (mj_kinematics + mj_collision), "times_floor" (floor_us / check_us),
 // "distances_us" (every pair's bound up to 0.2 m), "margin_floor_us" (MuJoCo's narrow phase at
 // that margin)}, on the valid configurations (all of them where none is valid).

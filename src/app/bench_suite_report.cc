@@ -248,7 +248,7 @@ std::string CheckerReport(const nlohmann::ordered_json& checker) {
   std::ostringstream md;
   md << "\n## Checker per problem\n\n"
      << "Each problem's scene measured as `urplan bench checker` does, on its valid random "
-        "configurations (400 drawn, seed 1), in the same run: microseconds per configuration of "
+        "configurations (200 drawn, seed 1), in the same run: microseconds per configuration of "
         "urplan's validity check and of MuJoCo's floor (`mj_kinematics` + `mj_collision`), how "
         "many times faster than the floor the check is, and the certifier's distance query "
         "(every pair's sound bound up to 0.2 m) beside MuJoCo's narrow phase at that margin.\n\n"
