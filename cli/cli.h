@@ -66,6 +66,8 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitNo = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInternal = 3;
+// urplan send --follow: a stop was needed and RTDE did not confirm it (the arm may still move).
+inline constexpr int kExitStopUnconfirmed = 4;
 
 // --joints, --tcp and --exclude, which every command that loads a scene accepts.
 struct SceneFlags {

@@ -26,6 +26,13 @@ int RunSend(const SendRequest& o) {
   PrintJson(r.report);
   if (o.wait && !r.completed) {
     std::cerr << "urplan send: " << r.failure << "\n";
+    if (r.stop_sent || !r.stopped_by.empty()) {
+      if (!r.stop_confirmed) {
+        std::cerr << "urplan send: WARNING: THE STOP WAS NOT CONFIRMED: the arm may still be "
+                     "moving; stop it at the pendant\n";
+        return kExitStopUnconfirmed;
+      }
+    }
     return kExitNo;
   }
   return kExitOk;
@@ -62,7 +69,13 @@ void RegisterSend(CLI::App& root, Commands& commands) {
       "Send and return: do not follow what the controller does with the program");
   app->add_flag("--follow", o->follow,
                 "Watch actual_q against the certified path at 125 Hz; stop the program (the "
-                "dashboard's stop, else a stopj program) when it leaves the tube");
+                "dashboard's stop, else a stopj program) and confirm the stop over RTDE when it "
+                "leaves the tube or sight is lost (RTDE silent or malformed, a fault, a safety "
+                "stop, SIGINT or SIGTERM)");
+  app->add_option("--follow-silence", o->follow_silence,
+                  "With --follow: RTDE silent this long [s] is a lost sight, and a stop")
+      ->check(CLI::Range(0.01, 60.0))
+      ->capture_default_str();
   app->add_option("--log", o->log, "Write the run's log (JSON: states, messages, samples)");
   app->add_option("--tube", o->tube,
                   "The tube around the certified path [rad, every joint] (default: the start "
@@ -74,6 +87,8 @@ void RegisterSend(CLI::App& root, Commands& commands) {
   app->add_option("--tcp-tolerance-rad", o->tcp_tolerance_rad,
                   "How far [rad] the robot's TCP orientation may be from the model's")
       ->capture_default_str();
+  app->add_flag("--replace", o->replace,
+                "Send although a program is paused on the controller (it is replaced)");
   app->add_flag("--allow-old-controller", o->allow_old_controller,
                 "Send a guarded program to controller software its guard is not confirmed on");
   app->add_option("--dashboard-port", o->dashboard_port, "Dashboard server port")
@@ -102,7 +117,9 @@ void RegisterSend(CLI::App& root, Commands& commands) {
       "Then follows the run (RTDE and port 30002) until it ends. Exit status 0 only when the\n"
       "program ran to its end; 1 when nothing was sent (the reason is printed) or the controller\n"
       "did not run it to its end (compile error, runtime exception, stop, never started, left\n"
-      "the tube with --follow); 2 for bad input. Details: docs/MANUAL.md.\n"
+      "the tube or lost sight with --follow, and a stop it sent was confirmed); 2 for bad\n"
+      "input; 4 when --follow sent a stop that RTDE did not confirm (the arm may still move).\n"
+      "Details: docs/MANUAL.md.\n"
       "Example:\n"
       "  urplan status --host 192.168.1.10\n"
       "  urplan send out/seed.script --host 192.168.1.10\n"

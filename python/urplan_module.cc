@@ -2084,10 +2084,12 @@ void InitModule(py::module_& m) {
         real("tcp_tolerance", &request.tcp_tolerance, 1e-9, 1.0);
         real("tcp_tolerance_rad", &request.tcp_tolerance_rad, 1e-9, kPi);
         real("start_timeout", &request.start_timeout, 0.0, 3600.0);
+        real("follow_silence", &request.follow_silence, 0.01, 60.0);
         flag("wait", &request.wait);
         flag("follow", &request.follow);
         flag("no_pose_check", &request.no_pose_check);
         flag("allow_old_controller", &request.allow_old_controller);
+        flag("replace", &request.replace);
         setters.push_back(
             {"scene", [&request](py::handle x) { request.scene = FileArg(x, "scene"); }});
         ApplyOptions(kwargs, setters, "send option");
@@ -2124,16 +2126,29 @@ void InitModule(py::module_& m) {
         out["log"] = log;
         out["completed"] = r.completed;
         out["failure"] = r.failure.empty() ? py::object(py::none()) : py::cast(r.failure);
+        out["stop_sent"] = r.stop_sent;
+        out["stop_confirmed"] = r.stop_confirmed;
+        if ((r.stop_sent || !r.stopped_by.empty()) && !r.stop_confirmed) {
+          if (PyErr_WarnEx(PyExc_RuntimeWarning,
+                           "urplan.send: THE STOP WAS NOT CONFIRMED: the arm may still be moving; "
+                           "stop it at the pendant",
+                           1) < 0) {
+            throw py::error_already_set();
+          }
+        }
         return out;
       },
       py::arg("program"), py::arg("host"),
       "send(program, host, **options)\n--\n\n"
       "send(program, host, **options) -> dict: sends an exported program as `urplan send`\n"
       "does and, unless wait=False, follows it until it has run: the report, with\n"
-      "'completed', 'failure' (what the controller did, or None) and 'log' (arrays t,\n"
+      "'completed', 'failure' (what the controller did, or None), 'stop_sent' and\n"
+      "'stop_confirmed' (follow=True: a stop after a fault or a lost sight, and whether RTDE\n"
+      "confirmed it; an unconfirmed stop also warns, RuntimeWarning) and 'log' (arrays t,\n"
       "actual_q, target_q, distance of the samples followed with follow=True). options:\n"
       "port (30002), rtde_port (30004), dashboard_port (29999), timeout (2.0), scene,\n"
       "tolerance, tube, tcp_tolerance (0.002 m), tcp_tolerance_rad (0.01), start_timeout,\n"
+      "follow_silence (0.1 s), replace (False: a paused program is refused),\n"
       "wait (True), follow (False), no_pose_check, allow_old_controller. Raises\n"
       "ControllerError when nothing was sent (the refusal says why), InputError for bad\n"
       "input.");

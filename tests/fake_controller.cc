@@ -138,7 +138,7 @@ void FakeController::Session(int fd) {
   std::vector<std::string> names;
   double frequency = 125.0;
   bool started = false;
-  auto data = [&] {
+  auto payload = [&] {
     std::string u(1, 1);  // recipe 1
     std::lock_guard<std::mutex> lock(mutex_);
     for (const std::string& n : names) {
@@ -154,13 +154,14 @@ void FakeController::Session(int fd) {
       if (n == "robot_mode") Be(&u, static_cast<std::uint32_t>(robot_mode_), 4);
       if (n == "safety_mode") Be(&u, static_cast<std::uint32_t>(safety_mode_), 4);
     }
-    return RtdePackage('U', u);
+    return u;
   };
+  auto data = [&] { return RtdePackage('U', payload()); };
   while (!stop_) {
     bool streaming;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      streaming = started && program_;
+      streaming = started && program_ && !silent_;
     }
     if (Readable(fd, streaming ? 0 : 20)) {
       char buf[4096];
@@ -212,7 +213,38 @@ void FakeController::Session(int fd) {
     }
     if (started && streaming) {
       Advance(1.0 / frequency);
+      using F = FakeControllerOptions::Fault;
+      bool malformed = false, report = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        const bool due = played_ >= o_.at && program_ && runtime_state_ == 2;
+        if (o_.fault == F::kSilent && due) silent_ = true;
+        malformed = o_.fault == F::kMalformed && due && !malformed_sent_;
+        malformed_sent_ = malformed_sent_ || malformed;
+        report = o_.fault == F::kFaultReport && due && !report_sent_;
+        report_sent_ = report_sent_ || report;
+      }
+      if (silent_) continue;
+      if (malformed) {
+        std::string u = payload();
+        u.pop_back();
+        if (!SendAll(fd, RtdePackage('U', u))) return;
+        continue;
+      }
       if (!SendAll(fd, data())) return;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (report && secondary_fd_ >= 0) {
+        std::string b;
+        Be(&b, 209u, 4);  // code
+        Be(&b, 0u, 4);    // argument
+        Be(&b, static_cast<std::uint32_t>(o_.level), 4);
+        Be(&b, 0u, 4);  // data type (uint32)
+        Be(&b, 0u, 4);  // data
+        SendAll(secondary_fd_, Message(6, b + "a reported condition"));
+      }
+      if (late_countdown_ > 0 && --late_countdown_ == 0 && secondary_fd_ >= 0) {
+        SendAll(secondary_fd_, late_message_);
+      }
     }
   }
 }
@@ -236,14 +268,21 @@ void FakeController::Advance(double dt) {
     const double distance = (m.q - from).cwiseAbs().maxCoeff();
     const double d = Duration(distance, m.a, m.v);
     if (t < d) {
-      if (o_.fault == FakeControllerOptions::Fault::kRuntimeException && m.line == o_.line) {
+      const bool late = o_.fault == FakeControllerOptions::Fault::kLateException;
+      if ((o_.fault == FakeControllerOptions::Fault::kRuntimeException || late) &&
+          m.line == o_.line) {
         const std::string body = [&] {
           std::string b;
           Be(&b, static_cast<std::uint32_t>(m.line), 4);
           Be(&b, 3u, 4);
           return b + "socket_read_binary_integer: timeout";
         }();
-        if (secondary_fd_ >= 0) SendAll(secondary_fd_, Message(10, body));
+        if (late) {
+          late_message_ = Message(10, body);
+          late_countdown_ = 3;
+        } else if (secondary_fd_ >= 0) {
+          SendAll(secondary_fd_, Message(10, body));
+        }
         runtime_state_ = 1;
         return;
       }
@@ -266,7 +305,8 @@ void FakeController::Advance(double dt) {
   if (o_.fault == FakeControllerOptions::Fault::kDrift && played_ > o_.at) {
     actual_[o_.joint] += o_.rate * (played_ - o_.at);
   }
-  if (done) runtime_state_ = 1;
+  // A controller that ignores stops plays on for good (its program never ends).
+  if (done && !o_.ignore_stop) runtime_state_ = 1;
 }
 
 void FakeController::Take(const std::string& program, int fd) {
@@ -374,7 +414,7 @@ void FakeController::ServeDashboard() {
           if (command == "is in remote control") {
             reply = o_.remote_control ? "true" : "false";
           } else if (command == "stop") {
-            runtime_state_ = 1;
+            if (!o_.ignore_stop) runtime_state_ = 1;
             reply = "Stopped";
           } else {
             reply = "could not understand: '" + command + "'";

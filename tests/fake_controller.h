@@ -41,15 +41,24 @@ struct FakeControllerOptions {
     kNone,
     kCompileError,      // the program is refused: a compile error at line 3, column 5
     kRuntimeException,  // a runtime exception when the movej at `line` begins
-    kProtectiveStop,    // at `at` s of the run
-    kNeverStarts,       // the program is taken and never runs
-    kDrift,             // from `at` s, `joint` drifts off at `rate` rad/s
+    // The same, its message on the secondary port only after three more RTDE packages report
+    // the program stopped (the order a controller may deliver them in).
+    kLateException,
+    kProtectiveStop,  // at `at` s of the run
+    kNeverStarts,     // the program is taken and never runs
+    kDrift,           // from `at` s, `joint` drifts off at `rate` rad/s
+    kSilent,          // from `at` s RTDE sends nothing (the socket stays open)
+    kMalformed,       // at `at` s one RTDE data package is a byte short (its size agrees)
+    kFaultReport,     // at `at` s an error code of level `level` on the secondary port
   };
   Fault fault = Fault::kNone;
   int line = 0;
   double at = 0.0;
   int joint = 1;
   double rate = 0.2;
+  int level = 4;  // kFaultReport's report level (4 fault; 130 developer warning)
+  // The dashboard answers "Stopped" to stop and the program plays on, never ending.
+  bool ignore_stop = false;
 };
 
 class FakeController {
@@ -101,6 +110,9 @@ class FakeController {
   double played_ = 0.0;                             // seconds of the run so far
   JointVector start_of_run_ = JointVector::Zero();  // where the arm was when it began
   int secondary_fd_ = -1;
+  std::string late_message_;  // kLateException: sent when late_countdown_ reaches 0
+  int late_countdown_ = -1;
+  bool silent_ = false, malformed_sent_ = false, report_sent_ = false;
   std::vector<std::string> programs_, commands_;
   std::thread rtde_thread_, secondary_thread_, dashboard_thread_;
 };

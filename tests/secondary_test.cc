@@ -30,7 +30,7 @@ TEST(Secondary, ReadsEveryMessageKindSplitAnywhere) {
   Be(&error, 209, 4);
   Be(&error, 1, 4);
   Be(&error, 4, 4);  // fault
-  Be(&error, 0, 1);
+  Be(&error, 0, 4);  // data type: uint32
   Be(&error, 0, 4);
   error += "protective stop";
   Be(&key, 2, 4);
@@ -72,6 +72,53 @@ TEST(Secondary, ReadsEveryMessageKindSplitAnywhere) {
     EXPECT_EQ(got[2].text, "body?");  // only printable text reaches a user
     EXPECT_EQ(got[3].Describe(), "version URCo 5.11.3.1234");
     EXPECT_TRUE(buffer.empty());
+  }
+}
+
+// An error-code message as bytes in UR's documented layout (robot message, type 6): int32
+// package size, uint8 package type 20, uint64 timestamp, int8 source, uint8 message type 6, int32
+// code, int32 argument, int32 report level, uint32 data type, uint32 data, then the text. Typed
+// here byte by byte, not made by an encoder.
+TEST(Secondary, AnErrorCodeReadsAsUrWritesIt) {
+  const unsigned char bytes[] = {
+      0x00, 0x00, 0x00, 0x32,                          // size 50
+      0x14,                                            // robot message
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0xe2, 0x40,  // timestamp 123456
+      0xfe,                                            // source -2
+      0x06,                                            // error code
+      0x00, 0x00, 0x00, 0xd1,                          // code 209
+      0x00, 0x00, 0x00, 0x01,                          // argument 1
+      0x00, 0x00, 0x00, 0x04,                          // report level 4: fault
+      0x00, 0x00, 0x00, 0x03,                          // data type 3
+      0x00, 0x00, 0x00, 0x07,                          // data 7
+      'P',  'r',  'o',  't',  'e',  'c',  't',  'i',
+      'v',  'e',  ' ',  'S',  't',  'o',  'p',  // 15 bytes of text
+  };
+  std::string buffer(reinterpret_cast<const char*>(bytes), sizeof bytes);
+  ASSERT_EQ(buffer.size(), 50u);
+  const auto p = secondary::TakePackage(&buffer);
+  ASSERT_TRUE(p.has_value());
+  const auto m = secondary::ParseRobotMessage(*p);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->timestamp, 123456u);
+  EXPECT_EQ(m->code, 209);
+  EXPECT_EQ(m->argument, 1);
+  EXPECT_EQ(m->level, 4);
+  EXPECT_EQ(m->data_type, 3u);
+  EXPECT_EQ(m->data, 7u);
+  EXPECT_EQ(m->text, "Protective Stop");  // no bytes of the data fields in the text
+  EXPECT_TRUE(m->IsFault());
+  EXPECT_EQ(m->Describe(), "error C209A1 (fault): Protective Stop");
+  // The report levels: violation and fault are faults; UR's developer levels (128-132) and the
+  // lower ones are not.
+  for (const int level : {0, 1, 2, 3, 4, 128, 129, 130, 131, 132}) {
+    std::string changed(reinterpret_cast<const char*>(bytes), sizeof bytes);
+    changed[26] = static_cast<char>(level);
+    const auto got = secondary::ParseRobotMessage(*secondary::TakePackage(&changed));
+    EXPECT_EQ(got->IsFault(), level == 3 || level == 4) << level;
+    if (level == 131) {
+      EXPECT_THAT(got->Describe(), HasSubstr("(developer violation)"));
+    }
   }
 }
 

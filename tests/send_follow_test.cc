@@ -51,13 +51,14 @@ class SendFollow : public ::testing::Test {
     o.tcp = ToPendant(scene->base_pose().Inverse() * kinematics.FramePose(o.q, scene->tcp()));
     return o;
   }
-  testing::CliResult Send(const FakeController& c, std::vector<std::string> extra = {}) {
+  testing::CliResult Send(const FakeController& c, std::vector<std::string> extra = {},
+                          const std::string& silence = "5") {
     std::vector<std::string> args = {"send", program_, "--host", "127.0.0.1", "--port",
                                      std::to_string(c.secondary_port()), "--rtde-port",
                                      std::to_string(c.rtde_port()), "--dashboard-port",
                                      std::to_string(c.dashboard_port()),
                                      // Room for a busy machine: every time below is the fake's.
-                                     "--timeout", "20"};
+                                     "--timeout", "20", "--follow-silence", silence};
     args.insert(args.end(), extra.begin(), extra.end());
     return RunCli(args);
   }
@@ -119,6 +120,10 @@ TEST_F(SendFollow, WhatTheControllerDidIsExitOneWithItsText) {
       {"runtime exception", Fault::kRuntimeException, third, 0,
        "the program stopped on a runtime exception: runtime exception at line " +
            std::to_string(third) + ", column 3"},
+      // Its message comes after RTDE reports the program stopped: still named.
+      {"late exception", Fault::kLateException, third, 0,
+       "the program stopped on a runtime exception: runtime exception at line " +
+           std::to_string(third) + ", column 3"},
       {"protective stop", Fault::kProtectiveStop, 0, 1.0, "the robot entered protective stop"},
       {"never starts", Fault::kNeverStarts, 0, 0, "the program did not start within 2 s"},
   };
@@ -140,10 +145,76 @@ TEST_F(SendFollow, WhatTheControllerDidIsExitOneWithItsText) {
     const auto doc = nlohmann::json::parse(r.out);
     EXPECT_EQ(doc["run"]["completed"], false) << k.name;
     EXPECT_THAT(doc["run"]["failure"].get<std::string>(), HasSubstr(k.message)) << k.name;
-    // Nothing more after what stopped it: one program, no stop command.
+    // One program. A program the controller stopped itself gets no stop command; one that may
+    // still run (a protective stop pauses it; one that has not started may start) is stopped,
+    // and the stop confirmed.
     EXPECT_EQ(c.programs().size(), 1u) << k.name;
-    EXPECT_EQ(c.dashboard_commands().size(), 1u) << k.name;
+    const bool stopped = k.fault == Fault::kProtectiveStop || k.fault == Fault::kNeverStarts;
+    EXPECT_EQ(c.dashboard_commands().size(), stopped ? 2u : 1u) << k.name;
+    if (stopped) {
+      EXPECT_EQ(c.dashboard_commands().back(), "stop") << k.name;
+      EXPECT_THAT(r.err, HasSubstr("stopped by dashboard stop, confirmed")) << k.name;
+      EXPECT_EQ(doc["run"]["follow"]["stop_confirmed"], true) << k.name;
+    }
   }
+}
+
+// Losing sight of the run is a stop: RTDE silent or malformed, a fault report. The stop is
+// confirmed over RTDE (exit 1), or said loudly not to be (exit 4). A developer-level report is
+// logged, not a fault.
+TEST_F(SendFollow, LosingSightIsAStopThatIsConfirmedOrSaidNotToBe) {
+  struct Case {
+    const char* name;
+    std::function<void(FakeControllerOptions&)> set;
+    int exit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"silent", [](FakeControllerOptions& o) { o.fault = Fault::kSilent; }, 4,
+       "lost sight of the run: no reply from 127.0.0.1:"},
+      {"malformed", [](FakeControllerOptions& o) { o.fault = Fault::kMalformed; }, 1,
+       "stopped by dashboard stop, confirmed"},
+      {"fault report", [](FakeControllerOptions& o) { o.fault = Fault::kFaultReport; }, 1,
+       "the controller reported error C209A0 (fault): a reported condition; stopped by dashboard "
+       "stop, confirmed"},
+      {"a stop that does not stop",
+       [](FakeControllerOptions& o) {
+         o.fault = Fault::kDrift;
+         o.ignore_stop = true;
+       },
+       4, "stopped by dashboard stop, NOT CONFIRMED (the program is playing, the arm moves at"},
+  };
+  for (const Case& k : cases) {
+    FakeControllerOptions o = AtStart();
+    o.at = 1.0;
+    k.set(o);
+    FakeController c(o);
+    const auto r = Send(c, {"--follow"}, "0.3");
+    EXPECT_EQ(r.exit_code, k.exit) << k.name << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(k.message)) << k.name;
+    if (k.exit == 4) {
+      EXPECT_THAT(r.err, HasSubstr("NOT CONFIRMED (")) << k.name;
+      EXPECT_THAT(r.err, HasSubstr("THE STOP WAS NOT CONFIRMED")) << k.name;
+    }
+    if (o.fault == Fault::kSilent) {
+      EXPECT_THAT(r.err, HasSubstr("within 0.3 s (--follow-silence), waiting for a data package"))
+          << k.name;
+    }
+    ASSERT_FALSE(c.dashboard_commands().empty()) << k.name;
+    EXPECT_EQ(c.dashboard_commands().back(), "stop") << k.name;
+  }
+  // A developer-level warning (130) is logged and the run goes on to its end.
+  FakeControllerOptions o = AtStart();
+  o.fault = Fault::kFaultReport;
+  o.level = 130;
+  o.at = 1.0;
+  FakeController c(o);
+  const auto r = Send(c, {"--follow"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_THAT(doc["run"]["messages"].dump(),
+              HasSubstr("(developer warning): a reported condition"));
+  EXPECT_EQ(c.dashboard_commands(), (std::vector<std::string>{"is in remote control"}));
 }
 
 TEST_F(SendFollow, ADriftIsStoppedAtTheFirstSampleOutsideTheTube) {

@@ -6,6 +6,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 
 #include "src/io/rtde.h"
 #include "src/io/urscript.h"
+#include "src/platform/socket.h"
 #include "tests/fake_controller.h"
 #include "tests/test_util.h"
 
@@ -208,6 +210,46 @@ class Send : public ::testing::Test {
   JointVector start_;
 };
 
+TEST_F(Send, APausedProgramIsReplacedOnlyWithReplace) {
+  FakeOptions o;
+  o.q = start_;
+  o.runtime_state = 4;  // paused
+  std::optional<std::string> received;
+  const auto r = SendTo(o, &received, {"--replace"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("a program was paused on the controller: replaced (--replace)"));
+  ASSERT_TRUE(received.has_value());
+  EXPECT_EQ(*received, text_);
+}
+
+// A host in brackets, "[::1]", is the IPv6 address inside them (as URLs write it).
+TEST(Socket, ABracketedIpv6HostConnects) {
+  const int server = socket(AF_INET6, SOCK_STREAM, 0);
+  ASSERT_GE(server, 0);
+  sockaddr_in6 at{};
+  at.sin6_family = AF_INET6;
+  at.sin6_addr = in6addr_loopback;
+  if (bind(server, reinterpret_cast<sockaddr*>(&at), sizeof at) != 0 || listen(server, 1) != 0) {
+    close(server);
+    GTEST_SKIP() << "this machine has no IPv6 loopback (::1) to listen on";
+  }
+  socklen_t length = sizeof at;
+  ASSERT_EQ(getsockname(server, reinterpret_cast<sockaddr*>(&at), &length), 0);
+  const int port = ntohs(at.sin6_port);
+  for (const std::string host : {"[::1]", "::1"}) {
+    TcpConnection conn(host, port, DeadlineIn(5));
+    conn.SendAll("x", DeadlineIn(5));
+    const int accepted = accept(server, nullptr, nullptr);
+    ASSERT_GE(accepted, 0) << host;
+    char c = 0;
+    EXPECT_EQ(read(accepted, &c, 1), 1) << host;
+    EXPECT_EQ(c, 'x') << host;
+    close(accepted);
+  }
+  EXPECT_THROW(TcpConnection("[::1", port, DeadlineIn(5)), NetworkError);
+  close(server);
+}
+
 TEST_F(Send, ArmAtTheStartGetsTheProgramByteForByte) {
   FakeOptions o;
   o.q = start_;
@@ -359,6 +401,14 @@ TEST_F(Send, EveryFaultOfTheSessionIsExitOneWithNothingSent) {
   add(
       "a program running", [](FakeOptions& o) { o.runtime_state = 2; },
       "a program is running on the controller");
+  for (const int state : {3, 4, 5}) {
+    // Pausing, paused, resuming: refused unless --replace.
+    add(
+        "a program paused", [state](FakeOptions& o) { o.runtime_state = state; },
+        state == 4 ? "a program is paused on the controller, and a program sent now would replace "
+                     "it; nothing sent (--replace to replace it)"
+                   : "would replace it; nothing sent (--replace");
+  }
   add(
       "truncated", [](FakeOptions& o) { o.fault = FakeOptions::Fault::kTruncatedData; },
       "closed the connection inside a package (truncated: 56 bytes of it arrived), waiting for "

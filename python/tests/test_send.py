@@ -236,10 +236,12 @@ def test_send_follows_the_run_and_returns_the_log_as_arrays(tmp_path, problem):
     first = MOVEJ.findall(program.read_text())[0]
     fake = PlayingController([float(x) for x in first.split(",")])
     with pytest.warns(UserWarning, match="no --scene"):
+        # follow_silence: room for a busy machine (the fake is a Python thread).
         report = urplan.send(program, "127.0.0.1", port=fake.port, rtde_port=fake.rtde_port,
-                             timeout=10.0, follow=True)
+                             timeout=10.0, follow=True, follow_silence=10.0)
     fake.close()
     assert report["completed"] is True and report["failure"] is None
+    assert report["stop_sent"] is False and report["stop_confirmed"] is False
     assert report["run"]["completed"] is True
     log = report["log"]
     assert log["actual_q"].shape == (len(log["t"]), 6) and log["target_q"].shape[1] == 6

@@ -1,8 +1,12 @@
 #include "src/app/send.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 #include "src/app/task.h"
 #include "src/io/dashboard.h"
@@ -13,6 +17,7 @@
 #include "src/kinematics/kinematics.h"
 #include "src/model/scene.h"
 #include "src/platform/atomic_file.h"
+#include "src/platform/interrupt.h"
 #include "src/platform/sha256.h"
 #include "src/platform/socket.h"
 
@@ -48,6 +53,10 @@ const std::vector<std::string> kRunOutputs = {"timestamp",     "actual_q",   "ta
 // Halts the program: the dashboard server's "stop" (CB3 and e-Series; on e-Series in remote
 // control, which a sent program needed anyway), else a program of one stopj on the secondary
 // interface, which replaces the running one. Returns which stopped it, or why neither did.
+// After RTDE reports the program stopped, how long the secondary interface is read for the
+// message saying why (seconds).
+constexpr double kStoppedDrain = 0.25;
+
 std::string StopProgram(const SendRequest& o) {
   std::string why;
   try {
@@ -302,6 +311,17 @@ SendOutcome SendProgram(const SendRequest& o) {
                     "a program is running on the controller, and a program sent now would "
                     "replace it mid-motion; nothing sent (stop it first)");
     }
+    // Pausing, paused or resuming: a program that may go on where it was; one sent now replaces
+    // it, which its owner may not expect.
+    if (arm.runtime_state >= 3 && arm.runtime_state <= 5) {
+      if (!o.replace) {
+        return Refuse(out, "a program is " + rtde::RuntimeStateName(arm.runtime_state) +
+                               " on the controller, and a program sent now would replace it; "
+                               "nothing sent (--replace to replace it)");
+      }
+      out.notes.push_back("a program was " + rtde::RuntimeStateName(arm.runtime_state) +
+                          " on the controller: replaced (--replace)");
+    }
     if (arm.robot_mode != 7) {
       out.notes.push_back("the robot is not running (robot mode " +
                           rtde::RobotModeName(arm.robot_mode) +
@@ -409,30 +429,48 @@ SendOutcome SendProgram(const SendRequest& o) {
   double t0 = -1.0, t = 0.0, played_at = -1.0;
   int last_runtime = -1, last_robot = -100, last_safety = -1;
   std::string stopped_by;
+  bool stop_needed = false;  // a failure that may leave the program running
+  // --follow: SIGINT and SIGTERM are a stop too (recorded here, acted on in the loop).
+  std::optional<CooperativeInterrupts> interrupts;
+  if (o.follow) interrupts.emplace();
   auto fail = [&](std::string why) {
     if (out.failure.empty()) out.failure = std::move(why);  // the first cause is the cause
   };
-  // Reads what the secondary interface has sent so far: a runtime exception (a compile error
-  // included) or a fault ends the run with the controller's own text.
-  auto drain_secondary = [&] {
-    while (secondary_open) {
-      try {
-        secondary_open = conn->Receive(&secondary_bytes, DeadlineIn(0));
-      } catch (const TimeoutError&) {
-        break;
+  // Reads what the secondary interface has sent so far (and for `wait` seconds more, unless a
+  // message decides the run first): a runtime exception (a compile error included) or a fault
+  // (violation or fault level) ends the run with the controller's own text; other messages are
+  // logged.
+  auto drain_secondary = [&](double wait = 0.0) {
+    const TcpConnection::Deadline until = DeadlineIn(wait);
+    for (;;) {
+      while (secondary_open) {
+        try {
+          secondary_open = conn->Receive(&secondary_bytes, DeadlineIn(0));
+        } catch (const TimeoutError&) {
+          break;
+        }
       }
-    }
-    while (std::optional<secondary::Package> p = secondary::TakePackage(&secondary_bytes)) {
-      const std::optional<secondary::RobotMessage> m = secondary::ParseRobotMessage(*p);
-      if (!m || m->type == secondary::kVersion) continue;
-      messages.push_back({{"t", t}, {"type", m->type}, {"text", m->Describe()}});
-      if (!out.failure.empty()) continue;
-      if (m->IsRuntimeException()) {
-        fail(std::string(m->IsCompileError() ? "the controller could not compile the program: "
-                                             : "the program stopped on a runtime exception: ") +
-             m->Describe());
-      } else if (m->IsFault()) {
-        fail("the controller reported " + m->Describe());
+      while (std::optional<secondary::Package> p = secondary::TakePackage(&secondary_bytes)) {
+        const std::optional<secondary::RobotMessage> m = secondary::ParseRobotMessage(*p);
+        if (!m || m->type == secondary::kVersion) continue;
+        messages.push_back({{"t", t}, {"type", m->type}, {"text", m->Describe()}});
+        if (!out.failure.empty()) continue;
+        if (m->IsRuntimeException()) {
+          fail(std::string(m->IsCompileError() ? "the controller could not compile the program: "
+                                               : "the program stopped on a runtime exception: ") +
+               m->Describe());
+        } else if (m->IsFault()) {
+          fail("the controller reported " + m->Describe());
+          stop_needed = true;
+        }
+      }
+      if (!out.failure.empty() || !secondary_open || std::chrono::steady_clock::now() >= until) {
+        return;
+      }
+      try {
+        secondary_open = conn->Receive(&secondary_bytes, until);
+      } catch (const TimeoutError&) {
+        return;
       }
     }
   };
@@ -441,7 +479,19 @@ SendOutcome SendProgram(const SendRequest& o) {
       // The secondary interface first: a compile error or exception names the line.
       drain_secondary();
       if (!out.failure.empty()) break;
-      run_stream->Renew(o.timeout);
+      if (o.follow && PendingInterrupt() != 0) {
+        fail(std::string("interrupted by ") + (PendingInterrupt() == SIGINT    ? "SIGINT"
+                                               : PendingInterrupt() == SIGTERM ? "SIGTERM"
+                                                                               : "a signal"));
+        stop_needed = true;
+        break;
+      }
+      // Once the program is sent, a follow that hears nothing for follow_silence has lost sight.
+      if (o.follow) {
+        run_stream->Renew(o.follow_silence, "--follow-silence");
+      } else {
+        run_stream->Renew(o.timeout);
+      }
       const std::vector<std::vector<double>> v = run->Next();
       if (t0 < 0) t0 = v[0][0];
       t = v[0][0] - t0;
@@ -472,6 +522,7 @@ SendOutcome SendProgram(const SendRequest& o) {
       if (rtde::SafetyModeStops(sample.safety_mode) && (drain_secondary(), out.failure.empty())) {
         fail(Num("at t = %.3f s the robot entered ", t) + rtde::SafetyModeName(sample.safety_mode) +
              " (robot mode " + rtde::RobotModeName(sample.robot_mode) + ")");
+        stop_needed = true;
         break;
       }
       if (!out.failure.empty()) break;
@@ -483,22 +534,25 @@ SendOutcome SendProgram(const SendRequest& o) {
                rtde::RuntimeStateName(sample.runtime_state) + ", robot mode " +
                rtde::RobotModeName(sample.robot_mode) + ", safety mode " +
                rtde::SafetyModeName(sample.safety_mode) + ")");
+          stop_needed = true;  // it may start later, unwatched
           break;
         }
         continue;
       }
       if (o.follow && sample.distance > tube) {
-        stopped_by = StopProgram(o);
         fail(Num("at t = %.3f s the arm left the certified path: ", t) + "joint " +
              std::to_string(d.joint + 1) + " (" + kUrJointNames[d.joint] + ") is " +
              Num("%.4f rad", sample.distance) + " beyond it, the tube is " + ScriptNumber(tube) +
-             " rad; stopped by " + stopped_by);
+             " rad");
+        stop_needed = true;
         break;
       }
       if (sample.runtime_state == 1 || sample.runtime_state == 0) {
-        // Stopped: by an exception the controller has reported (its message comes before the
-        // state that follows it), else at its end only if the arm is at the last target.
-        drain_secondary();
+        // Stopped: by an exception the controller has reported (its message may come on the
+        // secondary interface after RTDE's "stopped": waited for kStoppedDrain s, as UR's client
+        // library drains messages after a program stops), else at its end only if the arm is at
+        // the last target.
+        drain_secondary(kStoppedDrain);
         if (!out.failure.empty()) break;
         int joint = 0;
         const double away = (sample.actual_q - last_target).cwiseAbs().maxCoeff(&joint);
@@ -514,12 +568,55 @@ SendOutcome SendProgram(const SendRequest& o) {
       if (t - played_at > run_limit) {
         fail(Num("the program was still running %.1f s after it started", t - played_at) +
              Num(" (planned %.1f s with sleeps)", planned_s));
+        stop_needed = true;
         break;
       }
     }
   } catch (const NetworkError& e) {
-    fail(std::string("lost the controller while following the run: ") + e.what());
+    fail(std::string(o.follow ? "lost sight of the run: "
+                              : "lost the controller while following "
+                                "the run: ") +
+         e.what());
+    stop_needed = true;
   }
+  // A followed program that may still be running is stopped, and the stop confirmed over RTDE:
+  // the program no longer playing and every joint standing still within o.stop_confirm.
+  if (o.follow && stop_needed) {
+    stopped_by = StopProgram(o);
+    out.stop_sent = stopped_by.rfind("not stopped", 0) != 0;
+    std::string unconfirmed = "no confirmation";
+    try {
+      const auto until = DeadlineIn(o.stop_confirm);
+      std::optional<std::pair<double, JointVector>> last;
+      while (std::chrono::steady_clock::now() < until) {
+        run_stream->Renew(std::min(o.timeout, o.stop_confirm));
+        const std::vector<std::vector<double>> v = run->Next();
+        JointVector q;
+        for (int i = 0; i < kArmJoints; ++i) q[i] = v[1][i];
+        const int runtime = static_cast<int>(v[3][0]);
+        double speed = std::numeric_limits<double>::infinity();
+        if (last && v[0][0] > last->first) {
+          speed = (q - last->second).cwiseAbs().maxCoeff() / (v[0][0] - last->first);
+        }
+        last = {{v[0][0], q}};
+        if (runtime != 2 && speed <= kStoppedSpeed) {
+          out.stop_confirmed = out.stop_sent;
+          break;
+        }
+        unconfirmed = std::string("the program is ") + rtde::RuntimeStateName(runtime) +
+                      Num(", the arm moves at %.3f rad/s", std::isfinite(speed) ? speed : 0.0);
+      }
+    } catch (const NetworkError& e) {
+      unconfirmed = std::string("RTDE: ") + e.what();
+    }
+    if (out.stop_confirmed) {
+      out.failure += "; stopped by " + stopped_by + ", confirmed";
+    } else {
+      out.failure += "; stopped by " + stopped_by + ", NOT CONFIRMED (" + unconfirmed +
+                     Num(" within %g s): the arm may still be moving", o.stop_confirm);
+    }
+  }
+  out.stopped_by = stopped_by;
   try {
     run->Pause();
   } catch (const NetworkError&) {
@@ -539,7 +636,8 @@ SendOutcome SendProgram(const SendRequest& o) {
                                          {"max_distance", max_distance},
                                          {"stopped_by", stopped_by.empty()
                                                             ? nullptr
-                                                            : nlohmann::ordered_json(stopped_by)}}
+                                                            : nlohmann::ordered_json(stopped_by)},
+                                         {"stop_confirmed", out.stop_confirmed}}
                 : nlohmann::ordered_json(nullptr)}};
   return out;
 }

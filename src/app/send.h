@@ -40,12 +40,23 @@ struct SendRequest {
   double tcp_tolerance = 0.002;       // metres: the robot's TCP position against the model's
   double tcp_tolerance_rad = 0.01;    // radians: its orientation
   bool allow_old_controller = false;  // send a guarded program to unconfirmed software
+  bool replace = false;               // replace a paused (pausing, resuming) program (--replace)
   int dashboard_port = 29999;
   // Controller seconds the program may take to start (0: `timeout`), and beyond its planned
   // duration to finish.
   double start_timeout = 0.0;
   double run_margin = 10.0;
+  // --follow: RTDE silent this long (seconds) once the program is sent is a lost sight, and a
+  // stop; 0.1 s is 12 sample periods at 125 Hz, beyond a loaded client's jitter and well inside
+  // the 0.25 s a stopj(4) takes to stop the program's 1 rad/s.
+  double follow_silence = 0.1;
+  // --follow: how long (seconds) a stop may take to be confirmed over RTDE (the program not
+  // playing, every joint slower than kStoppedSpeed).
+  double stop_confirm = 1.0;
 };
+
+// A joint at most this fast [rad/s] between two RTDE samples is standing still.
+inline constexpr double kStoppedSpeed = 0.01;
 
 // Whether the start guard's functions (str_cat, norm(float), popup(..., blocking=True)) are
 // confirmed on this controller software (CB3 >= 3.14.3, e-Series >= 5.9.4, PolyScope X >= 10.7,
@@ -107,6 +118,11 @@ struct SendOutcome {
   // tube), one line.
   bool completed = false;
   std::string failure;
+  // --follow: a stop was sent (after a failure that left the program running, or a lost sight),
+  // and whether RTDE confirmed it; `stopped_by` says which command stopped it.
+  bool stop_sent = false;
+  bool stop_confirmed = false;
+  std::string stopped_by;
   std::vector<RunSample> samples;  // every sample followed (with `follow`)
 };
 
@@ -126,6 +142,11 @@ struct RunLog {
   double tube = 0.0;  // 0 when the run was not followed against a tube
   bool completed = false;
   std::string failure;
+  // --follow: a stop was sent (after a failure that left the program running, or a lost sight),
+  // and whether RTDE confirmed it; `stopped_by` says which command stopped it.
+  bool stop_sent = false;
+  bool stop_confirmed = false;
+  std::string stopped_by;
   std::vector<RunSample> samples;  // in time order; none when the run failed before the first
 };
 // InputError naming the file (and the sample) for anything that is not a urplan run log.

@@ -88,12 +88,13 @@ bool TcpStream::Read(std::string* out) {
   } catch (const TimeoutError&) {
     char s[32];
     std::snprintf(s, sizeof s, "%g", timeout_s_);
-    throw NetworkError("no reply from " + conn_.peer() + " within " + s + " s (--timeout)");
+    throw NetworkError("no reply from " + conn_.peer() + " within " + s + " s (" + option_ + ")");
   }
 }
 
-void TcpStream::Renew(double timeout_s) {
+void TcpStream::Renew(double timeout_s, const char* option) {
   timeout_s_ = timeout_s;
+  option_ = option;
   deadline_ = DeadlineIn(timeout_s);
 }
 

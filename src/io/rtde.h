@@ -117,11 +117,13 @@ class TcpStream : public Stream {
   TcpStream(const std::string& host, int port, double timeout_s);
   void Write(std::string_view bytes) override;
   bool Read(std::string* out) override;
-  void Renew(double timeout_s);
+  // A new deadline; a timeout's message names `option` as the setting that chose it.
+  void Renew(double timeout_s, const char* option = "--timeout");
 
  private:
   TcpConnection::Deadline deadline_;
   double timeout_s_;
+  const char* option_ = "--timeout";
   TcpConnection conn_;
 };
 

@@ -76,8 +76,10 @@ std::optional<RobotMessage> ParseRobotMessage(const Package& package) {
       m.code = r.I32();
       m.argument = r.I32();
       m.level = r.I32();
-      r.Unsigned(1);  // data type
-      r.Unsigned(4);  // data
+      // uint32 data type, uint32 data (UR's client library, ErrorCodeMessage: data_type_ was a
+      // uint8 in its 2020 layout and is a uint32 since; controllers write 4 bytes).
+      m.data_type = static_cast<std::uint32_t>(r.Unsigned(4));
+      m.data = static_cast<std::uint32_t>(r.Unsigned(4));
       m.text = Printable(r.Rest());
       break;
     case kKey:
@@ -119,7 +121,11 @@ std::string RobotMessage::Describe() const {
              std::to_string(line) + ", column " + std::to_string(column) + ": " + text;
     case kErrorCode: {
       static const char* const kLevels[] = {"debug", "info", "warning", "violation", "fault"};
-      const std::string lv = level >= 0 && level <= 4 ? kLevels[level] : std::to_string(level);
+      // UR's developer levels (128 + a level) are not reports of the robot's state.
+      const std::string lv = level >= 0 && level <= 4 ? kLevels[level]
+                             : level >= 128 && level <= 132
+                                 ? std::string("developer ") + kLevels[level - 128]
+                                 : "level " + std::to_string(level);
       return "error C" + std::to_string(code) + "A" + std::to_string(argument) + " (" + lv + ")" +
              (text.empty() ? "" : ": " + text);
     }

@@ -41,7 +41,11 @@ TcpConnection::TcpConnection(const std::string& host, int port, Deadline deadlin
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
   addrinfo* found = nullptr;
-  if (const int rc = getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found)) {
+  // "[::1]": an IPv6 address in brackets, as URLs write it.
+  const std::string name = host.size() >= 2 && host.front() == '[' && host.back() == ']'
+                               ? host.substr(1, host.size() - 2)
+                               : host;
+  if (const int rc = getaddrinfo(name.c_str(), std::to_string(port).c_str(), &hints, &found)) {
     throw NetworkError("cannot resolve host '" + host + "': " + gai_strerror(rc));
   }
   std::string last_error = "no address";
