@@ -379,9 +379,14 @@ void FakeController::ServeSecondary() {
       std::lock_guard<std::mutex> lock(mutex_);
       SendAll(fd, Message(3, v) + SecondaryPackage(16, std::string(40, '\0')));
     }
+    // A program ends at its top-level `end` line (a client may keep the socket open) or when
+    // the client closes.
     std::string program;
     char buf[4096];
-    while (!stop_) {
+    auto complete = [&] {
+      return program.rfind("def ", 0) == 0 && program.find("\nend\n") != std::string::npos;
+    };
+    while (!stop_ && !complete()) {
       if (!Readable(fd, 50)) continue;
       const ssize_t n = read(fd, buf, sizeof buf);
       if (n <= 0) break;
@@ -412,7 +417,9 @@ void FakeController::ServeDashboard() {
           std::lock_guard<std::mutex> lock(mutex_);
           commands_.push_back(command);
           if (command == "is in remote control") {
-            reply = o_.remote_control ? "true" : "false";
+            reply = !o_.remote_reply.empty() ? o_.remote_reply
+                    : o_.remote_control      ? "true"
+                                             : "false";
           } else if (command == "stop") {
             if (!o_.ignore_stop) runtime_state_ = 1;
             reply = "Stopped";

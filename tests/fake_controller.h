@@ -36,6 +36,9 @@ struct FakeControllerOptions {
   std::array<double, 6> tcp{0.1, -0.2, 0.3, 0, 3.14, 0};  // actual_TCP_pose it reports
   std::array<std::uint32_t, 4> version{5, 11, 3, 1234};
   bool remote_control = true;
+  // Not empty: the dashboard's answer to "is in remote control" (as 5.4 answers: "could not
+  // understand: 'is in remote control'").
+  std::string remote_reply;
   bool dashboard = true;  // a dashboard server listens
   enum class Fault {
     kNone,

@@ -159,6 +159,30 @@ TEST_F(SendFollow, WhatTheControllerDidIsExitOneWithItsText) {
   }
 }
 
+// "is in remote control" came with 5.6: before it, "could not understand" is no answer (a note,
+// and the program is sent); from it, an answer other than true or false is a refusal.
+TEST_F(SendFollow, TheRemoteControlAnswerIsJudgedByTheSoftware) {
+  for (const bool old : {true, false}) {
+    FakeControllerOptions o = AtStart();
+    o.version = old ? std::array<std::uint32_t, 4>{5, 4, 3, 1} : o.version;
+    o.remote_reply = "could not understand: 'is in remote control'";
+    FakeController c(o);
+    const auto r = Send(
+        c, old ? std::vector<std::string>{"--allow-old-controller"} : std::vector<std::string>{});
+    if (old) {
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_THAT(r.err, HasSubstr("software 5.4.3 cannot say whether the robot is in remote "
+                                   "control"));
+      EXPECT_EQ(c.programs().size(), 1u);
+    } else {
+      EXPECT_EQ(r.exit_code, 1) << r.err;
+      EXPECT_THAT(r.err, HasSubstr("neither true nor false (software 5.11.3 has the command): "
+                                   "remote control unknown; nothing sent"));
+      EXPECT_TRUE(c.programs().empty());
+    }
+  }
+}
+
 // Losing sight of the run is a stop: RTDE silent or malformed, a fault report. The stop is
 // confirmed over RTDE (exit 1), or said loudly not to be (exit 4). A developer-level report is
 // logged, not a fault.

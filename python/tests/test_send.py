@@ -157,8 +157,10 @@ class PlayingController:
             conn, _ = self.secondary.accept()
         except OSError:
             return
+        # A program ends at its top-level "end" line (urplan keeps the socket open while it
+        # follows the run) or when the client closes.
         text = b""
-        while True:
+        while not (text.startswith(b"def ") and b"\nend\n" in text):
             chunk = conn.recv(4096)
             if not chunk:
                 break

@@ -363,6 +363,23 @@ SendOutcome SendProgram(const SendRequest& o) {
                                "'): the controller would not run the program; switch it "
                                "to remote control on the pendant; nothing sent");
       }
+      if (reply != "true") {
+        // The command came with e-Series 5.6: before it the answer is "could not understand",
+        // which says nothing; from it, an answer other than true or false is not a yes.
+        remote = "unknown";
+        const bool knows = version[0] > 5 || (version[0] == 5 && version[1] >= 6);
+        const std::string software = std::to_string(version[0]) + "." + std::to_string(version[1]) +
+                                     "." + std::to_string(version[2]);
+        if (knows) {
+          return Refuse(out, "the dashboard server's answer to 'is in remote control' is '" +
+                                 reply + "', neither true nor false (software " + software +
+                                 " has the command): remote control unknown; nothing sent");
+        }
+        out.notes.push_back("software " + software +
+                            " cannot say whether the robot is in remote control (the dashboard "
+                            "command came with 5.6; it answered '" +
+                            reply + "'): not checked");
+      }
     } catch (const NetworkError& e) {
       out.notes.push_back(std::string("cannot ask the dashboard server whether the robot is in "
                                       "remote control: ") +
@@ -389,12 +406,17 @@ SendOutcome SendProgram(const SendRequest& o) {
   try {
     conn = std::make_unique<TcpConnection>(o.host, o.port, DeadlineIn(o.timeout));
     conn->SendAll(text, DeadlineIn(o.timeout));
-    conn->ShutdownWrite();
+    // A program without `def NAME():` ... `end` has no closing line: the end of the stream ends it.
+    const bool wrapped = text.rfind("def ", 0) == 0;
+    if (!o.wait || !wrapped) conn->ShutdownWrite();
     if (!o.wait) {
       // The controller streams its state on this port; closing with it unread would reset the
       // connection, which may drop the program before the controller has read it.
       conn->DrainUntilClosed(DeadlineIn(std::min(o.timeout, 0.5)));
     }
+    // Followed: the socket stays open both ways until the outcome, as UR's own clients keep it
+    // (whether a controller still reports a compile error to a half-closed client is not
+    // documented); the controller takes the program at its closing top-level `end`.
   } catch (const NetworkError& e) {
     return Refuse(out, e.what());
   }
