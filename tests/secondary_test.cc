@@ -122,6 +122,61 @@ TEST(Secondary, AnErrorCodeReadsAsUrWritesIt) {
   }
 }
 
+// The other robot messages as bytes in UR's documented layouts (UR's client library,
+// include/ur_client_library/primary/robot_message/: each parseWith), typed byte by byte after
+// the robot message header (uint64 timestamp, int8 source, uint8 message type).
+std::string Typed(std::initializer_list<unsigned char> body, const std::string& text) {
+  std::string b(body.begin(), body.end());
+  b += text;
+  std::string header = {0, 0, 0, 0, 0, 0, 0, 9, static_cast<char>(0xfe)};
+  const std::string payload = header + b;
+  std::string out;
+  const std::size_t size = payload.size() + 5;
+  out += {0, 0, static_cast<char>(size >> 8), static_cast<char>(size & 0xff), 20};
+  return out + payload;
+}
+
+TEST(Secondary, EveryMessageKindReadsAsUrDocumentsIt) {
+  struct Case {
+    const char* name;
+    std::string bytes;
+    int type;
+    std::string describe;
+  };
+  const std::vector<Case> cases = {
+      // Runtime exception (10): int32 line, int32 column, text.
+      {"runtime exception",
+       Typed({10, 0, 0, 0, 12, 0, 0, 0, 5}, "socket_read_binary_integer: timeout"), 10,
+       "runtime exception at line 12, column 5: socket_read_binary_integer: timeout"},
+      // Key message (7): int32 code, int32 argument, uint8 title size, title, text.
+      {"key message", Typed({7, 0, 0, 0, 2, 0, 0, 0, 3, 5}, "TITLEthe body"), 7,
+       "key message C2A3 TITLE: the body"},
+      // Safety mode (5): int32 code, int32 argument, uint8 safety mode, uint32 report data type,
+      // uint32 report data.
+      {"safety mode", Typed({5, 0, 0, 0, 4, 0, 0, 0, 1, 3, 0, 0, 0, 2, 0, 0, 0, 7}, ""), 5,
+       "safety mode message C4A1, safety mode 3"},
+      // Version (3): int8 project name length, name, uint8 major, uint8 minor, int32 bugfix,
+      // int32 build, build date.
+      {"version",
+       Typed({3, 9}, "URControl" + std::string{5, 11, 0, 0, 0, 3, 0, 0, 4, static_cast<char>(210)}),
+       3, "version URControl 5.11.3.1234"},
+      // Text (0): text.
+      {"text", Typed({0}, "hello"), 0, "message (type 0): hello"},
+  };
+  for (const Case& k : cases) {
+    std::string buffer = k.bytes;
+    const auto p = secondary::TakePackage(&buffer);
+    ASSERT_TRUE(p.has_value()) << k.name;
+    EXPECT_TRUE(buffer.empty()) << k.name;
+    const auto m = secondary::ParseRobotMessage(*p);
+    ASSERT_TRUE(m.has_value()) << k.name;
+    EXPECT_EQ(m->type, k.type) << k.name;
+    EXPECT_EQ(m->timestamp, 9u) << k.name;
+    EXPECT_EQ(m->source, -2) << k.name;
+    EXPECT_EQ(m->Describe(), k.describe) << k.name;
+  }
+}
+
 TEST(Secondary, MalformedPackagesAreErrorsNotCrashes) {
   std::string small;
   Be(&small, 4, 4);
