@@ -26,12 +26,10 @@ int RunSend(const SendRequest& o) {
   PrintJson(r.report);
   if (o.wait && !r.completed) {
     std::cerr << "urplan send: " << r.failure << "\n";
-    if (r.stop_sent || !r.stopped_by.empty()) {
-      if (!r.stop_confirmed) {
-        std::cerr << "urplan send: WARNING: THE STOP WAS NOT CONFIRMED: the arm may still be "
-                     "moving; stop it at the pendant\n";
-        return kExitStopUnconfirmed;
-      }
+    if (r.StopUnconfirmed()) {
+      std::cerr << "urplan send: WARNING: THE STOP WAS NOT CONFIRMED: the arm may still be "
+                   "moving; stop it at the pendant\n";
+      return kExitStopUnconfirmed;
     }
     return kExitNo;
   }

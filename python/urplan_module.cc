@@ -2128,7 +2128,7 @@ void InitModule(py::module_& m) {
         out["failure"] = r.failure.empty() ? py::object(py::none()) : py::cast(r.failure);
         out["stop_sent"] = r.stop_sent;
         out["stop_confirmed"] = r.stop_confirmed;
-        if ((r.stop_sent || !r.stopped_by.empty()) && !r.stop_confirmed) {
+        if (r.StopUnconfirmed()) {
           if (PyErr_WarnEx(PyExc_RuntimeWarning,
                            "urplan.send: THE STOP WAS NOT CONFIRMED: the arm may still be moving; "
                            "stop it at the pendant",

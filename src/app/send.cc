@@ -501,10 +501,10 @@ SendOutcome SendProgram(const SendRequest& o) {
       // The secondary interface first: a compile error or exception names the line.
       drain_secondary();
       if (!out.failure.empty()) break;
-      if (o.follow && PendingInterrupt() != 0) {
-        fail(std::string("interrupted by ") + (PendingInterrupt() == SIGINT    ? "SIGINT"
-                                               : PendingInterrupt() == SIGTERM ? "SIGTERM"
-                                                                               : "a signal"));
+      if (const int signal = o.follow ? PendingInterrupt() : 0; signal != 0) {
+        fail(std::string("interrupted by ") + (signal == SIGINT    ? "SIGINT"
+                                               : signal == SIGTERM ? "SIGTERM"
+                                                                   : "a signal"));
         stop_needed = true;
         break;
       }

@@ -123,6 +123,8 @@ struct SendOutcome {
   bool stop_sent = false;
   bool stop_confirmed = false;
   std::string stopped_by;
+  // A stop was tried (sent or not) and RTDE did not confirm it: the arm may still be moving.
+  bool StopUnconfirmed() const { return !stopped_by.empty() && !stop_confirmed; }
   std::vector<RunSample> samples;  // every sample followed (with `follow`)
 };
 
@@ -147,6 +149,8 @@ struct RunLog {
   bool stop_sent = false;
   bool stop_confirmed = false;
   std::string stopped_by;
+  // A stop was tried (sent or not) and RTDE did not confirm it: the arm may still be moving.
+  bool StopUnconfirmed() const { return !stopped_by.empty() && !stop_confirmed; }
   std::vector<RunSample> samples;  // in time order; none when the run failed before the first
 };
 // InputError naming the file (and the sample) for anything that is not a urplan run log.
