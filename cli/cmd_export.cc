@@ -14,6 +14,9 @@ struct ExportCliOptions {
   SceneFlags scene_flags;
   ProgramOptions program;
   bool no_start_guard = false, tolerance_given = false;
+  // --follow-tube and the stop it certifies (src/certify/follow_tube.h).
+  double follow_tube = 0.0;
+  FollowTube follow;
 };
 
 int RunExport(ExportCliOptions o) {
@@ -26,6 +29,11 @@ int RunExport(ExportCliOptions o) {
     if (!o.problem.empty() || o.program.bare || o.no_start_guard) {
       throw InputError(o.trajectory +
                        " is a task result: --problem, --bare and --no-start-guard do not apply");
+    }
+    if (o.follow_tube > 0) {
+      throw InputError(o.trajectory +
+                       " is a task result: --follow-tube does not apply (send "
+                       "--follow follows movej programs)");
     }
     return ExportTaskFor(o.trajectory, o.scene, o.out, o.program.name, o.program.start_tolerance);
   }
@@ -42,6 +50,13 @@ int RunExport(ExportCliOptions o) {
     throw InputError("--start-tolerance with --no-start-guard: there is no guard to set");
   }
   o.program.start_guard = !o.no_start_guard;
+  if (o.follow_tube > 0) {
+    o.follow.tube = o.follow_tube;
+    if (const std::string why = FollowTubeProblem(o.follow); !why.empty()) {
+      throw InputError("--follow-tube: " + why);
+    }
+    o.program.verify.follow_tube = o.follow;
+  }
   const ExportedProgram exported = ExportProgram(scene, trajectory, o.program);
   if (!exported.verified) {
     for (const Violation& v : exported.report.violations)
@@ -96,12 +111,35 @@ void RegisterExport(CLI::App& root, Commands& commands) {
                 "No start guard: the first movej goes to the start from wherever the arm is "
                 "(said in the header)");
   app->add_option("--name", o->program.name, "Program name (def NAME():)")->capture_default_str();
+  CLI::Option* follow_tube =
+      app->add_option("--follow-tube", o->follow_tube,
+                      "Certify the tube send --follow holds the run to (rad, every joint) and the "
+                      "stop it makes: every segment widened by the tube and what the arm sweeps "
+                      "until it stands still")
+          ->check(CLI::Range(kMinFollowTube, kMaxStartTolerance));
+  app->add_option("--follow-silence", o->follow.silence,
+                  "With --follow-tube: the RTDE silence (s) send --follow calls a lost sight")
+      ->check(CLI::Range(0.008, 10.0))
+      ->capture_default_str()
+      ->needs(follow_tube);
+  app->add_option("--stop-deadline", o->follow.stop_deadline,
+                  "With --follow-tube: each stop command's deadline (s): the dashboard stop, "
+                  "then the stopj program")
+      ->check(CLI::Range(1e-3, 1.0))
+      ->capture_default_str()
+      ->needs(follow_tube);
+  app->add_option("--stop-decel", o->follow.decel,
+                  "With --follow-tube: the stop's deceleration (rad/s^2, stopj's a)")
+      ->check(CLI::Range(0.1, 40.0))
+      ->capture_default_str()
+      ->needs(follow_tube);
   app->footer(
       "Examples:\n"
       "  urplan export --scene mjcf/scenes/seed_workspace.xml out/seed_trajectory.json \\\n"
       "      --out out/seed.script\n"
       "  urplan export --scene S.xml t.json --out p.script --r 0.02 --clearance 0.001\n"
-      "  urplan export --scene S.xml t.json --out p.script --start-tolerance 0.015");
+      "  urplan export --scene S.xml t.json --out p.script --start-tolerance 0.015\n"
+      "  urplan export --scene S.xml t.json --out p.script --v 0.3 --follow-tube 0.01");
   commands.push_back({app, [o] { return RunExport(*o); }});
 }
 

@@ -71,12 +71,17 @@ void RegisterSend(CLI::App& root, Commands& commands) {
                 "leaves the tube or sight is lost (RTDE silent or malformed, a fault, a safety "
                 "stop, SIGINT or SIGTERM)");
   app->add_option("--follow-silence", o->follow_silence,
-                  "With --follow: RTDE silent this long [s] is a lost sight, and a stop")
-      ->check(CLI::Range(0.01, 60.0))
-      ->capture_default_str();
+                  "With --follow: RTDE silent this long [s] is a lost sight, and a stop "
+                  "(default: the program's certified follow tube's, at most it)")
+      ->check(CLI::Range(0.008, 10.0));
+  app->add_option("--stop-deadline", o->stop_deadline,
+                  "With --follow: each stop command's deadline [s], the dashboard's stop, then "
+                  "the stopj program (default: the program's certified, at most it)")
+      ->check(CLI::Range(1e-3, 1.0));
   app->add_option("--log", o->log, "Write the run's log (JSON: states, messages, samples)");
   app->add_option("--tube", o->tube,
-                  "The tube around the certified path [rad, every joint] (default: the start "
+                  "The tube around the certified path [rad, every joint] (default: with "
+                  "--follow the program's certified follow tube, at most it; else the start "
                   "tolerance)")
       ->check(CLI::NonNegativeNumber);
   app->add_option("--tcp-tolerance", o->tcp_tolerance,
@@ -116,14 +121,17 @@ void RegisterSend(CLI::App& root, Commands& commands) {
       "program ran to its end; 1 when nothing was sent (the reason is printed) or the controller\n"
       "did not run it to its end (compile error, runtime exception, stop, never started, left\n"
       "the tube or lost sight with --follow, and a stop it sent was confirmed); 2 for bad\n"
-      "input; 4 when --follow sent a stop that RTDE did not confirm (the arm may still move).\n"
+      "input (--follow of a program exported without --follow-tube, or a tube, silence or\n"
+      "stop deadline beyond what it certified); 4 when --follow sent a stop that RTDE did not\n"
+      "confirm (the arm may still move).\n"
       "Details: docs/MANUAL.md.\n"
       "Example:\n"
       "  urplan status --host 192.168.1.10\n"
       "  urplan send out/seed.script --host 192.168.1.10\n"
       "  urplan send out/seed.script --host 192.168.1.10 --scene mjcf/scenes/seed_workspace.xml "
       "\\\n"
-      "      --follow --log run.json");
+      "      --follow --log run.json   (exported with --follow-tube 0.01)\n"
+      "  urplan send p.script --host 192.168.1.10 --follow --follow-silence 0.05");
   commands.push_back({app, [o] { return RunSend(*o); }});
 }
 

@@ -1149,8 +1149,29 @@ std::string ExportArg(py::handle scene_arg, py::handle trajectory, const py::kwa
          o.start_tolerance = RangeArg(x, "start_tolerance", 1e-9, kMaxStartTolerance);
        }},
       {"name", [&](py::handle x) { o.name = StringArg(x, "name"); }}};
+  // follow_tube (rad) and the stop it certifies (src/certify/follow_tube.h).
+  FollowTube follow;
+  double follow_tube = 0.0;
+  setters.push_back({"follow_tube", [&](py::handle x) {
+                       follow_tube = RangeArg(x, "follow_tube", kMinFollowTube, kMaxStartTolerance);
+                     }});
+  setters.push_back({"follow_silence", [&](py::handle x) {
+                       follow.silence = RangeArg(x, "follow_silence", 0.008, 10.0);
+                     }});
+  setters.push_back({"stop_deadline", [&](py::handle x) {
+                       follow.stop_deadline = RangeArg(x, "stop_deadline", 1e-3, 1.0);
+                     }});
+  setters.push_back(
+      {"stop_decel", [&](py::handle x) { follow.decel = RangeArg(x, "stop_decel", 0.1, 40.0); }});
   AddVerifySetters(*scene, o.verify, &setters);
   ApplyOptions(kwargs, setters, "export option");
+  if (follow_tube > 0) {
+    follow.tube = follow_tube;
+    o.verify.follow_tube = follow;
+  } else if (kwargs.contains("follow_silence") || kwargs.contains("stop_deadline") ||
+             kwargs.contains("stop_decel")) {
+    throw InputError("follow_silence, stop_deadline and stop_decel go with follow_tube");
+  }
   if (kwargs.contains("start_tolerance") && (o.bare || !o.start_guard)) {
     throw InputError(std::string("start_tolerance with ") +
                      (o.bare ? "bare=True: a bare program" : "start_guard=False: the program") +
@@ -1956,7 +1977,9 @@ void InitModule(py::module_& m) {
       "export_urscript(scene, trajectory, **options) -> str: the verified URScript program,\n"
       "as `urplan export` writes it. options: a, v, t, r, clearance, sleep, one_way, bare,\n"
       "start_guard (True), start_tolerance (0.01 rad), name, max_speed, max_accel, problem,\n"
-      "start, goal. Raises NotVerified (with .report) when the motion cannot be verified.\n"
+      "start, goal, follow_tube (rad: certify send(follow=True)'s tube and its stop) with\n"
+      "follow_silence (0.1 s), stop_deadline (0.05 s), stop_decel (4 rad/s^2). Raises NotVerified "
+      "(with .report) when the motion cannot be verified.\n"
       "export_urscript(task_result, name='urplan_task', start_tolerance=0.01) -> str: a\n"
       "certified task's program (movej, movel, outputs, sleeps), re-certified and read back.");
 
@@ -2084,7 +2107,8 @@ void InitModule(py::module_& m) {
         real("tcp_tolerance", &request.tcp_tolerance, 1e-9, 1.0);
         real("tcp_tolerance_rad", &request.tcp_tolerance_rad, 1e-9, kPi);
         real("start_timeout", &request.start_timeout, 0.0, 3600.0);
-        real("follow_silence", &request.follow_silence, 0.01, 60.0);
+        real("follow_silence", &request.follow_silence, 0.008, 10.0);
+        real("stop_deadline", &request.stop_deadline, 1e-3, 1.0);
         flag("wait", &request.wait);
         flag("follow", &request.follow);
         flag("no_pose_check", &request.no_pose_check);
@@ -2128,6 +2152,10 @@ void InitModule(py::module_& m) {
         out["failure"] = r.failure.empty() ? py::object(py::none()) : py::cast(r.failure);
         out["stop_sent"] = r.stop_sent;
         out["stop_confirmed"] = r.stop_confirmed;
+        if (!r.stopped_by.empty()) {
+          out["stop_travel"] = r.stop_travel;
+          out["stop_certified_radius"] = r.stop_certified_radius;
+        }
         if (r.StopUnconfirmed()) {
           if (PyErr_WarnEx(PyExc_RuntimeWarning,
                            "urplan.send: THE STOP WAS NOT CONFIRMED: the arm may still be moving; "
@@ -2148,7 +2176,9 @@ void InitModule(py::module_& m) {
       "actual_q, target_q, distance of the samples followed with follow=True). options:\n"
       "port (30002), rtde_port (30004), dashboard_port (29999), timeout (2.0), scene,\n"
       "tolerance, tube, tcp_tolerance (0.002 m), tcp_tolerance_rad (0.01), start_timeout,\n"
-      "follow_silence (0.1 s), replace (False: a paused program is refused),\n"
+      "follow_silence and stop_deadline (the program's certified follow tube's: follow=True\n"
+      "needs a program exported with follow_tube), replace (False: a paused program is\n"
+      "refused),\n"
       "wait (True), follow (False), no_pose_check, allow_old_controller. Raises\n"
       "ControllerError when nothing was sent (the refusal says why), InputError for bad\n"
       "input.");

@@ -5,6 +5,7 @@
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <regex>
@@ -138,6 +139,7 @@ void FakeController::Session(int fd) {
   std::vector<std::string> names;
   double frequency = 125.0;
   bool started = false;
+  std::optional<std::chrono::steady_clock::time_point> paced_from;
   auto payload = [&] {
     std::string u(1, 1);  // recipe 1
     std::lock_guard<std::mutex> lock(mutex_);
@@ -212,6 +214,12 @@ void FakeController::Session(int fd) {
       }
     }
     if (started && streaming) {
+      if (o_.paced) {
+        // One package every sample period of wall time, from the first.
+        if (!paced_from) paced_from = std::chrono::steady_clock::now();
+        *paced_from += std::chrono::microseconds(static_cast<long>(1e6 / frequency));
+        std::this_thread::sleep_until(*paced_from);
+      }
       Advance(1.0 / frequency);
       using F = FakeControllerOptions::Fault;
       bool malformed = false, report = false;
@@ -249,10 +257,56 @@ void FakeController::Session(int fd) {
   }
 }
 
+std::vector<FakeStop> FakeController::stops() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stops_;
+}
+
+// Under mutex_: the program stops; a moving arm decelerates (its leading axis at `decel`, the
+// other joints in proportion, as stopj does) in Advance.
+void FakeController::BeginStop(const std::string& by, double decel) {
+  FakeStop stop;
+  stop.by = by;
+  stop.decel = decel;
+  stop.speed = runtime_state_ == 2 ? velocity_.cwiseAbs().maxCoeff() : 0.0;
+  stops_.push_back(stop);
+  if (stop.speed <= 0) {
+    velocity_.setZero();
+    runtime_state_ = 1;
+    return;
+  }
+  stopping_ = true;
+  stop_left_ = stop.speed / decel;
+  stop_from_ = actual_;
+  runtime_state_ = 0;  // stopping
+}
+
 void FakeController::Advance(double dt) {
   std::lock_guard<std::mutex> lock(mutex_);
   clock_ += dt;
-  if (runtime_state_ != 2) return;
+  if (stopping_) {
+    // Linear deceleration to rest: the speed falls by dt / stop_left_ of itself each step.
+    const double step = std::min(dt, stop_left_);
+    const JointVector next = velocity_ * (1.0 - step / stop_left_);
+    actual_ += 0.5 * (velocity_ + next) * step;
+    target_ = actual_;
+    velocity_ = next;
+    stop_left_ -= step;
+    FakeStop& stop = stops_.back();
+    stop.duration += step;
+    stop.travel = (actual_ - stop_from_).cwiseAbs().maxCoeff();
+    if (stop_left_ <= 0) {
+      stopping_ = false;
+      velocity_.setZero();
+      runtime_state_ = 1;
+    }
+    return;
+  }
+  if (runtime_state_ != 2) {
+    velocity_.setZero();
+    return;
+  }
+  const JointVector was = actual_;
   if (o_.fault == FakeControllerOptions::Fault::kProtectiveStop && played_ >= o_.at) {
     safety_mode_ = 3;
     runtime_state_ = 4;  // paused
@@ -305,6 +359,7 @@ void FakeController::Advance(double dt) {
   if (o_.fault == FakeControllerOptions::Fault::kDrift && played_ > o_.at) {
     actual_[o_.joint] += o_.rate * (played_ - o_.at);
   }
+  velocity_ = (actual_ - was) / dt;
   // A controller that ignores stops plays on for good (its program never ends).
   if (done && !o_.ignore_stop) runtime_state_ = 1;
 }
@@ -315,7 +370,10 @@ void FakeController::Take(const std::string& program, int fd) {
   if (secondary_fd_ >= 0) close(secondary_fd_);
   secondary_fd_ = fd;
   if (program.find("def urplan_stop():") != std::string::npos) {
-    runtime_state_ = 1;
+    static const std::regex stopj(R"(stopj\(([0-9.eE+-]+)\))");
+    std::smatch m;
+    const double a = std::regex_search(program, m, stopj) ? std::stod(m[1]) : 4.0;
+    if (!stopping_) BeginStop("stopj", a);
     return;
   }
   if (o_.fault == FakeControllerOptions::Fault::kCompileError) {
@@ -421,7 +479,7 @@ void FakeController::ServeDashboard() {
                     : o_.remote_control      ? "true"
                                              : "false";
           } else if (command == "stop") {
-            if (!o_.ignore_stop) runtime_state_ = 1;
+            if (!o_.ignore_stop && !stopping_) BeginStop("dashboard", o_.dashboard_decel);
             reply = "Stopped";
           } else {
             reply = "could not understand: '" + command + "'";

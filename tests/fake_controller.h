@@ -62,6 +62,20 @@ struct FakeControllerOptions {
   int level = 4;  // kFaultReport's report level (4 fault; 130 developer warning)
   // The dashboard answers "Stopped" to stop and the program plays on, never ending.
   bool ignore_stop = false;
+  // A stop decelerates every joint to rest, the leading axis at this (rad/s^2): the dashboard's
+  // stop at dashboard_decel (UR does not document it), a stopj(a) program at its a.
+  double dashboard_decel = 4.0;
+  // Sent no faster than the controller's own clock (one package every sample period of wall
+  // time), so that a client's reaction is what a real controller would see; otherwise it
+  // streams as fast as the client reads (simulated time, no verdict on a wall clock).
+  bool paced = false;
+};
+
+// A stop as the fake carried it out: the joints' speeds when it came (the leading axis'), how
+// far (max norm) and how long the arm went from there until it stood still.
+struct FakeStop {
+  std::string by;  // "dashboard" or "stopj"
+  double speed = 0.0, decel = 0.0, travel = 0.0, duration = 0.0;
 };
 
 class FakeController {
@@ -80,6 +94,7 @@ class FakeController {
   std::vector<std::string> programs() const;
   std::vector<std::string> dashboard_commands() const;
   int rtde_sessions() const { return sessions_; }
+  std::vector<FakeStop> stops() const;
 
  private:
   struct Move {
@@ -116,6 +131,13 @@ class FakeController {
   std::string late_message_;  // kLateException: sent when late_countdown_ reaches 0
   int late_countdown_ = -1;
   bool silent_ = false, malformed_sent_ = false, report_sent_ = false;
+  // The arm's velocity over the last sample, and a stop in progress (under mutex_).
+  JointVector velocity_ = JointVector::Zero();
+  bool stopping_ = false;
+  double stop_left_ = 0.0;  // seconds until it stands still
+  JointVector stop_from_ = JointVector::Zero();
+  std::vector<FakeStop> stops_;
+  void BeginStop(const std::string& by, double decel);
   std::vector<std::string> programs_, commands_;
   std::thread rtde_thread_, secondary_thread_, dashboard_thread_;
 };

@@ -176,14 +176,26 @@ namespace {
 // play --log: a run recorded by send --follow --log, against the fake controller, drawn as it
 // moved beside its plan, and its deviation plotted.
 TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
+  // A program send can follow: its stop certified (the arm alone, a short slow move, room for
+  // a 2 s silence so that a busy machine is never a lost sight).
+  const std::string arm = SourcePath("mjcf/ur5.xml");
+  const std::string moved = Path("arm.json"), program = Path("arm.script");
+  ASSERT_EQ(RunCli({"plan", "--scene", arm, "--start", "-150,-80,75,-85,-90,0", "--goal",
+                    "-170,-80,75,-85,-90,0", "--deg", "--out", moved})
+                .exit_code,
+            0);
+  ASSERT_EQ(RunCli({"export", "--scene", arm, moved, "--out", program, "--v", "0.05",
+                    "--follow-tube", "0.01", "--follow-silence", "2"})
+                .exit_code,
+            0);
   testing::FakeControllerOptions o;
-  o.q = MotionOf(LoadUrScript(script_), script_).path.front();
+  o.q = MotionOf(LoadUrScript(program), program).path.front();
   o.fault = testing::FakeControllerOptions::Fault::kDrift;
   o.at = 1.0;
   o.joint = 2;
   testing::FakeController controller(o);
   const std::string log = Path("run.json");
-  auto r = RunCli({"send", script_, "--host", "127.0.0.1", "--port",
+  auto r = RunCli({"send", program, "--host", "127.0.0.1", "--port",
                    std::to_string(controller.secondary_port()), "--rtde-port",
                    std::to_string(controller.rtde_port()), "--dashboard-port",
                    std::to_string(controller.dashboard_port()), "--timeout", "20", "--follow",
@@ -191,8 +203,8 @@ TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
   ASSERT_EQ(r.exit_code, 1) << r.err;
   ASSERT_THAT(r.err, HasSubstr("left the certified path: joint 3 (elbow)"));
   const std::string image = Path("run.png"), plot = Path("run.svg"), frames = Path("frames");
-  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", log, "--image", image, "--plot",
-              plot, "--width", "160", "--height", "120", "--quiet"});
+  r = RunCli({"play", "--scene", arm, program, "--log", log, "--image", image, "--plot", plot,
+              "--width", "160", "--height", "120", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_GT(doc["max_distance"].get<double>(), 0.01);
@@ -203,8 +215,8 @@ TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
   EXPECT_THAT(svg, HasSubstr("<polyline"));
   EXPECT_THAT(svg, HasSubstr("tube 10 mrad"));
   // Frames at 10 fps over the run.
-  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", log, "--frames", frames, "--fps",
-              "10", "--width", "64", "--height", "48", "--quiet"});
+  r = RunCli({"play", "--scene", arm, program, "--log", log, "--frames", frames, "--fps", "10",
+              "--width", "64", "--height", "48", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const int n = nlohmann::json::parse(r.out)["frames"];
   EXPECT_EQ(CountFiles(frames), n);
@@ -213,20 +225,20 @@ TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
   testing::FakeControllerOptions fine;
   fine.q = o.q;
   testing::FakeController ok(fine);
-  r = RunCli({"send", script_, "--host", "127.0.0.1", "--port", std::to_string(ok.secondary_port()),
+  r = RunCli({"send", program, "--host", "127.0.0.1", "--port", std::to_string(ok.secondary_port()),
               "--rtde-port", std::to_string(ok.rtde_port()), "--dashboard-port",
               std::to_string(ok.dashboard_port()), "--timeout", "20", "--follow", "--log", log});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", log, "--image", image, "--plot",
-              plot, "--width", "160", "--height", "120", "--quiet"});
+  r = RunCli({"play", "--scene", arm, program, "--log", log, "--image", image, "--plot", plot,
+              "--width", "160", "--height", "120", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["completed"], true);
   EXPECT_THAT(testing::ReadFile(plot), HasSubstr("ran to its end"));
   // Not a run log: exit 2 naming the file; --plot without --log.
-  r = RunCli({"play", "--scene", kSeedScene, script_, "--log", trajectory_, "--image", image});
+  r = RunCli({"play", "--scene", arm, program, "--log", trajectory_, "--image", image});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("not a urplan run log"));
-  r = RunCli({"play", "--scene", kSeedScene, script_, "--plot", plot, "--image", image});
+  r = RunCli({"play", "--scene", arm, program, "--plot", plot, "--image", image});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--plot draws a run log's deviation"));
 }

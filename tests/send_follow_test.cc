@@ -12,6 +12,7 @@
 #include "src/io/urscript.h"
 #include "src/kinematics/kinematics.h"
 #include "src/model/scene.h"
+#include "src/platform/atomic_file.h"
 #include "tests/fake_controller.h"
 #include "tests/test_util.h"
 
@@ -25,18 +26,22 @@ using testing::RunCli;
 using testing::SourcePath;
 using Fault = FakeControllerOptions::Fault;
 
-const std::string kSeedScene = SourcePath("mjcf/scenes/seed_workspace.xml");
-const std::string kSeedProblem = SourcePath("mjcf/problems/seed.json");
+// The arm alone, on a short move at 0.05 rad/s: room around it for the follow tube the tests
+// certify (a 2 s silence, so that a busy machine is never taken for a lost sight, sweeps
+// 0.065 rad at that speed).
+const std::string kScene = SourcePath("mjcf/ur5.xml");
 
 class SendFollow : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir;
     const std::string t = (dir_->path() / "t.json").string();
-    auto r = RunCli({"plan", "--problem", kSeedProblem, "--seed", "3", "--out", t});
+    auto r = RunCli({"plan", "--scene", kScene, "--start", "-150,-80,75,-85,-90,0", "--goal",
+                     "-170,-80,75,-85,-90,0", "--deg", "--seed", "3", "--out", t});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     program_ = (dir_->path() / "p.script").string();
-    r = RunCli({"export", "--scene", kSeedScene, t, "--out", program_});
+    r = RunCli({"export", "--scene", kScene, t, "--out", program_, "--v", "0.05", "--follow-tube",
+                "0.01", "--follow-silence", "2"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -46,13 +51,13 @@ class SendFollow : public ::testing::Test {
     FakeControllerOptions o;
     const ScriptMotion m = MotionOf(LoadUrScript(program_), program_);
     o.q = m.path.front();
-    const auto scene = Scene::Load(kSeedScene);
+    const auto scene = Scene::Load(kScene);
     Kinematics kinematics(scene);
     o.tcp = ToPendant(scene->base_pose().Inverse() * kinematics.FramePose(o.q, scene->tcp()));
     return o;
   }
   testing::CliResult Send(const FakeController& c, std::vector<std::string> extra = {},
-                          const std::string& silence = "5") {
+                          const std::string& silence = "2") {
     std::vector<std::string> args = {"send", program_, "--host", "127.0.0.1", "--port",
                                      std::to_string(c.secondary_port()), "--rtde-port",
                                      std::to_string(c.rtde_port()), "--dashboard-port",
@@ -73,7 +78,7 @@ std::string SendFollow::program_;
 TEST_F(SendFollow, ARunToItsEndIsExitZeroWithItsStatesAndLog) {
   FakeController c(AtStart());
   std::filesystem::remove(Log());
-  const auto r = Send(c, {"--scene", kSeedScene, "--follow", "--log", Log()});
+  const auto r = Send(c, {"--scene", kScene, "--follow", "--log", Log()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["run"]["completed"], true);
@@ -86,7 +91,7 @@ TEST_F(SendFollow, ARunToItsEndIsExitZeroWithItsStatesAndLog) {
   EXPECT_NEAR(doc["run"]["duration_s"].get<double>(),
               doc["run"]["planned_duration_s"].get<double>(), 0.05);
   EXPECT_LT(doc["run"]["follow"]["max_distance"].get<double>(), 1e-9);
-  EXPECT_GT(doc["run"]["follow"]["samples"].get<int>(), 1000);  // 125 Hz over ~14 s
+  EXPECT_GT(doc["run"]["follow"]["samples"].get<int>(), 2000);  // 125 Hz over ~18 s
   EXPECT_TRUE(doc["tcp_check"]["position_offset_m"].get<double>() < 1e-9);
   EXPECT_EQ(doc["remote_control"], "true");
   EXPECT_EQ(c.programs().size(), 1u);
@@ -256,8 +261,12 @@ TEST_F(SendFollow, ADriftIsStoppedAtTheFirstSampleOutsideTheTube) {
     EXPECT_THAT(r.err, HasSubstr("the arm left the certified path: joint 2 (shoulder) is "));
     EXPECT_THAT(r.err, HasSubstr("the tube is 0.01 rad; stopped by " +
                                  std::string(dashboard ? "dashboard stop" : "stopj program")));
-    // Stopped at the first sample beyond the tube: every sample before it is inside.
-    const std::vector<RunSample> log = LoadRunLog(Log()).samples;
+    // Stopped at the first sample beyond the tube: every sample before it is inside (the
+    // samples read after the stop, until the arm stood still, follow it, marked).
+    std::vector<RunSample> log = LoadRunLog(Log()).samples;
+    ASSERT_FALSE(log.empty());
+    EXPECT_TRUE(log.back().stopping);
+    while (!log.empty() && log.back().stopping) log.pop_back();
     ASSERT_GE(log.size(), 2u);
     EXPECT_GT(log.back().distance, 0.01);
     EXPECT_LE(log[log.size() - 2].distance, 0.01);
@@ -268,7 +277,7 @@ TEST_F(SendFollow, ADriftIsStoppedAtTheFirstSampleOutsideTheTube) {
       EXPECT_EQ(c.programs().size(), 1u);  // nothing more on the secondary interface
     } else {
       ASSERT_EQ(c.programs().size(), 2u);
-      EXPECT_THAT(c.programs()[1], HasSubstr("stopj(4.0)"));
+      EXPECT_THAT(c.programs()[1], HasSubstr("stopj(4)"));
     }
   }
 }
@@ -297,12 +306,12 @@ TEST_F(SendFollow, OldSoftwareAnotherTcpAndNoRemoteControlAreRefusedBeforeSendin
        "software 3.14.2.9"},
       {"another TCP",
        [](FakeControllerOptions& o) { o.tcp[2] += 0.005; },
-       {"--scene", kSeedScene},
+       {"--scene", kScene},
        "the robot's TCP is not the model's TCP 'tcp': at the arm's joints they differ in position "
        "by 5.00 mm (tolerance 2.00 mm)"},
       {"another TCP orientation",
        [](FakeControllerOptions& o) { o.tcp[3] += 0.05; },
-       {"--scene", kSeedScene},
+       {"--scene", kScene},
        "orientation by 0.0"},
       {"not in remote control",
        [](FakeControllerOptions& o) { o.remote_control = false; },
@@ -332,7 +341,7 @@ TEST_F(SendFollow, OldSoftwareAnotherTcpAndNoRemoteControlAreRefusedBeforeSendin
   FakeControllerOptions off = AtStart();
   off.tcp[2] += 0.005;
   FakeController wide(off);
-  EXPECT_EQ(Send(wide, {"--scene", kSeedScene, "--tcp-tolerance", "0.01"}).exit_code, 0);
+  EXPECT_EQ(Send(wide, {"--scene", kScene, "--tcp-tolerance", "0.01"}).exit_code, 0);
 }
 
 // status: the modes and, with a scene, the TCP check (a report, not a refusal).
@@ -340,7 +349,7 @@ TEST_F(SendFollow, StatusSaysTheModesAndComparesTheTcp) {
   FakeControllerOptions o = AtStart();
   FakeController same(o);
   auto r = RunCli({"status", "--host", "127.0.0.1", "--port", std::to_string(same.rtde_port()),
-                   "--scene", kSeedScene, "--timeout", "20"});
+                   "--scene", kScene, "--timeout", "20"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["runtime_state"], "stopped");
@@ -351,18 +360,124 @@ TEST_F(SendFollow, StatusSaysTheModesAndComparesTheTcp) {
   o.tcp[0] += 0.003;
   FakeController other(o);
   r = RunCli({"status", "--host", "127.0.0.1", "--port", std::to_string(other.rtde_port()),
-              "--scene", kSeedScene, "--timeout", "20"});
+              "--scene", kScene, "--timeout", "20"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["tcp_check"]["matches"], false);
   EXPECT_NEAR(doc["tcp_check"]["position_offset_m"].get<double>(), 0.003, 1e-9);
 }
 
+// A stop's sweep: the fake decelerates the arm as stopj does (the leading axis at a), the
+// client records the samples until it stands still and measures how far it went from the
+// segment it executed, against the radius the program's follow tube certified there.
+TEST_F(SendFollow, AStopDeceleratesAndItsSweepIsMeasuredAgainstTheCertifiedRadius) {
+  for (const bool dashboard : {true, false}) {
+    FakeControllerOptions o = AtStart();
+    o.fault = Fault::kDrift;
+    o.at = 2.0;
+    o.joint = 1;
+    o.rate = 0.04;  // rad/s: slower than the program's 0.05, inside what the certificate assumes
+    o.dashboard = dashboard;
+    FakeController c(o);
+    std::filesystem::remove(Log());
+    const auto r = Send(c, {"--follow", "--log", Log()});
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(", confirmed")) << r.err;
+    // The fake's stop: from the speed it had, at stopj's 4 rad/s^2, v^2 / (2 a) and v / a (to
+    // the sample period it steps in).
+    const std::vector<testing::FakeStop> stops = c.stops();
+    ASSERT_EQ(stops.size(), 1u);
+    EXPECT_EQ(stops[0].by, dashboard ? "dashboard" : "stopj");
+    EXPECT_EQ(stops[0].decel, 4.0);
+    EXPECT_GE(stops[0].speed, 0.04 - 1e-9);  // the drift, and the base where it still moves
+    EXPECT_LE(stops[0].speed, 0.05 + 1e-9);
+    EXPECT_NEAR(stops[0].travel, stops[0].speed * stops[0].speed / 8, 1e-9);
+    EXPECT_NEAR(stops[0].duration, stops[0].speed / 4, 1.0 / 125);
+    // The samples after the stop are in the log, marked, the last standing still.
+    const auto doc = nlohmann::json::parse(r.out);
+    const auto& stop = doc["run"]["follow"]["stop"];
+    EXPECT_EQ(stop["confirmed"], true);
+    EXPECT_NEAR(stop["certified_radius"].get<double>(), 0.01 + 0.05 * 2.1 + 0.05 * 0.05 / 8, 1e-12);
+    EXPECT_EQ(doc["run"]["follow"]["follow_tube"]["silence"], 2.0);
+    const std::vector<RunSample> log = LoadRunLog(Log()).samples;
+    ASSERT_GE(log.size(), 3u);
+    EXPECT_TRUE(log.back().stopping);
+    EXPECT_LE((log.back().actual_q - log[log.size() - 2].actual_q).cwiseAbs().maxCoeff(),
+              kStoppedSpeed / 125);
+    double farthest = 0.0;
+    for (const RunSample& s : log) farthest = std::max(farthest, s.distance);
+    EXPECT_DOUBLE_EQ(stop["travel"].get<double>(), farthest);
+    EXPECT_GT(farthest, 0.01);
+  }
+}
+
+// The same against a fake that keeps the controller's own pace (a sample every 8 ms of wall
+// time), so that the client's reaction is a real one: what the stop swept beyond the tube is
+// printed (the figures the closing note reports); the verdicts are the confirmation and the
+// fake's deceleration, neither of which depends on how fast this machine is.
+TEST_F(SendFollow, AStopAtTheControllersPaceIsConfirmedAndItsSweepReported) {
+  FakeControllerOptions o = AtStart();
+  o.fault = Fault::kDrift;
+  o.at = 1.0;
+  o.joint = 1;
+  o.rate = 0.04;
+  o.paced = true;
+  FakeController c(o);
+  const auto r = Send(c, {"--follow"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  const auto& stop = doc["run"]["follow"]["stop"];
+  EXPECT_EQ(stop["confirmed"], true);
+  ASSERT_EQ(c.stops().size(), 1u);
+  const testing::FakeStop& s = c.stops()[0];
+  EXPECT_NEAR(s.travel, s.speed * s.speed / 8, 1e-9);
+  std::printf(
+      "paced stop: command %.4f s, swept %.5f rad from the segment (tube 0.01, "
+      "certified %.5f), the fake's deceleration %.6f rad over %.3f s from %.4f rad/s\n",
+      stop["command_s"].get<double>(), stop["travel"].get<double>(),
+      stop["certified_radius"].get<double>(), s.travel, s.duration, s.speed);
+}
+
+// --follow needs a program whose stop is certified, and a run within what it certified.
+TEST_F(SendFollow, AFollowOutsideTheCertifiedTubeIsExitTwo) {
+  FakeController c(AtStart());
+  const std::string t = (dir_->path() / "t.json").string();
+  const std::string plain = (dir_->path() / "plain.script").string();
+  ASSERT_EQ(RunCli({"export", "--scene", kScene, t, "--out", plain, "--v", "0.05"}).exit_code, 0);
+  auto r = RunCli({"send", plain, "--host", "127.0.0.1", "--follow"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--follow needs a program whose stop is certified: export it with "
+                               "--follow-tube"));
+  r = Send(c, {"--follow", "--tube", "0.02"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--tube 0.02 rad is more than"));
+  EXPECT_THAT(r.err, HasSubstr("was certified with (0.01 rad)"));
+  r = Send(c, {"--follow"}, "3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--follow-silence 3 s is more than"));
+  r = Send(c, {"--follow", "--stop-deadline", "0.2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--stop-deadline 0.2 s is more than"));
+  r = Send(c, {"--follow", "--tube", "0.00005"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("at least 0.0001 rad (the servo's tracking error at rest"));
+  EXPECT_TRUE(c.programs().empty());
+  // An edited follow_tube line breaks the stamp: refused as any edit is.
+  std::string text = ReadFileBytes(program_);
+  const std::size_t at = text.find("silence=2 ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 10, "silence=9 ");
+  const std::string edited = dir_->Write("edited.script", text);
+  r = RunCli({"send", edited, "--host", "127.0.0.1", "--follow"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("was edited after export"));
+}
+
 TEST_F(SendFollow, BadInputIsExitTwo) {
   FakeController c(AtStart());
   const std::string bare = (dir_->path() / "bare.script").string();
   const std::string t = (dir_->path() / "t.json").string();
-  ASSERT_EQ(RunCli({"export", "--scene", kSeedScene, t, "--out", bare, "--bare"}).exit_code, 0);
+  ASSERT_EQ(RunCli({"export", "--scene", kScene, t, "--out", bare, "--bare"}).exit_code, 0);
   auto r = RunCli({"send", bare, "--host", "127.0.0.1", "--follow"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("not a def ... end program"));

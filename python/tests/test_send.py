@@ -10,7 +10,7 @@ import threading
 import pytest
 
 import urplan
-from conftest import SEED_PROBLEM
+from conftest import SEED_PROBLEM, SOURCE_DIR
 
 
 def package(kind, payload=b""):
@@ -232,15 +232,23 @@ class PlayingController:
 
 
 def test_send_follows_the_run_and_returns_the_log_as_arrays(tmp_path, problem):
-    traj = urplan.plan(problem.scene, problem.start, problem.goal, seed=2)
+    # The arm alone, a short slow move: room for the follow tube of a 10 s silence (room for a
+    # busy machine: the fake is a Python thread), certified when exporting.
+    arm = urplan.Scene(str(SOURCE_DIR / "mjcf" / "ur5.xml"))
+    start = [math.radians(x) for x in (-150, -80, 75, -85, -90, 0)]
+    goal = [math.radians(x) for x in (-155, -80, 75, -85, -90, 0)]
+    traj = urplan.plan(arm, start, goal, seed=2)
     program = tmp_path / "p.script"
-    program.write_text(urplan.export_urscript(problem.scene, traj))
+    with pytest.raises(urplan.InputError, match="go with follow_tube"):
+        urplan.export_urscript(arm, traj, follow_silence=10.0)
+    program.write_text(urplan.export_urscript(arm, traj, v=0.01, follow_tube=0.01,
+                                              follow_silence=10.0))
+    assert "# follow_tube: tube=0.01 silence=10 stop_deadline=0.05 decel=4;" in program.read_text()
     first = MOVEJ.findall(program.read_text())[0]
     fake = PlayingController([float(x) for x in first.split(",")])
     with pytest.warns(UserWarning, match="no --scene"):
-        # follow_silence: room for a busy machine (the fake is a Python thread).
         report = urplan.send(program, "127.0.0.1", port=fake.port, rtde_port=fake.rtde_port,
-                             timeout=10.0, follow=True, follow_silence=10.0)
+                             timeout=10.0, follow=True)
     fake.close()
     assert report["completed"] is True and report["failure"] is None
     assert report["stop_sent"] is False and report["stop_confirmed"] is False

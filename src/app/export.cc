@@ -89,6 +89,7 @@ std::vector<std::string> Header(const ProgramOptions& o, const Scene& scene,
       "the TCP of the controller must match the model's TCP '" + scene.tcp_name() +
           "' for the blend radius to mean what was verified",
   };
+  if (r.follow_tube) lines.push_back(FollowTubeHeader(r.follow_tube->tube, r.follow_tube->radii));
   // The files the motion was verified in (the model's identity): send --scene compares them.
   const std::vector<std::string> identity = IdentityComments(scene.identity());
   lines.insert(lines.begin() + 2, identity.begin(), identity.end());
@@ -113,6 +114,7 @@ nlohmann::ordered_json ExportedProgram::ToJson(const std::string& written) const
                                 {"checks", report.checks},
                                 {"scene_identity", scene_identity}};
   if (!stamp.empty()) doc["stamp"] = stamp;
+  if (report.follow_tube) doc["follow_tube"] = FollowTubeJson(*report.follow_tube);
   return doc;
 }
 
@@ -127,6 +129,11 @@ ExportedProgram ExportProgram(const std::shared_ptr<const Scene>& scene,
       !(o.start_tolerance > 0 && o.start_tolerance <= kMaxStartTolerance)) {
     throw InputError("the start tolerance must be in (0, " + ScriptNumber(kMaxStartTolerance) +
                      "] rad");
+  }
+  if (o.verify.follow_tube && o.bare) {
+    throw InputError(
+        "--follow-tube is recorded in the program's stamped header, and a --bare "
+        "export has none");
   }
   const std::string label = trajectory.source.empty() ? "trajectory" : trajectory.source;
   UrProgram program = Program(trajectory.path, o);

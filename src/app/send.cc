@@ -57,10 +57,10 @@ const std::vector<std::string> kRunOutputs = {"timestamp",     "actual_q",   "ta
 // message saying why (seconds).
 constexpr double kStoppedDrain = 0.25;
 
-std::string StopProgram(const SendRequest& o) {
+std::string StopProgram(const SendRequest& o, double deadline, double decel) {
   std::string why;
   try {
-    dashboard::Client dash(o.host, o.dashboard_port, o.timeout);
+    dashboard::Client dash(o.host, o.dashboard_port, deadline);
     const std::string reply = dash.Command("stop");
     if (reply.rfind("Stopped", 0) == 0) return "dashboard stop";
     why = "the dashboard server answered '" + reply + "'";
@@ -68,8 +68,9 @@ std::string StopProgram(const SendRequest& o) {
     why = e.what();
   }
   try {
-    TcpConnection conn(o.host, o.port, DeadlineIn(o.timeout));
-    conn.SendAll("def urplan_stop():\n  stopj(4.0)\nend\n", DeadlineIn(o.timeout));
+    const auto until = DeadlineIn(deadline);
+    TcpConnection conn(o.host, o.port, until);
+    conn.SendAll("def urplan_stop():\n  stopj(" + ScriptNumber(decel) + ")\nend\n", until);
     conn.ShutdownWrite();
     conn.DrainUntilClosed(DeadlineIn(std::min(o.timeout, 0.5)));
     return "stopj program (" + why + ")";
@@ -220,7 +221,38 @@ SendOutcome SendProgram(const SendRequest& o) {
   } else {
     motion = MotionOf(program, o.program);
   }
+  // --follow: the program's certified follow tube, and this run's within it.
+  FollowTube follow;
+  FollowRadii certified_radii;
   if (o.follow) {
+    const std::optional<FollowTube> certified = HeaderFollowTube(program.comments);
+    if (!certified) {
+      throw InputError(o.program +
+                       ": --follow needs a program whose stop is certified: export it with "
+                       "--follow-tube (the tube, and what the arm sweeps until a stop holds it, "
+                       "certified around every segment)");
+    }
+    follow = *certified;
+    if (o.tube > 0) follow.tube = o.tube;
+    if (o.follow_silence > 0) follow.silence = o.follow_silence;
+    if (o.stop_deadline > 0) follow.stop_deadline = o.stop_deadline;
+    if (const std::string why = FollowTubeProblem(follow); !why.empty()) {
+      throw InputError("--tube, --follow-silence, --stop-deadline: " + why);
+    }
+    auto over = [&](const char* option, double run, double was, const char* unit) {
+      throw InputError(std::string(option) + " " + ScriptNumber(run) + unit + " is more than " +
+                       o.program + " was certified with (" + ScriptNumber(was) + unit +
+                       "): what the arm may sweep before it stops would leave the certified "
+                       "tube; export it with --follow-tube and the stop's numbers this run needs");
+    };
+    if (follow.tube > certified->tube) over("--tube", follow.tube, certified->tube, " rad");
+    if (follow.silence > certified->silence) {
+      over("--follow-silence", follow.silence, certified->silence, " s");
+    }
+    if (follow.stop_deadline > certified->stop_deadline) {
+      over("--stop-deadline", follow.stop_deadline, certified->stop_deadline, " s");
+    }
+    certified_radii = FollowTubeRadii(motion, *certified);
     for (std::size_t i = 0; i < motion.blend.size(); ++i) {
       if (motion.blend[i] > 0) {
         throw InputError(o.program + ":" + std::to_string(motion.lines[i]) +
@@ -247,7 +279,7 @@ SendOutcome SendProgram(const SendRequest& o) {
   const double tolerance = o.tolerance > 0 ? o.tolerance
                            : motion.guard  ? motion.guard->tolerance
                                            : kDefaultStartTolerance;
-  const double tube = o.tube > 0 ? o.tube : tolerance;
+  const double tube = o.follow ? follow.tube : o.tube > 0 ? o.tube : tolerance;
   if (motion.guard && o.tolerance > motion.guard->tolerance) {
     out.notes.push_back("--tolerance " + ScriptNumber(o.tolerance) +
                         " rad is wider than the program's start guard (" +
@@ -451,7 +483,8 @@ SendOutcome SendProgram(const SendRequest& o) {
   double t0 = -1.0, t = 0.0, played_at = -1.0;
   int last_runtime = -1, last_robot = -100, last_safety = -1;
   std::string stopped_by;
-  bool stop_needed = false;  // a failure that may leave the program running
+  bool stop_needed = false;                  // a failure that may leave the program running
+  double reaction_s = 0.0, confirm_s = 0.0;  // a stop's command time, its confirmation deadline
   // --follow: SIGINT and SIGTERM are a stop too (recorded here, acted on in the loop).
   std::optional<CooperativeInterrupts> interrupts;
   if (o.follow) interrupts.emplace();
@@ -510,7 +543,7 @@ SendOutcome SendProgram(const SendRequest& o) {
       }
       // Once the program is sent, a follow that hears nothing for follow_silence has lost sight.
       if (o.follow) {
-        run_stream->Renew(o.follow_silence, "--follow-silence");
+        run_stream->Renew(follow.silence, "--follow-silence");
       } else {
         run_stream->Renew(o.timeout);
       }
@@ -526,7 +559,12 @@ SendOutcome SendProgram(const SendRequest& o) {
       sample.runtime_state = static_cast<int>(v[3][0]);
       sample.robot_mode = static_cast<int>(v[4][0]);
       sample.safety_mode = static_cast<int>(v[5][0]);
-      const PathDistance d = DistanceToPath(motion, sample.actual_q);
+      // The part the controller executes (its target's), so that a stop's sweep is measured
+      // from the segment whose speed it has.
+      sample.part = ExecutingPart(motion, sample.target_q);
+      const PathDistance d = sample.part == kOffPath
+                                 ? DistanceToPath(motion, sample.actual_q)
+                                 : DistanceToPart(motion, sample.part, sample.actual_q);
       sample.distance = d.distance;
       sample.joint = d.joint;
       if (sample.runtime_state != last_runtime || sample.robot_mode != last_robot ||
@@ -604,18 +642,57 @@ SendOutcome SendProgram(const SendRequest& o) {
   // A followed program that may still be running is stopped, and the stop confirmed over RTDE:
   // the program no longer playing and every joint standing still within o.stop_confirm.
   if (o.follow && stop_needed) {
-    stopped_by = StopProgram(o);
+    // The part executed when the stop was decided, and the radius certified around it.
+    const int part = out.samples.empty() ? kOffPath : out.samples.back().part;
+    double speed_there = 0.0;
+    if (part >= 0) {
+      out.stop_certified_radius = certified_radii.radius[static_cast<std::size_t>(part)];
+      speed_there = certified_radii.speed[static_cast<std::size_t>(part)];
+    } else if (part == -1) {
+      out.stop_certified_radius = certified_radii.start_radius;
+      speed_there = certified_radii.start_speed;
+    } else {
+      for (std::size_t k = 0; k < certified_radii.radius.size(); ++k) {
+        if (certified_radii.radius[k] > out.stop_certified_radius) {
+          out.stop_certified_radius = certified_radii.radius[k];
+          speed_there = certified_radii.speed[k];
+        }
+      }
+    }
+    if (!out.samples.empty()) out.stop_travel = out.samples.back().distance;
+    const auto decided = std::chrono::steady_clock::now();
+    stopped_by = StopProgram(o, follow.stop_deadline, follow.decel);
+    reaction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - decided).count();
     out.stop_sent = stopped_by.rfind("not stopped", 0) != 0;
+    // The computed stopping time (the reaction and stopj's deceleration from the part's peak
+    // speed): the confirmation may take that long, and at least o.stop_confirm.
+    const double stop_time = follow.Reaction() + speed_there / follow.decel;
+    confirm_s = std::max(o.stop_confirm, stop_time);
     std::string unconfirmed = "no confirmation";
     try {
-      const auto until = DeadlineIn(o.stop_confirm);
+      const auto until = DeadlineIn(confirm_s);
       std::optional<std::pair<double, JointVector>> last;
       while (std::chrono::steady_clock::now() < until) {
-        run_stream->Renew(std::min(o.timeout, o.stop_confirm));
+        run_stream->Renew(std::min(o.timeout, confirm_s));
         const std::vector<std::vector<double>> v = run->Next();
         JointVector q;
         for (int i = 0; i < kArmJoints; ++i) q[i] = v[1][i];
         const int runtime = static_cast<int>(v[3][0]);
+        RunSample sample;
+        sample.t = t0 >= 0 ? v[0][0] - t0 : 0.0;
+        sample.actual_q = q;
+        for (int i = 0; i < kArmJoints; ++i) sample.target_q[i] = v[2][i];
+        sample.runtime_state = runtime;
+        sample.robot_mode = static_cast<int>(v[4][0]);
+        sample.safety_mode = static_cast<int>(v[5][0]);
+        sample.part = part;
+        const PathDistance d =
+            part == kOffPath ? DistanceToPath(motion, q) : DistanceToPart(motion, part, q);
+        sample.distance = d.distance;
+        sample.joint = d.joint;
+        sample.stopping = true;
+        out.stop_travel = std::max(out.stop_travel, d.distance);
+        out.samples.push_back(sample);
         double speed = std::numeric_limits<double>::infinity();
         if (last && v[0][0] > last->first) {
           speed = (q - last->second).cwiseAbs().maxCoeff() / (v[0][0] - last->first);
@@ -635,7 +712,12 @@ SendOutcome SendProgram(const SendRequest& o) {
       out.failure += "; stopped by " + stopped_by + ", confirmed";
     } else {
       out.failure += "; stopped by " + stopped_by + ", NOT CONFIRMED (" + unconfirmed +
-                     Num(" within %g s): the arm may still be moving", o.stop_confirm);
+                     Num(" within %g s): the arm may still be moving", confirm_s);
+    }
+    if (out.StopOutsideCertificate()) {
+      out.failure +=
+          Num("; THE STOP WENT %.4f rad FROM THE PATH, ", out.stop_travel) +
+          Num("beyond the %.4f rad its follow tube certified", out.stop_certified_radius);
     }
   }
   out.stopped_by = stopped_by;
@@ -643,8 +725,28 @@ SendOutcome SendProgram(const SendRequest& o) {
     run->Pause();
   } catch (const NetworkError&) {
   }
-  double max_distance = 0.0;
-  for (const RunSample& s : out.samples) max_distance = std::max(max_distance, s.distance);
+  double max_distance = 0.0;  // while the run was followed, before any stop
+  for (const RunSample& s : out.samples) {
+    if (!s.stopping) max_distance = std::max(max_distance, s.distance);
+  }
+  nlohmann::ordered_json stop_json = nullptr;
+  if (o.follow && !stopped_by.empty()) {
+    stop_json = {{"stopped_by", stopped_by},
+                 {"confirmed", out.stop_confirmed},
+                 {"command_s", reaction_s},
+                 {"confirm_deadline_s", confirm_s},
+                 {"travel", out.stop_travel},
+                 {"certified_radius", out.stop_certified_radius},
+                 {"within_certificate", !out.StopOutsideCertificate()}};
+  }
+  nlohmann::ordered_json certificate = nullptr;
+  if (o.follow) {
+    certificate = {{"tube", follow.tube},
+                   {"silence", follow.silence},
+                   {"stop_deadline", follow.stop_deadline},
+                   {"decel", follow.decel},
+                   {"reaction_s", follow.Reaction()}};
+  }
   out.report["run"] = {
       {"completed", out.completed},
       {"failure", out.failure.empty() ? nullptr : nlohmann::ordered_json(out.failure)},
@@ -659,7 +761,9 @@ SendOutcome SendProgram(const SendRequest& o) {
                                          {"stopped_by", stopped_by.empty()
                                                             ? nullptr
                                                             : nlohmann::ordered_json(stopped_by)},
-                                         {"stop_confirmed", out.stop_confirmed}}
+                                         {"stop_confirmed", out.stop_confirmed},
+                                         {"follow_tube", certificate},
+                                         {"stop", stop_json}}
                 : nlohmann::ordered_json(nullptr)}};
   return out;
 }
@@ -672,6 +776,9 @@ nlohmann::ordered_json RunLogJson(const SendRequest& o, const SendOutcome& r) {
                        {"target_q", JointsJson(s.target_q)},
                        {"distance", s.distance},
                        {"joint", s.joint},
+                       {"segment", s.part == kOffPath ? nlohmann::ordered_json(nullptr)
+                                                      : nlohmann::ordered_json(s.part)},
+                       {"stopping", s.stopping},
                        {"runtime_state", s.runtime_state},
                        {"robot_mode", s.robot_mode},
                        {"safety_mode", s.safety_mode}});
@@ -743,6 +850,13 @@ RunLog LoadRunLog(const std::string& path) {
     r.runtime_state = static_cast<int>(number("runtime_state"));
     r.robot_mode = static_cast<int>(number("robot_mode"));
     r.safety_mode = static_cast<int>(number("safety_mode"));
+    // Since the follow tube: the segment executed and whether a stop had been sent.
+    if (s.contains("segment") && s["segment"].is_number_integer()) r.part = s["segment"];
+    if (s.contains("stopping")) {
+      if (!s["stopping"].is_boolean())
+        throw InputError(at + ": field 'stopping' must be a boolean");
+      r.stopping = s["stopping"];
+    }
     if (!out.empty() && r.t < out.back().t) throw InputError(at + ": its time goes back");
     out.push_back(r);
   }

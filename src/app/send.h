@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "src/core/program_motion.h"
 #include "src/core/types.h"
 #include "src/io/rtde.h"
 #include "src/model/scene.h"
@@ -35,7 +36,8 @@ struct SendRequest {
   bool wait = true;     // follow the program until it has run (false: --no-wait)
   bool follow = false;  // watch actual_q against the certified path (--follow)
   std::string log;      // the execution log to write (--log), when waiting
-  // The tube around the certified path [rad, every joint] (0: the start tolerance).
+  // The tube around the certified path [rad, every joint] (0: with `follow`, the program's
+  // certified follow tube, else the start tolerance).
   double tube = 0.0;
   double tcp_tolerance = 0.002;       // metres: the robot's TCP position against the model's
   double tcp_tolerance_rad = 0.01;    // radians: its orientation
@@ -47,9 +49,12 @@ struct SendRequest {
   double start_timeout = 0.0;
   double run_margin = 10.0;
   // --follow: RTDE silent this long (seconds) once the program is sent is a lost sight, and a
-  // stop; 0.1 s is 12 sample periods at 125 Hz, beyond a loaded client's jitter and well inside
-  // the 0.25 s a stopj(4) takes to stop the program's 1 rad/s.
-  double follow_silence = 0.1;
+  // stop (0: the program's certified follow tube's silence, 0.1 s by default: 12 sample periods
+  // at 125 Hz, beyond a loaded client's jitter). Part of the reaction the certificate covers.
+  double follow_silence = 0.0;
+  // --follow: each stop command's deadline (seconds): the dashboard's stop, then the stopj
+  // program (0: the program's certified follow tube's, 0.05 s by default).
+  double stop_deadline = 0.0;
   // --follow: how long (seconds) a stop may take to be confirmed over RTDE (the program not
   // playing, every joint slower than kStoppedSpeed).
   double stop_confirm = 1.0;
@@ -98,8 +103,12 @@ struct RunSample {
   double t = 0.0;
   JointVector actual_q = JointVector::Zero(), target_q = JointVector::Zero();
   int runtime_state = 0, robot_mode = 0, safety_mode = 0;
-  double distance = 0.0;  // from the certified path (max norm, rad)
+  // From the part of the certified path the controller executes (max norm, rad; see
+  // ExecutingPart), or from the whole path when its target lies on none.
+  double distance = 0.0;
   int joint = 0;          // the joint that sets it
+  int part = kOffPath;    // the segment executed (-1: the start box)
+  bool stopping = false;  // read after a stop was sent
 };
 
 struct SendOutcome {
@@ -125,6 +134,12 @@ struct SendOutcome {
   std::string stopped_by;
   // A stop was tried (sent or not) and RTDE did not confirm it: the arm may still be moving.
   bool StopUnconfirmed() const { return !stopped_by.empty() && !stop_confirmed; }
+  // --follow, after a stop: the farthest the arm went from the part it executed when the stop
+  // was decided, against the radius the program's follow tube certified there (rad).
+  double stop_travel = 0.0, stop_certified_radius = 0.0;
+  bool StopOutsideCertificate() const {
+    return !stopped_by.empty() && stop_travel > stop_certified_radius;
+  }
   std::vector<RunSample> samples;  // every sample followed (with `follow`)
 };
 

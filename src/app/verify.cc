@@ -79,6 +79,14 @@ MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene, V
         "the program has no start guard: its first movej goes to the start from wherever the "
         "arm is, unchecked (export without --no-start-guard, or send checks the arm's pose)");
   }
+  // A program exported with a follow tube is verified with it: the certificate send relies on.
+  if (const std::optional<FollowTube> tube = HeaderFollowTube(program.comments)) {
+    out.options.follow_tube = *tube;
+    out.program["follow_tube"] = {{"tube", tube->tube},
+                                  {"silence", tube->silence},
+                                  {"stop_deadline", tube->stop_deadline},
+                                  {"decel", tube->decel}};
+  }
   if (stamp.status != StampCheck::Status::kAbsent || !stamp.scene.sha256.empty() ||
       !stamp.scene_sha256.empty()) {
     const std::string mismatch = SceneMismatch(stamp, scene.identity(), scene.path());
@@ -89,6 +97,25 @@ MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene, V
     }
   }
   return out;
+}
+
+nlohmann::ordered_json FollowTubeJson(const VerifyReport::FollowTubeReport& t) {
+  nlohmann::ordered_json segments = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < t.radii.radius.size(); ++k) {
+    segments.push_back({{"speed", t.radii.speed[k]}, {"radius", t.radii.radius[k]}});
+  }
+  return {{"tube", t.tube.tube},
+          {"silence", t.tube.silence},
+          {"stop_deadline", t.tube.stop_deadline},
+          {"decel", t.tube.decel},
+          {"reaction_s", t.tube.Reaction()},
+          {"certified", t.certified},
+          {"clearance_bound", t.certified && std::isfinite(t.clearance_bound)
+                                  ? nlohmann::ordered_json(t.clearance_bound)
+                                  : nlohmann::ordered_json(nullptr)},
+          {"start_radius", t.radii.start_radius},
+          {"checks", t.checks},
+          {"segments", segments}};
 }
 
 nlohmann::ordered_json VerifyReportJson(const Scene& scene, const VerifyReport& r,
@@ -131,6 +158,7 @@ nlohmann::ordered_json VerifyReportJson(const Scene& scene, const VerifyReport& 
                            finite(std::max(0.0, b.certifiable_half_width - kStartGuardMargin))},
                           {"checks", b.checks}};
   }
+  if (r.follow_tube) doc["follow_tube"] = FollowTubeJson(*r.follow_tube);
   if (!program.is_null()) doc["program"] = program;
   return doc;
 }

@@ -36,6 +36,10 @@ struct MotionToVerify {
 // program's header names. Throws InputError for a malformed file.
 MotionToVerify ReadMotionToVerify(const std::string& file, const Scene& scene, VerifyOptions base);
 
+// The follow tube's part of a report: tube, silence, stop_deadline, decel, reaction_s, certified,
+// clearance_bound, start_radius and per segment {speed, radius}.
+nlohmann::ordered_json FollowTubeJson(const VerifyReport::FollowTubeReport& tube);
+
 // The report: verified, min_clearance (and where), segments, checks, blends, duration_s,
 // clearance_required, violations; and "program" when given.
 nlohmann::ordered_json VerifyReportJson(const Scene& scene, const VerifyReport& report,

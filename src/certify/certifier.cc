@@ -87,6 +87,14 @@ SegmentCertificate Certifier::Certify(const JointVector& a, const JointVector& b
 BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre, double half_width,
                           double required, std::int64_t max_checks) {
   if (!(half_width >= 0.0)) throw InputError("a box's half width must be >= 0 rad");
+  return CertifyBox(checker, centre, JointVector::Constant(half_width), required, max_checks);
+}
+
+BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre,
+                          const JointVector& half_widths, double required,
+                          std::int64_t max_checks) {
+  if (!(half_widths.minCoeff() >= 0.0)) throw InputError("a box's half widths must be >= 0 rad");
+  const double half_width = half_widths.maxCoeff();
   if (!(required >= 0.0)) throw InputError("required clearance must be >= 0 m");
   const auto& pairs = checker.scene().collision_pairs();
   std::vector<double> distances;
@@ -94,8 +102,7 @@ BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre, 
   out.half_width = half_width;
   out.clearance_bound = std::numeric_limits<double>::infinity();
   // Boxes still to certify: centre and half widths.
-  std::vector<std::pair<JointVector, JointVector>> boxes{
-      {centre, JointVector::Constant(half_width)}};
+  std::vector<std::pair<JointVector, JointVector>> boxes{{centre, half_widths}};
   bool first = true;
   while (!boxes.empty()) {
     if (out.checks >= max_checks) return out;  // not certified within the budget
@@ -151,6 +158,97 @@ BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre, 
   }
   out.certified = true;
   if (pairs.empty()) out.clearance_bound = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+TubeCertificate CertifyTube(CollisionChecker& checker, const JointVector& a, const JointVector& b,
+                            double radius, double required, std::int64_t max_checks) {
+  if (!(radius >= 0.0)) throw InputError("a tube's radius must be >= 0 rad");
+  if (!(required >= 0.0)) throw InputError("required clearance must be >= 0 m");
+  const auto& pairs = checker.scene().collision_pairs();
+  const JointVector delta = b - a, abs_delta = delta.cwiseAbs();
+  TubeCertificate out;
+  out.radius = radius;
+  out.clearance_bound = std::numeric_limits<double>::infinity();
+  std::vector<double> distances;
+  // Below this stretch (a fraction of the segment) the walk certifies the tube as boxes.
+  constexpr double kWalkStretch = 1e-3, kFirstPiece = 1.0 / 16, kLeastPiece = 1e-6;
+  double s = 0.0;
+  while (true) {
+    if (out.checks >= max_checks) return out;
+    const JointVector c = a + s * delta;
+    checker.PairDistances(c, required + kMeasureBeyond, &distances);
+    ++out.checks;
+    double stretch = std::numeric_limits<double>::infinity();
+    bool radius_holds = true;
+    double least_slack = std::numeric_limits<double>::infinity();
+    int tight1 = -1, tight2 = -1;  // the pair with the least slack here
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const double d = distances[p];
+      if (!(d >= required)) {  // a point of the segment itself: NaN never certifies
+        out.too_close = true;
+        out.s = s;
+        out.geom1 = pairs[p].geom1;
+        out.geom2 = pairs[p].geom2;
+        return out;
+      }
+      const double slack = d - required - radius * pairs[p].motion_weight.sum();
+      const double speed = pairs[p].motion_weight.dot(abs_delta);
+      if (slack < least_slack) {
+        least_slack = slack;
+        tight1 = pairs[p].geom1;
+        tight2 = pairs[p].geom2;
+      }
+      if (slack < 0) {
+        radius_holds = false;
+      } else if (speed > 0) {
+        stretch = std::min(stretch, slack / speed);
+      }
+    }
+    if (radius_holds && (stretch >= kWalkStretch || s + stretch >= 1.0)) {
+      const double step = std::min(stretch, 1.0 - s);
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const double bound = distances[p] - pairs[p].motion_weight.dot(
+                                                JointVector::Constant(radius) + step * abs_delta);
+        if (bound < out.clearance_bound) {
+          out.clearance_bound = bound;
+          out.geom1 = pairs[p].geom1;
+          out.geom2 = pairs[p].geom2;
+        }
+      }
+      if (s + stretch >= 1.0) break;
+      s += stretch;
+      continue;
+    }
+    // The next piece [s, s + piece] of the tube as one box, halved until it holds.
+    for (double piece = std::min(kFirstPiece, 1.0 - s);; piece /= 2) {
+      if (piece < kLeastPiece || out.checks >= max_checks) {
+        out.s = s;
+        out.geom1 = tight1;
+        out.geom2 = tight2;
+        return out;
+      }
+      const BoxCertificate box = CertifyBox(checker, a + (s + piece / 2) * delta,
+                                            JointVector::Constant(radius) + (piece / 2) * abs_delta,
+                                            required, max_checks - out.checks);
+      out.checks += box.checks;
+      if (box.too_close) {
+        out.too_close = true;
+        out.s = s;
+        out.geom1 = box.geom1;
+        out.geom2 = box.geom2;
+        return out;
+      }
+      if (box.certified) {
+        out.clearance_bound = std::min(out.clearance_bound, box.clearance_bound);
+        s += piece;
+        break;
+      }
+    }
+    if (s >= 1.0) break;
+  }
+  out.s = 1.0;
+  out.certified = true;
   return out;
 }
 

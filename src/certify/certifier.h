@@ -50,6 +50,30 @@ struct BoxCertificate {
 };
 BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre, double half_width,
                           double required, std::int64_t max_checks = 4096);
+// The same with a half width per joint (`half_width` is then the largest).
+BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre,
+                          const JointVector& half_widths, double required,
+                          std::int64_t max_checks = 4096);
+
+// Certifies a tube around a straight joint-space segment: every configuration within `radius`
+// on every joint of a point of a -> b keeps the required clearance (what `send --follow` lets
+// the arm sweep, src/certify/follow_tube.h). It walks the segment as Certifier does, with each
+// stretch widened by the radius: from a point c with pair distances d_p, the box of half widths
+// radius + sigma |b - a| around c is clear when d_p - motion_weight_p . (radius + sigma |b - a|)
+// >= required for every pair. Where the radius alone leaves no such stretch, the next piece of
+// the tube is certified as boxes (CertifyBox, halving), shortened until one holds; a
+// configuration of the tube closer than required, or the check budget spent, ends it.
+struct TubeCertificate {
+  bool certified = false;
+  double s = 0.0;  // how far along the segment the tube was certified (1 when certified)
+  double radius = 0.0;
+  bool too_close = false;        // a configuration of the tube (not only a bound) is too close
+  int geom1 = -1, geom2 = -1;    // the pair that stopped it (or bounds it most, certified)
+  double clearance_bound = 0.0;  // certified: a lower bound on the clearance over the tube
+  std::int64_t checks = 0;
+};
+TubeCertificate CertifyTube(CollisionChecker& checker, const JointVector& a, const JointVector& b,
+                            double radius, double required, std::int64_t max_checks = 1 << 16);
 
 class Certifier {
  public:

@@ -101,6 +101,80 @@ void CertifyBlends(const std::shared_ptr<const Scene>& scene, const ProgramMotio
   }
 }
 
+// The tube send --follow lets the arm sweep, around every segment and the start box.
+void CertifyFollowTube(const std::shared_ptr<const Scene>& scene, const ProgramMotion& motion,
+                       const VerifyOptions& options, CollisionChecker& checker,
+                       VerifyReport* report) {
+  auto add = [&](std::string message, int segment) {
+    report->violations.push_back({"follow_tube", std::move(message), segment});
+  };
+  const FollowTube& tube = *options.follow_tube;
+  VerifyReport::FollowTubeReport& out = report->follow_tube.emplace();
+  out.tube = tube;
+  if (const std::string why = FollowTubeProblem(tube); !why.empty()) throw InputError(why);
+  for (std::size_t i = 0; i < motion.blend.size(); ++i) {
+    if (motion.blend[i] > 0) {
+      add("the follow tube is certified around movej segments, and the motion blends (r > 0) at "
+          "waypoint " +
+              std::to_string(i) + ": export with r = 0",
+          static_cast<int>(i));
+      return;
+    }
+  }
+  out.radii = FollowTubeRadii(motion, tube);
+  out.clearance_bound = std::numeric_limits<double>::infinity();
+  const std::int64_t before = checker.checks();
+  auto pair = [&](int g1, int g2) {
+    return g1 >= 0 ? scene->GeomName(g1) + " vs " + scene->GeomName(g2) : std::string("?");
+  };
+  auto advice = [&](double speed) {
+    return Format(" (its peak joint speed %.3g rad/s: a tube of %g rad, ", speed, tube.tube) +
+           Format("%g s of reaction and stopj(%g) sweep ", tube.Reaction(), tube.decel) +
+           Format(
+               "%.4f rad beyond the tube; a lower v, a shorter --follow-silence or "
+               "--stop-deadline, or a narrower tube shrink it)",
+               tube.StopTravel(speed));
+  };
+  bool ok = true;
+  const Path& path = motion.path;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const TubeCertificate c =
+        CertifyTube(checker, path[k], path[k + 1], out.radii.radius[k], options.clearance);
+    if (c.certified) {
+      out.clearance_bound = std::min(out.clearance_bound, c.clearance_bound);
+      continue;
+    }
+    ok = false;
+    add("segment " + std::to_string(k) +
+            Format(": the follow tube of radius %.4f rad is not certified from s = ",
+                   out.radii.radius[k]) +
+            Format("%.6f: ", c.s) +
+            (c.too_close ? "a configuration that far from the path comes within the required "
+                           "clearance of "
+                         : "its bound falls short against ") +
+            pair(c.geom1, c.geom2) + advice(out.radii.speed[k]),
+        static_cast<int>(k));
+  }
+  if (motion.guard) {
+    const double half = motion.guard->tolerance + kStartGuardMargin + out.radii.start_radius;
+    const BoxCertificate box = CertifyBox(checker, path.front(), half, options.clearance);
+    if (box.certified) {
+      out.clearance_bound = std::min(out.clearance_bound, box.clearance_bound);
+    } else {
+      ok = false;
+      add(Format("the start box widened by the follow tube (half width %.4f rad) is not "
+                 "certified: ",
+                 half) +
+              (box.too_close ? "a configuration in it comes within the required clearance of "
+                             : "its bound falls short against ") +
+              pair(box.geom1, box.geom2) + advice(out.radii.start_speed),
+          0);
+    }
+  }
+  out.certified = ok;
+  out.checks = checker.checks() - before;
+}
+
 }  // namespace
 
 VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const Path& path,
@@ -215,6 +289,7 @@ VerifyReport Verify(const std::shared_ptr<const Scene>& scene, const ProgramMoti
           0);
     }
   }
+  if (limits_ok && options.follow_tube) CertifyFollowTube(scene, motion, options, checker, &report);
   report.checks = checker.checks();
 
   const Timing timing = TimePath(path, motion.moves);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "src/certify/certifier.h"
+#include "src/certify/follow_tube.h"
 #include "src/core/path.h"
 #include "src/core/program_motion.h"
 #include "src/core/timing.h"
@@ -31,6 +32,9 @@ struct VerifyOptions {
     Tcp frame;
   };
   std::optional<GoalPose> goal_pose;
+  // Certify the tube `send --follow` lets the arm sweep (src/certify/follow_tube.h) around
+  // every segment, and the start box widened by it; a program with blends cannot have one.
+  std::optional<FollowTube> follow_tube;
 };
 
 // The box a start guard's tolerance is certified with is this much wider on every joint (rad):
@@ -56,6 +60,16 @@ struct VerifyReport {
   double duration = 0.0;
   double start_tolerance = 0.0;             // the motion's start guard's (0: none)
   std::optional<BoxCertificate> start_box;  // with a start guard
+  // With options.follow_tube: the radii certified (per segment, and the start box's extra half
+  // width), whether every one held, and the least clearance bound over them.
+  struct FollowTubeReport {
+    FollowTube tube;
+    FollowRadii radii;
+    bool certified = false;
+    double clearance_bound = 0.0;
+    std::int64_t checks = 0;
+  };
+  std::optional<FollowTubeReport> follow_tube;
   std::vector<Violation> violations;
 };
 

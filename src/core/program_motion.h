@@ -48,6 +48,17 @@ struct PathDistance {
   int segment = -1;
 };
 PathDistance DistanceToPath(const ProgramMotion& motion, const JointVector& q);
+// The same to one part of it: a segment (0-based), or -1 for the start box (the first target
+// alone when there is no guard).
+PathDistance DistanceToPart(const ProgramMotion& motion, int part, const JointVector& q);
+
+// The part of the motion the controller executes when its target (RTDE target_q) is `target`:
+// the segment whose line the target lies on (within kOnPath; at a waypoint, the later segment,
+// the one it starts next), else -1 while the target lies in the start box (the first movej,
+// from wherever the guard let the arm begin), else kOffPath.
+inline constexpr double kOnPath = 1e-7;
+inline constexpr int kOffPath = -2;
+int ExecutingPart(const ProgramMotion& motion, const JointVector& target);
 
 // Exactly the same motion: targets, movej parameters, blends, holds, sleeps and guard.
 bool SameMotion(const ProgramMotion& a, const ProgramMotion& b);

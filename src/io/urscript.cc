@@ -1,7 +1,9 @@
 #include "src/io/urscript.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "src/core/types.h"
@@ -272,6 +274,62 @@ std::vector<GuardLine> StartGuardLines(const JointVector& start, double toleranc
       {1, "urplan_joint = urplan_joint + 1"},
       {0, "end"},
   };
+}
+
+std::string FollowTubeHeader(const FollowTube& t, const FollowRadii& radii) {
+  double least = radii.radius.empty() ? t.tube : radii.radius.front(), most = least;
+  for (const double r : radii.radius) {
+    least = std::min(least, r);
+    most = std::max(most, r);
+  }
+  char prose[160];
+  std::snprintf(prose, sizeof prose, "%.4f to %.4f rad", least, most);
+  return std::string(kFollowTubeHeader) + "tube=" + ScriptNumber(t.tube) +
+         " silence=" + ScriptNumber(t.silence) + " stop_deadline=" + ScriptNumber(t.stop_deadline) +
+         " decel=" + ScriptNumber(t.decel) +
+         "; send --follow stops the program when the arm leaves the tube, and what it sweeps "
+         "until it stands still (a reaction of silence + 2 stop deadlines, then stopj(decel)) is "
+         "certified around every segment: radii " +
+         prose;
+}
+
+std::optional<FollowTube> HeaderFollowTube(const std::vector<std::string>& comments) {
+  std::optional<FollowTube> found;
+  for (const std::string& c : comments) {
+    if (c.rfind(kFollowTubeHeader, 0) != 0) continue;
+    if (found) throw InputError("the header has more than one follow_tube line");
+    std::string_view rest = std::string_view(c).substr(kFollowTubeHeader.size());
+    rest = rest.substr(0, rest.find(';'));
+    FollowTube t;
+    const std::pair<const char*, double*> keys[] = {{"tube=", &t.tube},
+                                                    {"silence=", &t.silence},
+                                                    {"stop_deadline=", &t.stop_deadline},
+                                                    {"decel=", &t.decel}};
+    for (const auto& [key, value] : keys) {
+      const std::string_view k(key);
+      if (rest.rfind(k, 0) != 0) {
+        throw InputError(
+            "the header's follow_tube line does not read 'follow_tube: tube=T "
+            "silence=S stop_deadline=D decel=A': " +
+            c);
+      }
+      rest.remove_prefix(k.size());
+      const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), *value);
+      if (ec != std::errc()) {
+        throw InputError("the header's follow_tube line has no number after '" + std::string(k) +
+                         "': " + c);
+      }
+      rest.remove_prefix(static_cast<std::size_t>(end - rest.data()));
+      if (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
+    }
+    if (!rest.empty())
+      throw InputError("the header's follow_tube line has more than it should: " + c);
+    if (const std::string why = FollowTubeProblem(t); !why.empty()) {
+      throw InputError("the header's follow_tube line: " + why + ": " + c);
+    }
+    found = t;
+  }
+  return found;
 }
 
 std::optional<double> HeaderStartTolerance(const std::vector<std::string>& comments) {

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "src/certify/follow_tube.h"
 #include "src/core/path.h"
 #include "src/core/pose.h"
 #include "src/core/program_motion.h"
@@ -76,6 +77,14 @@ inline constexpr std::string_view kStepMarker = "urplan: step ";
 // Throws InputError for a start_guard line that is neither.
 inline constexpr std::string_view kStartGuardHeader = "start_guard: ";
 std::optional<double> HeaderStartTolerance(const std::vector<std::string>& comments);
+
+// The header line that records the follow tube an exported program was certified with
+// (export --follow-tube): "follow_tube: tube=T silence=S stop_deadline=D decel=A; ..." (the
+// prose after ';' is for the reader). nullopt without such a line; throws InputError for a
+// follow_tube line that does not read so, or more than one.
+inline constexpr std::string_view kFollowTubeHeader = "follow_tube: ";
+std::string FollowTubeHeader(const FollowTube& tube, const FollowRadii& radii);
+std::optional<FollowTube> HeaderFollowTube(const std::vector<std::string>& comments);
 
 // Formats a number so that reading it back gives the same double exactly (shortest fixed-point
 // form, as URScript reads it; no exponent).
