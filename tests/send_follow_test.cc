@@ -9,6 +9,7 @@
 
 #include "src/app/send.h"
 #include "src/core/pose.h"
+#include "src/io/task_program.h"
 #include "src/io/urscript.h"
 #include "src/kinematics/kinematics.h"
 #include "src/model/scene.h"
@@ -471,6 +472,39 @@ TEST_F(SendFollow, AFollowOutsideTheCertifiedTubeIsExitTwo) {
   r = RunCli({"send", edited, "--host", "127.0.0.1", "--follow"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("was edited after export"));
+}
+
+// A task program sets its payload with set_target_payload (e-Series 5.10 on): refused before
+// sending to older software, sent to 5.10.
+TEST_F(SendFollow, ATaskProgramsPayloadNeedsSoftwareThatSetsIt) {
+  const std::string result = (dir_->path() / "task.json").string();
+  const std::string task = (dir_->path() / "task.script").string();
+  ASSERT_EQ(
+      RunCli({"task", "plan", SourcePath("mjcf/tasks/pick_place.json"), "--out", result}).exit_code,
+      0);
+  ASSERT_EQ(RunCli({"task", "export", result, "--out", task}).exit_code, 0);
+  FakeControllerOptions o;
+  double tolerance = 0;
+  o.q = TaskMotionOf(LoadUrScript(task), task, &tolerance).start;  // the arm at its start
+  for (const auto& [version, sent] : std::vector<std::pair<std::array<std::uint32_t, 4>, bool>>{
+           {{5, 9, 4, 1}, false}, {{5, 10, 0, 1}, true}}) {
+    o.version = version;
+    FakeController c(o);
+    const auto r =
+        RunCli({"send", task, "--host", "127.0.0.1", "--port", std::to_string(c.secondary_port()),
+                "--rtde-port", std::to_string(c.rtde_port()), "--dashboard-port",
+                std::to_string(c.dashboard_port()), "--no-wait"});
+    if (sent) {
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      ASSERT_EQ(c.programs().size(), 1u);
+      EXPECT_THAT(c.programs()[0], HasSubstr("set_target_payload(urplan_tool_mass + ("));
+    } else {
+      EXPECT_EQ(r.exit_code, 1) << r.err;
+      EXPECT_THAT(r.err, HasSubstr("which came with e-Series 5.10, and the controller runs "
+                                   "software 5.9.4.1; nothing sent"));
+      EXPECT_TRUE(c.programs().empty());
+    }
+  }
 }
 
 TEST_F(SendFollow, BadInputIsExitTwo) {

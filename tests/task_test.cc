@@ -269,16 +269,67 @@ TEST_F(Task, TheProgramReadsBackAsCertifiedAndAnEditIsRefused) {
   faster.replace(faster.find("v=0.1,"), 6, "v=0.2,");
   EXPECT_FALSE(SameTaskMotion(
       TaskMotionOf(ParseUrScript(faster, "p.script"), "p.script", &tolerance), plan.motion));
-  std::string no_attach = exported.text;
-  const std::size_t at = no_attach.find("  # urplan: step 4 attach");
-  no_attach.erase(at, no_attach.find('\n', at) + 1 - at);
+  // The attach's marker alone removed: its payload line is then a statement the sleep before
+  // does not hold. Marker and payload removed: a detach of a part never attached.
+  std::string no_marker = exported.text;
+  const std::size_t marker = no_marker.find("  # urplan: step 4 attach");
+  no_marker.erase(marker, no_marker.find('\n', marker) + 1 - marker);
+  EXPECT_THROW(TaskMotionOf(ParseUrScript(no_marker, "p.script"), "p.script", &tolerance),
+               InputError);
+  std::string no_attach = no_marker;
+  const std::size_t payload = no_attach.find("  set_target_payload(urplan_tool_mass + (");
+  ASSERT_NE(payload, std::string::npos);
+  no_attach.erase(payload, no_attach.find('\n', payload) + 1 - payload);
   const TaskMotion without =
       TaskMotionOf(ParseUrScript(no_attach, "p.script"), "p.script", &tolerance);
   EXPECT_FALSE(SameTaskMotion(without, plan.motion));
   EXPECT_THROW(CertifyTask(scene_, without), InputError);  // a detach of a part never attached
+  // The payload: the part's MJCF mass, its centre of gravity in the flange frame (the part sits
+  // on the tool axis, beyond the TCP), added to the tool's read at the start, set back after.
+  const TaskMotionStep& attach = plan.motion.steps[4];
+  ASSERT_EQ(attach.kind, Kind::kAttach);
+  EXPECT_GT(attach.payload_mass, 0.0);
+  EXPECT_EQ(attach.payload_mass,
+            scene_->model()->body_subtreemass[mj_name2id(scene_->model(), mjOBJ_BODY, "part")]);
+  EXPECT_NEAR(attach.payload_cog.head<2>().norm(), 0.0, 1e-5);
+  EXPECT_GT(attach.payload_cog.z(), 0.15);
+  EXPECT_THAT(exported.text, HasSubstr("  urplan_tool_mass = get_target_payload()\n  "
+                                       "urplan_tool_cog = get_target_payload_cog()\n"));
+  EXPECT_THAT(exported.text, HasSubstr(PayloadLine(attach.payload_mass, attach.payload_cog)));
+  EXPECT_THAT(exported.text, HasSubstr("set_target_payload(urplan_tool_mass, urplan_tool_cog)"));
+  // An edited payload (another mass) is refused as a statement urplan did not write... unless
+  // rewritten whole, which the stamp then refuses; its numbers alone change the motion.
+  std::string heavier = exported.text;
+  const std::string mass = "(" + ScriptNumber(attach.payload_mass) + ")";
+  for (std::size_t k = heavier.find(mass); k != std::string::npos; k = heavier.find(mass, k)) {
+    heavier.replace(k, mass.size(), "(2.5)");
+  }
+  EXPECT_FALSE(SameTaskMotion(
+      TaskMotionOf(ParseUrScript(heavier, "p.script"), "p.script", &tolerance), plan.motion));
+  std::string half_edited = exported.text;
+  half_edited.replace(half_edited.find(mass), mass.size(), "(2.5)");
+  EXPECT_THROW(ParseUrScript(half_edited, "p.script"), InputError);
   std::string stray = exported.text;
   stray.insert(stray.find("  # urplan: step 0 move"), "  sleep(1.0)\n");
   EXPECT_THROW(TaskMotionOf(ParseUrScript(stray, "p.script"), "p.script", &tolerance), InputError);
+}
+
+// The task's "payload" is the part's, as given, instead of the model's inertial.
+TEST_F(Task, AGivenPayloadIsThePartsInTheProgram) {
+  TaskSpec spec = spec_;
+  for (TaskSpecStep& s : spec.steps) {
+    if (s.kind != Kind::kAttach) continue;
+    s.payload_mass = 1.25;
+    s.payload_cog = Eigen::Vector3d(0, 0.01, 0.2);
+  }
+  const TaskPlan plan = PlanTask(spec, scene_, TaskPlanOptions{});
+  ASSERT_TRUE(plan.ok) << plan.failure;
+  EXPECT_EQ(plan.motion.steps[4].payload_mass, 1.25);
+  EXPECT_EQ(plan.motion.steps[4].payload_cog, Eigen::Vector3d(0, 0.01, 0.2));
+  const ExportedTask exported =
+      ExportTask(scene_, TaskResultOf(spec, *scene_, plan), "urplan_task", 0.01);
+  ASSERT_FALSE(exported.text.empty()) << exported.refusal;
+  EXPECT_THAT(exported.text, HasSubstr("set_target_payload(urplan_tool_mass + (1.25), "));
 }
 
 TEST(TaskFile, BadStepsAreRefusedNamingTheStepAndField) {
@@ -293,6 +344,14 @@ TEST(TaskFile, BadStepsAreRefusedNamingTheStepAndField) {
     return std::string("accepted");
   };
   EXPECT_THAT(refusal(R"([{"jump": 1}])"), HasSubstr("steps[0]: give exactly one of move"));
+  EXPECT_THAT(refusal(R"([{"attach": "p", "payload": {"mass": 0}}])"),
+              HasSubstr("steps[0] (attach): 'payload': 'mass' must be in (0, 100] kg"));
+  EXPECT_THAT(refusal(R"([{"attach": "p", "payload": {"mass": 1, "cog": [0, 0]}}])"),
+              HasSubstr("'cog' must be 3 numbers"));
+  EXPECT_THAT(refusal(R"([{"attach": "p", "payload": {"mass": 1, "inertia": 2}}])"),
+              HasSubstr("unknown field 'inertia'"));
+  EXPECT_EQ(refusal(R"([{"attach": "p", "payload": {"mass": 1.5, "cog": [0, 0, 0.2]}}])"),
+            "accepted");
   EXPECT_THAT(refusal(R"([{"sleep": 1}, {"sleep": 1, "speed": 2}])"),
               HasSubstr("steps[1] (sleep): unknown field 'speed'"));
   EXPECT_THAT(refusal(R"([{"line": [0, 0, 0.1, 0, 0, 0], "v": 0}])"),

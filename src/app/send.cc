@@ -187,10 +187,11 @@ SendOutcome SendProgram(const SendRequest& o) {
                            "; nothing sent");
   }
   // A task program (src/io/task_program.h): its start and guard; it is timed on its scene.
-  bool task = false;
+  bool task = false, payload = false;
   for (const ScriptStep& s : program.steps) {
     task |= s.kind == ScriptStep::Kind::kMovel || s.kind == ScriptStep::Kind::kOutput ||
             s.kind == ScriptStep::Kind::kMarker;
+    payload |= s.kind == ScriptStep::Kind::kPayload;
   }
   ScriptMotion motion;
   double task_duration = 0.0;
@@ -305,6 +306,18 @@ SendOutcome SendProgram(const SendRequest& o) {
     }
     version = arm.controller_version;
     for (const std::string& m : arm.messages) out.notes.push_back("controller: " + m);
+    // set_target_payload and get_target_payload came with e-Series 5.10 (PolyScope X has them).
+    if (payload && !(version[0] >= 10 || (version[0] == 5 && version[1] >= 10))) {
+      const std::string why =
+          "the program sets its payload with set_target_payload and reads the "
+          "tool's with get_target_payload, which came with e-Series 5.10, and "
+          "the controller runs software " +
+          rtde::VersionString(arm);
+      if (!o.allow_old_controller) {
+        return Refuse(out, why + "; nothing sent (--allow-old-controller sends it anyway)");
+      }
+      out.notes.push_back(why + " (--allow-old-controller: sent anyway)");
+    }
     if (motion.guard) {
       if (const std::string why = UnconfirmedGuardSoftware(version); !why.empty()) {
         if (!o.allow_old_controller) {

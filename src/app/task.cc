@@ -27,6 +27,78 @@ std::string StepName(int index, Kind kind) {
   return "step " + std::to_string(index) + " (" + TaskStepKindName(kind) + ")";
 }
 
+Pose GeomPoseIn(const mjData* d, int g) {
+  Pose p;
+  p.pos = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g);
+  p.rot = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g);
+  return p;
+}
+
+// The part's payload at its attach, with the arm at q in `now` (the scene as the task has it
+// then, the part where it is): the task's, else the part body's MJCF subtree mass and centre of
+// mass, carried to where the part is now and put in the tool flange frame (the site 'flange',
+// else the body 'tool0').
+void PartPayload(const Scene& base, const Scene& now, const TaskSpecStep& spec,
+                 const JointVector& q, TaskMotionStep* step) {
+  const std::string where = StepName(spec.index, spec.kind) + ": '" + spec.object + "': ";
+  if (spec.payload_mass) {
+    step->payload_mass = *spec.payload_mass;
+    step->payload_cog = spec.payload_cog;
+    return;
+  }
+  const mjModel* m = base.model();
+  const int body = mj_name2id(m, mjOBJ_BODY, spec.object.c_str());
+  if (body <= 0) {
+    throw InputError(where +
+                     "a geom has no inertial of its own: give the attach a \"payload\": "
+                     "{\"mass\": KG, \"cog\": [x, y, z]} (the flange frame)");
+  }
+  const double mass = m->body_subtreemass[body];
+  if (!(mass > 0)) {
+    throw InputError(where + "its body has no mass in the model: give the attach a \"payload\"");
+  }
+  // The flange frame, at q, in `now` (the arm's bodies are the same in every scene of the task).
+  const mjModel* qm = now.query_model();
+  const int site = mj_name2id(qm, mjOBJ_SITE, "flange");
+  const int tool0 = mj_name2id(qm, mjOBJ_BODY, "tool0");
+  if (site < 0 && tool0 <= 0) {
+    throw InputError(where +
+                     "the model has neither a site 'flange' nor a body 'tool0' to place "
+                     "the part's centre of gravity in: give the attach a \"payload\"");
+  }
+  const DataPtr home = MakeData(m);
+  mj_kinematics(m, home.get());
+  mj_comPos(m, home.get());
+  const Eigen::Vector3d com_home = Eigen::Map<const Eigen::Vector3d>(home->subtree_com + 3 * body);
+  const DataPtr d = MakeData(qm);
+  now.SetArmQpos(q, d->qpos);
+  mj_kinematics(qm, d.get());
+  // Where the part is now relative to its home (rigid: any of its geoms tells).
+  int geom = -1;
+  for (int g = 0; g < m->ngeom && geom < 0; ++g) {
+    if (base.original_body(g) == body ||
+        (base.original_body(g) > 0 && IsInSubtree(m, base.original_body(g), body))) {
+      geom = g;
+    }
+  }
+  Pose moved;  // home -> now
+  if (geom >= 0) moved = GeomPoseIn(d.get(), geom) * GeomPoseIn(home.get(), geom).Inverse();
+  Pose flange;
+  if (site >= 0) {
+    flange.pos = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
+    flange.rot =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  } else {
+    flange.pos = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * tool0);
+    flange.rot =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * tool0);
+  }
+  const Eigen::Vector3d com_now = moved.rot * com_home + moved.pos;
+  step->payload_mass = mass;
+  // To the micrometre: what the kinematics adds below it is noise, not the part.
+  step->payload_cog = (flange.rot.transpose() * (com_now - flange.pos) * 1e6).array().round() / 1e6;
+}
+
 }  // namespace
 
 Pose LineTarget(const Scene& scene, const TaskSpecStep& step, const Pose& from) {
@@ -86,7 +158,13 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
   JointVector q = task.start;
   // The world the program starts in: parts attached before the first motion are held.
   const std::size_t first_motion = world.FirstMotionStep();
-  for (std::size_t i = 0; i < first_motion; ++i) world.Apply(i, q);
+  auto apply = [&](std::size_t i) {
+    if (task.steps[i].kind == Kind::kAttach) {
+      PartPayload(*scene, *world.SceneFor(i), task.steps[i], q, &out.motion.steps[i]);
+    }
+    world.Apply(i, q);
+  };
+  for (std::size_t i = 0; i < first_motion; ++i) apply(i);
   {
     CollisionChecker checker(world.SceneFor(first_motion), CheckerOptions{certify.padding});
     const std::vector<Contact> contacts = checker.Contacts(q);
@@ -102,7 +180,7 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
     const TaskSpecStep& spec = task.steps[i];
     TaskMotionStep& step = out.motion.steps[i];
     if (spec.kind != Kind::kMove && spec.kind != Kind::kLine) {
-      if (i >= first_motion) world.Apply(i, q);
+      if (i >= first_motion) apply(i);
       continue;
     }
     const std::shared_ptr<const Scene> here = world.SceneFor(i);

@@ -48,6 +48,8 @@ bool SameTaskMotion(const TaskMotion& a, const TaskMotion& b) {
         if (x.seconds != y.seconds) return false;
         break;
       case TaskMotionStep::Kind::kAttach:
+        if (x.payload_mass != y.payload_mass || x.payload_cog != y.payload_cog) return false;
+        [[fallthrough]];
       case TaskMotionStep::Kind::kDetach:
         if (x.object != y.object || x.gripper != y.gripper) return false;
         break;

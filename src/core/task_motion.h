@@ -34,6 +34,11 @@ struct TaskMotionStep {
   // bodies it may touch while carried (the gripper's links).
   std::string object;
   std::vector<std::string> gripper;
+  // kAttach: the part's payload, which the program adds to the tool's at the attach and takes
+  // off at the detach (set_target_payload): its mass (kg, > 0) and centre of gravity in the tool
+  // flange frame (metres). From the part's MJCF inertial, or the task's "payload".
+  double payload_mass = 0.0;
+  Eigen::Vector3d payload_cog = Eigen::Vector3d::Zero();
 };
 
 struct TaskMotion {

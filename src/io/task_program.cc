@@ -1,5 +1,6 @@
 #include "src/io/task_program.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -106,6 +107,8 @@ nlohmann::ordered_json TaskResultJson(const TaskResultFile& f) {
       case Kind::kAttach:
         j["object"] = s.object;
         j["gripper"] = s.gripper;
+        j["payload"] = {{"mass", s.payload_mass},
+                        {"cog", {s.payload_cog[0], s.payload_cog[1], s.payload_cog[2]}}};
         break;
       case Kind::kDetach:
         j["object"] = s.object;
@@ -236,6 +239,19 @@ TaskResultFile ParseTaskResult(const std::string& text, const std::string& path)
             if (!g.is_string()) throw InputError(what + ": 'gripper' must hold body names");
             s.gripper.push_back(g.get<std::string>());
           }
+          const json& payload = Field(j, "payload", what);
+          const std::string where = what + ": 'payload'";
+          s.payload_mass = Real(payload, "mass", where);
+          if (!(s.payload_mass > 0)) throw InputError(where + ": 'mass' must be > 0 kg");
+          const json& cog = Field(payload, "cog", where);
+          if (!cog.is_array() || cog.size() != 3)
+            throw InputError(where + ": 'cog' must be 3 numbers");
+          for (int k = 0; k < 3; ++k) {
+            if (!cog[k].is_number() || !std::isfinite(cog[k].get<double>())) {
+              throw InputError(where + ": 'cog' must hold finite numbers");
+            }
+            s.payload_cog[k] = cog[k].get<double>();
+          }
         }
         break;
       }
@@ -275,6 +291,18 @@ UrProgram TaskProgram(const TaskMotion& motion, const std::string& name, double 
   first.q = motion.start;
   first.move = {1.0, 1.0, 0.0, 0.0};
   p.steps.push_back(first);
+  // The tool's payload, read before the first step when a part is attached (the part's is added
+  // to it, and it is set back at the detach).
+  const bool carries = std::any_of(motion.steps.begin(), motion.steps.end(),
+                                   [](const TaskMotionStep& s) { return s.kind == Kind::kAttach; });
+  if (carries) {
+    for (const char* which : {"mass", "cog"}) {
+      ScriptStep save;
+      save.kind = ScriptStep::Kind::kPayloadSave;
+      save.text = which;
+      p.steps.push_back(save);
+    }
+  }
   for (const TaskMotionStep& s : motion.steps) {
     ScriptStep marker;
     marker.kind = ScriptStep::Kind::kMarker;
@@ -314,9 +342,20 @@ UrProgram TaskProgram(const TaskMotion& motion, const std::string& name, double 
         p.steps.push_back(m);
         break;
       }
-      case Kind::kAttach:
-      case Kind::kDetach:
+      case Kind::kAttach: {
+        ScriptStep m;
+        m.kind = ScriptStep::Kind::kPayload;
+        m.payload_mass = s.payload_mass;
+        m.payload_cog = s.payload_cog;
+        p.steps.push_back(m);
         break;
+      }
+      case Kind::kDetach: {
+        ScriptStep m;
+        m.kind = ScriptStep::Kind::kPayloadRestore;
+        p.steps.push_back(m);
+        break;
+      }
     }
   }
   return p;
@@ -337,6 +376,14 @@ TaskMotion TaskMotionOf(const UrProgram& program, const std::string& source, dou
   motion.start = steps[1].q;
   JointVector q = motion.start;
   k = 2;
+  // The tool's payload read, before the first step (when the program attaches a part).
+  bool saved = false;
+  if (k + 1 < steps.size() && steps[k].kind == ScriptStep::Kind::kPayloadSave &&
+      steps[k].text == "mass" && steps[k + 1].kind == ScriptStep::Kind::kPayloadSave &&
+      steps[k + 1].text == "cog") {
+    saved = true;
+    k += 2;
+  }
   while (k < steps.size()) {
     const ScriptStep& m = steps[k];
     if (m.kind != ScriptStep::Kind::kMarker) {
@@ -412,8 +459,23 @@ TaskMotion TaskMotionOf(const UrProgram& program, const std::string& source, dou
         s.seconds = steps[k].seconds;
         break;
       case Kind::kAttach:
+        expect(ScriptStep::Kind::kPayload, 1,
+               "one set_target_payload adding the part's (a program exported before payloads "
+               "were set: export it again)");
+        if (!saved) {
+          throw InputError(at(m) +
+                           "an attach's payload is added to the tool's, which the "
+                           "program reads before its first step ('" +
+                           PayloadSaveLines()[0] + "', '" + PayloadSaveLines()[1] + "')");
+        }
+        s.payload_mass = steps[k].payload_mass;
+        s.payload_cog = steps[k].payload_cog;
+        break;
       case Kind::kDetach:
-        expect(ScriptStep::Kind::kMarker, 0, "nothing but its marker");
+        expect(ScriptStep::Kind::kPayloadRestore, 1,
+               "one set_target_payload setting the tool's back (a program exported before "
+               "payloads were set: export it again)");
+        if (!saved) throw InputError(at(m) + "a detach sets back the tool's payload, never read");
         break;
     }
     motion.steps.push_back(s);

@@ -4,8 +4,10 @@
 // The program: `def NAME():`, a header, the start guard, `movej` to the start, then each step
 // opened by a marker comment "# urplan: step N KIND [OBJECT [gripper A B ...]]" and followed by
 // its statements: a move's movej lines (r = 0), a line's one movel(p[...], a, v, t=0, r=0), an
-// output's set_tool_digital_out / set_digital_out, a sleep's sleep(S); attach and detach are the
-// marker alone (the gripper's output is the step before). TaskMotionOf reads exactly that back.
+// output's set_tool_digital_out / set_digital_out, a sleep's sleep(S); an attach's
+// set_target_payload adding the part's payload to the tool's, a detach's setting the tool's back
+// (the tool's is read before the first step; src/io/urscript.h: PayloadLine). The gripper's
+// output is the step before. TaskMotionOf reads exactly that back.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <regex>
 
 #include "src/core/types.h"
 #include "src/platform/atomic_file.h"
@@ -251,6 +252,21 @@ std::string ScriptNumber(double x) {
   return std::string(buf, end);
 }
 
+std::vector<std::string> PayloadSaveLines() {
+  return {"urplan_tool_mass = get_target_payload()", "urplan_tool_cog = get_target_payload_cog()"};
+}
+
+std::string PayloadLine(double mass, const Eigen::Vector3d& cog) {
+  const std::string m = "(" + ScriptNumber(mass) + ")";
+  std::string out = "set_target_payload(urplan_tool_mass + " + m + ", [";
+  for (int i = 0; i < 3; ++i) {
+    out += std::string(i ? ", " : "") + "(urplan_tool_cog[" + std::to_string(i) +
+           "] * urplan_tool_mass + (" + ScriptNumber(cog[i]) + ") * " + m +
+           ") / (urplan_tool_mass + " + m + ")";
+  }
+  return out + "])";
+}
+
 std::vector<GuardLine> StartGuardLines(const JointVector& start, double tolerance) {
   std::string q;
   for (int i = 0; i < kArmJoints; ++i) q += (i ? ", " : "") + ScriptNumber(start[i]);
@@ -390,6 +406,18 @@ std::string WriteUrScript(const UrProgram& program) {
         out += std::string(s.tool_output ? "set_tool_digital_out(" : "set_digital_out(") +
                std::to_string(s.pin) + ", " + (s.value ? "True" : "False") + ")";
         break;
+      case ScriptStep::Kind::kPayloadSave:
+        out += PayloadSaveLines()[s.text == "cog" ? 1 : 0];
+        break;
+      case ScriptStep::Kind::kPayload:
+        if (!(s.payload_mass > 0) || !s.payload_cog.allFinite()) {
+          throw InputError("a payload needs a mass > 0 kg and a finite centre of gravity");
+        }
+        out += PayloadLine(s.payload_mass, s.payload_cog);
+        break;
+      case ScriptStep::Kind::kPayloadRestore:
+        out += std::string(kPayloadRestoreLine);
+        break;
       case ScriptStep::Kind::kMarker:
         if (!IsPrintableAscii(s.text)) throw InputError("a step marker is not printable ASCII");
         out += "# " + std::string(kStepMarker) + s.text;
@@ -508,6 +536,47 @@ UrProgram ParseUrScript(std::string_view text, const std::string& source) {
       }
       continue;
     }
+    // A task program's payload statements: exactly as PayloadSaveLines, PayloadLine and
+    // kPayloadRestoreLine write them.
+    if (const std::vector<std::string> save = PayloadSaveLines();
+        trimmed == save[0] || trimmed == save[1] || trimmed == kPayloadRestoreLine ||
+        trimmed.rfind("set_target_payload(urplan_tool_mass + (", 0) == 0) {
+      if (state != State::kInside) in.Fail("a payload statement outside 'def NAME():' ... 'end'");
+      ScriptStep step;
+      step.line = number;
+      if (trimmed == save[0] || trimmed == save[1]) {
+        step.kind = ScriptStep::Kind::kPayloadSave;
+        step.text = trimmed == save[0] ? "mass" : "cog";
+      } else if (trimmed == kPayloadRestoreLine) {
+        step.kind = ScriptStep::Kind::kPayloadRestore;
+      } else {
+        step.kind = ScriptStep::Kind::kPayload;
+        // The numbers, then the line rebuilt from them must be the line.
+        static const std::regex mass(R"(^set_target_payload\(urplan_tool_mass \+ \(([^()]*)\), )");
+        std::match_results<std::string_view::const_iterator> m;
+        bool ok = std::regex_search(trimmed.begin(), trimmed.end(), m, mass);
+        auto number = [](const std::string& t, double* x) {
+          const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), *x);
+          return ec == std::errc() && end == t.data() + t.size();
+        };
+        ok = ok && number(m[1].str(), &step.payload_mass);
+        for (int i = 0; ok && i < 3; ++i) {
+          const std::regex cog("urplan_tool_cog\\[" + std::to_string(i) +
+                               "\\] \\* urplan_tool_mass \\+ \\(([^()]*)\\) \\* ");
+          ok = std::regex_search(trimmed.begin(), trimmed.end(), m, cog) &&
+               number(m[1].str(), &step.payload_cog[i]);
+        }
+        if (!ok || !(step.payload_mass > 0) ||
+            PayloadLine(step.payload_mass, step.payload_cog) != trimmed) {
+          in.Fail("a payload statement urplan did not write (an attach's reads '" +
+                  PayloadLine(1, Eigen::Vector3d(0.01, 0.02, 0.03)) +
+                  "' with the part's mass and centre of gravity)");
+        }
+      }
+      seen_statement = true;
+      program.steps.push_back(step);
+      continue;
+    }
     if (LineReader word(trimmed, where); word.Identifier() == "urplan_start") {
       if (guard != Guard::kNone) in.Fail("a second start guard (a program has one, first)");
       if (state != State::kInside) {
@@ -582,7 +651,8 @@ ScriptMotion MotionOf(const UrProgram& program, const std::string& source) {
   double pending_hold = 0.0;  // sleep since the last target
   for (const ScriptStep& s : program.steps) {
     if (s.kind == ScriptStep::Kind::kMovel || s.kind == ScriptStep::Kind::kOutput ||
-        s.kind == ScriptStep::Kind::kMarker) {
+        s.kind == ScriptStep::Kind::kMarker || s.kind == ScriptStep::Kind::kPayloadSave ||
+        s.kind == ScriptStep::Kind::kPayload || s.kind == ScriptStep::Kind::kPayloadRestore) {
       throw InputError(source + ":" + std::to_string(s.line) +
                        ": a task program (movel, outputs, step markers): verify it with "
                        "`urplan task verify`");

@@ -37,9 +37,16 @@ struct ScriptStep {
     kStartGuard,
     kMovel,
     kOutput,
-    kMarker
+    kMarker,
+    // A task program's payload (PayloadSaveLines, PayloadLine, kPayloadRestoreLine): the tool's
+    // payload read at the start, the part's added at an attach, the tool's set back at a detach.
+    kPayloadSave,
+    kPayload,
+    kPayloadRestore
   } kind = Kind::kMovej;
-  PendantPose pose{};                   // movel: the target (base frame)
+  double payload_mass = 0.0;                              // kPayload: the part's (kg)
+  Eigen::Vector3d payload_cog = Eigen::Vector3d::Zero();  // kPayload: its, flange frame (m)
+  PendantPose pose{};                                     // movel: the target (base frame)
   bool tool_output = false;             // output: set_tool_digital_out, else set_digital_out
   int pin = 0;                          // output
   bool value = false;                   // output
@@ -68,6 +75,16 @@ struct GuardLine {
   std::string text;
 };
 std::vector<GuardLine> StartGuardLines(const JointVector& start, double tolerance);
+
+// A task program's payload statements (e-Series 5.10 and later, PolyScope X: set_target_payload,
+// get_target_payload, get_target_payload_cog). Before its first step the program reads the
+// payload the controller has (the tool's, as the installation sets it) into urplan_tool_mass and
+// urplan_tool_cog; an attach sets the tool's and the part's together (masses added, centres of
+// gravity weighted by mass), a detach sets the tool's back.
+std::vector<std::string> PayloadSaveLines();
+std::string PayloadLine(double mass, const Eigen::Vector3d& cog);
+inline constexpr std::string_view kPayloadRestoreLine =
+    "set_target_payload(urplan_tool_mass, urplan_tool_cog)";
 
 // The comment that opens each step of a task program: "# urplan: step N KIND ...".
 inline constexpr std::string_view kStepMarker = "urplan: step ";

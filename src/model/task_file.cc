@@ -174,7 +174,7 @@ TaskSpecStep ReadStep(const json& item, int index, const std::string& file, cons
     case Kind::kAttach:
     case Kind::kDetach:
       OnlyKeys(item,
-               step.kind == Kind::kAttach ? std::set<std::string>{"attach", "gripper"}
+               step.kind == Kind::kAttach ? std::set<std::string>{"attach", "gripper", "payload"}
                                           : std::set<std::string>{"detach"},
                at);
       if (!value.is_string() || value.get<std::string>().empty()) {
@@ -187,6 +187,31 @@ TaskSpecStep ReadStep(const json& item, int index, const std::string& file, cons
           throw InputError(at +
                            ": no gripper links: give the attach a 'gripper' or the task one "
                            "(the arm bodies the part touches where it is held)");
+        }
+        if (item.contains("payload")) {
+          const json& payload = item["payload"];
+          const std::string where = at + ": 'payload'";
+          if (!payload.is_object()) {
+            throw InputError(where + " must be {\"mass\": KG, \"cog\": [x, y, z]}");
+          }
+          OnlyKeys(payload, {"mass", "cog"}, where);
+          const double mass = Number(payload, "mass", where);
+          if (!(mass > 0) || mass > 100)
+            throw InputError(where + ": 'mass' must be in (0, 100] kg");
+          step.payload_mass = mass;
+          if (payload.contains("cog")) {
+            const json& cog = payload["cog"];
+            if (!cog.is_array() || cog.size() != 3) {
+              throw InputError(where + ": 'cog' must be 3 numbers (metres, the flange frame)");
+            }
+            for (int i = 0; i < 3; ++i) {
+              if (!cog[i].is_number() || !std::isfinite(cog[i].get<double>()) ||
+                  std::abs(cog[i].get<double>()) > 10) {
+                throw InputError(where + ": 'cog' must hold finite numbers within 10 m");
+              }
+              step.payload_cog[i] = cog[i].get<double>();
+            }
+          }
         }
       }
       break;

@@ -16,6 +16,9 @@
 //      {"sleep": S}                            seconds
 //      {"attach": "OBJECT", "gripper": [...]}  the scene body (its geoms) or geom OBJECT moves with
 //                                              the TCP from here on
+//        "payload": {"mass": KG, "cog": [x, y, z]}  (optional) its mass and centre of gravity in
+//                                              the tool flange frame (m); default: the body's
+//                                              MJCF inertial (a geom object must give it)
 //      {"detach": "OBJECT"}                    ... and stays where it is let go
 //    ]}
 // Every error names the file, the step's index and the field.
@@ -59,6 +62,9 @@ struct TaskSpecStep {
   double seconds = 0.0;
   std::string object;
   std::vector<std::string> gripper;
+  // attach: the part's payload as the task gives it (empty: from the model's inertial).
+  std::optional<double> payload_mass;
+  Eigen::Vector3d payload_cog = Eigen::Vector3d::Zero();
 };
 
 struct TaskSpec {
