@@ -94,6 +94,10 @@ void RegisterSend(CLI::App& root, Commands& commands) {
                 "Send although a program is paused on the controller (it is replaced)");
   app->add_flag("--allow-old-controller", o->allow_old_controller,
                 "Send a guarded program to controller software its guard is not confirmed on");
+  app->add_option("--robot-api-port", o->robot_api_port,
+                  "PolyScope X's Robot API port (HTTP; its remote control and stop)")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
   app->add_option("--dashboard-port", o->dashboard_port, "Dashboard server port")
       ->check(CLI::Range(1, 65535))
       ->capture_default_str();

@@ -2101,6 +2101,7 @@ void InitModule(py::module_& m) {
         integer("port", &request.port, 1, 65535);
         integer("rtde_port", &request.rtde_port, 1, 65535);
         integer("dashboard_port", &request.dashboard_port, 1, 65535);
+        integer("robot_api_port", &request.robot_api_port, 1, 65535);
         real("timeout", &request.timeout, 0.001, 600.0);
         real("tolerance", &request.tolerance, 0.0, kMaxStartTolerance);
         real("tube", &request.tube, 0.0, 1.0);
@@ -2174,7 +2175,8 @@ void InitModule(py::module_& m) {
       "'stop_confirmed' (follow=True: a stop after a fault or a lost sight, and whether RTDE\n"
       "confirmed it; an unconfirmed stop also warns, RuntimeWarning) and 'log' (arrays t,\n"
       "actual_q, target_q, distance of the samples followed with follow=True). options:\n"
-      "port (30002), rtde_port (30004), dashboard_port (29999), timeout (2.0), scene,\n"
+      "port (30002), rtde_port (30004), dashboard_port (29999), robot_api_port (80, PolyScope X),\n"
+      "timeout (2.0), scene,\n"
       "tolerance, tube, tcp_tolerance (0.002 m), tcp_tolerance_rad (0.01), start_timeout,\n"
       "follow_silence and stop_deadline (the program's certified follow tube's: follow=True\n"
       "needs a program exported with follow_tube), replace (False: a paused program is\n"

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <regex>
 #include <sstream>
@@ -20,12 +21,28 @@ void BeDouble(std::string* out, double v) {
   std::memcpy(&bits, &v, 8);
   Be(out, bits, 8);
 }
+// RTDE (UR's "Real-Time Data Exchange (RTDE) Guide", and its Python client rtde.py's
+// serialize.py): a package is uint16 size (header included), uint8 type, payload; big-endian
+// throughout. 'V' request protocol version: uint16 version -> uint8 accepted; 'v' get URControl
+// version -> uint32 major, minor, bugfix, build; 'O' setup outputs: double frequency, the
+// variable names comma-separated -> uint8 output recipe id, the types comma-separated
+// ("NOT_FOUND" for an unknown name); 'S' start -> uint8 accepted; 'P' pause -> uint8 accepted;
+// 'U' data package: uint8 recipe id, then each output in order (DOUBLE 8 bytes, VECTOR6D 6
+// doubles, UINT32 and INT32 4 bytes).
 std::string RtdePackage(char type, const std::string& payload) {
   std::string out;
   Be(&out, payload.size() + 3, 2);
   out.push_back(type);
   return out + payload;
 }
+// The secondary interface (UR's "Client Interfaces" document, its primary/secondary message
+// tables, and URCL's primary_interface parsers): a package is int32 size (header included),
+// uint8 package type, payload. Robot messages are type 20: uint64 timestamp, int8 source,
+// uint8 robot message type, then by type (Message below): 3 version: uint8 project name length,
+// the name, uint8 major, uint8 minor, int32 bugfix, int32 build, the build date; 6 error code:
+// int32 code, int32 argument, int32 report level, uint32 data type, uint32 data, the text;
+// 10 runtime exception: int32 line, int32 column, the text. Type 16 is a robot state package
+// (its sub-packages; the fake sends an empty body of 40 bytes a client must skip).
 std::string SecondaryPackage(std::uint8_t type, const std::string& payload) {
   std::string out;
   Be(&out, payload.size() + 5, 4);
@@ -90,16 +107,21 @@ FakeController::FakeController(FakeControllerOptions options) : o_(std::move(opt
   secondary_thread_ = std::thread([this] { ServeSecondary(); });
   dashboard_ = std::make_unique<LoopbackListener>();
   dashboard_port_ = dashboard_->port();
-  if (o_.dashboard) {
+  if (o_.dashboard && !o_.robot_api) {
     dashboard_thread_ = std::thread([this] { ServeDashboard(); });
   } else {
     dashboard_.reset();  // the port was free a moment ago; now nobody listens on it
+  }
+  if (o_.robot_api) {
+    robot_api_ = std::make_unique<LoopbackListener>();
+    robot_api_thread_ = std::thread([this] { ServeRobotApi(); });
   }
 }
 
 FakeController::~FakeController() {
   stop_ = true;
-  for (std::thread* t : {&rtde_thread_, &secondary_thread_, &dashboard_thread_}) {
+  for (std::thread* t :
+       {&rtde_thread_, &secondary_thread_, &dashboard_thread_, &robot_api_thread_}) {
     if (t->joinable()) t->join();
   }
   if (secondary_fd_ >= 0) close(secondary_fd_);
@@ -454,6 +476,10 @@ void FakeController::ServeSecondary() {
   }
 }
 
+// The dashboard server (UR's "Dashboard Server" manuals for CB3 and e-Series): a welcome line
+// "Connected: Universal Robots Dashboard Server", then one command line, one reply line ("stop"
+// -> "Stopped", "is in remote control" -> "true"/"false" from 5.6; an unknown command ->
+// "could not understand: '...'").
 void FakeController::ServeDashboard() {
   while (!stop_) {
     const int fd = AcceptWithin(dashboard_->fd(), 100);
@@ -488,6 +514,66 @@ void FakeController::ServeDashboard() {
         SendAll(fd, reply + "\n");
       }
     }
+    close(fd);
+  }
+}
+
+// HTTP/1.1 as RFC 9112 writes it: a request line, header fields, a blank line, a body of
+// Content-Length bytes; the reply's status line, fields and body (or chunks: a hex size line, the
+// chunk, CRLF; a zero size last). The Robot API's paths and bodies as UR's client library calls
+// them (DashboardClientImplX: GET /system/v1/controlmode -> {"mode": ...}, PUT
+// /program/v1/state {"action": "stop"}), under /universal-robots/robot-api.
+void FakeController::ServeRobotApi() {
+  const std::string base = "/universal-robots/robot-api";
+  while (!stop_) {
+    const int fd = AcceptWithin(robot_api_->fd(), 100);
+    if (fd < 0) continue;
+    std::string in;
+    char buf[2048];
+    std::size_t head_end = std::string::npos;
+    std::size_t length = 0;
+    while (!stop_) {
+      if (!Readable(fd, 50)) continue;
+      const ssize_t n = read(fd, buf, sizeof buf);
+      if (n <= 0) break;
+      in.append(buf, static_cast<std::size_t>(n));
+      if (head_end == std::string::npos && (head_end = in.find("\r\n\r\n")) != std::string::npos) {
+        const std::size_t at = in.find("Content-Length: ");
+        if (at != std::string::npos && at < head_end) length = std::stoul(in.substr(at + 16));
+      }
+      if (head_end != std::string::npos && in.size() >= head_end + 4 + length) break;
+    }
+    if (head_end == std::string::npos) {
+      close(fd);
+      continue;
+    }
+    const std::string line = in.substr(0, in.find("\r\n"));
+    const std::string body = in.substr(head_end + 4, length);
+    std::string reply;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const std::string method = line.substr(0, line.find(' '));
+      const std::string path =
+          line.substr(line.find(' ') + 1, line.rfind(' ') - line.find(' ') - 1);
+      commands_.push_back(method + " " + path.substr(path.rfind(base, 0) == 0 ? base.size() : 0) +
+                          (body.empty() ? "" : " " + body));
+      if (method == "GET" && path == base + "/system/v1/controlmode") {
+        const std::string json = "{\"mode\": \"" + o_.control_mode + "\"}";
+        char size[16];
+        std::snprintf(size, sizeof size, "%zx", json.size());
+        reply =
+            "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nTransfer-Encoding: "
+            "chunked\r\n\r\n" +
+            std::string(size) + "\r\n" + json + "\r\n0\r\n\r\n";
+      } else if (method == "PUT" && path == base + "/program/v1/state" &&
+                 body.find("\"stop\"") != std::string::npos) {
+        if (!o_.ignore_stop && !stopping_) BeginStop("robot api", o_.dashboard_decel);
+        reply = "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 2\r\n\r\n{}";
+      } else {
+        reply = "HTTP/1.1 404 Not Found\r\nContent-Length: 0\r\n\r\n";
+      }
+    }
+    SendAll(fd, reply);
     close(fd);
   }
 }

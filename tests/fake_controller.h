@@ -23,7 +23,9 @@
 
 namespace urplan::testing {
 
-// The controllers' encodings, written here independently of urplan's client (src/io): big-endian
+// The controllers' encodings, written here independently of urplan's client (src/io) from UR's
+// documented layouts (cited in fake_controller.cc beside each; tests/secondary_test.cc decodes
+// byte strings typed from those layouts, not from this encoder): big-endian
 // fields, an RTDE package (uint16 size, type, payload), a secondary-interface package (int32
 // size, uint8 type, payload). The test fakes and tests share them.
 void Be(std::string* out, std::uint64_t v, int bytes);
@@ -69,6 +71,11 @@ struct FakeControllerOptions {
   // time), so that a client's reaction is what a real controller would see; otherwise it
   // streams as fast as the client reads (simulated time, no verdict on a wall clock).
   bool paced = false;
+  // PolyScope X (set `version` to 10.x too): no dashboard server; the Robot API over HTTP
+  // answers GET .../system/v1/controlmode with {"mode": control_mode} (chunked) and takes PUT
+  // .../program/v1/state {"action": "stop"} (URCL's DashboardClientImplX's two calls).
+  bool robot_api = false;
+  std::string control_mode = "REMOTE";
 };
 
 // A stop as the fake carried it out: the joints' speeds when it came (the leading axis'), how
@@ -89,6 +96,7 @@ class FakeController {
   int secondary_port() const { return secondary_.port(); }
   // Without a dashboard server: a port that nobody listens on.
   int dashboard_port() const { return dashboard_port_; }
+  int robot_api_port() const { return robot_api_ ? robot_api_->port() : 0; }
 
   // Every program received on the secondary port, in order; every dashboard command.
   std::vector<std::string> programs() const;
@@ -106,6 +114,7 @@ class FakeController {
   void ServeRtde();
   void ServeSecondary();
   void ServeDashboard();
+  void ServeRobotApi();
   void Session(int fd);
   void Take(const std::string& program, int fd);
   // The program's state at simulated time t (seconds since it started playing).
@@ -114,7 +123,7 @@ class FakeController {
 
   FakeControllerOptions o_;
   LoopbackListener rtde_, secondary_;
-  std::unique_ptr<LoopbackListener> dashboard_;
+  std::unique_ptr<LoopbackListener> dashboard_, robot_api_;
   int dashboard_port_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<int> sessions_{0};
@@ -139,7 +148,7 @@ class FakeController {
   std::vector<FakeStop> stops_;
   void BeginStop(const std::string& by, double decel);
   std::vector<std::string> programs_, commands_;
-  std::thread rtde_thread_, secondary_thread_, dashboard_thread_;
+  std::thread rtde_thread_, secondary_thread_, dashboard_thread_, robot_api_thread_;
 };
 
 }  // namespace urplan::testing

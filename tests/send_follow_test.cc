@@ -65,6 +65,9 @@ class SendFollow : public ::testing::Test {
                                      std::to_string(c.dashboard_port()),
                                      // Room for a busy machine: every time below is the fake's.
                                      "--timeout", "20", "--follow-silence", silence};
+    if (c.robot_api_port() > 0) {
+      args.insert(args.end(), {"--robot-api-port", std::to_string(c.robot_api_port())});
+    }
     args.insert(args.end(), extra.begin(), extra.end());
     return RunCli(args);
   }
@@ -504,6 +507,66 @@ TEST_F(SendFollow, ATaskProgramsPayloadNeedsSoftwareThatSetsIt) {
                                    "software 5.9.4.1; nothing sent"));
       EXPECT_TRUE(c.programs().empty());
     }
+  }
+}
+
+// PolyScope X has no dashboard server: remote control and the stop go through its Robot API
+// where the software has them (the control mode from 10.12, the stop from 10.11); before, the
+// remote control is not checked (a note) and only a stopj program stops a followed run.
+TEST_F(SendFollow, PolyScopeXIsAskedAndStoppedThroughItsRobotApi) {
+  struct Case {
+    std::array<std::uint32_t, 4> version;
+    std::string mode;
+    int exit;
+    std::string said, stopped_by;
+  };
+  const std::vector<Case> cases = {
+      {{10, 12, 0, 1}, "REMOTE", 1, "", "Robot API stop"},
+      {{10, 12, 0, 1},
+       "LOCAL",
+       1,
+       "the robot is not in remote control (PolyScope X's Robot API says 'LOCAL')",
+       ""},
+      {{10, 11, 0, 1},
+       "REMOTE",
+       1,
+       "PolyScope X 10.11.0 cannot say whether the robot is in remote control",
+       "Robot API stop"},
+      {{10, 8, 0, 1},
+       "REMOTE",
+       1,
+       "has no dashboard server and no Robot API stop (from 10.11): only a stopj program",
+       "stopj program (PolyScope X 10.8 has no Robot API stop"},
+  };
+  for (const Case& k : cases) {
+    FakeControllerOptions o = AtStart();
+    o.version = k.version;
+    o.robot_api = true;
+    o.control_mode = k.mode;
+    o.fault = Fault::kDrift;
+    o.at = 1.0;
+    FakeController c(o);
+    const auto r = Send(c, {"--follow"});
+    const std::string name = std::to_string(k.version[1]) + " " + k.mode;
+    EXPECT_EQ(r.exit_code, k.exit) << name << ": " << r.err;
+    if (!k.said.empty()) EXPECT_THAT(r.err, HasSubstr(k.said)) << name;
+    if (k.stopped_by.empty()) {
+      EXPECT_TRUE(c.programs().empty()) << name;  // refused before sending
+      continue;
+    }
+    EXPECT_THAT(r.err, HasSubstr("the arm left the certified path")) << name;
+    EXPECT_THAT(r.err, HasSubstr("stopped by " + k.stopped_by)) << name;
+    EXPECT_THAT(r.err, HasSubstr(", confirmed")) << name;
+    const std::vector<std::string> commands = c.dashboard_commands();
+    const bool asks = k.version[1] >= 12, stops = k.version[1] >= 11;
+    EXPECT_EQ(std::count(commands.begin(), commands.end(), "GET /system/v1/controlmode"),
+              asks ? 1 : 0)
+        << name;
+    EXPECT_EQ(std::count(commands.begin(), commands.end(),
+                         "PUT /program/v1/state {\"action\": \"stop\"}"),
+              stops ? 1 : 0)
+        << name;
+    EXPECT_EQ(c.programs().size(), stops ? 1u : 2u) << name;  // the stopj program otherwise
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "src/app/task.h"
 #include "src/io/dashboard.h"
+#include "src/io/robot_api.h"
 #include "src/io/script_stamp.h"
 #include "src/io/secondary.h"
 #include "src/io/task_program.h"
@@ -57,15 +58,27 @@ const std::vector<std::string> kRunOutputs = {"timestamp",     "actual_q",   "ta
 // message saying why (seconds).
 constexpr double kStoppedDrain = 0.25;
 
-std::string StopProgram(const SendRequest& o, double deadline, double decel) {
+std::string StopProgram(const SendRequest& o, double deadline, double decel,
+                        const std::array<std::uint32_t, 4>& version) {
   std::string why;
-  try {
-    dashboard::Client dash(o.host, o.dashboard_port, deadline);
-    const std::string reply = dash.Command("stop");
-    if (reply.rfind("Stopped", 0) == 0) return "dashboard stop";
-    why = "the dashboard server answered '" + reply + "'";
-  } catch (const NetworkError& e) {
-    why = e.what();
+  if (version[0] >= 10) {
+    // PolyScope X: no dashboard server; the Robot API's stop from 10.11.
+    if (robot_api::HasStop(version[0], version[1])) {
+      why = robot_api::StopProgram(o.host, o.robot_api_port, deadline);
+      if (why.empty()) return "Robot API stop";
+    } else {
+      why = "PolyScope X " + std::to_string(version[0]) + "." + std::to_string(version[1]) +
+            " has no Robot API stop (it came with 10.11)";
+    }
+  } else {
+    try {
+      dashboard::Client dash(o.host, o.dashboard_port, deadline);
+      const std::string reply = dash.Command("stop");
+      if (reply.rfind("Stopped", 0) == 0) return "dashboard stop";
+      why = "the dashboard server answered '" + reply + "'";
+    } catch (const NetworkError& e) {
+      why = e.what();
+    }
   }
   try {
     const auto until = DeadlineIn(deadline);
@@ -397,7 +410,37 @@ SendOutcome SendProgram(const SendRequest& o) {
   }
   // e-Series and later run a program from the secondary interface only in remote control.
   nlohmann::ordered_json remote = nullptr;
-  if (version[0] >= 5) {
+  if (version[0] >= 10) {
+    // PolyScope X: the Robot API says it from 10.12; before that nothing can, and before 10.11
+    // only a stopj program can stop a followed run.
+    const std::string software = std::to_string(version[0]) + "." + std::to_string(version[1]) +
+                                 "." + std::to_string(version[2]);
+    if (robot_api::HasControlMode(version[0], version[1])) {
+      try {
+        const std::string mode = robot_api::ControlMode(o.host, o.robot_api_port, o.timeout);
+        remote = mode;
+        if (mode != "REMOTE") {
+          return Refuse(out, "the robot is not in remote control (PolyScope X's Robot API says '" +
+                                 mode +
+                                 "'): the controller would not run the program; switch it to "
+                                 "remote control on the pendant; nothing sent");
+        }
+      } catch (const NetworkError& e) {
+        out.notes.push_back(std::string("cannot ask PolyScope X's Robot API whether the robot is "
+                                        "in remote control: ") +
+                            e.what());
+      }
+    } else {
+      out.notes.push_back("PolyScope X " + software +
+                          " cannot say whether the robot is in remote control (the Robot API "
+                          "says it from 10.12): not checked");
+    }
+    if (o.follow && !robot_api::HasStop(version[0], version[1])) {
+      out.notes.push_back("PolyScope X " + software +
+                          " has no dashboard server and no Robot API stop (from 10.11): only a "
+                          "stopj program can stop the followed run");
+    }
+  } else if (version[0] >= 5) {
     try {
       dashboard::Client dash(o.host, o.dashboard_port, o.timeout);
       const std::string reply = dash.Command("is in remote control");
@@ -674,7 +717,7 @@ SendOutcome SendProgram(const SendRequest& o) {
     }
     if (!out.samples.empty()) out.stop_travel = out.samples.back().distance;
     const auto decided = std::chrono::steady_clock::now();
-    stopped_by = StopProgram(o, follow.stop_deadline, follow.decel);
+    stopped_by = StopProgram(o, follow.stop_deadline, follow.decel, version);
     reaction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - decided).count();
     out.stop_sent = stopped_by.rfind("not stopped", 0) != 0;
     // The computed stopping time (the reaction and stopj's deceleration from the part's peak

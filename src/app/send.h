@@ -44,6 +44,7 @@ struct SendRequest {
   bool allow_old_controller = false;  // send a guarded program to unconfirmed software
   bool replace = false;               // replace a paused (pausing, resuming) program (--replace)
   int dashboard_port = 29999;
+  int robot_api_port = 80;  // PolyScope X's Robot API (src/io/robot_api.h), its HTTP port
   // Controller seconds the program may take to start (0: `timeout`), and beyond its planned
   // duration to finish.
   double start_timeout = 0.0;
