@@ -503,6 +503,11 @@ py::dict CheckBatch(const std::shared_ptr<const Scene>& scene, const Path& qs, d
     options.padding = padding;
     CollisionChecker checker(scene, options);
     for (std::size_t i = 0; i < qs.size(); ++i) {
+      // Ctrl-C between blocks of rows (KeyboardInterrupt, as Python code would raise it).
+      if (i % 4096 == 4095) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      }
       const ConfigurationCheck check = CheckConfiguration(checker, qs[i]);
       v[i] = check.valid;
       w[i] = check.within_limits;
@@ -1012,59 +1017,164 @@ PyTrajectory PlanArg(py::handle scene_arg, py::handle start_arg, py::handle goal
 
 // plan_many: every (start, goal) pair with the same planner and options, on `threads` C++
 // threads with the GIL released; the trajectories in order, each as plan() gives it.
+// plan_many: one result per row, each with its own status; rows plan with seeds[i] (default
+// seed + i); a progress callback and Ctrl-C are served on the calling thread every 0.1 s while
+// `threads` C++ threads plan with the GIL released, and an interrupt stops the plans at their
+// next poll and returns what finished.
 py::list PlanManyArg(py::handle scene_arg, py::handle starts_arg, py::handle goals_arg,
                      py::handle planner_arg, py::handle seed, py::handle time_limit,
-                     py::handle threads_arg, const py::kwargs& kwargs) {
+                     py::handle threads_arg, py::handle seeds_arg, py::handle progress,
+                     const py::kwargs& kwargs) {
   const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
   const bool deg = kwargs.contains("deg") && BoolArg(kwargs["deg"], "deg");
   const Path starts = Radians(BatchArg(starts_arg, "starts"), deg);
   const Path goals = Radians(BatchArg(goals_arg, "goals"), deg);
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    py_scene->scene()->RequireWithinLimits(starts[i], "starts[" + std::to_string(i) + "]", deg);
-  }
-  for (std::size_t i = 0; i < goals.size(); ++i) {
-    py_scene->scene()->RequireWithinLimits(goals[i], "goals[" + std::to_string(i) + "]", deg);
-  }
   if (starts.size() != goals.size()) {
     throw InputError("starts and goals must have as many rows: " + std::to_string(starts.size()) +
                      " and " + std::to_string(goals.size()));
   }
+  const std::size_t n = starts.size();
   const int threads = static_cast<int>(IntArg(threads_arg, "threads", 1, 256));
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr())) {
+    throw ArgumentTypeError("progress must be a callable progress(done, total), or None");
+  }
   PlanRequest request;
   py::kwargs settings;
   for (const auto& [key, value] : kwargs) {
     if (py::str(key).cast<std::string>() != "deg") settings[key] = value;
   }
   PlannerRequestArg(planner_arg, seed, time_limit, settings, &request);
-  std::vector<PlanOutcome> outcomes(starts.size());
-  std::vector<std::string> errors(starts.size());
+  std::vector<std::uint64_t> seeds(n);
+  if (seeds_arg.is_none()) {
+    for (std::size_t i = 0; i < n; ++i) seeds[i] = request.options.seed + i;
+  } else {
+    if (!py::isinstance<py::sequence>(seeds_arg) || py::isinstance<py::str>(seeds_arg)) {
+      throw ArgumentTypeError("seeds must be a sequence of one seed per row, or None");
+    }
+    const py::sequence list = py::reinterpret_borrow<py::sequence>(seeds_arg);
+    if (static_cast<std::size_t>(py::len(list)) != n) {
+      throw InputError("seeds must have one seed per row: " + std::to_string(py::len(list)) +
+                       " for " + std::to_string(n) + " rows");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      seeds[i] = static_cast<std::uint64_t>(IntArg(list[i], "seeds[" + std::to_string(i) + "]", 0,
+                                                   std::numeric_limits<long long>::max()));
+    }
+  }
+  // A row outside the limits is that row's status, not the batch's exception.
+  std::vector<std::string> refused(n);
+  std::vector<PlanStatus> refused_status(n, PlanStatus::kInvalidStart);
+  for (std::size_t i = 0; i < n; ++i) {
+    try {
+      py_scene->scene()->RequireWithinLimits(starts[i], "starts[" + std::to_string(i) + "]", deg);
+    } catch (const InputError& e) {
+      refused[i] = e.what();
+      continue;
+    }
+    try {
+      py_scene->scene()->RequireWithinLimits(goals[i], "goals[" + std::to_string(i) + "]", deg);
+    } catch (const InputError& e) {
+      refused[i] = e.what();
+      refused_status[i] = PlanStatus::kInvalidGoal;
+    }
+  }
+  std::vector<PlanOutcome> outcomes(n);
+  std::vector<std::string> errors(n);
+  std::vector<char> ran(n, 0);
+  std::atomic<bool> interrupted{false};
+  std::atomic<std::size_t> next{0}, done{0};
+  std::optional<py::error_already_set> pending;  // raised once the threads have stopped
+  request.options.stop = request.options.stop || StopCondition::When([&interrupted] {
+                           return interrupted.load(std::memory_order_relaxed);
+                         });
   {
     py::gil_scoped_release release;
-    std::atomic<std::size_t> next{0};
     auto work = [&] {
-      for (std::size_t i = next++; i < starts.size(); i = next++) {
-        try {
-          outcomes[i] = Plan(py_scene->scene(), starts[i], goals[i], request);
-        } catch (const std::exception& e) {
-          errors[i] = e.what();
+      for (std::size_t i = next++; i < n; i = next++) {
+        if (interrupted) break;
+        if (refused[i].empty()) {
+          PlanRequest row = request;
+          row.options.seed = seeds[i];
+          try {
+            outcomes[i] = Plan(py_scene->scene(), starts[i], goals[i], row);
+          } catch (const std::exception& e) {
+            errors[i] = e.what();
+          }
+          ran[i] = 1;
         }
+        ++done;
       }
     };
     std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(threads, static_cast<int>(starts.size())); ++t) {
+    for (int t = 0; t < std::min<int>(threads, static_cast<int>(std::max<std::size_t>(n, 1)));
+         ++t) {
       pool.emplace_back(work);
     }
-    work();
+    // The calling thread serves the progress callback and Ctrl-C until every row is done; an
+    // interrupt lets no row start and stops the running ones at their next poll.
+    std::size_t reported = static_cast<std::size_t>(-1);
+    while (done < n) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      py::gil_scoped_acquire acquire;
+      try {
+        if (PyErr_CheckSignals() != 0) {
+          if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) throw py::error_already_set();
+          PyErr_Clear();
+          interrupted = true;
+          next = n;
+          break;
+        }
+        if (!progress.is_none() && done != reported) {
+          reported = done;
+          progress(reported, n);
+        }
+      } catch (py::error_already_set& e) {
+        // Ctrl-C while the callback ran is Ctrl-C; another exception (a signal handler's, the
+        // callback's) stops the plans and is raised once they have.
+        if (!e.matches(PyExc_KeyboardInterrupt)) pending.emplace(std::move(e));
+        interrupted = true;
+        next = n;
+        break;
+      }
+    }
     for (std::thread& t : pool) t.join();
   }
+  if (pending) throw std::move(*pending);
+  if (!progress.is_none() && !interrupted) progress(n, n);
   py::list out;
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    if (!errors[i].empty()) throw InputError("problem " + std::to_string(i) + ": " + errors[i]);
-    const PlanResult& result = outcomes[i].result;
-    if (result.status == PlanStatus::kInvalidStart || result.status == PlanStatus::kInvalidGoal) {
-      throw InputError("problem " + std::to_string(i) + ": " + result.message);
+  std::size_t finished = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    PyTrajectory t;
+    if (!refused[i].empty() || !errors[i].empty() || !ran[i]) {
+      PlanOutcome empty;
+      empty.result.status = refused_status[i];
+      const auto& names = py_scene->scene()->joint_names();
+      empty.trajectory.joint_names.assign(names.begin(), names.end());
+      t = TrajectoryOf(py_scene, std::move(empty), request);
+      t.status = !refused[i].empty()  ? ToString(refused_status[i])
+                 : !errors[i].empty() ? "error"
+                                      : "interrupted";
+      t.message = !refused[i].empty()  ? refused[i]
+                  : !errors[i].empty() ? errors[i]
+                                       : "not planned: the batch was interrupted (Ctrl-C)";
+    } else {
+      const bool stopped = interrupted && outcomes[i].result.status == PlanStatus::kTimeout;
+      t = TrajectoryOf(py_scene, std::move(outcomes[i]), request);
+      if (stopped) {
+        t.status = "interrupted";
+        t.message = "stopped by Ctrl-C before its time limit";
+      } else {
+        ++finished;
+      }
     }
-    out.append(py::cast(TrajectoryOf(py_scene, std::move(outcomes[i]), request)));
+    if (t.file.stats.is_object()) t.file.stats["status"] = t.status;
+    out.append(py::cast(std::move(t)));
+  }
+  if (interrupted) {
+    const std::string text = "urplan.plan_many: interrupted (Ctrl-C): " + std::to_string(finished) +
+                             " of " + std::to_string(n) +
+                             " rows finished; the others are 'interrupted'";
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) < 0) throw py::error_already_set();
   }
   return out;
 }
@@ -1647,7 +1757,10 @@ void InitModule(py::module_& m) {
            "check(q, padding=0.0) -> CheckResult: joint limits, contacts and clearance of a\n"
            "configuration (radians), as `urplan check`. With q of shape (N, 6): a dict of\n"
            "arrays 'valid', 'within_limits' (bool) and 'clearance' (N,), computed with the GIL\n"
-           "released. deg=True: q in degrees (and the limit messages).")
+           "released (Ctrl-C raises KeyboardInterrupt within 4096 rows). deg=True: q in degrees\n"
+           "(and the limit messages). padding 0 is contact itself; plan() keeps 1 mm by default\n"
+           "(its padding=0.001), so a configuration valid here may be closer than a plan allows:\n"
+           "check(q, padding=0.001) asks what plan() asks.")
       .def("fk", Discarding(&FkQuery), py::arg("q"), py::arg("site") = py::none(),
            py::arg("deg") = false,
            "fk(self, q, site=None, deg=False)\n--\n\n"
@@ -2186,14 +2299,20 @@ void InitModule(py::module_& m) {
       "input.");
   m.def("plan_many", &PlanManyArg, py::arg("scene"), py::arg("starts"), py::arg("goals"),
         py::arg("planner") = "rrt-connect", py::arg("seed") = 1, py::arg("time_limit") = 5.0,
-        py::arg("threads") = 1,
+        py::arg("threads") = 1, py::arg("seeds") = py::none(), py::arg("progress") = py::none(),
         "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0, threads=1, "
-        "**options)\n--\n\n"
+        "seeds=None, progress=None, **options)\n--\n\n"
         "plan_many(scene, starts, goals, planner='rrt-connect', seed=1, time_limit=5.0,\n"
-        "threads=1, **options) -> list[Trajectory]: plan() for every row of starts and goals\n"
-        "((N, 6) each, joint goals) with the same planner and options, on `threads` C++ threads\n"
-        "with the GIL released; the trajectories in order, each equal to plan()'s. Raises\n"
-        "InputError naming the row for an invalid start or goal.");
+        "threads=1, seeds=None, progress=None, **options) -> list[Trajectory]: plan() for\n"
+        "every row of starts and goals ((N, 6) each, joint goals) with the same planner and\n"
+        "options, on `threads` C++ threads with the GIL released. One result per row, in\n"
+        "order, each with its own .status and .message: a row outside the limits is\n"
+        "'invalid_start' or 'invalid_goal', one in collision the planner's status, an error\n"
+        "'error'; no row raises for the batch. Row i plans with seeds[i], by default seed + i\n"
+        "(plan(scene, starts[i], goals[i], seed=seed + i) gives the same path). progress:\n"
+        "progress(done, total), called on this thread about every 0.1 s. Ctrl-C stops the\n"
+        "plans at their next poll and returns what finished (the rest 'interrupted', with a\n"
+        "RuntimeWarning). Raises InputError for starts and goals of different lengths.");
   m.def("planners", &PlannerNames,
         "planners()\n--\n\n"
         "The planner names plan() takes.");

@@ -146,11 +146,59 @@ def test_plan_many_equals_plan_one_by_one(problem):
     for threads in (1, 2):
         many = urplan.plan_many(problem.scene, starts, goals, seed=5, threads=threads)
         assert len(many) == 3
-        for i, t in enumerate(many):
-            assert t == urplan.plan(problem.scene, starts[i], goals[i], seed=5)
+        for i, t in enumerate(many):  # row i plans with seed + i
+            assert t == urplan.plan(problem.scene, starts[i], goals[i], seed=5 + i)
+    # Seeds given per row; the same seed for identical rows gives identical paths.
+    same = urplan.plan_many(problem.scene, starts[[0, 0]], goals[[0, 0]], seeds=[9, 9])
+    assert same[0] == same[1] == urplan.plan(problem.scene, starts[0], goals[0], seed=9)
+    with pytest.raises(ValueError, match="seeds must have one seed per row: 1 for 3 rows"):
+        urplan.plan_many(problem.scene, starts, goals, seeds=[1])
+    # A bad row is that row's status; the others keep their results.
     bad = goals.copy()
     bad[2, 2] = 3.5  # the elbow beyond its limit
-    with pytest.raises(ValueError, match=r"goals\[2\]: elbow_joint = 3.5 is outside"):
-        urplan.plan_many(problem.scene, starts, bad, threads=2)
+    rows = urplan.plan_many(problem.scene, starts, bad, seed=5, threads=2)
+    assert [t.status for t in rows] == ["solved", "solved", "invalid_goal"]
+    assert "goals[2]: elbow_joint = 3.5 is outside" in rows[2].message
+    assert rows[0] == urplan.plan(problem.scene, starts[0], goals[0], seed=5)
+    collide = np.array(problem.start)
+    collide[1] = -0.2  # the shoulder lifted into the table
+    if not problem.scene.check(collide).valid:
+        rows = urplan.plan_many(problem.scene, [collide], [problem.goal])
+        assert rows[0].status == "invalid_start" and rows[0].message
     with pytest.raises(ValueError, match="starts and goals must have as many rows"):
         urplan.plan_many(problem.scene, starts, goals[:2])
+    with pytest.raises(TypeError, match="progress must be a callable"):
+        urplan.plan_many(problem.scene, starts, goals, progress=3)
+
+
+def test_plan_many_reports_progress_and_keeps_what_finished_on_ctrl_c(problem):
+    starts = np.array([problem.start] * 6)
+    goals = np.array([problem.goal] * 6)
+    calls = []
+    rows = urplan.plan_many(problem.scene, starts, goals, threads=2,
+                            progress=lambda done, total: calls.append((done, total)))
+    assert all(t.status == "solved" for t in rows)
+    assert calls[-1] == (6, 6) and all(total == 6 for _, total in calls)
+    assert [done for done, _ in calls] == sorted(done for done, _ in calls)
+    # Ctrl-C (here raised by the progress callback at its first call, as a SIGINT would arrive
+    # there): the plans stop, no row starts, what finished is kept.
+    n = 3000
+    raised = []
+
+    def interrupt(done, total):
+        raised.append(done)
+        raise KeyboardInterrupt
+
+    import warnings
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        rows = urplan.plan_many(problem.scene, np.array([problem.start] * n),
+                                np.array([problem.goal] * n), threads=1, progress=interrupt)
+    assert len(rows) == n
+    assert {t.status for t in rows} <= {"solved", "interrupted"}
+    if raised:  # the batch outlasted the first poll (0.1 s; on this machine always)
+        assert sum(t.status == "interrupted" for t in rows) >= 1
+        assert any("interrupted (Ctrl-C)" in str(w.message) for w in caught)
+        for i, t in enumerate(rows[:3]):
+            if t.status == "solved":
+                assert t == urplan.plan(problem.scene, problem.start, problem.goal, seed=1 + i)

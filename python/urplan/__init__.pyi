@@ -2,7 +2,7 @@
 # Checked by python/tests/test_typing.py: every public name and signature here matches the
 # module's, and mypy --strict accepts a typed example using them.
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -156,6 +156,8 @@ def plan(scene: Scene, start: Joints, goal: Union[Joints, PoseText, Dict[str, An
          **options: Any) -> Trajectory: ...
 def plan_many(scene: Scene, starts: Batch, goals: Batch, planner: str = "rrt-connect",
               seed: int = 1, time_limit: float = 5.0, threads: int = 1,
+              seeds: Optional[Sequence[int]] = None,
+              progress: Optional[Callable[[int, int], Any]] = None,
               **options: Any) -> List[Trajectory]: ...
 def plan_task(scene: Scene, task: Task, seed: Optional[int] = None,
               planner: Optional[str] = None) -> TaskResult: ...
