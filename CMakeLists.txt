@@ -337,13 +337,18 @@ if(URPLAN_PYTHON)
     COMMAND ${CMAKE_COMMAND} -E copy_if_different
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py" "${URPLAN_PYTHON_DIR}/__init__.py")
   # The copy follows edits of __init__.py without a rebuild of the module.
+  # The example models ship inside the package (urplan.data): mjcf/ as it is in the repository.
   add_custom_target(urplan_python_files ALL
     COMMAND ${CMAKE_COMMAND} -E copy_if_different
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.pyi"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/data.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/py.typed" "${URPLAN_PYTHON_DIR}/"
+    COMMAND ${CMAKE_COMMAND} -E copy_directory "${CMAKE_CURRENT_SOURCE_DIR}/mjcf"
+            "${URPLAN_PYTHON_DIR}/mjcf"
     DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.pyi"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/data.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/py.typed")
   add_dependencies(urplan_python_files _urplan)
 endif()

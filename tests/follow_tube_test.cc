@@ -62,7 +62,16 @@ TEST(FollowTube, RadiiComeFromEachSegmentsPeakSpeed) {
   m.guard = StartGuard{JointVector::Zero(), 0.01};
   const FollowRadii g = FollowTubeRadii(m, t);
   EXPECT_GT(g.start_speed, 0.0);
+  EXPECT_EQ(g.start_speed, r.speed[0]);  // the first segment's, faster than the approach
   EXPECT_NEAR(g.start_radius, 0.01 + t.StopTravel(g.start_speed), 1e-12);
+  // A slow segment before a fast one takes the fast one's speed (the stop may land there).
+  const FollowRadii up = FollowTubeRadii(
+      ProgramMotion::Uniform(
+          Path{JointVector::Zero(), JointVector::Constant(0.01), JointVector::Constant(1.01)},
+          MoveParameters{1.0, 0.5, 0.0, 0.0}),
+      t);
+  EXPECT_NEAR(up.speed[0], 0.5, 1e-12);
+  EXPECT_EQ(up.radius[0], up.radius[1]);
 }
 
 // Every configuration within the radius of a point of the segment keeps the clearance the

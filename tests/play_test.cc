@@ -177,7 +177,7 @@ namespace {
 // moved beside its plan, and its deviation plotted.
 TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
   // A program send can follow: its stop certified (the arm alone, a short slow move, room for
-  // a 2 s silence so that a busy machine is never a lost sight).
+  // a 1 s silence and 0.5 s stop deadlines, so that a busy machine is never a lost sight).
   const std::string arm = SourcePath("mjcf/ur5.xml");
   const std::string moved = Path("arm.json"), program = Path("arm.script");
   ASSERT_EQ(RunCli({"plan", "--scene", arm, "--start", "-150,-80,75,-85,-90,0", "--goal",
@@ -185,7 +185,7 @@ TEST_F(Play, ARunLogIsDrawnBesideThePlanWithItsDeviation) {
                 .exit_code,
             0);
   ASSERT_EQ(RunCli({"export", "--scene", arm, moved, "--out", program, "--v", "0.05",
-                    "--follow-tube", "0.01", "--follow-silence", "2"})
+                    "--follow-tube", "0.01", "--follow-silence", "1", "--stop-deadline", "0.5"})
                 .exit_code,
             0);
   testing::FakeControllerOptions o;

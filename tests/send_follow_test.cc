@@ -28,8 +28,8 @@ using testing::SourcePath;
 using Fault = FakeControllerOptions::Fault;
 
 // The arm alone, on a short move at 0.05 rad/s: room around it for the follow tube the tests
-// certify (a 2 s silence, so that a busy machine is never taken for a lost sight, sweeps
-// 0.065 rad at that speed).
+// certify (a 1 s silence and 0.5 s stop deadlines, so that a busy machine is never taken for a
+// lost sight nor a slow dashboard for a dead one, sweep 0.1 rad at that speed).
 const std::string kScene = SourcePath("mjcf/ur5.xml");
 
 class SendFollow : public ::testing::Test {
@@ -42,7 +42,7 @@ class SendFollow : public ::testing::Test {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     program_ = (dir_->path() / "p.script").string();
     r = RunCli({"export", "--scene", kScene, t, "--out", program_, "--v", "0.05", "--follow-tube",
-                "0.01", "--follow-silence", "2"});
+                "0.01", "--follow-silence", "1", "--stop-deadline", "0.5"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -58,7 +58,7 @@ class SendFollow : public ::testing::Test {
     return o;
   }
   testing::CliResult Send(const FakeController& c, std::vector<std::string> extra = {},
-                          const std::string& silence = "2") {
+                          const std::string& silence = "1") {
     std::vector<std::string> args = {"send", program_, "--host", "127.0.0.1", "--port",
                                      std::to_string(c.secondary_port()), "--rtde-port",
                                      std::to_string(c.rtde_port()), "--dashboard-port",
@@ -401,8 +401,8 @@ TEST_F(SendFollow, AStopDeceleratesAndItsSweepIsMeasuredAgainstTheCertifiedRadiu
     const auto doc = nlohmann::json::parse(r.out);
     const auto& stop = doc["run"]["follow"]["stop"];
     EXPECT_EQ(stop["confirmed"], true);
-    EXPECT_NEAR(stop["certified_radius"].get<double>(), 0.01 + 0.05 * 2.1 + 0.05 * 0.05 / 8, 1e-12);
-    EXPECT_EQ(doc["run"]["follow"]["follow_tube"]["silence"], 2.0);
+    EXPECT_NEAR(stop["certified_radius"].get<double>(), 0.01 + 0.05 * 2.0 + 0.05 * 0.05 / 8, 1e-12);
+    EXPECT_EQ(doc["run"]["follow"]["follow_tube"]["silence"], 1.0);
     const std::vector<RunSample> log = LoadRunLog(Log()).samples;
     ASSERT_GE(log.size(), 3u);
     EXPECT_TRUE(log.back().stopping);
@@ -459,16 +459,16 @@ TEST_F(SendFollow, AFollowOutsideTheCertifiedTubeIsExitTwo) {
   r = Send(c, {"--follow"}, "3");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--follow-silence 3 s is more than"));
-  r = Send(c, {"--follow", "--stop-deadline", "0.2"});
+  r = Send(c, {"--follow", "--stop-deadline", "0.8"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--stop-deadline 0.2 s is more than"));
+  EXPECT_THAT(r.err, HasSubstr("--stop-deadline 0.8 s is more than"));
   r = Send(c, {"--follow", "--tube", "0.00005"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("at least 0.0001 rad (the servo's tracking error at rest"));
   EXPECT_TRUE(c.programs().empty());
   // An edited follow_tube line breaks the stamp: refused as any edit is.
   std::string text = ReadFileBytes(program_);
-  const std::size_t at = text.find("silence=2 ");
+  const std::size_t at = text.find("silence=1 ");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 10, "silence=9 ");
   const std::string edited = dir_->Write("edited.script", text);

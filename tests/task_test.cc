@@ -348,8 +348,11 @@ TEST(TaskFile, BadStepsAreRefusedNamingTheStepAndField) {
               HasSubstr("steps[0] (attach): 'payload': 'mass' must be in (0, 100] kg"));
   EXPECT_THAT(refusal(R"([{"attach": "p", "payload": {"mass": 1, "cog": [0, 0]}}])"),
               HasSubstr("'cog' must be 3 numbers"));
-  EXPECT_THAT(refusal(R"([{"attach": "p", "payload": {"mass": 1, "inertia": 2}}])"),
-              HasSubstr("unknown field 'inertia'"));
+  EXPECT_THAT(refusal(R"([{"attach": "p", "payload": {"mass": 1}}])"),
+              HasSubstr("'cog' is missing"));
+  EXPECT_THAT(
+      refusal(R"([{"attach": "p", "payload": {"mass": 1, "cog": [0, 0, 0], "inertia": 2}}])"),
+      HasSubstr("unknown field 'inertia'"));
   EXPECT_EQ(refusal(R"([{"attach": "p", "payload": {"mass": 1.5, "cog": [0, 0, 0.2]}}])"),
             "accepted");
   EXPECT_THAT(refusal(R"([{"sleep": 1}, {"sleep": 1, "speed": 2}])"),

@@ -28,6 +28,7 @@ if _util.find_spec("numpy") is None:  # pragma: no cover - depends on the interp
         "python3-numpy; for another interpreter: %s -m pip install numpy"
         % (_sys.executable, _sys.executable))
 
+from . import data  # noqa: F401,E402  (the shipped example models)
 from ._urplan import (  # noqa: F401,E402  (re-exported)
     ArgumentTypeError,
     CheckResult,

@@ -72,7 +72,8 @@ std::string StopProgram(const SendRequest& o, double deadline, double decel,
     }
   } else {
     try {
-      dashboard::Client dash(o.host, o.dashboard_port, deadline);
+      // One deadline for the whole exchange: connecting, the welcome line, the reply.
+      dashboard::Client dash(o.host, o.dashboard_port, DeadlineIn(deadline));
       const std::string reply = dash.Command("stop");
       if (reply.rfind("Stopped", 0) == 0) return "dashboard stop";
       why = "the dashboard server answered '" + reply + "'";
@@ -302,6 +303,12 @@ SendOutcome SendProgram(const SendRequest& o) {
   }
   nlohmann::ordered_json pose_check = nullptr, tcp_check = nullptr;
   std::array<std::uint32_t, 4> version{};
+  if (o.no_pose_check && o.follow) {
+    out.notes.push_back(
+        "--no-pose-check: the controller's software was not read, so a stop "
+        "tries the dashboard server and then a stopj program (PolyScope X's "
+        "Robot API is not tried)");
+  }
   if (o.no_pose_check) {
     out.notes.push_back(std::string("--no-pose-check: the arm's pose, the controller's version "
                                     "and its TCP were not read; ") +
@@ -541,6 +548,8 @@ SendOutcome SendProgram(const SendRequest& o) {
   std::string stopped_by;
   bool stop_needed = false;                  // a failure that may leave the program running
   double reaction_s = 0.0, confirm_s = 0.0;  // a stop's command time, its confirmation deadline
+  // --follow, after a stop: the most any sample went beyond the radius certified where it is.
+  double stop_excess = -std::numeric_limits<double>::infinity();
   // --follow: SIGINT and SIGTERM are a stop too (recorded here, acted on in the loop).
   std::optional<CooperativeInterrupts> interrupts;
   if (o.follow) interrupts.emplace();
@@ -715,7 +724,10 @@ SendOutcome SendProgram(const SendRequest& o) {
         }
       }
     }
-    if (!out.samples.empty()) out.stop_travel = out.samples.back().distance;
+    if (!out.samples.empty()) {
+      out.stop_travel = out.samples.back().distance;
+      stop_excess = out.stop_travel - out.stop_certified_radius;
+    }
     const auto decided = std::chrono::steady_clock::now();
     stopped_by = StopProgram(o, follow.stop_deadline, follow.decel, version);
     reaction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - decided).count();
@@ -742,12 +754,26 @@ SendOutcome SendProgram(const SendRequest& o) {
         sample.robot_mode = static_cast<int>(v[4][0]);
         sample.safety_mode = static_cast<int>(v[5][0]);
         sample.part = part;
-        const PathDistance d =
+        PathDistance d =
             part == kOffPath ? DistanceToPath(motion, q) : DistanceToPart(motion, part, q);
+        // The stop may land on the next part (the program went on during the reaction): the
+        // nearer of the two, each against its own certified radius.
+        double excess = d.distance - out.stop_certified_radius;
+        if (part != kOffPath && part + 1 < static_cast<int>(certified_radii.radius.size())) {
+          const PathDistance next = DistanceToPart(motion, part + 1, q);
+          const double next_excess =
+              next.distance - certified_radii.radius[static_cast<std::size_t>(part + 1)];
+          if (next_excess < excess) {
+            excess = next_excess;
+            d = next;
+            sample.part = part + 1;
+          }
+        }
         sample.distance = d.distance;
         sample.joint = d.joint;
         sample.stopping = true;
         out.stop_travel = std::max(out.stop_travel, d.distance);
+        stop_excess = std::max(stop_excess, excess);
         out.samples.push_back(sample);
         double speed = std::numeric_limits<double>::infinity();
         if (last && v[0][0] > last->first) {
@@ -770,10 +796,15 @@ SendOutcome SendProgram(const SendRequest& o) {
       out.failure += "; stopped by " + stopped_by + ", NOT CONFIRMED (" + unconfirmed +
                      Num(" within %g s): the arm may still be moving", confirm_s);
     }
+    out.stop_outside = stop_excess > 0;
     if (out.StopOutsideCertificate()) {
-      out.failure +=
-          Num("; THE STOP WENT %.4f rad FROM THE PATH, ", out.stop_travel) +
-          Num("beyond the %.4f rad its follow tube certified", out.stop_certified_radius);
+      out.failure += Num("; THE STOP WENT %.4f rad FROM THE PATH, ", out.stop_travel) +
+                     Num("%.4f rad beyond the radius its follow tube certified there", stop_excess);
+    }
+    if (reaction_s > 2 * follow.stop_deadline) {
+      out.failure += Num("; the stop took %.3f s to send, ", reaction_s) +
+                     Num("beyond the %.3f s (two stop deadlines) the certificate allows",
+                         2 * follow.stop_deadline);
     }
   }
   out.stopped_by = stopped_by;

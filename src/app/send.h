@@ -137,10 +137,11 @@ struct SendOutcome {
   bool StopUnconfirmed() const { return !stopped_by.empty() && !stop_confirmed; }
   // --follow, after a stop: the farthest the arm went from the part it executed when the stop
   // was decided, against the radius the program's follow tube certified there (rad).
+  // stop_outside: a sample after the stop went beyond the radius certified for the part it
+  // was nearest of the decided one and the next.
   double stop_travel = 0.0, stop_certified_radius = 0.0;
-  bool StopOutsideCertificate() const {
-    return !stopped_by.empty() && stop_travel > stop_certified_radius;
-  }
+  bool stop_outside = false;
+  bool StopOutsideCertificate() const { return !stopped_by.empty() && stop_outside; }
   std::vector<RunSample> samples;  // every sample followed (with `follow`)
 };
 

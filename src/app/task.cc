@@ -158,9 +158,21 @@ TaskPlan PlanTask(const TaskSpec& task, const std::shared_ptr<const Scene>& scen
   JointVector q = task.start;
   // The world the program starts in: parts attached before the first motion are held.
   const std::size_t first_motion = world.FirstMotionStep();
+  // One part carried at a time: the program sets the tool's payload with that part's.
+  std::string carried;
   auto apply = [&](std::size_t i) {
-    if (task.steps[i].kind == Kind::kAttach) {
-      PartPayload(*scene, *world.SceneFor(i), task.steps[i], q, &out.motion.steps[i]);
+    const TaskSpecStep& spec = task.steps[i];
+    if (spec.kind == Kind::kAttach) {
+      if (!carried.empty()) {
+        throw InputError(task.path + ": " + StepName(spec.index, spec.kind) + ": '" + spec.object +
+                         "' is attached while '" + carried +
+                         "' is carried: the program sets the payload of one part at a time; "
+                         "detach it first");
+      }
+      carried = spec.object;
+      PartPayload(*scene, *world.SceneFor(i), spec, q, &out.motion.steps[i]);
+    } else if (spec.kind == Kind::kDetach) {
+      carried.clear();
     }
     world.Apply(i, q);
   };

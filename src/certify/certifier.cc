@@ -173,6 +173,7 @@ TubeCertificate CertifyTube(CollisionChecker& checker, const JointVector& a, con
   std::vector<double> distances;
   // Below this stretch (a fraction of the segment) the walk certifies the tube as boxes.
   constexpr double kWalkStretch = 1e-3, kFirstPiece = 1.0 / 16, kLeastPiece = 1e-6;
+  constexpr std::int64_t kPieceBudget = 512;
   double s = 0.0;
   while (true) {
     if (out.checks >= max_checks) return out;
@@ -228,16 +229,17 @@ TubeCertificate CertifyTube(CollisionChecker& checker, const JointVector& a, con
         out.geom2 = tight2;
         return out;
       }
-      const BoxCertificate box = CertifyBox(checker, a + (s + piece / 2) * delta,
-                                            JointVector::Constant(radius) + (piece / 2) * abs_delta,
-                                            required, max_checks - out.checks);
+      // Each try on a budget of its own, so that a shorter piece is tried when one fails. A
+      // box's too-close configuration may lie outside the tube (the box bounds a diagonal
+      // piece): a shorter piece is tried then too.
+      const BoxCertificate box =
+          CertifyBox(checker, a + (s + piece / 2) * delta,
+                     JointVector::Constant(radius) + (piece / 2) * abs_delta, required,
+                     std::min<std::int64_t>(kPieceBudget, max_checks - out.checks));
       out.checks += box.checks;
       if (box.too_close) {
-        out.too_close = true;
-        out.s = s;
-        out.geom1 = box.geom1;
-        out.geom2 = box.geom2;
-        return out;
+        tight1 = box.geom1;
+        tight2 = box.geom2;
       }
       if (box.certified) {
         out.clearance_bound = std::min(out.clearance_bound, box.clearance_bound);

@@ -61,13 +61,14 @@ BoxCertificate CertifyBox(CollisionChecker& checker, const JointVector& centre,
 // stretch widened by the radius: from a point c with pair distances d_p, the box of half widths
 // radius + sigma |b - a| around c is clear when d_p - motion_weight_p . (radius + sigma |b - a|)
 // >= required for every pair. Where the radius alone leaves no such stretch, the next piece of
-// the tube is certified as boxes (CertifyBox, halving), shortened until one holds; a
-// configuration of the tube closer than required, or the check budget spent, ends it.
+// the tube is certified as boxes (CertifyBox, halving, 512 checks a try), shortened until one
+// holds; a point of the segment closer than required, a piece too short to go on, or the check
+// budget spent ends it (too_close only for a point of the segment itself).
 struct TubeCertificate {
   bool certified = false;
   double s = 0.0;  // how far along the segment the tube was certified (1 when certified)
   double radius = 0.0;
-  bool too_close = false;        // a configuration of the tube (not only a bound) is too close
+  bool too_close = false;        // a point of the segment itself (not only a bound) is too close
   int geom1 = -1, geom2 = -1;    // the pair that stopped it (or bounds it most, certified)
   double clearance_bound = 0.0;  // certified: a lower bound on the clearance over the tube
   std::int64_t checks = 0;

@@ -1,5 +1,6 @@
 #include "src/certify/follow_tube.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "src/certify/verifier.h"
@@ -28,8 +29,12 @@ std::string FollowTubeProblem(const FollowTube& t) {
 FollowRadii FollowTubeRadii(const ProgramMotion& motion, const FollowTube& tube) {
   FollowRadii out;
   const Timing timing = TimePath(motion.path, motion.moves);
-  for (const MoveProfile& m : timing.moves) {
-    const double v = m.peak_speed.maxCoeff();
+  // A stop decided on a part may be carried out on the next (the program goes on during the
+  // reaction): each part's speed is the faster of its own and the next part's.
+  std::vector<double> own;
+  for (const MoveProfile& m : timing.moves) own.push_back(m.peak_speed.maxCoeff());
+  for (std::size_t k = 0; k < own.size(); ++k) {
+    const double v = std::max(own[k], k + 1 < own.size() ? own[k + 1] : 0.0);
     out.speed.push_back(v);
     out.radius.push_back(tube.tube + tube.StopTravel(v));
   }
@@ -37,7 +42,7 @@ FollowRadii FollowTubeRadii(const ProgramMotion& motion, const FollowTube& tube)
     const double far = motion.guard->tolerance + kStartGuardMargin;
     const JointVector corner = motion.path.front() + JointVector::Constant(far);
     const Timing approach = TimePath(Path{corner, motion.path.front()}, motion.first_move);
-    out.start_speed = approach.peak_speed.maxCoeff();
+    out.start_speed = std::max(approach.peak_speed.maxCoeff(), own.empty() ? 0.0 : own.front());
     out.start_radius = tube.tube + tube.StopTravel(out.start_speed);
   }
   return out;

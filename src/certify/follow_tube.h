@@ -40,7 +40,8 @@ struct FollowTube {
 inline constexpr double kMinFollowTube = 1e-4;
 std::string FollowTubeProblem(const FollowTube& tube);
 
-// Per part of a motion: the peak joint speed and the radius the certificate must cover.
+// Per part of a motion: the peak joint speed (the faster of the part's own and the next part's,
+// where a stop decided on it may be carried out) and the radius the certificate must cover.
 struct FollowRadii {
   // The start box (with a guard): the first movej from the guard box's far corner; its radius is
   // added to the guard's tolerance (and kStartGuardMargin). 0 without a guard.

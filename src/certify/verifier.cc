@@ -149,9 +149,8 @@ void CertifyFollowTube(const std::shared_ptr<const Scene>& scene, const ProgramM
             Format(": the follow tube of radius %.4f rad is not certified from s = ",
                    out.radii.radius[k]) +
             Format("%.6f: ", c.s) +
-            (c.too_close ? "a configuration that far from the path comes within the required "
-                           "clearance of "
-                         : "its bound falls short against ") +
+            (c.too_close ? "the path itself comes within the required clearance of "
+                         : "the clearance there does not cover that radius against ") +
             pair(c.geom1, c.geom2) + advice(out.radii.speed[k]),
         static_cast<int>(k));
   }

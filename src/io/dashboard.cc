@@ -8,8 +8,17 @@ Client::Client(const std::string& host, int port, double timeout_s)
   welcome_ = Line();
 }
 
+Client::Client(const std::string& host, int port, TcpConnection::Deadline deadline)
+    : deadline_(deadline), conn_(std::make_unique<TcpConnection>(host, port, deadline)) {
+  welcome_ = Line();
+}
+
+TcpConnection::Deadline Client::Until() const {
+  return deadline_ ? *deadline_ : DeadlineIn(timeout_s_);
+}
+
 std::string Client::Line() {
-  const auto deadline = DeadlineIn(timeout_s_);
+  const auto deadline = Until();
   while (true) {
     const std::size_t end = buffer_.find('\n');
     if (end != std::string::npos) {
@@ -26,7 +35,7 @@ std::string Client::Line() {
 }
 
 std::string Client::Command(const std::string& command) {
-  conn_->SendAll(command + "\n", DeadlineIn(timeout_s_));
+  conn_->SendAll(command + "\n", Until());
   return Line();
 }
 

@@ -78,21 +78,28 @@ Reply Request(const std::string& host, int port, const std::string& method, cons
       }
     }
     if (head_end != std::string::npos) {
+      // 1xx, 204 and 304 have no body (RFC 9112, 6.3).
+      if (reply.status < 200 || reply.status == 204 || reply.status == 304) return reply;
       const std::size_t have = raw.size() - head_end - 4;
       if (!chunked && length >= 0 && have >= static_cast<std::size_t>(length)) {
         reply.body = raw.substr(head_end + 4, static_cast<std::size_t>(length));
         return reply;
       }
-      if (chunked && raw.find("\r\n0\r\n", head_end) != std::string::npos) {
-        reply.body = Unchunk(raw.substr(head_end + 4), conn.peer());
-        return reply;
+      if (chunked) {
+        // Complete once the chunks decode to the last, zero-size one.
+        try {
+          reply.body = Unchunk(raw.substr(head_end + 4), conn.peer());
+          return reply;
+        } catch (const NetworkError&) {
+          if (!open) throw;
+        }
       }
     }
     if (!open) {
       if (head_end == std::string::npos)
         throw NetworkError(conn.peer() + ": closed before replying");
-      reply.body =
-          chunked ? Unchunk(raw.substr(head_end + 4), conn.peer()) : raw.substr(head_end + 4);
+      if (length >= 0) throw NetworkError(conn.peer() + ": closed before the whole reply");
+      reply.body = raw.substr(head_end + 4);  // no length: the body ends with the connection
       return reply;
     }
   }

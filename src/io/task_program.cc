@@ -239,7 +239,12 @@ TaskResultFile ParseTaskResult(const std::string& text, const std::string& path)
             if (!g.is_string()) throw InputError(what + ": 'gripper' must hold body names");
             s.gripper.push_back(g.get<std::string>());
           }
-          const json& payload = Field(j, "payload", what);
+          if (!j.contains("payload")) {
+            throw InputError(what +
+                             ": 'payload' is missing (a result planned before attaches "
+                             "recorded the part's payload: plan the task again)");
+          }
+          const json& payload = j.at("payload");
           const std::string where = what + ": 'payload'";
           s.payload_mass = Real(payload, "mass", where);
           if (!(s.payload_mass > 0)) throw InputError(where + ": 'mass' must be > 0 kg");

@@ -551,6 +551,7 @@ UrProgram ParseUrScript(std::string_view text, const std::string& source) {
         step.kind = ScriptStep::Kind::kPayloadRestore;
       } else {
         step.kind = ScriptStep::Kind::kPayload;
+        if (trimmed.size() > 4000) in.Fail("a payload statement longer than urplan writes");
         // The numbers, then the line rebuilt from them must be the line.
         static const std::regex mass(R"(^set_target_payload\(urplan_tool_mass \+ \(([^()]*)\), )");
         std::match_results<std::string_view::const_iterator> m;

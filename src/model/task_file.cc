@@ -199,7 +199,12 @@ TaskSpecStep ReadStep(const json& item, int index, const std::string& file, cons
           if (!(mass > 0) || mass > 100)
             throw InputError(where + ": 'mass' must be in (0, 100] kg");
           step.payload_mass = mass;
-          if (payload.contains("cog")) {
+          if (!payload.contains("cog")) {
+            throw InputError(where +
+                             ": 'cog' is missing (the centre of gravity, metres in the "
+                             "tool flange frame)");
+          }
+          {
             const json& cog = payload["cog"];
             if (!cog.is_array() || cog.size() != 3) {
               throw InputError(where + ": 'cog' must be 3 numbers (metres, the flange frame)");

@@ -115,10 +115,14 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
         NAME + "/__init__.py": (package / "__init__.py").read_bytes(),
         NAME + "/" + module.name: module.read_bytes(),
     }
-    for extra in ("__init__.pyi", "py.typed"):
+    for extra in ("__init__.pyi", "py.typed", "data.py"):
         path = SOURCE / "python" / NAME / extra
         if path.exists():
             files[NAME + "/" + extra] = path.read_bytes()
+    # The example models (urplan.data): the repository's mjcf/, paths kept.
+    for path in sorted((SOURCE / "mjcf").rglob("*")):
+        if path.is_file():
+            files[NAME + "/mjcf/" + path.relative_to(SOURCE / "mjcf").as_posix()] = path.read_bytes()
     info = _dist_info()
     files[info + "/METADATA"] = _metadata().encode()
     files[info + "/WHEEL"] = ("Wheel-Version: 1.0\nGenerator: urplan_build\nRoot-Is-Purelib: false\n"
