@@ -202,3 +202,19 @@ def test_plan_many_reports_progress_and_keeps_what_finished_on_ctrl_c(problem):
         for i, t in enumerate(rows[:3]):
             if t.status == "solved":
                 assert t == urplan.plan(problem.scene, problem.start, problem.goal, seed=1 + i)
+
+
+def test_the_example_models_ship_with_the_package(tmp_path):
+    files = urplan.data.files()
+    assert "scenes/seed_workspace.xml" in files and "problems/seed.json" in files
+    assert "tasks/pick_place.json" in files and "ur5/ur5_arm.xml" in files
+    seed = urplan.data.path("seed.json")
+    assert seed == urplan.data.path("problems/seed.json")
+    problem = urplan.load_problem(seed)  # its scene by its relative path, beside it
+    assert problem.scene.check(problem.start).valid
+    assert urplan.Scene(urplan.data.path("seed_workspace.xml")).joint_names == \
+        problem.scene.joint_names
+    with pytest.raises(FileNotFoundError, match="urplan.data has no file 'absent.xml'"):
+        urplan.data.path("absent.xml")
+    with pytest.raises(TypeError):
+        urplan.data.path(3)  # type: ignore[arg-type]

@@ -1,4 +1,4 @@
-"""The README's Python example, run as written in a scratch folder beside the repository's mjcf/."""
+"""The README's Python example, run as written in a scratch folder (its models from urplan.data)."""
 
 import os
 import re
@@ -22,7 +22,6 @@ def readme_example():
 def test_readme_example_runs(tmp_path):
     code = readme_example()
     assert 8 <= len(code.strip().splitlines()) <= 12
-    (tmp_path / "mjcf").symlink_to(SOURCE_DIR / "mjcf")
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
                           text=True, timeout=1200, env=os.environ)
     assert proc.returncode == 0, proc.stderr
@@ -38,7 +37,6 @@ def test_readme_example_runs(tmp_path):
 def test_readme_batch_example_runs(tmp_path):
     blocks = readme_blocks()
     assert len(blocks) == 2
-    (tmp_path / "mjcf").symlink_to(SOURCE_DIR / "mjcf")
     # The batch block continues the example (its scene and problem), without the rendering.
     setup = "\n".join(line for line in blocks[0].splitlines() if "render" not in line)
     proc = subprocess.run([sys.executable, "-c", setup + "\n" + blocks[1] + "\nprint(len(trajs))"],

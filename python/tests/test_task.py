@@ -64,8 +64,7 @@ def test_the_readme_task_example_runs(tmp_path):
     text = (SOURCE_DIR / "README.md").read_text()
     section = text[text.index("\n## Tasks\n"):]
     section = section[:section.index("\n## ", 1)]
-    (code,) = re.findall(r"```python\n(.*?)```", section, re.S)
-    (tmp_path / "mjcf").symlink_to(SOURCE_DIR / "mjcf")
+    (code,) = re.findall(r"```python\n(.*?)```", section, re.S)  # its task from urplan.data
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
                           text=True, timeout=600, env=os.environ)
     assert proc.returncode == 0, proc.stderr

@@ -139,6 +139,16 @@ def test_the_package_installs_into_a_venv_with_its_version(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.split(" ", 3)[:3] == [version, version, "True"]
     assert "numpy" in proc.stdout
+    # The README's Python example, as written, from the installed package outside the tree: its
+    # models come with it (urplan.data).
+    from test_readme import readme_example
+    proc = subprocess.run([python, "-c", readme_example()], capture_output=True, text=True,
+                          env=env, cwd=tmp_path, timeout=1200)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[1].startswith("solved (")
+    proc = subprocess.run([python, "-c", "import urplan; print(urplan.data.path('seed.json'))"],
+                          capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert proc.returncode == 0 and "site-packages" in proc.stdout, proc.stdout + proc.stderr
 
 
 def test_an_interpreter_without_numpy_gets_one_clear_import_error():
