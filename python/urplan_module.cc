@@ -20,10 +20,12 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -35,6 +37,7 @@
 #include "src/app/export.h"
 #include "src/app/ik.h"
 #include "src/app/plan.h"
+#include "src/app/scene_code.h"
 #include "src/app/send.h"
 #include "src/app/task.h"
 #include "src/app/verify.h"
@@ -335,6 +338,105 @@ class PyScene {
   std::unique_ptr<CollisionChecker> checker_;
   std::unique_ptr<Kinematics> kinematics_;
 };
+
+// ---- scenes built in code (src/app/scene_code.h) ------------------------------------------------
+
+// N finite numbers from a sequence or ndarray of shape (N,).
+template <int N>
+Eigen::Matrix<double, N, 1> FixedArg(py::handle obj, const std::string& name) {
+  const std::string want = "(" + std::to_string(N) + ",)";
+  const py::tuple shape = ShapeOf(obj, name, want);
+  if (shape.size() != 1 || shape[0].cast<py::ssize_t>() != N) {
+    throw InputError(name + " must have shape " + want + ", got " + ShapeText(shape));
+  }
+  Eigen::Matrix<double, N, 1> out;
+  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  for (int i = 0; i < N; ++i) {
+    out[i] = ToDouble(seq[i], name + "[" + std::to_string(i) + "]");
+    if (!std::isfinite(out[i])) {
+      throw InputError(name + "[" + std::to_string(i) + "] is not a finite number");
+    }
+  }
+  return out;
+}
+
+py::dict ObstacleDict(const Obstacle& o) {
+  auto list = [](const auto& v) {
+    py::list out;
+    for (int i = 0; i < v.size(); ++i) out.append(v[i]);
+    return out;
+  };
+  py::dict d;
+  d["name"] = o.name;
+  d["type"] = TypeName(o.type);
+  if (HasSegment(o.type)) {
+    d["from"] = list(o.from);
+    d["to"] = list(o.to);
+  } else {
+    d["pos"] = list(o.pos);
+  }
+  if (o.type == ObstacleType::kBox) {
+    d["size"] = list(o.size);
+    d["quat"] = list(o.quat);
+  } else {
+    d["radius"] = o.radius;
+  }
+  return d;
+}
+
+// {"type": "box", "pos", "size", "quat"?, "name"?}, {"type": "sphere", "pos", "radius"},
+// {"type": "capsule" | "cylinder", "from", "to", "radius"}.
+Obstacle ObstacleArg(py::handle obj, const std::string& name) {
+  if (!py::isinstance<py::dict>(obj)) {
+    throw ArgumentTypeError(name +
+                            " must be a dict such as {'type': 'box', 'pos': [x, y, z], "
+                            "'size': [hx, hy, hz]}, got " +
+                            TypeName(obj));
+  }
+  const py::dict d = py::reinterpret_borrow<py::dict>(obj);
+  if (!d.contains("type") || !py::isinstance<py::str>(d["type"])) {
+    throw InputError(name + ": 'type' must be 'box', 'sphere', 'capsule' or 'cylinder'");
+  }
+  const std::string type = d["type"].cast<std::string>();
+  Obstacle o;
+  std::set<std::string> keys;
+  if (type == "box") {
+    o.type = ObstacleType::kBox;
+    keys = {"type", "name", "pos", "size", "quat"};
+  } else if (type == "sphere") {
+    o.type = ObstacleType::kSphere;
+    keys = {"type", "name", "pos", "radius"};
+  } else if (type == "capsule" || type == "cylinder") {
+    o.type = type == "capsule" ? ObstacleType::kCapsule : ObstacleType::kCylinder;
+    keys = {"type", "name", "from", "to", "radius"};
+  } else {
+    throw InputError(name + ": type '" + type +
+                     "' is none of 'box', 'sphere', 'capsule', 'cylinder'");
+  }
+  for (const auto& [key, value] : d) {
+    const std::string k = py::str(key);
+    if (!keys.count(k)) throw InputError(name + ": '" + k + "' is not a field of a " + type);
+  }
+  auto need = [&](const char* key) {
+    if (!d.contains(key)) throw InputError(name + ": a " + type + " needs '" + key + "'");
+    return d[key];
+  };
+  if (d.contains("name")) o.name = StringArg(d["name"], name + "['name']");
+  if (HasSegment(o.type)) {
+    o.from = FixedArg<3>(need("from"), name + "['from']");
+    o.to = FixedArg<3>(need("to"), name + "['to']");
+  } else {
+    o.pos = FixedArg<3>(need("pos"), name + "['pos']");
+  }
+  if (o.type == ObstacleType::kBox) {
+    o.size = FixedArg<3>(need("size"), name + "['size']");
+    if (d.contains("quat")) o.quat = FixedArg<4>(d["quat"], name + "['quat']");
+  } else {
+    o.radius = NumberArg(need("radius"), name + "['radius']");
+  }
+  CheckObstacle(o, name);
+  return o;
+}
 
 // A urplan.Scene argument (any other object is bad input, not pybind11's TypeError).
 std::shared_ptr<PyScene> SceneArg(py::handle obj, const std::string& name = "scene") {
@@ -1730,6 +1832,140 @@ void InitModule(py::module_& m) {
       .def(
           "__deepcopy__", [](const PyScene& s, py::dict) { return SceneFromState(SceneState(s)); },
           py::arg("memo"))
+      .def_static(
+          "from_xml",
+          [](py::handle text, py::handle assets, py::handle tcp, py::handle joints,
+             py::handle exclude) {
+            const std::string xml = StringArg(text, "text");
+            std::map<std::string, std::string> files;
+            if (!assets.is_none()) {
+              if (!py::isinstance<py::dict>(assets)) {
+                throw ArgumentTypeError("assets must be a dict of file name -> str or bytes");
+              }
+              for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(assets)) {
+                const std::string file = StringArg(key, "an asset's name");
+                if (py::isinstance<py::bytes>(value)) {
+                  files[file] = value.cast<py::bytes>();
+                } else if (py::isinstance<py::str>(value)) {
+                  files[file] = value.cast<std::string>();
+                } else {
+                  throw ArgumentTypeError("assets['" + file + "'] must be str or bytes, got " +
+                                          TypeName(value));
+                }
+              }
+            }
+            const std::string path = SceneFromXml(xml, files);
+            return PyScene::Load(path, SceneOptionsArg(OptionalStringArg(tcp, "tcp"),
+                                                       NamesArg(joints, "joints"), exclude));
+          },
+          py::arg("text"), py::arg("assets") = py::none(), py::arg("tcp") = py::none(),
+          py::arg("joints") = py::none(), py::arg("exclude") = py::none(),
+          "from_xml(text, assets=None, tcp=None, joints=None, exclude=None)\n--\n\n"
+          "Scene.from_xml(text, assets=None, ...) -> Scene: a scene from MJCF text. assets: the\n"
+          "files it names (includes, meshes, textures), relative name -> str or bytes, such as\n"
+          "urplan.data.assets('ur5') for the shipped UR5 ('ur5/ur5_common.xml' and\n"
+          "'ur5/ur5_arm.xml'; MuJoCo 2.2 resolves every include relative to the model's\n"
+          "folder). The text and assets are written, content-addressed, under urplan's scenes\n"
+          "folder, so the scene is a file (its .path) like any other.")
+      .def(
+          "with_obstacles",
+          [](const PyScene& self, py::handle obstacles) {
+            if (!py::isinstance<py::sequence>(obstacles) || py::isinstance<py::str>(obstacles)) {
+              throw ArgumentTypeError("obstacles must be a list of obstacle dicts");
+            }
+            std::vector<Obstacle> list;
+            const py::sequence seq = py::reinterpret_borrow<py::sequence>(obstacles);
+            for (py::ssize_t i = 0; i < py::len(seq); ++i) {
+              list.push_back(ObstacleArg(seq[i], "obstacles[" + std::to_string(i) + "]"));
+            }
+            std::string path;
+            {
+              py::gil_scoped_release release;
+              path = SceneWithObstacles(self.scene()->path(), list);
+            }
+            return PyScene::Load(path, self.scene()->options());
+          },
+          py::arg("obstacles"),
+          "with_obstacles(self, obstacles)\n--\n\n"
+          "with_obstacles(obstacles) -> Scene: a new scene, this one with the obstacles added\n"
+          "(as `urplan scene add-box` and the others add them: named, checked, compiled); this\n"
+          "one is unchanged. Each obstacle is a dict: {'type': 'box', 'pos': [x, y, z], 'size':\n"
+          "[hx, hy, hz] (half extents), 'quat': [w, x, y, z]}, {'type': 'sphere', 'pos',\n"
+          "'radius'}, {'type': 'capsule' or 'cylinder', 'from': [x, y, z], 'to', 'radius'};\n"
+          "'name' optional (obstacle_N). Metres, the world frame.")
+      .def(
+          "add_box",
+          [](const PyScene& self, py::handle pos, py::handle size, py::handle quat,
+             py::handle name) {
+            py::dict d;
+            d["type"] = "box";
+            d["pos"] = pos;
+            d["size"] = size;
+            if (!quat.is_none()) d["quat"] = quat;
+            if (!name.is_none()) d["name"] = name;
+            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+          },
+          py::arg("pos"), py::arg("size"), py::arg("quat") = py::none(),
+          py::arg("name") = py::none(),
+          "add_box(self, pos, size, quat=None, name=None)\n--\n\n"
+          "add_box(pos, size, quat=None, name=None) -> Scene: with_obstacles of one box (size:\n"
+          "half extents, metres; quat w, x, y, z).")
+      .def(
+          "add_sphere",
+          [](const PyScene& self, py::handle pos, py::handle radius, py::handle name) {
+            py::dict d;
+            d["type"] = "sphere";
+            d["pos"] = pos;
+            d["radius"] = radius;
+            if (!name.is_none()) d["name"] = name;
+            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+          },
+          py::arg("pos"), py::arg("radius"), py::arg("name") = py::none(),
+          "add_sphere(self, pos, radius, name=None)\n--\n\n"
+          "add_sphere(pos, radius, name=None) -> Scene: with_obstacles of one sphere.")
+      .def(
+          "add_capsule",
+          [](const PyScene& self, py::handle start, py::handle end, py::handle radius,
+             py::handle name) {
+            py::dict d;
+            d["type"] = "capsule";
+            d["from"] = start;
+            d["to"] = end;
+            d["radius"] = radius;
+            if (!name.is_none()) d["name"] = name;
+            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+          },
+          py::arg("start"), py::arg("end"), py::arg("radius"), py::arg("name") = py::none(),
+          "add_capsule(self, start, end, radius, name=None)\n--\n\n"
+          "add_capsule(start, end, radius, name=None) -> Scene: with_obstacles of one capsule\n"
+          "(the report's row [x1 y1 z1 x2 y2 z2 r]).")
+      .def(
+          "add_cylinder",
+          [](const PyScene& self, py::handle start, py::handle end, py::handle radius,
+             py::handle name) {
+            py::dict d;
+            d["type"] = "cylinder";
+            d["from"] = start;
+            d["to"] = end;
+            d["radius"] = radius;
+            if (!name.is_none()) d["name"] = name;
+            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+          },
+          py::arg("start"), py::arg("end"), py::arg("radius"), py::arg("name") = py::none(),
+          "add_cylinder(self, start, end, radius, name=None)\n--\n\n"
+          "add_cylinder(start, end, radius, name=None) -> Scene: with_obstacles of one cylinder\n"
+          "(flat ends at start and end).")
+      .def_property_readonly(
+          "obstacles",
+          [](const PyScene& self) {
+            py::list out;
+            for (const Obstacle& o : SceneObstacles(self.scene()->path())) {
+              out.append(ObstacleDict(o));
+            }
+            return out;
+          },
+          "The obstacles in the scene's file (its worldbody's capsule, box, cylinder and sphere\n"
+          "geoms), as with_obstacles takes them.")
       .def_property_readonly("path", [](const PyScene& s) { return s.scene()->path(); })
       .def_property_readonly(
           "joint_names",

@@ -7,11 +7,15 @@ mjcf/ folder, with its relative paths), so that examples run after a plain ``pip
     scene = urplan.Scene(urplan.data.path("seed_workspace.xml"))
 
 ``path(name)`` takes a file name (``"seed.json"``, when only one file has it) or a path inside
-mjcf/ (``"problems/seed.json"``); ``files()`` lists them all; ``root()`` is the folder.
+mjcf/ (``"problems/seed.json"``); ``files()`` lists them all; ``root()`` is the folder;
+``assets("ur5")`` gives a folder's files as ``Scene.from_xml`` takes them::
+
+    scene = urplan.Scene.from_xml(text, assets=urplan.data.assets("ur5"))  # text includes
+                                                                             # ur5/ur5_arm.xml
 """
 
 import pathlib
-from typing import List
+from typing import Dict, List
 
 _ROOT = pathlib.Path(__file__).resolve().parent / "mjcf"
 
@@ -46,3 +50,15 @@ def path(name: str) -> str:
                                 % (name, ", ".join(files())))
     raise ValueError("urplan.data: '%s' names %d files (%s): give its folder too, such as '%s'"
                      % (name, len(matches), ", ".join(matches), matches[0]))
+
+
+def assets(folder: str) -> Dict[str, bytes]:
+    """A shipped folder's files (such as "ur5", the UR5 the scenes include), by their path inside
+    mjcf/ ("ur5/ur5_arm.xml", ...), as Scene.from_xml's assets."""
+    base = pathlib.Path(root())
+    inside = [f for f in files() if f.startswith(folder.rstrip("/") + "/")]
+    if not inside:
+        raise FileNotFoundError("urplan.data has no folder '%s'; its folders: %s"
+                                % (folder, ", ".join(sorted({f.split("/")[0] for f in files()
+                                                             if "/" in f}))))
+    return {f: (base / f).read_bytes() for f in inside}
