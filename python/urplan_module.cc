@@ -129,6 +129,13 @@ double ToDouble(py::handle item, const std::string& where) {
   if (IsBool(item) || py::isinstance<py::str>(item) || py::isinstance<py::bytes>(item)) {
     throw ArgumentTypeError(where + " is not a number (" + TypeName(item) + ")");
   }
+  // A complex number (Python's or numpy's) would lose its imaginary part: not a real number.
+  if (PyComplex_Check(item.ptr()) ||
+      (py::hasattr(item, "dtype") &&
+       py::str(item.attr("dtype").attr("kind")).cast<std::string>() == "c")) {
+    throw ArgumentTypeError(where + " is a complex number (" + TypeName(item) +
+                            "); give a real one");
+  }
   PyObject* f = PyNumber_Float(item.ptr());
   if (!f) {
     PyErr_Clear();
@@ -570,6 +577,10 @@ Path BatchArg(py::handle obj, const std::string& name) {
   const py::tuple shape = ShapeOf(obj, name, "(N, 6)");
   if (shape.size() != 2 || shape[1].cast<py::ssize_t>() != kArmJoints) {
     throw InputError(name + " must have shape (N, 6), got " + ShapeText(shape));
+  }
+  // A complex array would be cast with its imaginary part dropped: refused, as a number is.
+  if (const py::array raw = py::array::ensure(obj); raw && raw.dtype().kind() == 'c') {
+    throw ArgumentTypeError(name + " holds complex numbers; give real ones");
   }
   const py::array_t<double, py::array::c_style | py::array::forcecast> a =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
@@ -2026,6 +2037,16 @@ void InitModule(py::module_& m) {
       });
 
   py::class_<PyProblem>(m, "Problem", "A planning problem: a scene, a start and a goal.")
+      // A pickle loads the same file again, with the scene's options (TCP, joints, exclusions).
+      .def(py::pickle(
+          [](const PyProblem& p) { return py::make_tuple(p.path, SceneState(*p.scene)); },
+          [](const py::tuple& t) {
+            if (t.size() != 2) throw InputError("a pickled Problem must hold 2 fields");
+            const py::tuple scene = t[1].cast<py::tuple>();
+            if (scene.size() != 4) throw InputError("a pickled Problem's scene must hold 4 fields");
+            return LoadProblemArg(t[0].cast<std::string>(), scene[1].cast<std::string>(),
+                                  scene[2].cast<std::vector<std::string>>(), scene[3]);
+          }))
       .def_readonly("path", &PyProblem::path)
       .def_readonly("scene", &PyProblem::scene)
       .def_property_readonly(
@@ -2616,6 +2637,11 @@ void InitModule(py::module_& m) {
       "write_png",
       [](py::handle path, py::handle image) {
         const std::string file = FileArg(path, "path");
+        // A folder that is not there is the OSError it would be in Python (FileNotFoundError).
+        const std::filesystem::path folder = std::filesystem::path(file).parent_path();
+        if (!folder.empty() && !std::filesystem::is_directory(folder)) {
+          throw MissingFileError(file + ": the folder " + folder.string() + " does not exist");
+        }
         Image img = ImageArg(image);
         py::gil_scoped_release release;
         WriteFileAtomically(file, EncodePng(img, 6));

@@ -81,3 +81,25 @@ def test_six_numbers_with_pose_keywords_are_refused_not_read_as_a_pose(problem):
         urplan.plan(problem.scene, problem.start, list(problem.goal), goal_frame="world")
     pose = "p[%s]" % ", ".join(str(x) for x in problem.scene.pose(problem.goal))
     assert urplan.plan(problem.scene, problem.start, pose, goal_frame="base").status == "solved"
+
+
+def test_complex_numbers_are_refused_not_truncated(problem):
+    scene = problem.scene
+    with pytest.raises(TypeError, match="complex"):
+        scene.check(np.array(problem.start, dtype=complex))
+    with pytest.raises(TypeError, match=r"q\[0\] is a complex number"):
+        scene.check([1 + 2j, 0, 0, 0, 0, 0])
+    with pytest.raises(TypeError, match="holds complex numbers"):
+        scene.check(np.zeros((3, 6), dtype=complex))
+
+
+def test_a_problem_pickles_and_a_png_to_a_missing_folder_is_an_oserror(problem, tmp_path):
+    import pickle
+    again = pickle.loads(pickle.dumps(problem))
+    assert again.path == problem.path
+    np.testing.assert_array_equal(again.start, problem.start)
+    assert again.scene.joint_names == problem.scene.joint_names
+    if urplan.have_render:
+        image = np.zeros((4, 4, 3), dtype=np.uint8)
+        with pytest.raises(OSError, match="does not exist"):
+            urplan.write_png(str(tmp_path / "absent" / "a.png"), image)

@@ -83,12 +83,26 @@ void Renderer::Build(EglContext& context) {
     cam_.type = mjCAMERA_FIXED;
     cam_.fixedcamid = 0;
   } else {
+    // The free camera frames the arm's workspace: the sphere its chain can reach about its base
+    // (the model's extent, set by a large table or floor, would leave the arm a few pixels).
     cam_.type = mjCAMERA_FREE;
     cam_.azimuth = c.azimuth.value_or(135.0);
     cam_.elevation = c.elevation.value_or(-25.0);
-    cam_.distance = c.distance.value_or(2.2 * model_->stat.extent);
-    const Eigen::Vector3d lookat = c.lookat.value_or(
-        Eigen::Vector3d(model_->stat.center[0], model_->stat.center[1], model_->stat.center[2]));
+    mj_kinematics(model_.get(), data_.get());
+    const int base = model_->jnt_bodyid[scene_->joint_ids()[0]];
+    double reach = 0.0;
+    const int tip = scene_->has_tcp() ? scene_->tcp().body
+                                      : model_->jnt_bodyid[scene_->joint_ids()[kArmJoints - 1]];
+    for (int b = tip; b > base && b > 0; b = model_->body_parentid[b]) {
+      reach += Eigen::Map<const Eigen::Vector3d>(model_->body_pos + 3 * b).norm();
+    }
+    if (scene_->has_tcp()) reach += scene_->tcp().pos.norm();
+    const Eigen::Vector3d centre = Eigen::Map<const Eigen::Vector3d>(data_->xpos + 3 * base) +
+                                   Eigen::Vector3d(0, 0, 0.25 * reach);
+    const double fovy = model_->vis.global.fovy * kPi / 180.0;
+    const double framed = reach > 0 ? 0.8 * reach / std::sin(fovy / 2) : 2.2 * model_->stat.extent;
+    cam_.distance = c.distance.value_or(framed);
+    const Eigen::Vector3d lookat = c.lookat.value_or(centre);
     for (int i = 0; i < 3; ++i) cam_.lookat[i] = lookat[i];
   }
   image_.width = options_.width;

@@ -19,7 +19,8 @@
 namespace urplan {
 
 // A named MJCF camera, or a free camera; unset free-camera fields take defaults framed on the
-// model. With nothing given: the model's first camera, else the free camera.
+// arm's workspace (the sphere its chain reaches about its base, 0.8 of it in the view's height).
+// With nothing given: the model's first camera, else the free camera.
 struct CameraSpec {
   std::string name;
   std::optional<double> azimuth, elevation, distance;  // degrees, degrees, metres
