@@ -62,6 +62,9 @@ void RegisterBenchGenerate(CLI::App& bench, Commands& commands);
 void RegisterBenchSuite(CLI::App& bench, Commands& commands);
 
 // Exit statuses (docs/DESIGN.md): done/yes, a negative answer, bad input, internal error.
+// The longest --time-limit and --cpu-time-limit of every command (seconds: a day).
+inline constexpr double kMaxTimeLimit = 86400.0;
+
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitNo = 1;
 inline constexpr int kExitBadInput = 2;

@@ -94,12 +94,12 @@ void RegisterBenchPlan(CLI::App& bench, Commands& commands) {
   options->time_limit_option =
       app->add_option("--time-limit", options->time_limit,
                       "Wall-clock seconds per run (off when only --cpu-time-limit is given)")
-          ->check(CLI::Range(0.001, 3600.0))
+          ->check(CLI::Range(0.001, kMaxTimeLimit))
           ->capture_default_str();
   app->add_option("--cpu-time-limit", options->cpu_time_limit,
                   "CPU seconds of the planning thread per run, beside the wall clock's: the same "
                   "answers on a busy machine")
-      ->check(CLI::Range(0.001, 3600.0));
+      ->check(CLI::Range(0.001, kMaxTimeLimit));
   app->add_flag("--json", options->json, "Print the figures as JSON");
   app->footer(
       "Examples:\n"

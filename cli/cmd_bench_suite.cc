@@ -68,13 +68,13 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
       bench
           .add_option("--time-limit", o->time_limit,
                       "Wall-clock seconds per run (off when only --cpu-time-limit is given)")
-          ->check(CLI::Range(0.001, 3600.0))
+          ->check(CLI::Range(0.001, kMaxTimeLimit))
           ->capture_default_str();
   bench
       .add_option("--cpu-time-limit", o->cpu_time_limit,
                   "CPU seconds of the planning thread per run, beside the wall clock's: the same "
                   "answers on a busy machine")
-      ->check(CLI::Range(0.001, 3600.0));
+      ->check(CLI::Range(0.001, kMaxTimeLimit));
   bench.add_option("--threads", o->threads, "Runs in parallel (one checker each)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();

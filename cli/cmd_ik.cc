@@ -21,6 +21,7 @@ struct IkOptionsCli {
   double padding = 0.0;
   int restarts = 48;
   std::uint64_t seed = 1;
+  int limit = 0;  // print at most this many solutions (0: all)
   SceneFlags scene_flags;
 };
 
@@ -78,6 +79,14 @@ int RunIk(const IkOptionsCli& o) {
     out["message"] = message;
     std::cerr << "urplan ik: " << message << "\n";
   }
+  // --limit: the first N solutions (nearest first, as the report orders them) and the count.
+  if (o.limit > 0 && out.contains("solutions") && out["solutions"].is_array() &&
+      out["solutions"].size() > static_cast<std::size_t>(o.limit)) {
+    out["solutions_total"] = out["solutions"].size();
+    out["solutions"].erase(out["solutions"].begin() + o.limit, out["solutions"].end());
+    std::cerr << "urplan ik: " << o.limit << " of " << out["solutions_total"].get<std::size_t>()
+              << " solutions printed (--limit)\n";
+  }
   PrintJson(out);
   return valid > 0 ? kExitOk : kExitNo;
 }
@@ -113,6 +122,8 @@ void RegisterIk(CLI::App& root, Commands& commands) {
   app->add_option("--restarts", o->restarts, "Numeric solver: random starts")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
+  app->add_option("--limit", o->limit, "Print at most N solutions, nearest first (0: all)")
+      ->check(CLI::Range(0, 1000000));
   app->add_option("--seed", o->seed, "Numeric solver: the starts' random seed")
       ->capture_default_str();
   o->scene_flags.Add(app);

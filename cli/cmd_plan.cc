@@ -165,12 +165,12 @@ void RegisterPlan(CLI::App& root, Commands& commands) {
       ->capture_default_str();
   app->add_option("--seed", po.seed, "Seed of the planner's random choices")->capture_default_str();
   app->add_option("--time-limit", po.time_limit, "Seconds for the whole call")
-      ->check(CLI::Range(0.001, 86400.0))
+      ->check(CLI::Range(0.001, kMaxTimeLimit))
       ->capture_default_str();
   app->add_option("--cpu-time-limit", po.cpu_time_limit,
                   "CPU seconds of the planning thread for the whole call, beside --time-limit "
                   "(alone, it turns the wall-clock limit off): the same answer on a busy machine")
-      ->check(CLI::Range(0.001, 86400.0))
+      ->check(CLI::Range(0.001, kMaxTimeLimit))
       ->each([&po, app](const std::string&) {
         if (app->get_option("--time-limit")->count() == 0) {
           po.time_limit = std::numeric_limits<double>::infinity();

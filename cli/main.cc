@@ -1,5 +1,6 @@
 // urplan: plan, verify, export and play back UR5 motions among capsule obstacles, in MuJoCo.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <exception>
@@ -9,6 +10,7 @@
 #include <string_view>
 
 #include "cli/cli.h"
+#include "src/core/names.h"
 #include "src/model/model_cache.h"
 #include "src/model/mujoco_handlers.h"
 #include "src/platform/interrupt.h"
@@ -74,10 +76,12 @@ int main(int argc, char** argv) {
     add(&app);
   }
 
-  // A word where a command is expected must name one, at every level ("urplan scene paint").
+  // A word where a command is expected must name one, at every level ("urplan scene paint");
+  // a flag the command does not have is refused before its required options are asked for
+  // ("urplan plan --hlep"), each with the nearest name when one is close.
+  const CLI::App* level = &app;
+  std::string path = "urplan";
   {
-    const CLI::App* level = &app;
-    std::string path = "urplan";
     for (int i = 1; i < argc && (argv[i][0] != '-' || std::string_view(argv[i]) == "--no-cache");
          ++i) {
       if (argv[i][0] == '-') continue;  // --no-cache before the command
@@ -93,13 +97,33 @@ int main(int argc, char** argv) {
         const auto positionals =
             level->get_options([](const CLI::Option* o) { return o->get_positional(); });
         if (!positionals.empty()) break;  // the word is an argument
-        std::cerr << path << ": unknown command '" << argv[i]
-                  << "'; commands are: " << urplan::JoinNames(names) << ". Run '" << path
+        std::cerr << path << ": unknown command '" << argv[i] << "'"
+                  << urplan::DidYouMean(argv[i], names)
+                  << "; commands are: " << urplan::JoinNames(names) << ". Run '" << path
                   << " --help'.\n";
         return kExitBadInput;
       }
       level = next;
       path += " " + next->get_name();
+    }
+  }
+  {
+    std::vector<std::string> flags;
+    for (const CLI::App* a = level; a; a = a->get_parent()) {
+      for (const CLI::Option* o : a->get_options([](const CLI::Option*) { return true; })) {
+        for (const std::string& name : o->get_lnames()) flags.push_back("--" + name);
+      }
+    }
+    flags.push_back("--help");
+    for (int i = 1; i < argc; ++i) {
+      const std::string_view arg(argv[i]);
+      if (arg == "--") break;  // what follows is not an option
+      if (arg.size() < 3 || arg.substr(0, 2) != "--") continue;
+      const std::string flag(arg.substr(0, arg.find('=')));
+      if (std::find(flags.begin(), flags.end(), flag) != flags.end()) continue;
+      std::cerr << path << ": unknown option '" << flag << "'" << urplan::DidYouMean(flag, flags)
+                << ". Run '" << path << " --help'.\n";
+      return kExitBadInput;
     }
   }
   try {

@@ -9,6 +9,7 @@
 #include "planners/potential_field.h"
 #include "planners/rrt.h"
 #include "planners/rrt_connect.h"
+#include "src/core/names.h"
 
 namespace urplan {
 namespace {
@@ -88,7 +89,8 @@ std::unique_ptr<SearchAlgorithm> MakeSearchAlgorithm(const std::string& name,
                      "libompl-dev and rebuild); planners are: " +
                      JoinNames(PlannerNames()));
   }
-  throw InputError("unknown planner '" + name + "'; planners are: " + JoinNames(PlannerNames()));
+  throw InputError("unknown planner '" + name + "'" + DidYouMean(name, PlannerNames()) +
+                   "; planners are: " + JoinNames(PlannerNames()));
 }
 
 void DescribeSharedSettings(PlannerOptions& o, SettingsVisitor& v) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "src/core/names.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -494,6 +495,58 @@ TEST(CliVerify, WrongFieldTypesAreBadInput) {
   const auto r = RunCli({"verify", "--scene", kSeedScene, dir.Write("t.json", R"({"format": 5})")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("not a urplan trajectory"));
+}
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// A mistyped command, option or planner: exit 2 naming it, with the nearest name; an unknown
+// option is refused before the command's required options are asked for.
+TEST(CliNames, AMistypedNameIsRefusedWithTheNearestOne) {
+  auto r = testing::RunCli({"plan", "--hlep"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("urplan plan: unknown option '--hlep' (did you mean "
+                                          "'--help'?)"));
+  EXPECT_THAT(r.err, ::testing::Not(::testing::HasSubstr("required")));
+  r = testing::RunCli({"plna"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("unknown command 'plna' (did you mean 'plan'?)"));
+  r = testing::RunCli({"plan", "--problem", testing::SourcePath("mjcf/problems/seed.json"), "--out",
+                       "/nonexistent/x.json", "--planner", "rrt-conect"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("unknown planner 'rrt-conect' (did you mean "
+                                          "'rrt-connect'?)"));
+  r = testing::RunCli(
+      {"plan", "--problem", testing::SourcePath("mjcf/problems/seed.json"), "--seeds", "3"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("unknown option '--seeds' (did you mean '--seed'?)"));
+  // The README's obstacle file exists and builds its scene.
+  testing::TempDir dir;
+  const std::string lab = (dir.path() / "lab.xml").string();
+  r = testing::RunCli({"scene", "new", "--robot", testing::SourcePath("mjcf/ur5.xml"),
+                       "--obstacles", testing::SourcePath("mjcf/seed_obstacles.csv"), "--yaw-deg",
+                       "22.5", "--out", lab});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // ik --limit: the first N solutions and how many there were.
+  r = testing::RunCli({"ik", "--scene", testing::SourcePath("mjcf/scenes/seed_workspace.xml"),
+                       "--pose", "p[0.06,-0.567,0.31,0.137,3.139,0]", "--limit", "2"});
+  ASSERT_LE(r.exit_code, 1) << r.err;
+  const auto ik = nlohmann::json::parse(r.out);
+  EXPECT_EQ(ik["solutions"].size(), 2u);
+  EXPECT_GT(ik["solutions_total"].get<int>(), 2);
+  // One time-limit range for every command.
+  for (const char* command : {"plan", "bench"}) {
+    EXPECT_THAT(testing::RunCli({command, "--help"}).out, ::testing::HasSubstr("[0.001 - 86400]"))
+        << command;
+  }
+  // The distance itself.
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3u);
+  EXPECT_EQ(EditDistance("plna", "plan"), 1u);
+  EXPECT_EQ(DidYouMean("prm", {"rrt", "pf"}), "");
+  EXPECT_EQ(DidYouMean("zzzzzz", {"plan", "check"}), "");
 }
 
 }  // namespace

@@ -382,6 +382,9 @@ TEST_F(SendFollow, AStopDeceleratesAndItsSweepIsMeasuredAgainstTheCertifiedRadiu
     o.joint = 1;
     o.rate = 0.04;  // rad/s: slower than the program's 0.05, inside what the certificate assumes
     o.dashboard = dashboard;
+    // At the controller's pace, so that the stop finds the arm moving: a fake that streams
+    // ahead could reach the program's end before the stop arrives (seen under a loaded ctest).
+    o.paced = true;
     FakeController c(o);
     std::filesystem::remove(Log());
     const auto r = Send(c, {"--follow", "--log", Log()});
