@@ -1886,7 +1886,7 @@ void InitModule(py::module_& m) {
             }
             std::vector<Obstacle> list;
             const py::sequence seq = py::reinterpret_borrow<py::sequence>(obstacles);
-            for (py::ssize_t i = 0; i < py::len(seq); ++i) {
+            for (std::size_t i = 0; i < py::len(seq); ++i) {
               list.push_back(ObstacleArg(seq[i], "obstacles[" + std::to_string(i) + "]"));
             }
             std::string path;

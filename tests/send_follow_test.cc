@@ -552,7 +552,9 @@ TEST_F(SendFollow, PolyScopeXIsAskedAndStoppedThroughItsRobotApi) {
     const auto r = Send(c, {"--follow"});
     const std::string name = std::to_string(k.version[1]) + " " + k.mode;
     EXPECT_EQ(r.exit_code, k.exit) << name << ": " << r.err;
-    if (!k.said.empty()) EXPECT_THAT(r.err, HasSubstr(k.said)) << name;
+    if (!k.said.empty()) {
+      EXPECT_THAT(r.err, HasSubstr(k.said)) << name;
+    }
     if (k.stopped_by.empty()) {
       EXPECT_TRUE(c.programs().empty()) << name;  // refused before sending
       continue;

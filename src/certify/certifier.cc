@@ -206,6 +206,9 @@ TubeCertificate CertifyTube(CollisionChecker& checker, const JointVector& a, con
         stretch = std::min(stretch, slack / speed);
       }
     }
+    // A hair short of the stretch, so that rounding cannot leave its edge's bound below the
+    // requirement.
+    stretch *= 1.0 - 1e-9;
     if (radius_holds && (stretch >= kWalkStretch || s + stretch >= 1.0)) {
       const double step = std::min(stretch, 1.0 - s);
       for (std::size_t p = 0; p < pairs.size(); ++p) {
