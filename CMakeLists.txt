@@ -462,5 +462,8 @@ if(URPLAN_PYTHON)
   set(URPLAN_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/urplan"
       CACHE STRING "Where `cmake --install` puts the Python package urplan (relative to the prefix)")
   install(TARGETS _urplan LIBRARY DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}")
-  install(FILES python/urplan/__init__.py DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}")
+  install(FILES python/urplan/__init__.py python/urplan/__init__.pyi python/urplan/data.py
+                python/urplan/py.typed DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}")
+  # The example models (urplan.data), as the wheel ships them.
+  install(DIRECTORY mjcf/ DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}/mjcf")
 endif()

@@ -14,6 +14,7 @@ cmake --build "$work/consumer" -j"$(nproc)" >/dev/null
 "$work/prefix/bin/urplan" --version
 if [ -d "$work/prefix/lib/python3/dist-packages/urplan" ]; then
   (cd / && PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c \
-    "import urplan; print('python urplan', urplan.__version__, urplan.__file__)")
+    "import urplan; print('python urplan', urplan.__version__, urplan.__file__); \
+     p = urplan.load_problem(urplan.data.path('seed.json')); print('its models:', p.path)")
 fi
 echo "consumer_test: the installed package builds and runs a program"
