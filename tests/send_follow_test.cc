@@ -436,7 +436,7 @@ TEST_F(SendFollow, AStopAtTheControllersPaceIsConfirmedAndItsSweepReported) {
   const auto& stop = doc["run"]["follow"]["stop"];
   EXPECT_EQ(stop["confirmed"], true);
   ASSERT_EQ(c.stops().size(), 1u);
-  const testing::FakeStop& s = c.stops()[0];
+  const testing::FakeStop s = c.stops()[0];  // a copy: stops() returns a new vector
   EXPECT_NEAR(s.travel, s.speed * s.speed / 8, 1e-9);
   std::printf(
       "paced stop: command %.4f s, swept %.5f rad from the segment (tube 0.01, "

@@ -48,6 +48,18 @@ struct Violation {
   int segment = -1;
 };
 
+// With VerifyOptions::follow_tube: the radii certified (per segment, and the start box's extra
+// half width), whether every one held, and the least clearance bound over them. (At namespace
+// scope: clang cannot construct a nested struct with member initializers inside std::optional
+// of its enclosing class.)
+struct FollowTubeReport {
+  FollowTube tube;
+  FollowRadii radii;
+  bool certified = false;
+  double clearance_bound = 0.0;
+  std::int64_t checks = 0;
+};
+
 struct VerifyReport {
   bool verified = false;
   double min_clearance = 0.0;
@@ -60,16 +72,8 @@ struct VerifyReport {
   double duration = 0.0;
   double start_tolerance = 0.0;             // the motion's start guard's (0: none)
   std::optional<BoxCertificate> start_box;  // with a start guard
-  // With options.follow_tube: the radii certified (per segment, and the start box's extra half
-  // width), whether every one held, and the least clearance bound over them.
-  struct FollowTubeReport {
-    FollowTube tube;
-    FollowRadii radii;
-    bool certified = false;
-    double clearance_bound = 0.0;
-    std::int64_t checks = 0;
-  };
-  std::optional<FollowTubeReport> follow_tube;
+  using FollowTubeReport = urplan::FollowTubeReport;
+  std::optional<FollowTubeReport> follow_tube;  // with options.follow_tube
   std::vector<Violation> violations;
 };
 
