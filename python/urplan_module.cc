@@ -445,6 +445,23 @@ Obstacle ObstacleArg(py::handle obj, const std::string& name) {
   return o;
 }
 
+// add_box and its siblings: with_obstacles of the one obstacle `d` (named when `name` is given).
+py::object WithOneObstacle(const PyScene& self, py::dict d, py::handle name) {
+  if (!name.is_none()) d["name"] = name;
+  return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+}
+
+// add_capsule and add_cylinder: a segment and a radius.
+py::object WithSegmentObstacle(const PyScene& self, const char* type, py::handle start,
+                               py::handle end, py::handle radius, py::handle name) {
+  py::dict d;
+  d["type"] = type;
+  d["from"] = start;
+  d["to"] = end;
+  d["radius"] = radius;
+  return WithOneObstacle(self, d, name);
+}
+
 // A urplan.Scene argument (any other object is bad input, not pybind11's TypeError).
 std::shared_ptr<PyScene> SceneArg(py::handle obj, const std::string& name = "scene") {
   if (!py::isinstance<PyScene>(obj)) {
@@ -1913,8 +1930,7 @@ void InitModule(py::module_& m) {
             d["pos"] = pos;
             d["size"] = size;
             if (!quat.is_none()) d["quat"] = quat;
-            if (!name.is_none()) d["name"] = name;
-            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+            return WithOneObstacle(self, d, name);
           },
           py::arg("pos"), py::arg("size"), py::arg("quat") = py::none(),
           py::arg("name") = py::none(),
@@ -1928,8 +1944,7 @@ void InitModule(py::module_& m) {
             d["type"] = "sphere";
             d["pos"] = pos;
             d["radius"] = radius;
-            if (!name.is_none()) d["name"] = name;
-            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+            return WithOneObstacle(self, d, name);
           },
           py::arg("pos"), py::arg("radius"), py::arg("name") = py::none(),
           "add_sphere(self, pos, radius, name=None)\n--\n\n"
@@ -1938,13 +1953,7 @@ void InitModule(py::module_& m) {
           "add_capsule",
           [](const PyScene& self, py::handle start, py::handle end, py::handle radius,
              py::handle name) {
-            py::dict d;
-            d["type"] = "capsule";
-            d["from"] = start;
-            d["to"] = end;
-            d["radius"] = radius;
-            if (!name.is_none()) d["name"] = name;
-            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+            return WithSegmentObstacle(self, "capsule", start, end, radius, name);
           },
           py::arg("start"), py::arg("end"), py::arg("radius"), py::arg("name") = py::none(),
           "add_capsule(self, start, end, radius, name=None)\n--\n\n"
@@ -1954,13 +1963,7 @@ void InitModule(py::module_& m) {
           "add_cylinder",
           [](const PyScene& self, py::handle start, py::handle end, py::handle radius,
              py::handle name) {
-            py::dict d;
-            d["type"] = "cylinder";
-            d["from"] = start;
-            d["to"] = end;
-            d["radius"] = radius;
-            if (!name.is_none()) d["name"] = name;
-            return py::cast(self).attr("with_obstacles")(py::make_tuple(d));
+            return WithSegmentObstacle(self, "cylinder", start, end, radius, name);
           },
           py::arg("start"), py::arg("end"), py::arg("radius"), py::arg("name") = py::none(),
           "add_cylinder(self, start, end, radius, name=None)\n--\n\n"
