@@ -97,7 +97,10 @@ TEST_P(SegmentPairsTest, BoundsAreSoundAndExactWhereMeasured) {
   std::mt19937_64 rng(7);
   int measured = 0, near = 0, screened = 0, screened_near = 0;
   const bool meshes = GetParam().find("mesh_cell") != std::string::npos;
-  for (int n = 0; n < (meshes ? 400 : 1500); ++n) {
+  // Fewer samples in sanitizer builds (the reference distance on meshes is slow there).
+  const int samples = meshes ? testing::CaseCount("URPLAN_PAIR_CASES", 400, 150)
+                             : testing::CaseCount("URPLAN_PAIR_CASES", 1500, 600);
+  for (int n = 0; n < samples; ++n) {
     checker.Place(SampleUniform(*scene, rng));
     const mjData* d = checker.data();
     const double cull = n % 3 == 0 ? 1e-3 : (n % 3 == 1 ? 0.2 : 1e9);
@@ -129,8 +132,8 @@ TEST_P(SegmentPairsTest, BoundsAreSoundAndExactWhereMeasured) {
   }
   if (meshes) {
     // Meshes, boxes, cylinders and an ellipsoid: screened by covers and box faces.
-    EXPECT_GT(screened, 5000);
-    EXPECT_GT(screened_near, 100);
+    EXPECT_GT(screened, samples * 12);
+    EXPECT_GT(screened_near, samples / 4);
   } else {
     EXPECT_GT(measured, 100);
     EXPECT_GT(near, 50);  // the case that matters is exercised
@@ -146,7 +149,9 @@ TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
     std::mt19937_64 rng(11);
     std::vector<double> batch;
     int valid = 0, invalid = 0, stood = 0;
-    for (int n = 0; n < 1500; ++n) {
+    const bool meshes = GetParam().find("mesh_cell") != std::string::npos;
+    const int samples = testing::CaseCount("URPLAN_PAIR_CASES", 1500, meshes ? 400 : 1500);
+    for (int n = 0; n < samples; ++n) {
       const JointVector q = SampleUniform(*scene, rng);
       // Within (pair by pair) lists every pair closer than the padding; at padding 0 MuJoCo's
       // contacts.
@@ -177,8 +182,8 @@ TEST_P(SegmentPairsTest, CheckerAnswersAsPairByPair) {
     }
     EXPECT_GT(valid, 50) << padding;
     EXPECT_GT(invalid, 50) << padding;
-    if (GetParam().find("mesh_cell") != std::string::npos) {
-      EXPECT_GT(stood, 100) << padding;
+    if (meshes) {
+      EXPECT_GT(stood, samples / 15) << padding;
     }
   }
 }

@@ -639,8 +639,10 @@ TEST(LineCertificate, RandomLinesCertifiedAreCollisionFreeAtEveryDenseSample) {
   testing::MujocoJudge judge(*scene);
   std::mt19937_64 rng(26);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  // 25 lines (8 in sanitizer builds, where the dense judge is several times slower).
+  const int want = testing::CaseCount("URPLAN_LINE_CASES", 25, 8);
   int certified = 0, refused = 0, tried = 0;
-  while (tried < 400 && certified < 25) {
+  while (tried < 16 * want && certified < want) {
     JointVector q0;
     for (int i = 0; i < kArmJoints; ++i) q0[i] = unit(rng) * kPi;
     if (!checker.IsValid(q0)) continue;
@@ -671,7 +673,7 @@ TEST(LineCertificate, RandomLinesCertifiedAreCollisionFreeAtEveryDenseSample) {
       ASSERT_LT(off.norm(), 1e-4);  // within 0.1 mm of the straight line
     }
   }
-  EXPECT_GE(certified, 25) << "tried " << tried << ", refused " << refused;
+  EXPECT_GE(certified, want) << "tried " << tried << ", refused " << refused;
 }
 
 TEST_F(Task, EveryLineOfTheExampleIsCollisionFreeDenselyWithThePartWhereItIs) {
