@@ -1,5 +1,6 @@
 #include "cli/cli.h"
 
+#include <cstdio>
 #include <iostream>
 #include <type_traits>
 
@@ -119,7 +120,16 @@ class SettingFlags : public SettingsVisitor {
     flag->option = app_->add_option(i.flag, flag->value, i.help)->check(range);
     // A setting several planners share has a default for each: its help gives them.
     const std::string key = i.key;
-    if (key != "step" && key != "goal_bias") flag->option->capture_default_str();
+    if (integer) {
+      // An integer setting reads as one in --help: INT, and its default in digits (1000000,
+      // not 1e+06).
+      flag->option->type_name("INT");
+      char digits[32];
+      std::snprintf(digits, sizeof digits, "%.0f", default_value);
+      flag->option->default_str(digits);
+    } else if (key != "step" && key != "goal_bias") {
+      flag->option->capture_default_str();
+    }
     flags_.push_back(std::move(flag));
   }
   CLI::App* app_;

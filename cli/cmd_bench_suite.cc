@@ -20,7 +20,8 @@
 namespace urplan::cli {
 namespace {
 
-int RunSuite(const SuiteOptions& o) {
+int RunSuite(SuiteOptions o) {
+  o.announce = [](const std::string& text) { std::cerr << "urplan bench: " << text << "\n"; };
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   const SuiteOutcome out = RunBenchSuite(o, [&](int done, int total, double spent) {
     const auto t = std::chrono::steady_clock::now();

@@ -33,6 +33,11 @@ nlohmann::ordered_json CheckOne(CollisionChecker& checker, Kinematics& kinematic
                             {"upper", scene.upper()[v.joint]}});
     }
     out["limit_violations"] = violations;
+    if (!degrees && scene.LooksLikeDegrees(q)) {
+      std::cerr << "urplan check: " << what
+                << ": these look like degrees (as degrees they are within the limits): add --deg, "
+                   "or \"degrees\": true in a problem file\n";
+    }
   }
   *valid = check.valid;
   out["valid"] = *valid;

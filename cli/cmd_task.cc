@@ -1,6 +1,12 @@
 // urplan task: plan, export and verify tasks (src/app/task.h; the file format in
 // src/model/task_file.h and the README's "Tasks" section).
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <memory>
 
 #include "cli/cli.h"
 #include "src/app/task.h"
@@ -22,7 +28,9 @@ namespace {
 struct TaskCliOptions {
   std::string task, scene, out, planner, input, name = "urplan_task";
   std::string video, frames, quality = "auto";
-  std::string tcp;  // --tcp: the TCP for a program's scene (a result records its own)
+  std::string tcp;            // --tcp: the TCP for a program's scene (a result records its own)
+  std::string view = "task";  // task play: "task" frames the task's working volume, "arm" the arm's
+  bool no_gripper = false, no_zoom = false, quiet = false;
   int width = 640, height = 480;
   double fps = 30.0;
   std::uint64_t seed = 1;
@@ -175,23 +183,178 @@ int RunTaskVerify(const TaskCliOptions& o) {
 }
 
 #ifdef URPLAN_HAVE_RENDER
+// `inset` into the bottom right corner of `picture`, 4 px from its edges, framed white.
+void PasteInset(const Image& inset, Image* picture) {
+  const int x0 = picture->width - inset.width - 4, y0 = picture->height - inset.height - 4;
+  if (x0 < 2 || y0 < 2) return;
+  auto px = [picture](int x, int y) { return picture->rgb.data() + 3 * (y * picture->width + x); };
+  for (int y = y0 - 2; y < y0 + inset.height + 2; ++y) {
+    for (int x = x0 - 2; x < x0 + inset.width + 2; ++x) std::memset(px(x, y), 255, 3);
+  }
+  for (int y = 0; y < inset.height; ++y) {
+    std::memcpy(px(x0, y0 + y), inset.rgb.data() + 3 * y * inset.width, 3 * inset.width);
+  }
+}
+
+// Task playback's view and gripper (drawn, not modelled: the fingers are overlay boxes).
+class TaskView {
+ public:
+  TaskView(const TaskMotion& motion, const TaskTimeline& timeline)
+      : motion_(motion), timeline_(timeline) {
+    // Per step: the part held while it runs (after the steps before it), else "".
+    std::string held;
+    for (const TaskMotionStep& step : motion.steps) {
+      held_.push_back(held);
+      if (step.kind == Kind::kAttach) held = step.object;
+      if (step.kind == Kind::kDetach) held.clear();
+    }
+  }
+
+  // A free camera on the task's working volume: the TCP's trace and the objects it attaches,
+  // with 0.15 m about them, at the renderer's default azimuth and elevation.
+  CameraSpec Framing(const Scene& scene, const std::vector<Eigen::Vector3d>& trace) const {
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& p : trace) box.extend(p);
+    const mjModel* m = scene.model();
+    const DataPtr d = MakeData(m);
+    mj_kinematics(m, d.get());
+    for (const TaskMotionStep& step : motion_.steps) {
+      if (step.kind != Kind::kAttach) continue;
+      for (const int g : ObjectGeoms(m, step.object))
+        box.extend(Eigen::Vector3d(d->geom_xpos + 3 * g));
+    }
+    CameraSpec c;
+    if (box.isEmpty()) return c;
+    const double radius = std::max(0.25, 0.5 * box.diagonal().norm() + 0.15);
+    c.lookat = box.center();
+    c.distance = radius / std::sin(0.5 * m->vis.global.fovy * kPi / 180.0);
+    return c;
+  }
+
+  // The gripper's two fingers at the TCP for the frame at time t in step `step`, in the model
+  // and data of that step: closed on the part it carries, open 20 mm wider otherwise, closing in
+  // the sleeps before an attach and opening in those before a detach.
+  void Fingers(const Scene& scene, const mjModel* m, const mjData* d, double t, std::size_t step,
+               Overlay* overlay) const {
+    if (!scene.has_tcp() || step >= motion_.steps.size()) return;
+    const Pose tcp = scene.tcp().WorldPose(d);
+    const Eigen::Vector3d across = tcp.rot.col(1);
+    // The part that matters now: the one held, else the next attached, else the last released.
+    std::string part = held_[step];
+    double closed = held_[step].empty() ? 0.0 : 1.0;
+    std::size_t next = step;
+    while (next < motion_.steps.size() &&
+           (motion_.steps[next].kind == Kind::kSleep || motion_.steps[next].kind == Kind::kIo)) {
+      ++next;
+    }
+    if (motion_.steps[step].kind == Kind::kSleep && next < motion_.steps.size()) {
+      const TaskMotionStep& ahead = motion_.steps[next];
+      const double f = PieceFraction(t, step);
+      if (ahead.kind == Kind::kAttach) closed = f;
+      if (ahead.kind == Kind::kDetach) closed = 1.0 - f;
+    }
+    for (std::size_t k = step; part.empty() && k < motion_.steps.size(); ++k) {
+      if (motion_.steps[k].kind == Kind::kAttach) part = motion_.steps[k].object;
+    }
+    // Half the part's width across the fingers (20 mm without one).
+    double half = 0.02;
+    const std::vector<int> geoms = part.empty() ? std::vector<int>{} : ObjectGeoms(m, part);
+    if (!geoms.empty()) {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (const int g : geoms) centre += Eigen::Vector3d(d->geom_xpos + 3 * g);
+      centre /= static_cast<double>(geoms.size());
+      half = 0.0;
+      for (const int g : geoms) {
+        const Eigen::Matrix3d r =
+            Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g);
+        const Eigen::Vector3d u = r.transpose() * across;  // the finger axis in the geom's frame
+        const mjtNum* size = m->geom_size + 3 * g;
+        double extent = m->geom_rbound[g];
+        if (m->geom_type[g] == mjGEOM_BOX) {
+          extent = std::abs(u[0]) * size[0] + std::abs(u[1]) * size[1] + std::abs(u[2]) * size[2];
+        } else if (m->geom_type[g] == mjGEOM_SPHERE) {
+          extent = size[0];
+        } else if (m->geom_type[g] == mjGEOM_CAPSULE || m->geom_type[g] == mjGEOM_CYLINDER) {
+          extent = size[0] + std::abs(u[2]) * size[1];
+        }
+        half = std::max(
+            half, std::abs(across.dot(Eigen::Vector3d(d->geom_xpos + 3 * g) - centre)) + extent);
+      }
+    }
+    const double gap = half + 0.02 * (1.0 - closed);
+    const Eigen::Vector3d finger(0.01, 0.004, 0.025);  // half sizes: tool x, across, tool z
+    for (const double side : {-1.0, 1.0}) {
+      const Eigen::Vector3d at =
+          tcp.pos + across * side * (gap + finger[1]) + tcp.rot.col(2) * 0.015;
+      overlay->boxes.push_back({at, tcp.rot, finger, {0.22f, 0.22f, 0.25f, 1.0f}});
+    }
+  }
+
+ private:
+  using Kind = TaskMotionStep::Kind;
+
+  // The geoms of a body (and its descendants) or of one geom, by name; empty when neither.
+  static std::vector<int> ObjectGeoms(const mjModel* m, const std::string& name) {
+    std::vector<int> out;
+    const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
+    if (body > 0) {
+      for (int g = 0; g < m->ngeom; ++g) {
+        for (int b = m->geom_bodyid[g]; b > 0; b = m->body_parentid[b]) {
+          if (b == body) {
+            out.push_back(g);
+            break;
+          }
+        }
+      }
+      return out;
+    }
+    const int geom = mj_name2id(m, mjOBJ_GEOM, name.c_str());
+    if (geom >= 0) out.push_back(geom);
+    return out;
+  }
+
+  // How far through step `step`'s piece time t is, in [0, 1].
+  double PieceFraction(double t, std::size_t step) const {
+    for (const TaskTimeline::Piece& p : timeline_.pieces) {
+      if (p.step == step && p.duration > 0) return std::clamp((t - p.start) / p.duration, 0.0, 1.0);
+    }
+    return 1.0;
+  }
+
+  const TaskMotion& motion_;
+  const TaskTimeline& timeline_;
+  std::vector<std::string> held_;
+};
+
 int RunTaskPlay(const TaskCliOptions& o) {
   if (o.video.empty() == o.frames.empty())
     throw InputError("give exactly one of --video F.mp4, --frames DIR");
   const LoadedTask task = LoadTaskInput(o);
   const std::shared_ptr<const Scene>& scene = task.scene;
   const TaskTimeline timeline = MakeTaskTimeline(scene, task.motion);
-  RenderOptions ro;
-  ro.width = o.width;
-  ro.height = o.height;
-  EglContext context;
-  ro.high_quality = o.quality == "high" || (o.quality == "auto" && !context.software());
-  Renderer renderer(scene, ro, context);
+  const TaskView view(task.motion, timeline);
   Overlay overlay;
   const InverseKinematics ik(scene, scene->tcp());
   for (int k = 0; k <= 400; ++k) {
     const JointVector q = timeline.At(timeline.duration * k / 400, nullptr);
     overlay.trace.push_back(scene->base_pose().pos + scene->base_pose().rot * ik.Forward(q).pos);
+  }
+  RenderOptions ro;
+  ro.width = o.width;
+  ro.height = o.height;
+  if (o.view == "task") ro.camera = view.Framing(*scene, overlay.trace);
+  EglContext context;
+  ro.high_quality = o.quality == "high" || (o.quality == "auto" && !context.software());
+  Renderer renderer(scene, ro, context);
+  // The zoom: a third of the picture, bottom right, the tool seen from 0.35 m.
+  std::unique_ptr<Renderer> zoom;
+  if (!o.no_zoom && scene->has_tcp() && o.width >= 48 && o.height >= 48) {
+    RenderOptions zo = ro;
+    zo.width = o.width / 3;
+    zo.height = o.height / 3;
+    zo.camera = CameraSpec{};
+    zo.camera.distance = 0.35;
+    zoom = std::make_unique<Renderer>(scene, zo, context);
   }
   std::unique_ptr<FrameSink> sink;
   if (!o.frames.empty()) {
@@ -201,17 +364,36 @@ int RunTaskPlay(const TaskCliOptions& o) {
   }
   const DataPtr data = MakeData(scene->model());
   const int frames = FrameCount(timeline.duration, o.fps);
+  const auto begun = std::chrono::steady_clock::now();
+  auto said = begun;
   for (int k = 0; k < frames; ++k) {
     ThrowIfInterrupted();
     std::size_t step = 0;
-    const JointVector q = timeline.At(k / o.fps, &step);
+    const double t = k / o.fps;
+    const JointVector q = timeline.At(t, &step);
     // The model as the task has it at this step: the part carried, released or at home.
     const mjModel* m = timeline.scenes[step]->model();
     mju_copy(data->qpos, m->qpos0, m->nq);
     scene->SetArmQpos(q, data->qpos);
     mj_kinematics(m, data.get());
     mj_camlight(m, data.get());
-    sink->Write(renderer.Render(data.get(), overlay));
+    Overlay frame = overlay;
+    if (!o.no_gripper) view.Fingers(*timeline.scenes[step], m, data.get(), t, step, &frame);
+    if (!zoom) {
+      sink->Write(renderer.Render(data.get(), frame));
+    } else {
+      Image picture = renderer.Render(data.get(), frame);
+      zoom->LookAt(timeline.scenes[step]->tcp().WorldPoint(data.get()), 0.35);
+      PasteInset(zoom->Render(data.get(), frame), &picture);
+      sink->Write(picture);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (!o.quiet && (k + 1 == frames || now - said >= std::chrono::seconds(1))) {
+      said = now;
+      const double s = std::chrono::duration<double>(now - begun).count();
+      std::fprintf(stderr, "urplan task play: %d/%d frames, %.1f fps\n", k + 1, frames,
+                   s > 0 ? (k + 1) / s : 0.0);
+    }
   }
   sink->Finish();
   PrintJson({{"input", o.input},
@@ -357,6 +539,19 @@ void RegisterTask(CLI::App& root, Commands& commands) {
                    "high, fast, or auto (high on a GPU, fast on a CPU renderer)")
       ->check(CLI::IsMember({"auto", "high", "fast"}))
       ->capture_default_str();
+  play->add_option("--view", o->view,
+                   "task: a camera on the TCP's path and the parts (0.15 m about them); arm: the "
+                   "arm's whole reach, as urplan play")
+      ->check(CLI::IsMember({"task", "arm"}))
+      ->capture_default_str();
+  play->add_flag("--no-gripper", o->no_gripper,
+                 "Do not draw the gripper's fingers (two boxes at the TCP, closed on the part "
+                 "while it is carried, closing and opening in the sleeps before the attach and "
+                 "the detach; drawn only, not part of the model)");
+  play->add_flag("--no-zoom", o->no_zoom,
+                 "No zoom on the tool (a third of the picture, bottom right: the tool and the "
+                 "part from 0.35 m)");
+  play->add_flag("--quiet", o->quiet, "No progress on stderr");
   play->footer(
       "Example:\n"
       "  urplan task play out/pick_place.json --video out/pick_place.mp4");

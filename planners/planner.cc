@@ -48,7 +48,11 @@ std::string ProblemWithEndpoint(const std::string& what, const JointVector& q,
   const Scene& scene = exact.scene();
   const auto violations = scene.LimitViolations(q);
   if (!violations.empty()) {
-    return what + " is outside the joint limits: " + scene.DescribeViolation(violations[0], true);
+    return what + " is outside the joint limits: " + scene.DescribeViolation(violations[0], true) +
+           (scene.LooksLikeDegrees(q) ? " (its values look like degrees: as degrees they are "
+                                        "within the limits; --deg, or \"degrees\": true in a "
+                                        "problem file)"
+                                      : "");
   }
   const auto contacts = exact.Contacts(q);
   if (!contacts.empty()) {

@@ -3,8 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -135,6 +137,10 @@ TEST(Bench, SuiteWritesEveryPlannerAndProblemAndReadableLogs) {
               "3", "--time-limit", "900", "--out", out, "--no-plots"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("12/12 runs"));
+  // Said before the first run: the count and the longest the searches can take.
+  EXPECT_THAT(r.err, HasSubstr("urplan bench: 12 runs (2 problems x 2 planners x 3 seeds) on 1 "
+                               "thread; a run's search stops at 15 min, so at most 3 h 0 min"));
+  EXPECT_LT(r.err.find("12 runs ("), r.err.find("/12 runs"));
   std::ifstream in(out + "/results.json");
   const auto doc = nlohmann::json::parse(in);
   ASSERT_EQ(doc["results"].size(), 4u);
@@ -351,6 +357,49 @@ TEST(Bench, ASuiteCountsAnInvalidProblemAndGoesOn) {
       RunCli({"bench", "plan", "--problem", (dir.path() / "suite/into_table.json").string(),
               "--planners", "rrt-connect", "--runs", "1"});
   EXPECT_EQ(one.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+TEST(Bench, TheAnnouncementCountsTheRunsAndBoundsTheirSearches) {
+  EXPECT_EQ(SuiteAnnouncement(15, 4, 20, 2, 5.0, 0.0),
+            "1200 runs (15 problems x 4 planners x 20 seeds) on 2 threads; a run's search stops "
+            "at 5 s, so at most 50 min of searching if every run goes to its limit; Ctrl-C keeps "
+            "the runs that finished");
+  EXPECT_THAT(SuiteAnnouncement(1, 1, 1, 1, std::numeric_limits<double>::infinity(), 2.0),
+              HasSubstr("1 run (1 problem x 1 planner x 1 seed) on 1 thread; a run's search stops "
+                        "at 2 s of CPU time, so about 2 s"));
+  EXPECT_THAT(SuiteAnnouncement(700, 4, 10, 2, 5.0, 0.0), HasSubstr("at most 19 h 27 min"));
+}
+
+}  // namespace
+}  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// times.png: a column per problem and planner, each label upright under its own column and the
+// bottom margin as tall as the longest label, so that none is cut off at the right.
+TEST(Bench, TimesPlotLabelsEveryColumnUprightWithRoomForTheLongest) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "bench").string();
+  const auto r = RunCli({"bench", "--problem", SourcePath("mjcf/problems/seed.json"), "--problem",
+                         SourcePath("mjcf/problems/seed_moved.json"), "--planners",
+                         "rrt-connect,pf", "--runs", "1", "--time-limit", "900", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string gp = testing::ReadFile(out + "/plots/plots.gp");
+  EXPECT_THAT(
+      gp, HasSubstr("\"seed_moved / rrt-connect\" 3, \"seed_moved / pf\" 4) rotate by 90 right"));
+  EXPECT_THAT(gp, HasSubstr("set xrange [0.5:4.5]"));
+  // "seed_moved / rrt-connect" is 24 characters: 3 + 0.6 * 24 lines of margin.
+  EXPECT_THAT(gp, HasSubstr("set bmargin 17\n"));
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/plots/times.png")) << r.err;
+  }
 }
 
 }  // namespace

@@ -542,6 +542,33 @@ TEST(CliNames, AMistypedNameIsRefusedWithTheNearestOne) {
     EXPECT_THAT(testing::RunCli({command, "--help"}).out, ::testing::HasSubstr("[0.001 - 86400]"))
         << command;
   }
+  // Integer settings read as integers in --help.
+  const std::string help = testing::RunCli({"plan", "--help"}).out;
+  EXPECT_THAT(help, ::testing::ContainsRegex("--max-iterations INT=1000000"));
+  EXPECT_THAT(help, ::testing::ContainsRegex("--max-extend-steps INT=10"));
+  EXPECT_THAT(help, ::testing::Not(::testing::HasSubstr("--max-iterations FLOAT")));
+  EXPECT_THAT(help, ::testing::ContainsRegex("--goal-tolerance FLOAT=0.05"));
+  // Degrees without --deg: the hint, in check and in plan; radians out of range get none.
+  r = testing::RunCli({"check", "--scene", testing::SourcePath("mjcf/scenes/seed_workspace.xml"),
+                       "--q", "0,-90,90,0,45,0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("these look like degrees"));
+  EXPECT_THAT(r.err, ::testing::HasSubstr("add --deg"));
+  r = testing::RunCli({"check", "--scene", testing::SourcePath("mjcf/scenes/seed_workspace.xml"),
+                       "--q", "0,-1,4,0,0,0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("elbow_joint = 4 is outside"));
+  EXPECT_THAT(r.err, ::testing::Not(::testing::HasSubstr("degrees")));
+  const std::string problem = (dir.path() / "deg.json").string();
+  {
+    std::ofstream f(problem);
+    f << R"({"scene": ")" << testing::SourcePath("mjcf/scenes/seed_workspace.xml")
+      << R"(", "start": [-150, -80, 75, -85, -90, 0], "goal": [0, -1, 1, 0, 1, 0]})";
+  }
+  r = testing::RunCli({"plan", "--problem", problem, "--out", (dir.path() / "t.json").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::HasSubstr("look like degrees"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "t.json"));
   // The distance itself.
   EXPECT_EQ(EditDistance("kitten", "sitting"), 3u);
   EXPECT_EQ(EditDistance("plna", "plan"), 1u);

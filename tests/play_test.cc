@@ -97,6 +97,20 @@ TEST_F(Play, ImageIsAPictureOfTheRequestedSize) {
                 .exit_code,
             0);
   EXPECT_NE(ReadPng(plain).rgb, picture.rgb);
+  // The start's TCP is marked green and the goal's red: pixels of those hues, which nothing
+  // else in the seed scene has (its obstacles' red is G/R 0.44, the trace blue). The start's
+  // mark is mostly behind the arm there (the labels say which is which, in front of all).
+  const std::string large = Path("large.png");
+  ASSERT_EQ(RunCli({"play", "--scene", kSeedScene, trajectory_, "--image", large}).exit_code, 0);
+  int green = 0, red = 0;
+  const Image p = ReadPng(large);
+  for (std::size_t i = 0; i + 2 < p.rgb.size(); i += 3) {
+    const int r = p.rgb[i], g = p.rgb[i + 1], b = p.rgb[i + 2];
+    green += g > 1.2 * r && g > 1.2 * b;
+    red += r > 100 && g < 0.25 * r && b < 0.3 * r;
+  }
+  EXPECT_GT(green, 5);
+  EXPECT_GT(red, 20);
 }
 
 TEST_F(Play, VideoWhenFfmpegIsInstalled) {

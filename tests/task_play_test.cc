@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "src/render/png_io.h"
 #include "tests/test_util.h"
 
 namespace urplan {
@@ -37,6 +40,41 @@ TEST(TaskPlay, RendersOneFramePerStepOfTheTimeline) {
                        "--image", (dir.path() / "x.png").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, ::testing::HasSubstr("is a task: it plays as a video or frames"));
+  // Progress on stderr, the gripper drawn, the zoom in the corner: each one switched off on its
+  // own changes the frames.
+  const std::string all = (dir.path() / "all").string(), bare = (dir.path() / "bare").string();
+  const std::string no_zoom = (dir.path() / "no_zoom").string();
+  r = testing::RunCli({"task", "play", result, "--frames", all, "--width", "96", "--height", "72",
+                       "--fps", "1", "--quality", "fast"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int n = nlohmann::json::parse(r.out)["frames"].get<int>();
+  EXPECT_THAT(r.err, ::testing::HasSubstr("urplan task play: " + std::to_string(n) + "/" +
+                                          std::to_string(n) + " frames"));
+  r = testing::RunCli({"task", "play", result, "--frames", bare, "--width", "96", "--height", "72",
+                       "--fps", "1", "--quality", "fast", "--no-gripper", "--no-zoom", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("frames"), std::string::npos) << r.err;
+  r = testing::RunCli({"task", "play", result, "--frames", no_zoom, "--width", "96", "--height",
+                       "72", "--fps", "1", "--quality", "fast", "--no-zoom", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int gripper_shown = 0, framed = 0;
+  for (int k = 0; k < n; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%05d.png", k);
+    const Image a = ReadPng(all + name), b = ReadPng(bare + name), c = ReadPng(no_zoom + name);
+    ASSERT_EQ(a.width, 96);
+    gripper_shown += b.rgb != c.rgb;
+    // The zoom's white frame: 2 px about a 32 x 24 inset, 4 px from the bottom right corner.
+    const auto white = [&a](int x, int y) {
+      const std::uint8_t* p = a.rgb.data() + 3 * (y * a.width + x);
+      return p[0] == 255 && p[1] == 255 && p[2] == 255;
+    };
+    framed += white(96 - 4 - 32 - 1, 72 - 4 - 12) && white(96 - 4 - 16, 72 - 4 - 24 - 1) &&
+              !c.rgb.empty();
+  }
+  // The fingers are at the TCP in every frame; a pillar or the arm hides them in a few.
+  EXPECT_GE(gripper_shown, n - n / 4);
+  EXPECT_EQ(framed, n);
   // Bad input: both outputs.
   r = testing::RunCli({"task", "play", result, "--frames", frames, "--video", "x.mp4"});
   EXPECT_EQ(r.exit_code, 2);

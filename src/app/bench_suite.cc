@@ -79,6 +79,42 @@ nlohmann::ordered_json CheckerCosts(const std::shared_ptr<const Scene>& scene) {
           {"margin_floor_us", us("margin_floor_per_s")}};
 }
 
+namespace {
+
+std::string Plural(long long n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// 40 s, 12 min, 3 h 20 min.
+std::string Duration(double seconds) {
+  if (seconds < 120) return std::to_string(static_cast<long long>(std::ceil(seconds))) + " s";
+  const long long minutes = static_cast<long long>(std::ceil(seconds / 60));
+  if (minutes < 120) return std::to_string(minutes) + " min";
+  return std::to_string(minutes / 60) + " h " + std::to_string(minutes % 60) + " min";
+}
+
+}  // namespace
+
+std::string SuiteAnnouncement(int problems, int planners, int runs, int threads, double time_limit,
+                              double cpu_time_limit) {
+  const long long total = static_cast<long long>(problems) * planners * runs;
+  std::string out = Plural(total, "run", "runs") + " (" + Plural(problems, "problem", "problems") +
+                    " x " + Plural(planners, "planner", "planners") + " x " +
+                    Plural(runs, "seed", "seeds") + ") on " + Plural(threads, "thread", "threads");
+  // The longest one run's search takes: its wall-clock limit; with only a CPU-time limit, that
+  // much CPU time, which on a busy machine takes longer (so "about", not "at most"). Loading and
+  // certification come on top.
+  const bool wall = std::isfinite(time_limit);
+  const double each = wall ? time_limit : cpu_time_limit;
+  if (each > 0 && std::isfinite(each)) {
+    const double waves = std::ceil(static_cast<double>(total) / std::max(threads, 1));
+    out += std::string("; a run's search stops at ") + Duration(each) +
+           (wall ? "" : " of CPU time") + ", so " + (wall ? "at most " : "about ") +
+           Duration(waves * each) + " of searching if every run goes to its limit";
+  }
+  return out + "; Ctrl-C keeps the runs that finished";
+}
+
 SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, double)>& progress) {
   if (!o.baseline.empty()) o.baseline_results = ReadBaseline(o.baseline);
   if (!o.moveit.empty() && o.robot.empty()) {
@@ -131,6 +167,11 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
   limits.cpu_time_limit = o.cpu_time_limit;
   limits.interrupted = [] { return PendingInterrupt() != 0; };
   const int total = static_cast<int>(problems.size() * planners.size()) * o.runs;
+  if (o.announce) {
+    o.announce(SuiteAnnouncement(static_cast<int>(problems.size()),
+                                 static_cast<int>(planners.size()), o.runs, o.threads, o.time_limit,
+                                 o.cpu_time_limit));
+  }
   int done_before = 0;
   int scenes_compiled = 0;
   std::vector<RunRecord> records;

@@ -29,7 +29,16 @@ struct SuiteOptions {
   // or URDF, with `urdf`'s SRDF and package folders).
   std::string moveit, robot;
   UrdfImportOptions urdf;
+  // Told, before the first run, how many runs there are and how long their searches can take
+  // (each run's limit, over the threads): "1200 runs (15 problems x 4 planners x 20 seeds) on 2
+  // threads; a run's search stops at 5 s, so at most 50 min of searching if every run goes to
+  // its limit; Ctrl-C keeps the runs that finished".
+  std::function<void(const std::string&)> announce;
 };
+
+// The announcement's text (SuiteOptions::announce) for these counts and limits.
+std::string SuiteAnnouncement(int problems, int planners, int runs, int threads, double time_limit,
+                              double cpu_time_limit);
 
 // What a whole bench run gives the front end to print: the summary ({"out", "problems",
 // "invalid_problems", "planners", "runs", "seconds", "interrupted"}) and notes for the user

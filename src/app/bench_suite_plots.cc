@@ -1,4 +1,5 @@
 // urplan bench: the plots through gnuplot, and their data (src/app/bench_suite.h).
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -49,13 +50,21 @@ std::string Plots(const std::string& out, const std::vector<RunRecord>& records,
   WriteFileAtomically((dir / "times.tsv").string(), times.str());
   std::ostringstream labels;
   column = 0;
+  std::size_t longest = 0;
   for (const auto& p : problems) {
     for (const auto& planner : planners) {
       labels << (column ? ", " : "");
       ++column;
-      labels << "\"" << ShortName(p) << " / " << planner << "\" " << column;
+      const std::string label = ShortName(p) + " / " + planner;
+      longest = std::max(longest, label.size());
+      labels << "\"" << label << "\" " << column;
     }
   }
+  // times.png: a column of 24 px per problem and planner (1400 px at least), its labels upright
+  // under their columns, the bottom margin as tall as the longest label (0.6 character widths a
+  // character at the tics' smaller font), so that none is cut off.
+  const std::string times_width = std::to_string(std::max(1400, 200 + 24 * column));
+  const std::string times_bottom = std::to_string(3 + static_cast<int>(0.6 * longest));
   const std::string n = std::to_string(planners.size() + 1);
   const std::string gp =
       "set terminal pngcairo size 1400,700 font ',10' noenhanced\n"
@@ -71,11 +80,17 @@ std::string Plots(const std::string& out, const std::vector<RunRecord>& records,
       "plot for [i=2:" +
       n +
       "] 'length.tsv' using i:xtic(1) title columnheader(i)\n"
+      "set terminal pngcairo size " +
+      times_width +
+      ",800 font ',10' noenhanced\n"
       "set output 'times.png'\nset title 'Planning time per run (whole call)'\nunset key\n"
       "set style data points\nset logscale y\nset ylabel 'ms'\nset yrange [*:*]\n"
+      "set bmargin " +
+      times_bottom + "\nset rmargin 4\nset xrange [0.5:" + std::to_string(column) +
+      ".5]\n"
       "set xtics (" +
       labels.str() +
-      ") rotate by -45 font ',8'\n"
+      ") rotate by 90 right font ',8'\n"
       "plot 'times.tsv' using ($1 + 0.3 * (rand(0) - 0.5)):2 with points pt 7 ps 0.5\n";
   WriteFileAtomically((dir / "plots.gp").string(), gp);
   if (system("command -v gnuplot >/dev/null 2>&1") != 0) {

@@ -587,6 +587,11 @@ std::string Scene::DescribeViolation(const LimitViolation& v, bool degrees) cons
          f(upper_[v.joint]) + "]" + (degrees ? "" : " rad");
 }
 
+bool Scene::LooksLikeDegrees(const JointVector& q) const {
+  if (!q.allFinite() || q.cwiseAbs().maxCoeff() <= 2 * kPi || WithinLimits(q)) return false;
+  return WithinLimits(q * (kPi / 180.0));
+}
+
 void Scene::SetArmQpos(const JointVector& q, mjtNum* qpos) const {
   for (int i = 0; i < kArmJoints; ++i) qpos[qpos_addresses_[i]] = q[i];
 }
@@ -597,6 +602,11 @@ void Scene::RequireWithinLimits(const JointVector& q, const std::string& what, b
   std::string message = what + ": ";
   for (std::size_t i = 0; i < violations.size(); ++i) {
     message += (i ? "; " : "") + DescribeViolation(violations[i], degrees);
+  }
+  if (!degrees && LooksLikeDegrees(q)) {
+    message +=
+        " (these look like degrees: as degrees they are within the limits; --deg, "
+        "\"degrees\": true in a problem file, or deg=True in Python)";
   }
   throw InputError(message);
 }

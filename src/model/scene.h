@@ -156,6 +156,9 @@ class Scene {
   std::vector<LimitViolation> LimitViolations(const JointVector& q) const;
   // "elbow_joint = 200° is outside [-180°, 180°]" (degrees) or the same in radians.
   std::string DescribeViolation(const LimitViolation& v, bool degrees) const;
+  // True when `q`, given in radians, leaves the joint limits but read as degrees would be within
+  // them, with some value past 2 pi in magnitude: a pendant's degrees passed without --deg.
+  bool LooksLikeDegrees(const JointVector& q) const;
   // Throws InputError "<what>: <every violation described>" when q is outside the limits.
   void RequireWithinLimits(const JointVector& q, const std::string& what, bool degrees) const;
 

@@ -74,6 +74,8 @@ void AddOverviewGhosts(const Path& goal_side, Overlay* overlay) {
     overlay->ghosts.push_back({one_way.At(f * one_way.duration()), 0.25f});
   }
   overlay->ghosts.push_back({goal_side.back(), 0.6f});
+  overlay->tcp_marks.push_back({goal_side.front(), {0.1f, 0.75f, 0.2f, 1.0f}, "start"});
+  overlay->tcp_marks.push_back({goal_side.back(), {0.85f, 0.1f, 0.1f, 1.0f}, "goal"});
 }
 
 namespace {

@@ -90,7 +90,8 @@ std::vector<Eigen::Vector3d> TcpTrace(const std::shared_ptr<const Scene>& scene,
 
 // The overview picture's ghosts (urplan play --image, urplan.render of a trajectory): the arm a
 // quarter, half and three quarters of the way along `goal_side` (timed with the report's movej)
-// and, more opaque, at its end. The picture shows the arm at goal_side.front().
+// and, more opaque, at its end; the TCP marked at the start (green) and the goal (red). The
+// picture shows the arm at goal_side.front().
 void AddOverviewGhosts(const Path& goal_side, Overlay* overlay);
 
 }  // namespace urplan

@@ -1,6 +1,7 @@
 #include "src/render/renderer.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <set>
 
@@ -113,6 +114,16 @@ void Renderer::Build(EglContext& context) {
 
 Renderer::~Renderer() { Release(); }
 
+void Renderer::LookAt(const Eigen::Vector3d& lookat, double distance) {
+  if (cam_.type != mjCAMERA_FREE) {
+    cam_.type = mjCAMERA_FREE;
+    cam_.azimuth = options_.camera.azimuth.value_or(135.0);
+    cam_.elevation = options_.camera.elevation.value_or(-25.0);
+  }
+  for (int i = 0; i < 3; ++i) cam_.lookat[i] = lookat[i];
+  cam_.distance = distance;
+}
+
 void Renderer::Release() {
   mjr_freeContext(&con_);
   mjv_freeScene(&scn_);
@@ -128,6 +139,20 @@ void Renderer::AddGeom(int type, const Eigen::Vector3d& a, const Eigen::Vector3d
   const mjtNum size[3] = {width, width, width};
   mjv_initGeom(g, type, size, nullptr, nullptr, rgba);
   mjv_makeConnector(g, type, width, a[0], a[1], a[2], b[0], b[1], b[2]);
+  g->category = mjCAT_DECOR;
+  g->objtype = mjOBJ_UNKNOWN;
+  g->objid = -1;
+}
+
+void Renderer::AddShape(int type, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot,
+                        const Eigen::Vector3d& half, const float rgba[4]) {
+  if (scn_.ngeom >= scn_.maxgeom) return;
+  mjvGeom* g = scn_.geoms + scn_.ngeom++;
+  mjtNum size[3] = {half[0], half[1], half[2]}, p[3] = {pos[0], pos[1], pos[2]}, mat[9];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) mat[3 * r + c] = rot(r, c);
+  }
+  mjv_initGeom(g, type, size, p, mat, rgba);
   g->category = mjCAT_DECOR;
   g->objtype = mjOBJ_UNKNOWN;
   g->objid = -1;
@@ -173,8 +198,25 @@ void Renderer::Draw(const Overlay& overlay) {
     }
   }
   for (const auto& [a, b] : overlay.lines) AddGeom(mjGEOM_LINE, a, b, 1.5, kLine);
+  for (const Overlay::TcpMark& mark : overlay.tcp_marks) {
+    if (!scene_->has_tcp() || scn_.ngeom >= scn_.maxgeom) break;
+    mju_copy(ghost_->qpos, model_->qpos0, model_->nq);
+    scene_->SetArmQpos(mark.q, ghost_->qpos);
+    mj_kinematics(model_.get(), ghost_.get());
+    const Eigen::Vector3d at = scene_->tcp().WorldPoint(ghost_.get());
+    // 45 mm: larger than the tool about the TCP (a UR5 wrist is 40 mm in radius), so that it shows.
+    const double r = 0.045;
+    AddShape(mjGEOM_SPHERE, at, Eigen::Matrix3d::Identity(), Eigen::Vector3d(r, r, r),
+             mark.rgba.data());
+    mjvGeom& g = scn_.geoms[scn_.ngeom - 1];
+    std::snprintf(g.label, sizeof g.label, "%s", mark.label.c_str());
+  }
+  for (const Overlay::Box& box : overlay.boxes) {
+    AddShape(mjGEOM_BOX, box.pos, box.rot, box.half, box.rgba.data());
+  }
 
   const mjrRect viewport = {0, 0, options_.width, options_.height};
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);  // this renderer's buffer (another may share the context)
   mjr_render(viewport, &scn_, &con_);
   mjr_readPixels(flipped_.data(), nullptr, viewport, &con_);
   // MuJoCo's rows come bottom-up.

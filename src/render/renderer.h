@@ -6,6 +6,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,21 @@ struct Overlay {
   };
   std::vector<Ghost> ghosts;   // the arm drawn translucent at these configurations
   std::vector<int> red_geoms;  // model geom ids drawn red
+  // A sphere at the TCP of the arm at q (the overview marks the start green, the goal red).
+  struct TcpMark {
+    JointVector q;
+    std::array<float, 4> rgba;
+    std::string label;  // written beside it ("start", "goal"), in front of whatever hides it
+  };
+  std::vector<TcpMark> tcp_marks;
+  // Boxes drawn where they are (task playback's gripper fingers): centre, rotation, half sizes.
+  struct Box {
+    Eigen::Vector3d pos;
+    Eigen::Matrix3d rot;
+    Eigen::Vector3d half;
+    std::array<float, 4> rgba;
+  };
+  std::vector<Box> boxes;
 };
 
 class Renderer {
@@ -60,11 +76,17 @@ class Renderer {
   // The state in d (an mjData of scene->model(), e.g. under simulation), with the overlay.
   const Image& Render(mjData* d, const Overlay& overlay = {});
 
+  // From now on a free camera looking at `lookat` from `distance` metres (at the free camera's
+  // azimuth and elevation: the options', else 135 and -25 degrees).
+  void LookAt(const Eigen::Vector3d& lookat, double distance);
+
   // Whether the model's offscreen buffer had to be enlarged to the requested size.
   bool enlarged() const { return enlarged_; }
 
  private:
   void Draw(const Overlay& overlay);
+  void AddShape(int type, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot,
+                const Eigen::Vector3d& half, const float rgba[4]);
   void AddGeom(int type, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
                const float rgba[4]);
 
