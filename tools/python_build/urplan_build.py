@@ -6,7 +6,10 @@ build and packing its output. Offline, with Debian's tools only:
     python3 -m pip install --user --no-build-isolation --break-system-packages .   # user site
 
 The build reuses the project's build folder (build/, or $URPLAN_BUILD_DIR) when it was configured
-for the interpreter that runs pip; otherwise it configures build-python-<tag>/ for it. The
+for the interpreter that runs pip; otherwise it configures one for it outside the source tree,
+~/.cache/urplan/build-python-<tag>-<source key>/ ($XDG_CACHE_HOME), and shows its progress on the
+terminal. The interpreter must have numpy and its C headers: Debian's /usr/bin/python3 with
+python3-numpy and python3-dev is the supported one; another is refused before any build, saying so. The
 version is the one of CMakeLists.txt's project(), the one urplan.__version__ reports.
 """
 
@@ -53,6 +56,45 @@ def _metadata():
         "\n%s" % (NAME, _version(), readme))
 
 
+def _check_interpreter():
+    """The interpreter that runs pip builds and runs the package: it needs numpy and its C
+    headers. Refused, saying what to do, before anything is built (pip would otherwise build for
+    minutes and then fail offline on "No matching distribution found for numpy")."""
+    import importlib.util
+    missing = []
+    if importlib.util.find_spec("numpy") is None:
+        missing.append("numpy cannot be imported")
+    if not (pathlib.Path(sysconfig.get_paths()["include"]) / "Python.h").exists():
+        missing.append("its C headers (Python.h) are missing")
+    if missing:
+        raise RuntimeError(
+            "urplan's Python package is built for the interpreter that runs pip, %s (Python %d.%d), "
+            "and there %s. urplan supports Debian's /usr/bin/python3 (Python 3.11 on Debian 12) with "
+            "python3-numpy and python3-dev (tools/install_deps.sh installs them): "
+            "/usr/bin/python3 -m venv --system-site-packages V && V/bin/pip install "
+            "--no-build-isolation . ; for another interpreter, install numpy and its development "
+            "headers into it first." % (sys.executable, sys.version_info[0], sys.version_info[1],
+                                        " and ".join(missing)))
+
+
+def _cache_build_dir():
+    """A build folder outside the source tree, one per interpreter and source tree, so that the
+    tree stays clean and a second install builds only what changed."""
+    cache = pathlib.Path(os.environ.get("XDG_CACHE_HOME") or pathlib.Path.home() / ".cache")
+    key = hashlib.sha256(str(SOURCE).encode()).hexdigest()[:12]
+    return cache / "urplan" / ("build-python-%s-%s" % (_tag(), key))
+
+
+def _progress(line, tty):
+    """cmake's "[ 42%] ..." lines as one line on the terminal (pip shows a backend's output only
+    with -v, so it goes to /dev/tty when there is one) and every line on stderr."""
+    sys.stderr.write(line)
+    match = re.match(r"\[\s*(\d+)%\]", line)
+    if tty is not None and match:
+        tty.write("\rurplan: building the Python module: %3s%%" % match.group(1))
+        tty.flush()
+
+
 def _build_dir():
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
     candidates = []
@@ -65,7 +107,7 @@ def _build_dir():
             cache = (build / "CMakeCache.txt").read_text()
             if module.exists() or ("URPLAN_PYTHON" in cache and sys.executable in cache):
                 return build, False
-    return SOURCE / ("build-python-" + _tag()), True
+    return _cache_build_dir(), True
 
 
 def _build():
@@ -74,8 +116,26 @@ def _build():
         subprocess.run(["cmake", "-S", str(SOURCE), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
                         "-DURPLAN_BUILD_TESTS=OFF", "-DPython_EXECUTABLE=" + sys.executable],
                        check=True, stdout=sys.stderr)
-    subprocess.run(["cmake", "--build", str(build), "-j", str(os.cpu_count() or 2), "--target",
-                    "_urplan", "urplan_python_files"], check=True, stdout=sys.stderr)
+    try:
+        tty = open("/dev/tty", "w")
+    except OSError:
+        tty = None
+    try:
+        if tty is not None and configure:
+            tty.write("urplan: building the Python module in %s (a few minutes the first time; "
+                      "pip -v shows cmake's output)\n" % build)
+        with subprocess.Popen(["cmake", "--build", str(build), "-j", str(os.cpu_count() or 2),
+                               "--target", "_urplan", "urplan_python_files"],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) as p:
+            for line in p.stdout:
+                _progress(line, tty)
+        if p.returncode != 0:
+            raise subprocess.CalledProcessError(p.returncode, p.args)
+        if tty is not None:
+            tty.write("\n")
+    finally:
+        if tty is not None:
+            tty.close()
     package = build / "python" / NAME
     module = package / ("_urplan" + importlib.machinery.EXTENSION_SUFFIXES[0])
     if not module.exists():
@@ -106,10 +166,12 @@ def get_requires_for_build_wheel(config_settings=None):
 
 
 def prepare_metadata_for_build_wheel(metadata_directory, config_settings=None):
+    _check_interpreter()
     return _write_metadata(metadata_directory)
 
 
 def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
+    _check_interpreter()
     package, module = _build()
     files = {
         NAME + "/__init__.py": (package / "__init__.py").read_bytes(),
