@@ -322,7 +322,11 @@ endif()
 # sys.path (tools/run_seed.sh writes a urplan.pth for it) makes `import urplan` work.
 if(URPLAN_PYTHON)
   set(URPLAN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/urplan")
-  pybind11_add_module(_urplan MODULE python/urplan_module.cc)
+  # The bindings, one file per area (python/module/bindings.h: what they share).
+  pybind11_add_module(_urplan MODULE
+    python/module/module.cc python/module/convert.cc python/module/errors.cc
+    python/module/scene.cc python/module/planning.cc python/module/verify_export.cc
+    python/module/tasks.cc python/module/render.cc)
   target_link_libraries(_urplan PRIVATE urplan_library)
   if(URPLAN_HAVE_OMPL)
     target_sources(_urplan PRIVATE $<TARGET_OBJECTS:urplan_ompl_objects>)

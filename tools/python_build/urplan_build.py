@@ -1,6 +1,6 @@
 """urplan's own PEP 517 build backend: the Python package is the extension that urplan's CMake
-build makes (python/urplan_module.cc) plus python/urplan/, so a wheel is built by running that
-build and packing its output. Offline, with Debian's tools only:
+build makes (python/module/) plus python/urplan/, so a wheel is built by running that build
+and packing its output. Offline, with Debian's tools only:
 
     python3 -m pip install --no-build-isolation .                 # into a venv
     python3 -m pip install --user --no-build-isolation --break-system-packages .   # user site
