@@ -12,6 +12,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import urplan
@@ -108,11 +109,77 @@ def test_mypy_strict_accepts_a_typed_use(tmp_path):
         "    task = urplan.Task.load('mjcf/tasks/pick_place.json')\n"
         "    done: urplan.TaskResult = urplan.plan_task(scene, task)\n"
         "    return float(result.clearance) + len(text) + positions.size + len(done.steps)\n")
-    env = dict(os.environ, MYPYPATH=str(SOURCE_DIR / "python"))
-    proc = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir",
-                           str(tmp_path / "cache"), str(example)], capture_output=True, text=True,
-                          env=env, cwd=tmp_path)
+    proc = mypy_strict(tmp_path, [example])
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def mypy_strict(tmp_path, files):
+    """mypy --strict on the files against the package's stubs (python/urplan/__init__.pyi)."""
+    env = dict(os.environ, MYPYPATH=str(SOURCE_DIR / "python"))
+    return subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir",
+                           str(tmp_path / "cache"), *map(str, files)], capture_output=True,
+                          text=True, env=env, cwd=tmp_path)
+
+
+needs_mypy = pytest.mark.skipif(importlib.util.find_spec("mypy") is None,
+                                reason="mypy is not installed (Debian: python3-mypy)")
+
+
+def stub_property(cls, name):
+    """The return annotation of a property in __init__.pyi, as written."""
+    for node in ast.parse(STUB.read_text()).body:
+        if isinstance(node, ast.ClassDef) and node.name == cls:
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef) and item.name == name:
+                    return ast.unparse(item.returns)
+    raise AssertionError(cls + "." + name + " is not in __init__.pyi")
+
+
+def test_trajectory_trees_are_what_the_stub_says(problem):
+    assert stub_property("Trajectory", "trees") == (
+        "List[Tuple[npt.NDArray[np.float64], List[int]]]")
+    traj = urplan.plan(problem.scene, problem.start, problem.goal, seed=3, smooth=False,
+                       keep_trees=True)
+    assert traj.status == "solved"
+    trees = traj.trees
+    assert type(trees) is list and len(trees) == 2  # rrt-connect: from the start, the goal
+    for tree in trees:
+        assert type(tree) is tuple and len(tree) == 2
+        nodes, parents = tree
+        assert isinstance(nodes, np.ndarray) and nodes.dtype == np.float64
+        assert nodes.ndim == 2 and nodes.shape[1] == 6 and nodes.shape[0] >= 1
+        assert type(parents) is list and len(parents) == nodes.shape[0]
+        assert all(type(p) is int for p in parents)
+        assert all(-1 <= p < i for i, p in enumerate(parents))  # a parent comes before its child
+    # Without keep_trees: an empty list, not None.
+    assert urplan.plan(problem.scene, problem.start, problem.goal, seed=3).trees == []
+
+
+@needs_mypy
+def test_mypy_strict_accepts_typical_use_of_the_trees(tmp_path):
+    example = tmp_path / "trees_example.py"
+    example.write_text(
+        "import numpy as np\n"
+        "import numpy.typing as npt\n"
+        "import urplan\n\n"
+        "def tree_sizes(traj: urplan.Trajectory) -> list[int]:\n"
+        "    sizes: list[int] = []\n"
+        "    for nodes, parents in traj.trees:\n"
+        "        q: npt.NDArray[np.float64] = nodes\n"
+        "        roots = [i for i, p in enumerate(parents) if p < 0]\n"
+        "        parents.append(0)\n"
+        "        sizes.append(q.shape[0] + len(roots))\n"
+        "    return sizes\n")
+    proc = mypy_strict(tmp_path, [example])
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    # A use the stub must refuse: the parents are a list, not an array.
+    wrong = tmp_path / "trees_wrong.py"
+    wrong.write_text("import urplan\n\n"
+                     "def f(traj: urplan.Trajectory) -> int:\n"
+                     "    return int(traj.trees[0][1].shape[0])\n")
+    proc = mypy_strict(tmp_path, [wrong])
+    assert proc.returncode == 1 and '"List[int]" has no attribute "shape"' in proc.stdout, \
+        proc.stdout + proc.stderr
 
 
 def test_the_package_installs_into_a_venv_with_its_version(tmp_path):
