@@ -70,3 +70,43 @@ def test_the_readme_task_example_runs(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "True ['move', 'line', 'io', 'sleep', 'attach']"
     assert "movel(p[" in (tmp_path / "pick_place.script").read_text()
+
+
+def colliding_goal(scene):
+    """A configuration within the limits that is in collision (a move there cannot be planned)."""
+    for lift in (1.2, 1.5, 2.0, -2.5):
+        q = [0.0, lift, 0.0, 0.0, 0.0, 0.0]
+        result = scene.check(q)
+        if result.within_limits and not result.valid:
+            return q
+    raise AssertionError("no colliding configuration among the candidates")
+
+
+
+def task_with_a_colliding_move(tmp_path, task, scene):
+    """pick_place with its second move's goal in collision: a task that cannot be planned."""
+    doc = json.loads(open(TASK).read())
+    doc["scene"] = task.scene
+    doc["steps"][6]["move"] = colliding_goal(scene)
+    doc["steps"][6].pop("deg")
+    bad = tmp_path / "collides.json"
+    bad.write_text(json.dumps(doc))
+    return urplan.Task.load(bad)
+
+
+def test_a_move_that_cannot_be_planned_gives_an_uncertified_result(tmp_path):
+    task = urplan.Task.load(TASK)
+    scene = urplan.Scene(task.scene)
+    failed = urplan.plan_task(scene, task_with_a_colliding_move(tmp_path, task, scene), seed=1)
+    assert not failed.certified
+    assert failed.failure.startswith("step 6 (move): invalid_goal: goal is in collision"), failed.failure
+    steps = failed.steps
+    assert [s["kind"] for s in steps] == task.steps
+    # The steps before it are certified; the move that failed and those after have nothing.
+    assert [("certificate" in s) for s in steps[:7]] == [True, True, False, False, False, True,
+                                                          False]
+    assert all("certificate" not in s for s in steps[7:])
+    assert [f["index"] for f in failed.figures] == [0, 1, 5, 6]
+    assert json.loads(failed.to_json())["summary"]["certified"] is False
+    with pytest.raises(urplan.InputError, match="not certified"):
+        urplan.export_urscript(failed)

@@ -288,9 +288,11 @@ TaskResultFile TaskResultOf(const TaskSpec& task, const Scene& scene, const Task
   f.scene_options = scene.options();
   f.padding = plan.padding;  // what was certified (a --padding override included)
   f.motion = plan.motion;
+  // A move that could not be planned has a report but no certificate (PlanTask stops there).
   std::size_t next = 0;
   for (const TaskMotionStep& s : plan.motion.steps) {
-    if ((s.kind == Kind::kMove || s.kind == Kind::kLine) && next < plan.reports.size()) {
+    if ((s.kind == Kind::kMove || s.kind == Kind::kLine) && next < plan.certificate.steps.size() &&
+        next < plan.reports.size()) {
       f.steps_extra.push_back(
           StepCertificateJson(plan.certificate.steps[next], plan.reports[next]));
       ++next;
