@@ -249,6 +249,7 @@ PyTrajectory TrajectoryArg(py::handle obj, const std::shared_ptr<PyScene>& py_sc
 
 struct PyTask {
   TaskSpec spec;
+  std::string text;  // the JSON it was parsed from (a pickle parses it again)
 };
 
 struct PyTaskResult {

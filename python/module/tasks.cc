@@ -1,15 +1,105 @@
 // Tasks (mjcf/tasks/*.json): loading one, planning it on a scene, its result and the result's
 // program.
+#include <algorithm>
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "python/module/bindings.h"
 #include "src/app/task.h"
+#include "src/core/task_motion.h"
+#include "src/io/task_program.h"
+#include "src/model/task_file.h"
 #include "src/platform/atomic_file.h"
 
 namespace urplan::python {
 namespace {
+
+// A task as pickle keeps it: its path and the JSON text it was parsed from, parsed again (a
+// relative scene path then resolves from the path's folder, as at Task.load).
+py::tuple TaskState(const PyTask& t) { return py::make_tuple(t.spec.path, py::bytes(t.text)); }
+
+PyTask TaskFromState(const py::tuple& state) {
+  if (state.size() != 2) throw InputError("a pickled Task must hold 2 fields");
+  PyTask t;
+  t.text = state[1].cast<std::string>();
+  t.spec = ParseTask(t.text, state[0].cast<std::string>());
+  return t;
+}
+
+// A task result as pickle keeps it: its scene (as a Scene pickles), the result file's fields
+// and every field of its steps (an uncertified result's unplanned steps too, which a result file
+// cannot be read back with), whether it was certified and why not, and the figures.
+py::tuple MotionStepState(const TaskMotionStep& s) {
+  return py::make_tuple(static_cast<int>(s.kind), s.index, PathArray(s.path),
+                        py::make_tuple(s.move.a, s.move.v, s.move.t, s.move.r),
+                        std::vector<double>(s.target.begin(), s.target.end()), s.a, s.v, s.tool,
+                        s.pin, s.value, s.seconds, s.object, s.gripper, s.payload_mass,
+                        std::vector<double>(s.payload_cog.data(), s.payload_cog.data() + 3));
+}
+
+TaskMotionStep MotionStepFromState(const py::tuple& t) {
+  if (t.size() != 15) throw InputError("a pickled task step must hold 15 fields");
+  TaskMotionStep s;
+  s.kind = static_cast<TaskMotionStep::Kind>(t[0].cast<int>());
+  s.index = t[1].cast<int>();
+  for (py::handle q : t[2]) s.path.push_back(JointsArg(q, "a pickled task step's path"));
+  const py::tuple move = t[3].cast<py::tuple>();
+  s.move = {move[0].cast<double>(), move[1].cast<double>(), move[2].cast<double>(),
+            move[3].cast<double>()};
+  const std::vector<double> target = t[4].cast<std::vector<double>>();
+  if (target.size() != s.target.size()) throw InputError("a pickled line target must hold 6");
+  std::copy(target.begin(), target.end(), s.target.begin());
+  s.a = t[5].cast<double>();
+  s.v = t[6].cast<double>();
+  s.tool = t[7].cast<bool>();
+  s.pin = t[8].cast<int>();
+  s.value = t[9].cast<bool>();
+  s.seconds = t[10].cast<double>();
+  s.object = t[11].cast<std::string>();
+  s.gripper = t[12].cast<std::vector<std::string>>();
+  s.payload_mass = t[13].cast<double>();
+  const std::vector<double> cog = t[14].cast<std::vector<double>>();
+  if (cog.size() != 3) throw InputError("a pickled payload's cog must hold 3");
+  s.payload_cog = Eigen::Vector3d(cog[0], cog[1], cog[2]);
+  return s;
+}
+
+py::tuple TaskResultState(const PyTaskResult& r) {
+  const TaskResultFile& f = r.file;
+  py::list steps;
+  for (const TaskMotionStep& s : f.motion.steps) steps.append(MotionStepState(s));
+  const py::tuple file = py::make_tuple(
+      f.task, f.scene, f.scene_options.tcp, f.scene_options.joint_names, f.scene_options.exclude,
+      f.padding, JointsArray(f.motion.start), steps, f.steps_extra.dump(), f.summary.dump());
+  return py::make_tuple(SceneState(PyScene(r.scene)), file, r.certified, r.failure,
+                        r.figures.dump());
+}
+
+PyTaskResult TaskResultFromState(const py::tuple& state) {
+  if (state.size() != 5) throw InputError("a pickled TaskResult must hold 5 fields");
+  PyTaskResult r;
+  r.scene = SceneFromState(state[0].cast<py::tuple>())->scene();
+  const py::tuple file = state[1].cast<py::tuple>();
+  if (file.size() != 10) throw InputError("a pickled task result file must hold 10 fields");
+  TaskResultFile& f = r.file;
+  f.task = file[0].cast<std::string>();
+  f.scene = file[1].cast<std::string>();
+  f.scene_options.tcp = file[2].cast<std::string>();
+  f.scene_options.joint_names = file[3].cast<std::vector<std::string>>();
+  f.scene_options.exclude = file[4].cast<std::vector<std::pair<std::string, std::string>>>();
+  f.padding = file[5].cast<double>();
+  f.motion.start = JointsArg(file[6], "a pickled task's start");
+  for (py::handle s : file[7]) f.motion.steps.push_back(MotionStepFromState(s.cast<py::tuple>()));
+  f.steps_extra = nlohmann::ordered_json::parse(file[8].cast<std::string>());
+  f.summary = nlohmann::ordered_json::parse(file[9].cast<std::string>());
+  r.certified = state[2].cast<bool>();
+  r.failure = state[3].cast<std::string>();
+  r.figures = nlohmann::ordered_json::parse(state[4].cast<std::string>());
+  return r;
+}
 
 PyTaskResult PlanTaskArg(py::handle scene_arg, py::handle task_arg, py::handle seed,
                          py::handle planner) {
@@ -78,12 +168,20 @@ void BindTasks(py::module_& m) {
           "load",
           [](py::handle path) {
             PyTask t;
-            t.spec = LoadTask(FileArg(path, "path"));
+            const std::string file = FileArg(path, "path");
+            t.text = ReadFileBytes(file);
+            t.spec = ParseTask(t.text, file);
             return t;
           },
           py::arg("path"),
           "load(path)\n--\n\n"
           "Task.load(path) -> Task; raises InputError naming the step and field.")
+      // A value: a pickle or a copy parses the same text again.
+      .def(py::pickle([](const PyTask& t) { return TaskState(t); },
+                      [](const py::tuple& t) { return TaskFromState(t); }))
+      .def("__copy__", [](const PyTask& t) { return t; })
+      .def(
+          "__deepcopy__", [](const PyTask& t, py::dict) { return t; }, py::arg("memo"))
       .def_property_readonly("path", [](const PyTask& t) { return t.spec.path; })
       .def_property_readonly(
           "scene", [](const PyTask& t) { return t.spec.scene_path; },
@@ -107,6 +205,12 @@ void BindTasks(py::module_& m) {
   py::class_<PyTaskResult>(m, "TaskResult",
                            "A planned task: every step's motion and what it certified "
                            "(plan_task). Export it with export_urscript(result).")
+      // A value: a pickle keeps the scene (as a Scene pickles) and every field of the result.
+      .def(py::pickle([](const PyTaskResult& r) { return TaskResultState(r); },
+                      [](const py::tuple& t) { return TaskResultFromState(t); }))
+      .def("__copy__", [](const PyTaskResult& r) { return r; })
+      .def(
+          "__deepcopy__", [](const PyTaskResult& r, py::dict) { return r; }, py::arg("memo"))
       .def_readonly("certified", &PyTaskResult::certified)
       .def_readonly("failure", &PyTaskResult::failure,
                     "Why not certified, naming the step ('' when certified).")

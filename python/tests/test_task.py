@@ -110,3 +110,35 @@ def test_a_move_that_cannot_be_planned_gives_an_uncertified_result(tmp_path):
     assert json.loads(failed.to_json())["summary"]["certified"] is False
     with pytest.raises(urplan.InputError, match="not certified"):
         urplan.export_urscript(failed)
+
+
+def test_a_task_and_its_results_pickle_to_equal_ones(tmp_path):
+    import pickle
+
+    import numpy as np
+    task = urplan.Task.load(TASK)
+    again = pickle.loads(pickle.dumps(task))
+    assert (again.path, again.scene, again.steps) == (task.path, task.scene, task.steps)
+    np.testing.assert_array_equal(again.start, task.start)
+    scene = urplan.Scene(task.scene)
+    result = urplan.plan_task(scene, task, seed=1)
+    assert result.certified, result.failure
+    copy = pickle.loads(pickle.dumps(result))
+    assert copy.to_json() == result.to_json()  # the same text, keys in the same order
+    assert copy.steps == result.steps and copy.figures == result.figures
+    assert (copy.certified, copy.failure, repr(copy)) == (True, "", repr(result))
+    assert copy.steps[5]["certificate"]["carried"] == ["part"]
+    assert urplan.export_urscript(copy, name="p") == urplan.export_urscript(result, name="p")
+    import copy as copying
+    assert copying.deepcopy(result).to_json() == copying.copy(result).to_json() == result.to_json()
+    assert copying.deepcopy(task).steps == task.steps
+    # The unpickled task plans as the loaded one (same seed, same result).
+    assert urplan.plan_task(scene, again, seed=1).to_json() == result.to_json()
+    # An uncertified result too: its failure and the steps it planned.
+    failed = urplan.plan_task(scene, task_with_a_colliding_move(tmp_path, task, scene), seed=1)
+    assert not failed.certified and failed.failure.startswith("step 6 (move): ")
+    back = pickle.loads(pickle.dumps(failed))
+    assert (back.certified, back.failure) == (False, failed.failure)
+    assert back.to_json() == failed.to_json() and back.figures == failed.figures
+    with pytest.raises(urplan.InputError, match="not certified"):
+        urplan.export_urscript(back)
