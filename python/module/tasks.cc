@@ -1,6 +1,8 @@
 // Tasks (mjcf/tasks/*.json): loading one, planning it on a scene, its result and the result's
 // program.
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <string>
@@ -26,6 +28,73 @@ PyTask TaskFromState(const py::tuple& state) {
   PyTask t;
   t.text = state[1].cast<std::string>();
   t.spec = ParseTask(t.text, state[0].cast<std::string>());
+  return t;
+}
+
+// A Python value as JSON: dicts with str keys, lists and tuples, str, bool, int, finite floats,
+// None, and numpy arrays and scalars (as tolist() gives them). InputError naming where it is
+// ("task['steps'][3]['sleep']").
+nlohmann::ordered_json JsonArg(py::handle obj, const std::string& where) {
+  py::object value = py::reinterpret_borrow<py::object>(obj);
+  if (py::hasattr(value, "dtype") && py::hasattr(value, "tolist")) value = value.attr("tolist")();
+  if (value.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
+  if (py::isinstance<py::int_>(value)) {
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+    if (overflow != 0) throw InputError(where + " is out of range");
+    return x;
+  }
+  if (py::isinstance<py::float_>(value)) {
+    const double x = value.cast<double>();
+    if (!std::isfinite(x)) throw InputError(where + " is not a finite number");
+    return x;
+  }
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::dict>(value)) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    for (const auto& [key, item] : py::reinterpret_borrow<py::dict>(value)) {
+      if (!py::isinstance<py::str>(key)) {
+        throw InputError(where + ": the key " + py::repr(key).cast<std::string>() +
+                         " is not a str");
+      }
+      const std::string k = key.cast<std::string>();
+      out[k] = JsonArg(item, where + "[" + py::repr(key).cast<std::string>() + "]");
+    }
+    return out;
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    std::size_t i = 0;
+    for (py::handle item : value) {
+      out.push_back(JsonArg(item, where + "[" + std::to_string(i++) + "]"));
+    }
+    return out;
+  }
+  throw ArgumentTypeError(where + " is a " + TypeName(value) +
+                          ", which a task file cannot hold (dict, list, str, number, bool, None)");
+}
+
+// Task.from_dict: the task a task file with this JSON would be, its relative scene path taken
+// from `base` (default: the working folder) instead of the file's folder.
+PyTask TaskFromDict(py::handle d, py::handle base) {
+  if (!py::isinstance<py::dict>(d)) {
+    throw ArgumentTypeError("task must be a dict (a task file's JSON as Python values), got " +
+                            TypeName(d));
+  }
+  nlohmann::ordered_json doc = JsonArg(d, "task");
+  if (doc.contains("scene") && doc["scene"].is_string()) {
+    const std::filesystem::path scene = doc["scene"].get<std::string>();
+    if (scene.is_relative()) {
+      const std::filesystem::path folder = base.is_none()
+                                               ? std::filesystem::current_path()
+                                               : std::filesystem::absolute(FileArg(base, "base"));
+      doc["scene"] = (folder / scene).lexically_normal().string();
+    }
+  }
+  PyTask t;
+  t.text = doc.dump(2) + "\n";
+  t.spec = ParseTask(t.text, "(a task dict)");
   return t;
 }
 
@@ -182,6 +251,13 @@ void BindTasks(py::module_& m) {
       .def("__copy__", [](const PyTask& t) { return t; })
       .def(
           "__deepcopy__", [](const PyTask& t, py::dict) { return t; }, py::arg("memo"))
+      .def_static("from_dict", &TaskFromDict, py::arg("d"), py::arg("base") = py::none(),
+                  "from_dict(d, base=None)\n--\n\n"
+                  "Task.from_dict(d, base=None) -> Task: the task a task file holding the JSON d\n"
+                  "(dicts, lists, str, numbers, bools, None; numpy arrays too) would be, as\n"
+                  "json.load of that file gives it. A relative 'scene' is taken from the folder\n"
+                  "base (default: the working folder), not a file's. Raises InputError naming\n"
+                  "the key, the step and the field; its path is '(a task dict)'.")
       .def_property_readonly("path", [](const PyTask& t) { return t.spec.path; })
       .def_property_readonly(
           "scene", [](const PyTask& t) { return t.spec.scene_path; },

@@ -142,3 +142,69 @@ def test_a_task_and_its_results_pickle_to_equal_ones(tmp_path):
     assert back.to_json() == failed.to_json() and back.figures == failed.figures
     with pytest.raises(urplan.InputError, match="not certified"):
         urplan.export_urscript(back)
+
+
+def test_a_task_from_a_dict_is_the_task_its_file_holds(tmp_path, monkeypatch):
+    import pickle
+
+    import numpy as np
+    loaded = urplan.Task.load(TASK)
+    doc = json.loads(open(TASK).read())
+    task = urplan.Task.from_dict(doc, base=SOURCE_DIR / "mjcf" / "tasks")
+    assert task.path == "(a task dict)"
+    assert (task.scene, task.steps) == (loaded.scene, loaded.steps)
+    np.testing.assert_array_equal(task.start, loaded.start)
+    scene = urplan.Scene(loaded.scene)
+    a = urplan.plan_task(scene, task, seed=2)
+    b = urplan.plan_task(scene, loaded, seed=2)
+    assert a.certified and b.certified, (a.failure, b.failure)
+    assert a.steps == b.steps
+    ja, jb = json.loads(a.to_json()), json.loads(b.to_json())
+    assert (ja.pop("task"), jb.pop("task")) == ("(a task dict)", TASK)
+    assert ja == jb
+    # The same program but for the header line naming the task and the stamp that hashes it.
+    pa, pb = (urplan.export_urscript(r, name="p").splitlines() for r in (a, b))
+    assert ("  # task: (a task dict)" in pa) and ("  # task: " + TASK in pb)
+    differ = [i for i, (x, y) in enumerate(zip(pa, pb)) if x != y]
+    assert len(pa) == len(pb) and len(differ) == 2, differ
+    assert all("# task: " in pa[i] or "stamp: " in pa[i] for i in differ), [pa[i] for i in differ]
+    # The relative scene from the working folder by default; numpy values and tuples are JSON.
+    monkeypatch.chdir(SOURCE_DIR / "mjcf" / "tasks")
+    doc["start_deg"] = np.array(doc["start_deg"])
+    doc["steps"][0]["move"] = tuple(np.float64(x) for x in doc["steps"][0]["move"])
+    doc["steps"][2]["io"]["value"] = np.bool_(True)
+    doc["seed"] = np.int64(1)
+    here = urplan.Task.from_dict(doc)
+    assert (here.scene, here.steps) == (loaded.scene, loaded.steps)
+    np.testing.assert_array_equal(here.start, loaded.start)
+    assert urplan.plan_task(scene, here, seed=2).steps == a.steps
+    # A dict task pickles as a file's does.
+    back = pickle.loads(pickle.dumps(here))
+    assert (back.path, back.scene, back.steps) == (here.path, here.scene, here.steps)
+
+
+@pytest.mark.parametrize("edit, error, message", [
+    (lambda d: d.pop("scene"), urplan.InputError, r"field 'scene' \(path of the MJCF scene\)"),
+    (lambda d: d.update(sped=1), urplan.InputError, r"unknown field 'sped'"),
+    (lambda d: d["steps"][1].update(v=-1), urplan.InputError,
+     r"steps\[1\] \(line\): 'v' \(m/s\) must be positive"),
+    (lambda d: d["steps"][3].update(sleep=float("nan")), urplan.InputError,
+     r"^task\['steps'\]\[3\]\['sleep'\] is not a finite number$"),
+    (lambda d: d.update(seed=object()), urplan.ArgumentTypeError,
+     r"^task\['seed'\] is a object, which a task file cannot hold"),
+    (lambda d: d["steps"][2]["io"].update({0: True}), urplan.InputError,
+     r"^task\['steps'\]\[2\]\['io'\]: the key 0 is not a str$"),
+    (lambda d: d.update(seed=2 ** 70), urplan.InputError, r"^task\['seed'\] is out of range$"),
+])
+def test_bad_task_dicts_name_the_key(edit, error, message):
+    doc = json.loads(open(TASK).read())
+    edit(doc)
+    with pytest.raises(error, match=message):
+        urplan.Task.from_dict(doc, base=SOURCE_DIR / "mjcf" / "tasks")
+
+
+def test_a_task_dict_must_be_a_dict():
+    with pytest.raises(urplan.ArgumentTypeError, match=r"task must be a dict .*, got list"):
+        urplan.Task.from_dict([TASK])
+    with pytest.raises(urplan.ArgumentTypeError, match=r"base must be a path"):
+        urplan.Task.from_dict(json.loads(open(TASK).read()), base=3)
