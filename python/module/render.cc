@@ -135,6 +135,17 @@ Image RenderPicture(const std::shared_ptr<const Scene>& scene, Renderer& rendere
   return renderer.Render(q, overlay);
 }
 
+// One picture on an EGL context and renderer of its own, the GIL released.
+Image RenderOnce(const std::shared_ptr<const Scene>& scene, const PictureRequest& request,
+                 RenderOptions ro, const std::string& quality, bool trace) {
+  py::gil_scoped_release release;
+  EglContext context;
+  ro.high_quality =
+      quality == "high" || (quality == "auto" && (!context.software() || request.overview));
+  Renderer renderer(scene, ro, context);
+  return RenderPicture(scene, renderer, request, trace);
+}
+
 py::array_t<std::uint8_t> RenderArg(py::handle scene_arg, py::handle what, py::handle width_arg,
                                     py::handle height_arg, const py::kwargs& kwargs) {
   const std::shared_ptr<PyScene> py_scene = SceneArg(scene_arg);
@@ -150,18 +161,29 @@ py::array_t<std::uint8_t> RenderArg(py::handle scene_arg, py::handle what, py::h
       options[key] = value;
     }
   }
-  RenderOptions ro = RenderOptionsArg(width_arg, height_arg, options, &quality, &trace);
-  const PictureRequest request = PictureArg(py_scene, what, deg);
-  Image image;
-  {
+  const RenderOptions ro = RenderOptionsArg(width_arg, height_arg, options, &quality, &trace);
+  return ImageArray(RenderOnce(scene, PictureArg(py_scene, what, deg), ro, quality, trace));
+}
+
+// Trajectory._repr_png_ (IPython's rich display): the overview picture render(scene, trajectory)
+// gives, 640 x 480, as PNG bytes; None when there is none to draw (no points, or no EGL: the
+// display then falls back to the repr).
+py::object TrajectoryPng(py::handle self) {
+  const PyTrajectory& t = self.cast<const PyTrajectory&>();
+  if (t.file.path.empty()) return py::none();
+  const PictureRequest request = PictureArg(t.scene, self, false);
+  RenderOptions ro;
+  ro.width = 640;
+  ro.height = 480;
+  std::string bytes;
+  try {
+    const Image image = RenderOnce(t.scene->scene(), request, ro, "auto", true);
     py::gil_scoped_release release;
-    EglContext context;
-    ro.high_quality =
-        quality == "high" || (quality == "auto" && (!context.software() || request.overview));
-    Renderer renderer(scene, ro, context);
-    image = RenderPicture(scene, renderer, request, trace);
+    bytes = EncodePng(image, 6);
+  } catch (const RenderError&) {
+    return py::none();
   }
-  return ImageArray(image);
+  return py::bytes(bytes);
 }
 
 // urplan.Renderer: an EGL context and a renderer kept for many pictures (one thread at a time:
@@ -294,6 +316,21 @@ void BindRender(py::module_& m) {
 #else
   m.attr("have_render") = false;
 #endif
+  // Jupyter shows a trajectory as its overview picture (planning.cc registered the class).
+  py::reinterpret_borrow<py::class_<PyTrajectory>>(m.attr("Trajectory"))
+      .def(
+          "_repr_png_",
+          [](py::handle self) -> py::object {
+#ifdef URPLAN_HAVE_RENDER
+            return TrajectoryPng(self);
+#else
+            (void)self;
+            return py::none();  // built without rendering
+#endif
+          },
+          "_repr_png_(self)\n--\n\n"
+          "PNG bytes of the overview picture render(scene, trajectory) gives (640 x 480), for\n"
+          "Jupyter; None when it cannot be drawn (no points, no EGL, a build without rendering).");
 }
 
 }  // namespace urplan::python

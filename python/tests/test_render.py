@@ -87,3 +87,34 @@ def test_a_renderer_keeps_its_context_and_draws_what_render_draws(problem, solve
         assert renderer.render(solved).shape == (72, 96, 3)
     with pytest.raises(urplan.InputError, match="closed"):
         renderer.render(problem.start)
+
+
+def png_size(data):
+    """(width, height) from a PNG's IHDR chunk, which comes first after the signature."""
+    import struct
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    length, kind, width, height = struct.unpack(">I4sII", data[8:24])
+    assert (length, kind) == (13, b"IHDR")
+    return width, height
+
+
+def test_a_trajectory_shows_in_jupyter_as_its_overview_png(problem, solved):
+    data = solved._repr_png_()
+    assert isinstance(data, bytes) and png_size(data) == (640, 480)
+    # The picture render(scene, trajectory) gives, at render's default size.
+    picture = urplan.render(problem.scene, solved)
+    assert picture.shape == (480, 640, 3)
+    assert data == urplan.encode_png(picture)
+    assert png_size(urplan.encode_png(urplan.render(problem.scene, solved, width=64,
+                                                    height=32))) == (64, 32)
+
+
+def test_repr_png_is_none_without_egl_or_points(monkeypatch, problem, solved):
+    failed = urplan.plan(problem.scene, problem.start, problem.goal, planner="rrt",
+                         max_iterations=1)
+    assert len(failed) == 0 and failed._repr_png_() is None
+    # No EGL display: None (IPython then shows the repr), where render() raises.
+    monkeypatch.setenv("URPLAN_EGL_DEVICE", "999")
+    with pytest.raises(urplan.RenderError, match="EGL device 999 does not exist"):
+        urplan.render(problem.scene, solved)
+    assert solved._repr_png_() is None
