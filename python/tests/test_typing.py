@@ -227,3 +227,47 @@ def test_an_interpreter_without_numpy_gets_one_clear_import_error():
     last = proc.stderr.strip().splitlines()[-1]
     assert last.startswith("ImportError: urplan needs numpy, which %s cannot find" % sys.executable)
     assert "apt-get install python3-numpy" in last
+
+
+# Python examples in the documents that mypy does not check, each with the reason (none now).
+UNCHECKED_EXAMPLES = {}
+
+
+def document_examples():
+    """Every ```python block of README.md and docs/*.md as (name, code). A block that does not
+    import urplan continues the document's previous block (README's batches use its scene): it
+    is checked after the blocks it continues."""
+    out = []
+    for doc in [SOURCE_DIR / "README.md", *sorted((SOURCE_DIR / "docs").glob("*.md"))]:
+        text = doc.read_text()
+        before = ""
+        for match in re.finditer(r"^```python\n(.*?)^```", text, re.S | re.M):
+            code = match.group(1)
+            line = text.count("\n", 0, match.start()) + 1
+            name = "%s_%d" % (re.sub(r"\W", "_", doc.stem.lower()), line)
+            if "import urplan" not in code:
+                code = before + code
+            before = code
+            out.append((name, code))
+    return out
+
+
+def test_the_documents_have_python_examples():
+    names = [name for name, _ in document_examples()]
+    assert len([n for n in names if n.startswith("readme_")]) >= 3, names
+    assert any(n.startswith("manual_") for n in names), names
+    assert set(UNCHECKED_EXAMPLES) <= set(names)
+
+
+@needs_mypy
+def test_mypy_strict_accepts_every_python_example_of_the_documents(tmp_path):
+    files = []
+    for name, code in document_examples():
+        if name in UNCHECKED_EXAMPLES:
+            continue
+        path = tmp_path / ("example_%s.py" % name)
+        path.write_text(code)
+        files.append(path)
+    proc = mypy_strict(tmp_path, files)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Success: no issues found in %d source files" % len(files) in proc.stdout

@@ -13,7 +13,8 @@ __version__: str
 have_render: bool
 
 Joints = Union[Sequence[float], npt.NDArray[np.float64]]
-Batch = Union[Sequence[Sequence[float]], npt.NDArray[np.float64]]
+Batch = Union[Sequence[Sequence[float]], Sequence[npt.NDArray[np.float64]],
+              npt.NDArray[np.float64]]
 PathLike = Union[str, "os.PathLike[str]"]
 PoseText = Union[str, Sequence[float]]
 
