@@ -1,6 +1,9 @@
 // Scenes (loaded, and built in code: src/app/scene_code.h), their checks, forward and inverse
 // kinematics and poses, and planning problems.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -105,7 +108,7 @@ Obstacle ObstacleArg(py::handle obj, const std::string& name) {
   }
   const py::dict d = py::reinterpret_borrow<py::dict>(obj);
   if (!d.contains("type") || !py::isinstance<py::str>(d["type"])) {
-    throw InputError(name + ": 'type' must be 'box', 'sphere', 'capsule' or 'cylinder'");
+    throw InputError(name + ": 'type' must be 'box', 'sphere', 'capsule', 'cylinder' or 'mesh'");
   }
   const std::string type = d["type"].cast<std::string>();
   Obstacle o;
@@ -121,7 +124,7 @@ Obstacle ObstacleArg(py::handle obj, const std::string& name) {
     keys = {"type", "name", "from", "to", "radius"};
   } else {
     throw InputError(name + ": type '" + type +
-                     "' is none of 'box', 'sphere', 'capsule', 'cylinder'");
+                     "' is none of 'box', 'sphere', 'capsule', 'cylinder', 'mesh'");
   }
   for (const auto& [key, value] : d) {
     const std::string k = py::str(key);
@@ -146,6 +149,101 @@ Obstacle ObstacleArg(py::handle obj, const std::string& name) {
   }
   CheckObstacle(o, name);
   return o;
+}
+
+// A mesh's vertices: an array-like of shape (N, 3), N >= 4, every value finite.
+std::vector<Eigen::Vector3d> VerticesArg(py::handle obj, const std::string& name) {
+  const py::tuple shape = ShapeOf(obj, name, "(N, 3)");
+  if (shape.size() != 2 || shape[1].cast<py::ssize_t>() != 3) {
+    throw InputError(name + " must be vertices of shape (N, 3) or an STL file's path, got " +
+                     ShapeText(shape));
+  }
+  const py::ssize_t n = shape[0].cast<py::ssize_t>();
+  if (static_cast<std::size_t>(n) < kMinMeshVertices) {
+    throw InputError(name + ": " + std::to_string(n) + " vertices; a mesh needs at least " +
+                     std::to_string(kMinMeshVertices) + " (not all in one plane)");
+  }
+  if (const py::array raw = py::array::ensure(obj); raw && raw.dtype().kind() == 'c') {
+    throw ArgumentTypeError(name + " holds complex numbers; give real ones");
+  }
+  const py::array_t<double, py::array::c_style | py::array::forcecast> a =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a) throw ArgumentTypeError(name + " must be an array of numbers");
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const double x = a.data()[3 * i + j];
+      if (!std::isfinite(x)) {
+        throw InputError(name + "[" + std::to_string(i) + ", " + std::to_string(j) +
+                         "] is not a finite number");
+      }
+      out[i][j] = x;
+    }
+  }
+  if (!SpansSolid(out)) {
+    throw InputError(name + ": the vertices lie in one plane (or on a line); MuJoCo makes no " +
+                     "hull of them");
+  }
+  return out;
+}
+
+// {"type": "mesh", "mesh": vertices (N, 3) or an STL file's path, "pos", "quat"?, "name"?}.
+MeshObstacle MeshObstacleArg(const py::dict& d, const std::string& name) {
+  const std::set<std::string> keys = {"type", "name", "mesh", "pos", "quat"};
+  for (const auto& [key, value] : d) {
+    const std::string k = py::str(key);
+    if (!keys.count(k)) throw InputError(name + ": '" + k + "' is not a field of a mesh");
+  }
+  auto need = [&](const char* key) {
+    if (!d.contains(key)) throw InputError(name + ": a mesh needs '" + key + "'");
+    return d[key];
+  };
+  MeshObstacle m;
+  if (d.contains("name")) m.name = StringArg(d["name"], name + "['name']");
+  const py::object mesh = need("mesh");
+  if (py::isinstance<py::str>(mesh) || py::hasattr(mesh, "__fspath__")) {
+    m.file = FileArg(mesh, name + "['mesh']");
+    std::string ext = std::filesystem::path(m.file).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".stl") {
+      throw InputError(name + "['mesh']: '" + m.file + "' is not an STL file (.stl)");
+    }
+    if (!std::filesystem::is_regular_file(m.file)) {
+      throw MissingFileError(name + "['mesh']: no file '" + m.file + "'");
+    }
+  } else {
+    m.vertices = VerticesArg(mesh, name + "['mesh']");
+  }
+  m.pos = FixedArg<3>(need("pos"), name + "['pos']");
+  if (d.contains("quat")) {
+    m.quat = FixedArg<4>(d["quat"], name + "['quat']");
+    if (!(m.quat.norm() > 1e-9)) throw InputError(name + "['quat'] is no rotation (all 0)");
+  }
+  return m;
+}
+
+bool IsMeshDict(py::handle obj) {
+  if (!py::isinstance<py::dict>(obj)) return false;
+  const py::dict d = py::reinterpret_borrow<py::dict>(obj);
+  return d.contains("type") && py::isinstance<py::str>(d["type"]) &&
+         d["type"].cast<std::string>() == "mesh";
+}
+
+py::dict MeshDict(const MeshObstacle& m) {
+  py::dict d;
+  d["name"] = m.name;
+  d["type"] = "mesh";
+  if (m.file.empty()) {
+    py::list vertices;
+    for (const Eigen::Vector3d& v : m.vertices) vertices.append(py::make_tuple(v[0], v[1], v[2]));
+    d["mesh"] = vertices;
+  } else {
+    d["mesh"] = m.file;
+  }
+  d["pos"] = py::make_tuple(m.pos[0], m.pos[1], m.pos[2]);
+  d["quat"] = py::make_tuple(m.quat[0], m.quat[1], m.quat[2], m.quat[3]);
+  return d;
 }
 
 // add_box and its siblings: with_obstacles of the one obstacle `d` (named when `name` is given).
@@ -584,14 +682,24 @@ void BindScene(py::module_& m) {
               throw ArgumentTypeError("obstacles must be a list of obstacle dicts");
             }
             std::vector<Obstacle> list;
+            std::vector<MeshObstacle> meshes;
             const py::sequence seq = py::reinterpret_borrow<py::sequence>(obstacles);
             for (std::size_t i = 0; i < py::len(seq); ++i) {
-              list.push_back(ObstacleArg(seq[i], "obstacles[" + std::to_string(i) + "]"));
+              const std::string at = "obstacles[" + std::to_string(i) + "]";
+              if (IsMeshDict(seq[i])) {
+                meshes.push_back(MeshObstacleArg(seq[i].cast<py::dict>(), at));
+              } else {
+                list.push_back(ObstacleArg(seq[i], at));
+              }
             }
             std::string path;
             {
               py::gil_scoped_release release;
-              path = SceneWithObstacles(self.scene()->path(), list);
+              // The meshes after the other obstacles (src/app/scene_code.h: SceneWithMeshes).
+              path = meshes.empty() || !list.empty()
+                         ? SceneWithObstacles(self.scene()->path(), list)
+                         : self.scene()->path();
+              if (!meshes.empty()) path = SceneWithMeshes(path, meshes);
             }
             return PyScene::Load(path, self.scene()->options());
           },
@@ -602,7 +710,8 @@ void BindScene(py::module_& m) {
           "one is unchanged. Each obstacle is a dict: {'type': 'box', 'pos': [x, y, z], 'size':\n"
           "[hx, hy, hz] (half extents), 'quat': [w, x, y, z]}, {'type': 'sphere', 'pos',\n"
           "'radius'}, {'type': 'capsule' or 'cylinder', 'from': [x, y, z], 'to', 'radius'};\n"
-          "'name' optional (obstacle_N). Metres, the world frame.")
+          "{'type': 'mesh', 'mesh': vertices (N, 3) or an STL file's path, 'pos', 'quat'}\n"
+          "(add_mesh); 'name' optional (obstacle_N, mesh_N). Metres, the world frame.")
       .def(
           "add_box",
           [](const PyScene& self, py::handle pos, py::handle size, py::handle quat,
@@ -651,6 +760,26 @@ void BindScene(py::module_& m) {
           "add_cylinder(self, start, end, radius, name=None)\n--\n\n"
           "add_cylinder(start, end, radius, name=None) -> Scene: with_obstacles of one cylinder\n"
           "(flat ends at start and end).")
+      .def(
+          "add_mesh",
+          [](const PyScene& self, py::handle mesh, py::handle pos, py::handle quat,
+             py::handle name) {
+            py::dict d;
+            d["type"] = "mesh";
+            d["mesh"] = mesh;
+            d["pos"] = pos;
+            if (!quat.is_none()) d["quat"] = quat;
+            return WithOneObstacle(self, d, name);
+          },
+          py::arg("mesh"), py::arg("pos"), py::arg("quat") = py::none(),
+          py::arg("name") = py::none(),
+          "add_mesh(self, mesh, pos, quat=None, name=None)\n--\n\n"
+          "add_mesh(mesh, pos, quat=None, name=None) -> Scene: with_obstacles of one mesh: mesh\n"
+          "is its vertices, an (N, 3) array-like (N >= 4, metres, in the mesh's frame), written\n"
+          "into the scene as a mesh asset, or an STL file's path (copied beside the scene); the\n"
+          "geom at pos, turned by quat (w, x, y, z). MuJoCo collides a mesh as the convex hull\n"
+          "of its vertices: a concave shape blocks its hull. Vertices all in one plane raise\n"
+          "InputError (MuJoCo cannot make a hull of them).")
       .def_property_readonly(
           "obstacles",
           [](const PyScene& self) {
@@ -658,10 +787,13 @@ void BindScene(py::module_& m) {
             for (const Obstacle& o : SceneObstacles(self.scene()->path())) {
               out.append(ObstacleDict(o));
             }
+            for (const MeshObstacle& m : SceneMeshObstacles(self.scene()->path())) {
+              out.append(MeshDict(m));
+            }
             return out;
           },
           "The obstacles in the scene's file (its worldbody's capsule, box, cylinder and sphere\n"
-          "geoms), as with_obstacles takes them.")
+          "geoms, then its mesh geoms), as with_obstacles takes them.")
       .def_property_readonly("path", [](const PyScene& s) { return s.scene()->path(); })
       .def_property_readonly(
           "joint_names",

@@ -84,3 +84,89 @@ def test_a_scene_from_xml_text_and_its_assets():
     status, _, err = run_cli("check", "--scene", scene.path, "--q",
                              ",".join(map(repr, problem.start)))
     assert status == 0, err
+
+
+CUBE = np.array([[x, y, z] for x in (-0.05, 0.05) for y in (-0.05, 0.05) for z in (-0.05, 0.05)])
+
+
+def write_stl(path, vertices, triangles):
+    """A binary STL file of the triangles (indices into vertices)."""
+    import struct
+    data = bytearray(80) + struct.pack("<I", len(triangles))
+    for tri in triangles:
+        data += struct.pack("<3f", 0, 0, 0)
+        for i in tri:
+            data += struct.pack("<3f", *vertices[i])
+        data += struct.pack("<H", 0)
+    path.write_bytes(bytes(data))
+
+
+def test_a_mesh_obstacle_blocks_what_it_covers(problem, tmp_path):
+    seed = problem.scene
+    pos, _ = seed.fk(problem.start)
+    assert seed.check(problem.start).valid
+    # A cube of 8 vertices (MuJoCo's hull of them) around the TCP at the start blocks it.
+    blocked = seed.add_mesh(CUBE, pos, name="crate")
+    check = blocked.check(problem.start)
+    assert not check.valid and ("tool_col", "crate") in check.contacts
+    assert seed.check(problem.start).valid and len(seed.obstacles) == 9
+    crate = blocked.obstacles[-1]
+    assert (crate["name"], crate["type"]) == ("crate", "mesh")
+    np.testing.assert_allclose(crate["mesh"], CUBE)
+    np.testing.assert_allclose(crate["pos"], pos, atol=1e-12)
+    assert list(crate["quat"]) == [1, 0, 0, 0]
+    # The same cube 3 m above does not; its name is the first mesh_N free.
+    far = seed.add_mesh(CUBE.tolist(), [pos[0], pos[1], pos[2] + 3.0])
+    assert far.check(problem.start).valid and far.obstacles[-1]["name"] == "mesh_1"
+    # Turned by quat (w, x, y, z), read back as given.
+    half = math.sqrt(0.5)
+    turned = far.add_mesh(CUBE * [4, 1, 1], [0.6, -0.6, 1.6], quat=[half, 0, half, 0])
+    assert [o["name"] for o in turned.obstacles[-2:]] == ["mesh_1", "mesh_2"]
+    np.testing.assert_allclose(turned.obstacles[-1]["quat"], [half, 0, half, 0], atol=1e-12)
+    # As a dict, read back and added again: the same file; a pickle keeps it.
+    again = seed.with_obstacles([blocked.obstacles[-1]])
+    assert again.path == blocked.path and again.obstacles == blocked.obstacles
+    assert pickle.loads(pickle.dumps(blocked)).obstacles == blocked.obstacles
+    # An STL file of the cube's 12 triangles: copied beside the scene, read back as that copy.
+    faces = [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1), (2, 3, 7),
+             (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]
+    stl = tmp_path / "cube.stl"
+    write_stl(stl, CUBE, faces)
+    from_file = seed.add_mesh(stl, pos, name="crate")
+    assert not from_file.check(problem.start).valid
+    copy = from_file.obstacles[-1]["mesh"]
+    assert isinstance(copy, str) and copy.endswith(".stl") and copy != str(stl)
+    assert open(copy, "rb").read() == stl.read_bytes()
+    assert seed.add_mesh(stl, [pos[0], pos[1], pos[2] + 3.0]).check(problem.start).valid
+
+
+@pytest.mark.parametrize("vertices, message", [
+    (CUBE[:3], r"obstacles\[0\]\['mesh'\]: 3 vertices; a mesh needs at least 4"),
+    (np.where(np.eye(8, 3) > 0, np.nan, CUBE), r"\['mesh'\]\[0, 0\] is not a finite number"),
+    (CUBE.ravel(), r"\['mesh'\] must be vertices of shape \(N, 3\) or an STL file's path, "
+                   r"got \(24,\)"),
+    (CUBE[:, :2], r"must be vertices of shape \(N, 3\).*got \(8, 2\)"),
+    (CUBE * [1, 1, 0], r"\['mesh'\]: the vertices lie in one plane"),
+])
+def test_bad_mesh_vertices_are_named(problem, vertices, message):
+    with pytest.raises(urplan.InputError, match=message):
+        problem.scene.add_mesh(vertices, [0.0, 0.0, 2.0])
+
+
+def test_bad_mesh_arguments_are_named(problem, tmp_path):
+    scene = problem.scene
+    with pytest.raises(urplan.MissingFileError, match=r"\['mesh'\]: no file"):
+        scene.add_mesh(tmp_path / "absent.stl", [0, 0, 2])
+    (tmp_path / "cube.obj").write_text("v 0 0 0\n")
+    with pytest.raises(urplan.InputError, match=r"is not an STL file \(.stl\)"):
+        scene.add_mesh(tmp_path / "cube.obj", [0, 0, 2])
+    with pytest.raises(urplan.InputError, match=r"\['pos'\] must have shape \(3,\)"):
+        scene.add_mesh(CUBE, [0, 0])
+    with pytest.raises(urplan.InputError, match=r"\['quat'\] is no rotation"):
+        scene.add_mesh(CUBE, [0, 0, 2], quat=[0, 0, 0, 0])
+    with pytest.raises(urplan.InputError, match=r"'size' is not a field of a mesh"):
+        scene.with_obstacles([{"type": "mesh", "mesh": CUBE, "pos": [0, 0, 2], "size": 1}])
+    with pytest.raises(urplan.InputError, match=r"a mesh needs 'pos'"):
+        scene.with_obstacles([{"type": "mesh", "mesh": CUBE}])
+    with pytest.raises(urplan.InputError, match=r"'obs_table': the scene has that name already"):
+        scene.add_mesh(CUBE, [0, 0, 2], name="obs_table")

@@ -5,6 +5,7 @@
 // the same content gives the same file. The edits are `urplan scene add-*`'s (SceneFile).
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
@@ -28,5 +29,32 @@ std::string SceneFromXml(const std::string& text, const std::map<std::string, st
 
 // The obstacles of the scene at `path` (its worldbody's capsule, box, cylinder and sphere geoms).
 std::vector<Obstacle> SceneObstacles(const std::string& path);
+
+// A mesh obstacle: a mesh geom directly in <worldbody>, placed at pos and quat (w x y z), of a
+// mesh asset named NAME_mesh that is either the vertices themselves (MJCF's vertex=, no faces) or
+// an STL file (its bytes copied, content-addressed, into the code-built scenes' folder "meshes").
+// MuJoCo 2.2.2 collides a mesh as the convex hull of its vertices.
+struct MeshObstacle {
+  std::string name;                       // the geom's; empty: mesh_N, the first N not taken
+  std::vector<Eigen::Vector3d> vertices;  // in the geom's frame (metres), at least 4 ...
+  std::string file;                       // ... or an STL file
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  Eigen::Vector4d quat = Eigen::Vector4d(1, 0, 0, 0);
+};
+
+// The least number of vertices a mesh obstacle takes (a solid's: not all in one plane).
+constexpr std::size_t kMinMeshVertices = 4;
+
+// Whether the points span a solid: not all in one plane (nor on a line), relative to their size.
+bool SpansSolid(const std::vector<Eigen::Vector3d>& points);
+
+// The scene at `path` with the mesh obstacles added (compiled there: MuJoCo refuses vertices in
+// one plane, a name taken, a file that is no STL), written beside the other code-built scenes;
+// returns its path. Throws InputError naming the obstacle.
+std::string SceneWithMeshes(const std::string& path, const std::vector<MeshObstacle>& meshes);
+
+// The mesh obstacles of the scene at `path`: its worldbody's mesh geoms, each with its asset's
+// vertices (vertex=) or file (an absolute path).
+std::vector<MeshObstacle> SceneMeshObstacles(const std::string& path);
 
 }  // namespace urplan
