@@ -12,6 +12,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import urplan
@@ -108,11 +109,77 @@ def test_mypy_strict_accepts_a_typed_use(tmp_path):
         "    task = urplan.Task.load('mjcf/tasks/pick_place.json')\n"
         "    done: urplan.TaskResult = urplan.plan_task(scene, task)\n"
         "    return float(result.clearance) + len(text) + positions.size + len(done.steps)\n")
-    env = dict(os.environ, MYPYPATH=str(SOURCE_DIR / "python"))
-    proc = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir",
-                           str(tmp_path / "cache"), str(example)], capture_output=True, text=True,
-                          env=env, cwd=tmp_path)
+    proc = mypy_strict(tmp_path, [example])
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def mypy_strict(tmp_path, files):
+    """mypy --strict on the files against the package's stubs (python/urplan/__init__.pyi)."""
+    env = dict(os.environ, MYPYPATH=str(SOURCE_DIR / "python"))
+    return subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir",
+                           str(tmp_path / "cache"), *map(str, files)], capture_output=True,
+                          text=True, env=env, cwd=tmp_path)
+
+
+needs_mypy = pytest.mark.skipif(importlib.util.find_spec("mypy") is None,
+                                reason="mypy is not installed (Debian: python3-mypy)")
+
+
+def stub_property(cls, name):
+    """The return annotation of a property in __init__.pyi, as written."""
+    for node in ast.parse(STUB.read_text()).body:
+        if isinstance(node, ast.ClassDef) and node.name == cls:
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef) and item.name == name:
+                    return ast.unparse(item.returns)
+    raise AssertionError(cls + "." + name + " is not in __init__.pyi")
+
+
+def test_trajectory_trees_are_what_the_stub_says(problem):
+    assert stub_property("Trajectory", "trees") == (
+        "List[Tuple[npt.NDArray[np.float64], List[int]]]")
+    traj = urplan.plan(problem.scene, problem.start, problem.goal, seed=3, smooth=False,
+                       keep_trees=True)
+    assert traj.status == "solved"
+    trees = traj.trees
+    assert type(trees) is list and len(trees) == 2  # rrt-connect: from the start, the goal
+    for tree in trees:
+        assert type(tree) is tuple and len(tree) == 2
+        nodes, parents = tree
+        assert isinstance(nodes, np.ndarray) and nodes.dtype == np.float64
+        assert nodes.ndim == 2 and nodes.shape[1] == 6 and nodes.shape[0] >= 1
+        assert type(parents) is list and len(parents) == nodes.shape[0]
+        assert all(type(p) is int for p in parents)
+        assert all(-1 <= p < i for i, p in enumerate(parents))  # a parent comes before its child
+    # Without keep_trees: an empty list, not None.
+    assert urplan.plan(problem.scene, problem.start, problem.goal, seed=3).trees == []
+
+
+@needs_mypy
+def test_mypy_strict_accepts_typical_use_of_the_trees(tmp_path):
+    example = tmp_path / "trees_example.py"
+    example.write_text(
+        "import numpy as np\n"
+        "import numpy.typing as npt\n"
+        "import urplan\n\n"
+        "def tree_sizes(traj: urplan.Trajectory) -> list[int]:\n"
+        "    sizes: list[int] = []\n"
+        "    for nodes, parents in traj.trees:\n"
+        "        q: npt.NDArray[np.float64] = nodes\n"
+        "        roots = [i for i, p in enumerate(parents) if p < 0]\n"
+        "        parents.append(0)\n"
+        "        sizes.append(q.shape[0] + len(roots))\n"
+        "    return sizes\n")
+    proc = mypy_strict(tmp_path, [example])
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    # A use the stub must refuse: the parents are a list, not an array.
+    wrong = tmp_path / "trees_wrong.py"
+    wrong.write_text("import urplan\n\n"
+                     "def f(traj: urplan.Trajectory) -> int:\n"
+                     "    return int(traj.trees[0][1].shape[0])\n")
+    proc = mypy_strict(tmp_path, [wrong])
+    assert proc.returncode == 1 and '"List[int]" has no attribute "shape"' in proc.stdout, \
+        proc.stdout + proc.stderr
 
 
 def test_the_package_installs_into_a_venv_with_its_version(tmp_path):
@@ -160,3 +227,47 @@ def test_an_interpreter_without_numpy_gets_one_clear_import_error():
     last = proc.stderr.strip().splitlines()[-1]
     assert last.startswith("ImportError: urplan needs numpy, which %s cannot find" % sys.executable)
     assert "apt-get install python3-numpy" in last
+
+
+# Python examples in the documents that mypy does not check, each with the reason (none now).
+UNCHECKED_EXAMPLES = {}
+
+
+def document_examples():
+    """Every ```python block of README.md and docs/*.md as (name, code). A block that does not
+    import urplan continues the document's previous block (README's batches use its scene): it
+    is checked after the blocks it continues."""
+    out = []
+    for doc in [SOURCE_DIR / "README.md", *sorted((SOURCE_DIR / "docs").glob("*.md"))]:
+        text = doc.read_text()
+        before = ""
+        for match in re.finditer(r"^```python\n(.*?)^```", text, re.S | re.M):
+            code = match.group(1)
+            line = text.count("\n", 0, match.start()) + 1
+            name = "%s_%d" % (re.sub(r"\W", "_", doc.stem.lower()), line)
+            if "import urplan" not in code:
+                code = before + code
+            before = code
+            out.append((name, code))
+    return out
+
+
+def test_the_documents_have_python_examples():
+    names = [name for name, _ in document_examples()]
+    assert len([n for n in names if n.startswith("readme_")]) >= 3, names
+    assert any(n.startswith("manual_") for n in names), names
+    assert set(UNCHECKED_EXAMPLES) <= set(names)
+
+
+@needs_mypy
+def test_mypy_strict_accepts_every_python_example_of_the_documents(tmp_path):
+    files = []
+    for name, code in document_examples():
+        if name in UNCHECKED_EXAMPLES:
+            continue
+        path = tmp_path / ("example_%s.py" % name)
+        path.write_text(code)
+        files.append(path)
+    proc = mypy_strict(tmp_path, files)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Success: no issues found in %d source files" % len(files) in proc.stdout
