@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "planners/ompl_planner.h"
 #include "planners/registry.h"
@@ -43,16 +44,6 @@ std::vector<std::string> SuiteProblems(const SuiteOptions& o) {
   }
   return out;
 }
-
-// One problem of the run: a problem file's, loaded before any run, or a MoveIt benchmark's,
-// loaded when its turn comes (its scene written and compiled) and released after its runs.
-struct SuiteProblem {
-  std::string path;  // the problem file, or the MoveIt request
-  std::string scenario;
-  std::optional<MoveItBenchProblem> moveit;
-  Problem problem;
-  std::shared_ptr<const Scene> scene;
-};
 
 }  // namespace
 
@@ -115,13 +106,14 @@ std::string SuiteAnnouncement(int problems, int planners, int runs, int threads,
   return out + "; Ctrl-C keeps the runs that finished";
 }
 
-SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, double)>& progress) {
+SuiteSweep PrepareSuite(SuiteOptions& o) {
   if (!o.baseline.empty()) o.baseline_results = ReadBaseline(o.baseline);
   if (!o.moveit.empty() && o.robot.empty()) {
     throw InputError("--moveit " + o.moveit + " needs --robot ROBOT (an MJCF scene or a URDF)");
   }
   if (o.moveit.empty() && !o.robot.empty()) throw InputError("--robot is for --moveit DIR");
-  std::vector<SuiteProblem> problems;
+  SuiteSweep sweep;
+  std::vector<SuiteProblem>& problems = sweep.problems;
   for (const std::string& p : SuiteProblems(o)) {
     SuiteProblem sp;
     sp.path = p;
@@ -137,7 +129,8 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
       problems.push_back(std::move(sp));
     }
   }
-  std::vector<std::string> planners = o.planners;
+  std::vector<std::string>& planners = sweep.planners;
+  planners = o.planners;
   if (planners.empty()) {
     planners = DefaultPlannerNames();
     for (const auto& n : OmplPlannerNames()) planners.push_back(n);
@@ -150,36 +143,47 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
   }
   if (!o.moveit.empty()) CheckMoveItRobot(o.robot, o.urdf);
   CreateFolder(o.out);  // before the runs: a bad --out fails at once
-  std::vector<std::string> problem_paths, scenario_of;
   for (const SuiteProblem& sp : problems) {
-    problem_paths.push_back(sp.path);
-    scenario_of.push_back(sp.scenario);
+    sweep.problem_paths.push_back(sp.path);
+    sweep.scenario_of.push_back(sp.scenario);
   }
+  sweep.total = static_cast<int>(problems.size() * planners.size()) * o.runs;
+  return sweep;
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  char text[64];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  return text;
+}
+
+SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, double)>& progress) {
+  SuiteSweep sweep = PrepareSuite(o);
+  std::vector<SuiteProblem>& problems = sweep.problems;
+  const std::vector<std::string>& planners = sweep.planners;
+  SuiteGathered g;
 
   const auto t0 = std::chrono::steady_clock::now();
-  const std::time_t now = std::time(nullptr);
-  char started[64];
-  std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  g.started = UtcNow();
   // Ctrl-C (and SIGTERM, SIGHUP): recorded by the handler, polled by the runs.
   const CooperativeInterrupts cooperative;
   RunLimits limits;
   limits.time_limit = o.time_limit;
   limits.cpu_time_limit = o.cpu_time_limit;
   limits.interrupted = [] { return PendingInterrupt() != 0; };
-  const int total = static_cast<int>(problems.size() * planners.size()) * o.runs;
+  const int total = sweep.total;
   if (o.announce) {
     o.announce(SuiteAnnouncement(static_cast<int>(problems.size()),
                                  static_cast<int>(planners.size()), o.runs, o.threads, o.time_limit,
                                  o.cpu_time_limit));
   }
   int done_before = 0;
-  int scenes_compiled = 0;
-  std::vector<RunRecord> records;
-  // Problems that could not be read (a MoveIt scene or request): why.
-  std::map<std::string, std::string> unreadable;
-  std::map<std::string, std::vector<std::string>> problem_notes;
-  // Per problem: what its scene's checker costs, beside MuJoCo's floor (CheckerCosts).
-  std::map<std::string, nlohmann::ordered_json> checker_costs;
+  int& scenes_compiled = g.scenes_compiled;
+  std::vector<RunRecord>& records = g.records;
+  std::map<std::string, std::string>& unreadable = g.unreadable;
+  std::map<std::string, std::vector<std::string>>& problem_notes = g.problem_notes;
+  std::map<std::string, nlohmann::ordered_json>& checker_costs = g.checker_costs;
   for (SuiteProblem& sp : problems) {
     if (limits.interrupted()) break;
     std::string why;
@@ -243,9 +247,36 @@ SuiteOutcome RunBenchSuite(SuiteOptions o, const std::function<void(int, int, do
     }
     if (sp.moveit) sp.scene.reset();  // its runs are done: one scene in memory at a time
   }
-  const int signal = PendingInterrupt();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  g.signal = PendingInterrupt();
+  g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return WriteSuite(o, sweep, std::move(g));
+}
+
+SuiteOutcome WriteSuite(const SuiteOptions& o, const SuiteSweep& sweep, SuiteGathered g) {
+  const std::vector<std::string>& problem_paths = sweep.problem_paths;
+  const std::vector<std::string>& scenario_of = sweep.scenario_of;
+  const std::vector<std::string>& planners = sweep.planners;
+  const int total = sweep.total;
+  const int signal = g.signal;
+  const double seconds = g.seconds;
+  const std::string& started = g.started;
+  const int scenes_compiled = g.scenes_compiled;
+  const std::map<std::string, std::string>& unreadable = g.unreadable;
+  const std::map<std::string, std::vector<std::string>>& problem_notes = g.problem_notes;
+  const std::map<std::string, nlohmann::ordered_json>& checker_costs = g.checker_costs;
+  // In the problems' order, then the planners', then the seeds' (as the runs here come): the
+  // same tables however the records were gathered.
+  std::vector<RunRecord> records = std::move(g.records);
+  std::map<std::string, std::size_t> problem_index, planner_index;
+  for (std::size_t i = 0; i < problem_paths.size(); ++i) problem_index.emplace(problem_paths[i], i);
+  for (std::size_t i = 0; i < planners.size(); ++i) planner_index.emplace(planners[i], i);
+  auto key = [&](const RunRecord& r) {
+    return std::make_tuple(problem_index.count(r.problem) ? problem_index.at(r.problem) : 0,
+                           planner_index.count(r.planner) ? planner_index.at(r.planner) : 0,
+                           r.seed);
+  };
+  std::stable_sort(records.begin(), records.end(),
+                   [&](const RunRecord& a, const RunRecord& b) { return key(a) < key(b); });
 
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (const auto& p : problem_paths) {

@@ -5,11 +5,14 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "src/app/bench_moveit.h"
 #include "src/app/bench_runs.h"
 #include "src/edit/urdf_import.h"
 
@@ -49,6 +52,51 @@ struct SuiteOutcome {
   std::vector<std::string> notes;
   int signal = 0;
 };
+
+// One problem of a sweep: a problem file's, loaded before any run, or a MoveIt benchmark's,
+// loaded when its turn comes (its scene written and compiled) and released after its runs.
+struct SuiteProblem {
+  std::string path;  // the problem file, or the MoveIt request
+  std::string scenario;
+  std::optional<MoveItBenchProblem> moveit;
+  Problem problem;
+  std::shared_ptr<const Scene> scene;
+};
+
+// A sweep before any run (PrepareSuite): its problems in order, its planners (the defaults
+// filled in), and the run count, problems x planners x o.runs.
+struct SuiteSweep {
+  std::vector<SuiteProblem> problems;
+  std::vector<std::string> problem_paths, scenario_of, planners;
+  int total = 0;
+};
+
+// What a sweep's runs gave, however they ran (RunBenchSuite's threads, or Dask's workers through
+// urplan.distributed): the finished runs, the problems that could not be read (why), MoveIt
+// notes, checker costs per problem (CheckerCosts), scenes compiled, the signal that stopped the
+// runs (0: none), their seconds, and when they started (UTC, "%Y-%m-%dT%H:%M:%S").
+struct SuiteGathered {
+  std::vector<RunRecord> records;
+  std::map<std::string, std::string> unreadable;
+  std::map<std::string, std::vector<std::string>> problem_notes;
+  std::map<std::string, nlohmann::ordered_json> checker_costs;
+  int scenes_compiled = 0;
+  int signal = 0;
+  double seconds = 0.0;
+  std::string started;
+};
+
+// The sweep of o: checks the options, reads every problem file and compiles its scene, finds the
+// MoveIt problems, checks the planners' names, makes o.out. InputError before any run.
+SuiteSweep PrepareSuite(SuiteOptions& o);
+
+// Writes o.out/results.json, report.md, ompl/*.log and plots/ from the gathered runs, in the
+// sweep's order (problems, planners, seeds) whatever order they came in: the one report of
+// `urplan bench` and of urplan.distributed.bench.
+SuiteOutcome WriteSuite(const SuiteOptions& o, const SuiteSweep& sweep, SuiteGathered gathered);
+
+// The time now, UTC, as SuiteGathered::started has it.
+std::string UtcNow();
 
 // Runs every planner on every problem of o.suites, o.problems and o.moveit over seeds 1..o.runs
 // on o.threads threads, verifies every solved path, and writes o.out/results.json, report.md,
