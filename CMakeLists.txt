@@ -326,7 +326,7 @@ if(URPLAN_PYTHON)
   pybind11_add_module(_urplan MODULE
     python/module/module.cc python/module/convert.cc python/module/errors.cc
     python/module/scene.cc python/module/planning.cc python/module/verify_export.cc
-    python/module/tasks.cc python/module/render.cc)
+    python/module/tasks.cc python/module/render.cc python/module/bench.cc)
   target_link_libraries(_urplan PRIVATE urplan_library)
   if(URPLAN_HAVE_OMPL)
     target_sources(_urplan PRIVATE $<TARGET_OBJECTS:urplan_ompl_objects>)
@@ -347,12 +347,14 @@ if(URPLAN_PYTHON)
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.pyi"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/data.py"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/distributed.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/py.typed" "${URPLAN_PYTHON_DIR}/"
     COMMAND ${CMAKE_COMMAND} -E copy_directory "${CMAKE_CURRENT_SOURCE_DIR}/mjcf"
             "${URPLAN_PYTHON_DIR}/mjcf"
     DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/__init__.pyi"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/data.py"
+            "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/distributed.py"
             "${CMAKE_CURRENT_SOURCE_DIR}/python/urplan/py.typed")
   add_dependencies(urplan_python_files _urplan)
 endif()
@@ -467,6 +469,7 @@ if(URPLAN_PYTHON)
       CACHE STRING "Where `cmake --install` puts the Python package urplan (relative to the prefix)")
   install(TARGETS _urplan LIBRARY DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}")
   install(FILES python/urplan/__init__.py python/urplan/__init__.pyi python/urplan/data.py
+    python/urplan/distributed.py
                 python/urplan/py.typed DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}")
   # The example models (urplan.data), as the wheel ships them.
   install(DIRECTORY mjcf/ DESTINATION "${URPLAN_PYTHON_INSTALL_DIR}/mjcf")

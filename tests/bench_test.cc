@@ -404,3 +404,43 @@ TEST(Bench, TimesPlotLabelsEveryColumnUprightWithRoomForTheLongest) {
 
 }  // namespace
 }  // namespace urplan
+
+namespace urplan {
+namespace {
+
+// A run made in another process comes back exactly: JSON and back gives the same JSON, every
+// double to the bit; a record missing a field is refused naming it.
+TEST(Bench, ARunRecordRoundTripsThroughJsonExactly) {
+  RunLimits limits;
+  limits.time_limit = 900;
+  const RunRecord r =
+      RunProblemFile(SourcePath("mjcf/problems/seed.json"), "rrt-connect", 3, limits);
+  ASSERT_TRUE(r.finished);
+  ASSERT_EQ(r.status, PlanStatus::kSolved);
+  EXPECT_TRUE(r.verified);
+  const nlohmann::ordered_json j = RunRecordJson(r);
+  const RunRecord back = RunRecordFromJson(nlohmann::json::parse(j.dump()));
+  EXPECT_EQ(RunRecordJson(back).dump(), j.dump());
+  EXPECT_EQ(back.stats.length, r.stats.length);
+  EXPECT_EQ(back.stats.min_clearance, r.stats.min_clearance);
+  // The same run again in this process (its scene kept): the same record but for the clock.
+  const RunRecord again =
+      RunProblemFile(SourcePath("mjcf/problems/seed.json"), "rrt-connect", 3, limits);
+  EXPECT_EQ(again.stats.checks, r.stats.checks);
+  EXPECT_EQ(again.stats.length, r.stats.length);
+  // A problem that cannot be read: a record of it, counted invalid, not an exception.
+  const RunRecord missing = RunProblemFile("/nonexistent/p.json", "rrt-connect", 1, limits);
+  EXPECT_TRUE(missing.unreadable);
+  EXPECT_THAT(missing.message, HasSubstr("/nonexistent/p.json"));
+  nlohmann::json bad = nlohmann::json::parse(j.dump());
+  bad["stats"].erase("length");
+  try {
+    RunRecordFromJson(bad);
+    ADD_FAILURE() << "a record without stats.length was taken";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("field 'length' is missing"));
+  }
+}
+
+}  // namespace
+}  // namespace urplan

@@ -30,6 +30,7 @@ packages=(
   python3-numpy python3-pytest       # its arrays, its tests
   python3-pip python3-venv           # installing it as a package (pip install), its venv test
   python3-mypy                       # checking its type stubs (python/tests/test_typing.py)
+  python3-distributed                # urplan.distributed: sweeps on Dask's scheduler (its tests)
 )
 if [ "${1:-}" = "--dev" ]; then
   packages+=(

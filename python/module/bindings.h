@@ -47,6 +47,8 @@ void BindVerifyExport(py::module_& m);
 void BindTasks(py::module_& m);
 // render.cc: Renderer, render, encode_png, write_png; have_render.
 void BindRender(py::module_& m);
+// bench.cc: _BenchSweep, _bench_run (for urplan.distributed).
+void BindBench(py::module_& m);
 
 // ---- errors ------------------------------------------------------------------------------------
 

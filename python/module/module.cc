@@ -13,8 +13,8 @@
 // The bindings are split by area, one file each under python/module/ (bindings.h: what they
 // share): convert.cc (arguments in, values out), errors.cc (the exception classes), scene.cc
 // (scenes, checks, kinematics, problems), planning.cc (trajectories, plan, plan_many),
-// verify_export.cc (verification, export, the controller), tasks.cc and render.cc. This file makes
-// the module.
+// verify_export.cc (verification, export, the controller), tasks.cc, render.cc and bench.cc (the
+// sweep in parts, for urplan.distributed). This file makes the module.
 #include "python/module/bindings.h"
 
 namespace urplan::python {
@@ -37,6 +37,7 @@ void InitModule(py::module_& m) {
   BindVerifyExport(m);
   BindTasks(m);
   BindRender(m);
+  BindBench(m);
 }
 
 }  // namespace

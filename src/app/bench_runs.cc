@@ -4,14 +4,157 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
 #include "src/app/plan.h"
 #include "src/certify/verifier.h"
 #include "src/core/timing.h"
+#include "src/model/mujoco_handlers.h"
 
 namespace urplan {
+
+namespace {
+
+nlohmann::ordered_json PhaseJson(const PhaseStats& p) {
+  return {{"ms", p.ms}, {"checks", p.checks}, {"distance_queries", p.distance_queries}};
+}
+
+// The field `key` of `j`, which must be there with the type T.
+template <typename T>
+T Field(const nlohmann::json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw InputError(where + ": field '" + key + "' is missing");
+  try {
+    return it->template get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + ": field '" + key + "' has the wrong type");
+  }
+}
+
+PhaseStats PhaseFromJson(const nlohmann::json& j, const std::string& where) {
+  PhaseStats p;
+  p.ms = Field<double>(j, "ms", where);
+  p.checks = Field<std::int64_t>(j, "checks", where);
+  p.distance_queries = Field<std::int64_t>(j, "distance_queries", where);
+  return p;
+}
+
+PlanStatus StatusFromName(const std::string& name, const std::string& where) {
+  for (const PlanStatus s :
+       {PlanStatus::kSolved, PlanStatus::kTimeout, PlanStatus::kMaxIterations,
+        PlanStatus::kInvalidStart, PlanStatus::kInvalidGoal, PlanStatus::kUncertified}) {
+    if (name == ToString(s)) return s;
+  }
+  throw InputError(where + ": unknown status '" + name + "'");
+}
+
+}  // namespace
+
+nlohmann::ordered_json RunRecordJson(const RunRecord& r) {
+  const PlannerStats& s = r.stats;
+  const nlohmann::ordered_json stats = {{"iterations", s.iterations},
+                                        {"nodes", s.nodes},
+                                        {"checks", s.checks},
+                                        {"distance_queries", s.distance_queries},
+                                        {"plan_ms", s.plan_ms},
+                                        {"total_ms", s.total_ms},
+                                        {"search", PhaseJson(s.search)},
+                                        {"smoothing", PhaseJson(s.smoothing)},
+                                        {"certification", PhaseJson(s.certification)},
+                                        {"timing_ms", s.timing_ms},
+                                        {"raw_length", s.raw_length},
+                                        {"length", s.length},
+                                        {"raw_waypoints", s.raw_waypoints},
+                                        {"waypoints", s.waypoints},
+                                        {"min_clearance", s.min_clearance},
+                                        {"escapes", s.escapes}};
+  return {{"planner", r.planner},         {"problem", r.problem}, {"seed", r.seed},
+          {"status", ToString(r.status)}, {"stats", stats},       {"verified", r.verified},
+          {"verify_ms", r.verify_ms},     {"message", r.message}, {"unreadable", r.unreadable},
+          {"finished", r.finished}};
+}
+
+RunRecord RunRecordFromJson(const nlohmann::json& j) {
+  const std::string where = "run record";
+  if (!j.is_object()) throw InputError(where + ": not a JSON object");
+  RunRecord r;
+  r.planner = Field<std::string>(j, "planner", where);
+  r.problem = Field<std::string>(j, "problem", where);
+  r.seed = Field<std::uint64_t>(j, "seed", where);
+  r.status = StatusFromName(Field<std::string>(j, "status", where), where);
+  const nlohmann::json stats = Field<nlohmann::json>(j, "stats", where);
+  const std::string in = where + " stats";
+  PlannerStats& s = r.stats;
+  s.iterations = Field<std::int64_t>(stats, "iterations", in);
+  s.nodes = Field<std::int64_t>(stats, "nodes", in);
+  s.checks = Field<std::int64_t>(stats, "checks", in);
+  s.distance_queries = Field<std::int64_t>(stats, "distance_queries", in);
+  s.plan_ms = Field<double>(stats, "plan_ms", in);
+  s.total_ms = Field<double>(stats, "total_ms", in);
+  s.search = PhaseFromJson(Field<nlohmann::json>(stats, "search", in), in + " search");
+  s.smoothing = PhaseFromJson(Field<nlohmann::json>(stats, "smoothing", in), in + " smoothing");
+  s.certification =
+      PhaseFromJson(Field<nlohmann::json>(stats, "certification", in), in + " certification");
+  s.timing_ms = Field<double>(stats, "timing_ms", in);
+  s.raw_length = Field<double>(stats, "raw_length", in);
+  s.length = Field<double>(stats, "length", in);
+  s.raw_waypoints = Field<int>(stats, "raw_waypoints", in);
+  s.waypoints = Field<int>(stats, "waypoints", in);
+  s.min_clearance = Field<double>(stats, "min_clearance", in);
+  s.escapes = Field<std::int64_t>(stats, "escapes", in);
+  r.verified = Field<bool>(j, "verified", where);
+  r.verify_ms = Field<double>(j, "verify_ms", where);
+  r.message = Field<std::string>(j, "message", where);
+  r.unreadable = Field<bool>(j, "unreadable", where);
+  r.finished = Field<bool>(j, "finished", where);
+  return r;
+}
+
+RunRecord RunProblemFile(const std::string& problem_path, const std::string& planner,
+                         std::uint64_t seed, const RunLimits& limits) {
+  // The problems this process has read, with their compiled scenes.
+  struct Loaded {
+    Problem problem;
+    std::shared_ptr<const Scene> scene;
+    std::string why;  // why it could not be read
+  };
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const Loaded>> cache;
+  std::shared_ptr<const Loaded> loaded;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto& slot = cache[problem_path];
+    if (!slot) {
+      auto made = std::make_shared<Loaded>();
+      try {
+        made->problem = LoadProblem(problem_path);
+        made->scene = Scene::Load(made->problem.scene_path, made->problem.scene_options);
+      } catch (const InputError& e) {
+        made->why = e.what();
+      } catch (const MujocoError& e) {
+        made->why = std::string("MuJoCo: ") + e.what();
+      }
+      slot = made;
+    }
+    loaded = slot;
+  }
+  if (!loaded->why.empty()) {
+    RunRecord r;
+    r.planner = planner;
+    r.problem = problem_path;
+    r.seed = seed;
+    r.status = PlanStatus::kInvalidStart;
+    r.message = loaded->why;
+    r.unreadable = true;
+    r.finished = true;
+    return r;
+  }
+  const BenchJob job{planner, problem_path, &loaded->problem, loaded->scene, seed};
+  return RunJobs({job}, limits, 1, true, {}).front();
+}
 
 double Quantile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;

@@ -53,6 +53,20 @@ std::vector<RunRecord> RunJobs(const std::vector<BenchJob>& jobs, const RunLimit
                                int threads, bool verify,
                                const std::function<void(int, int)>& progress);
 
+// A run as JSON and back, every field exactly (doubles round-trip), for runs made in another
+// process (urplan.distributed's workers): {"planner", "problem", "seed", "status", "stats"
+// (PlannerStats, every field), "verified", "verify_ms", "message", "unreadable", "finished"}.
+nlohmann::ordered_json RunRecordJson(const RunRecord& r);
+// Throws InputError naming the field that is missing or of the wrong type.
+RunRecord RunRecordFromJson(const nlohmann::json& j);
+
+// One run as `urplan bench` makes it, in this process: the problem file read and its scene
+// compiled once per process (kept for later runs of the same file), planned with `planner` and
+// `seed` within `limits`, verified. A problem that cannot be read gives a record that is
+// `unreadable` with the reason (counted invalid, as bench counts a problem it cannot pose).
+RunRecord RunProblemFile(const std::string& problem_path, const std::string& planner,
+                         std::uint64_t seed, const RunLimits& limits);
+
 double Quantile(std::vector<double> values, double q);
 
 // The figures of one planner on one problem over its runs (the record of bench plan --json).

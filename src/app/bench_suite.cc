@@ -258,6 +258,7 @@ SuiteOutcome WriteSuite(const SuiteOptions& o, const SuiteSweep& sweep, SuiteGat
   const std::vector<std::string>& planners = sweep.planners;
   const int total = sweep.total;
   const int signal = g.signal;
+  const bool interrupted = signal != 0 || !g.stop_reason.empty();
   const double seconds = g.seconds;
   const std::string& started = g.started;
   const int scenes_compiled = g.scenes_compiled;
@@ -304,7 +305,7 @@ SuiteOutcome WriteSuite(const SuiteOptions& o, const SuiteSweep& sweep, SuiteGat
       ScenarioResults(records, problem_paths, scenario_of, planners);
   nlohmann::ordered_json doc = {{"format", "urplan-bench"},
                                 {"version", 1},
-                                {"interrupted", signal != 0},
+                                {"interrupted", interrupted},
                                 {"runs", o.runs},
                                 {"threads", o.threads},
                                 {"time_limit_s", FiniteOrNull(o.time_limit)},
@@ -341,11 +342,12 @@ SuiteOutcome WriteSuite(const SuiteOptions& o, const SuiteSweep& sweep, SuiteGat
     if (!r.message.empty()) invalid.emplace(r.problem, r.message);
   }
   std::string report;
-  if (signal) {
+  if (interrupted) {
     report += "**Interrupted** (" +
-              std::string(signal == SIGINT    ? "SIGINT"
-                          : signal == SIGTERM ? "SIGTERM"
-                                              : "SIGHUP") +
+              (!g.stop_reason.empty() ? g.stop_reason
+               : signal == SIGINT     ? std::string("SIGINT")
+               : signal == SIGTERM    ? std::string("SIGTERM")
+                                      : std::string("SIGHUP")) +
               "): " + std::to_string(records.size()) + " of " + std::to_string(total) +
               " runs finished; the tables hold those.\n\n";
   }
@@ -381,7 +383,7 @@ SuiteOutcome WriteSuite(const SuiteOptions& o, const SuiteSweep& sweep, SuiteGat
                                         {"planners", planners},
                                         {"runs", records.size()},
                                         {"seconds", seconds},
-                                        {"interrupted", signal != 0}});
+                                        {"interrupted", interrupted}});
   if (!o.moveit.empty()) out.summary["scenes_compiled"] = scenes_compiled;
   return out;
 }

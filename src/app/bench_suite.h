@@ -84,6 +84,9 @@ struct SuiteGathered {
   int signal = 0;
   double seconds = 0.0;
   std::string started;
+  // What else stopped the runs before they all finished ("the scheduler went away"): the results
+  // are marked interrupted with it, as with a signal.
+  std::string stop_reason;
 };
 
 // The sweep of o: checks the options, reads every problem file and compiles its scene, finds the

@@ -177,7 +177,7 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
         NAME + "/__init__.py": (package / "__init__.py").read_bytes(),
         NAME + "/" + module.name: module.read_bytes(),
     }
-    for extra in ("__init__.pyi", "py.typed", "data.py"):
+    for extra in ("__init__.pyi", "py.typed", "data.py", "distributed.py"):
         path = SOURCE / "python" / NAME / extra
         if path.exists():
             files[NAME + "/" + extra] = path.read_bytes()
