@@ -1,9 +1,14 @@
 // urplan bench: every planner on every problem of a suite over N seeds, on T threads: results.json,
 // report.md (tables and a comparison), plots (gnuplot, PNG) and OMPL benchmark logs (the .log
 // format of ompl::tools::Benchmark, which ompl_benchmark_statistics.py and Planner Arena read).
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -40,10 +45,72 @@ int RunSuite(SuiteOptions o) {
   return kExitOk;
 }
 
+// `urplan bench --scheduler ADDR` or `--workers N`: the same sweep on Dask's distributed
+// scheduler, run by urplan's Python package (python3 -m urplan.distributed bench, which writes
+// the same files); this process becomes it.
+struct DaskFlags {
+  std::string scheduler;
+  int workers = 0;
+};
+
+int RunOnDask(const SuiteOptions& o, const DaskFlags& dask, bool time_limit_given) {
+  if (!o.moveit.empty() || !o.robot.empty()) {
+    throw InputError(
+        "--scheduler/--workers take problem files (--suite, --problem); a MoveIt "
+        "folder runs here, with --threads");
+  }
+  if (!o.baseline.empty()) throw InputError("--baseline is not taken with --scheduler/--workers");
+  if (o.threads != 1) {
+    throw InputError(
+        "--threads is for one machine; with --scheduler/--workers each Dask worker "
+        "runs one plan at a time");
+  }
+  const char* env = std::getenv("URPLAN_PYTHON");
+  const std::string python = env && *env ? env : "/usr/bin/python3";
+  const std::string probe =
+      "'" + python + "' -c 'import urplan.distributed, distributed' " + ">/dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0) {
+    throw InputError(
+        "--scheduler/--workers run the sweep with urplan's Python package on Dask: " + python +
+        " cannot import urplan.distributed and distributed (tools/run_seed.sh "
+        "installs the package, tools/install_deps.sh python3-distributed; "
+        "URPLAN_PYTHON=... names another interpreter)");
+  }
+  std::vector<std::string> args = {python, "-m", "urplan.distributed", "bench", "--out", o.out};
+  for (const std::string& s : o.suites) args.insert(args.end(), {"--suite", s});
+  for (const std::string& p : o.problems) args.insert(args.end(), {"--problem", p});
+  std::string planners;
+  for (const std::string& p : o.planners) planners += (planners.empty() ? "" : ",") + p;
+  if (!planners.empty()) args.insert(args.end(), {"--planners", planners});
+  args.insert(args.end(), {"--runs", std::to_string(o.runs)});
+  char number[64];
+  if (time_limit_given || o.cpu_time_limit <= 0) {
+    std::snprintf(number, sizeof number, "%.17g", o.time_limit);
+    args.insert(args.end(), {"--time-limit", number});
+  }
+  if (o.cpu_time_limit > 0) {
+    std::snprintf(number, sizeof number, "%.17g", o.cpu_time_limit);
+    args.insert(args.end(), {"--cpu-time-limit", number});
+  }
+  if (o.no_plots) args.push_back("--no-plots");
+  if (!dask.scheduler.empty()) {
+    args.insert(args.end(), {"--scheduler", dask.scheduler});
+  } else {
+    args.insert(args.end(), {"--workers", std::to_string(dask.workers)});
+  }
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  execv(python.c_str(), argv.data());
+  throw InputError(python + ": cannot run it: " + std::strerror(errno));
+}
+
 }  // namespace
 
 void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
   auto o = std::make_shared<SuiteOptions>();
+  auto dask = std::make_shared<DaskFlags>();
   bench.add_option("--suite", o->suites, "Folder of problem JSON files (repeatable; recursive)");
   bench.add_option("--problem", o->problems, "Problem JSON (repeatable)");
   bench.add_option("--moveit", o->moveit,
@@ -82,6 +149,17 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
   bench.add_option("--out", o->out,
                    "Folder for results.json, report.md, plots/, ompl/*.log (and scenes/)");
   bench.add_flag("--no-plots", o->no_plots, "Skip the gnuplot PNGs");
+  CLI::Option* scheduler =
+      bench.add_option("--scheduler", dask->scheduler,
+                       "Run the sweep on this Dask scheduler, tcp://HOST:PORT (one task per run, "
+                       "on its workers; the same files; urplan's Python package and "
+                       "python3-distributed do it: python3 -m urplan.distributed bench)");
+  bench
+      .add_option("--workers", dask->workers,
+                  "Run the sweep on a Dask LocalCluster of N worker processes here (as "
+                  "--scheduler)")
+      ->check(CLI::Range(1, 4096))
+      ->excludes(scheduler);
   bench.add_option("--baseline", o->baseline,
                    "An earlier results.json: report.md adds a before -> after table");
   bench.footer(
@@ -95,12 +173,13 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
       "\"interrupted\": true (exit 130).\n\n"
       "Examples:\n"
       "  urplan bench --suite mjcf/problems --runs 20 --threads 2 --out bench/\n"
+      "  urplan bench --suite mjcf/problems --runs 20 --scheduler tcp://HOST:8786 --out bench/\n"
       "  urplan bench --problem mjcf/problems/seed.json --planners rrt-connect,ompl:RRTConnect "
       "--runs 50 --out seed_bench/\n"
       "  urplan bench --moveit mbm/ --robot ur5.urdf --srdf ur5.srdf --package-path ~/ws/src \\\n"
       "    --planners rrt-connect --runs 1 --cpu-time-limit 5 --out mbm_bench/\n"
       "  urplan bench checker --scene mjcf/scenes/seed_workspace.xml");
-  commands.push_back({&bench, [o, time_limit] {
+  commands.push_back({&bench, [o, dask, time_limit] {
                         if (o->out.empty()) {
                           throw InputError(
                               "urplan bench needs --out DIR (or a subcommand: " +
@@ -111,6 +190,9 @@ void RegisterBenchSuite(CLI::App& bench, Commands& commands) {
                         // gives the same answers.
                         if (options.cpu_time_limit > 0 && time_limit->count() == 0) {
                           options.time_limit = std::numeric_limits<double>::infinity();
+                        }
+                        if (!dask->scheduler.empty() || dask->workers > 0) {
+                          return RunOnDask(options, *dask, time_limit->count() > 0);
                         }
                         return RunSuite(options);
                       }});

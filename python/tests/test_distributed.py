@@ -61,7 +61,8 @@ def test_a_sweep_on_two_workers_writes_what_urplan_bench_writes(tmp_path):
                        time_limit=900, no_plots=True, workers=2,
                        progress=lambda d, t: done.append((d, t)))
     assert summary["runs"] == 8 and not summary["interrupted"]
-    assert done[-1] == (8, 8) and [d for d, _ in done] == list(range(1, 9))
+    # Each problem and planner's two runs are one task (runs_per_task=10).
+    assert [d for d, _ in done] == [2, 4, 6, 8] and done[-1] == (8, 8)
     assert normalized(results(out)) == normalized(single)
     assert results(out)["runs_finished"] == 8
     assert (out / "report.md").read_text().startswith("# ")
@@ -86,7 +87,7 @@ def test_a_worker_killed_mid_sweep_loses_nothing_and_counts_nothing_twice(tmp_pa
 
         summary = ud.bench(out=tmp_path / "dask", problems=[PROBLEMS[1]], planners=["pf"],
                            runs=16, time_limit=900, no_plots=True, client=client,
-                           progress=progress)
+                           progress=progress, runs_per_task=1)
     assert killed == [1]
     assert summary["runs"] == 16 and not summary["interrupted"]
     doc = results(tmp_path / "dask")
@@ -136,7 +137,8 @@ def test_a_scheduler_that_goes_away_is_an_error_and_the_finished_runs_are_kept(t
             with pytest.raises(urplan.Error, match="the scheduler went away") as raised:
                 ud.bench(out=tmp_path / "dask", problems=[PROBLEMS[0]], planners=["rrt-connect"],
                          runs=10, time_limit=900, no_plots=True, scheduler=address,
-                         progress=progress, _task=distributed_helpers.wait_then_run)
+                         progress=progress, runs_per_task=1,
+                         _task=distributed_helpers.wait_then_run)
         assert "of 10 runs finished" in str(raised.value)
         doc = results(tmp_path / "dask")
         assert doc["interrupted"] is True
@@ -177,6 +179,22 @@ def test_the_command_keeps_what_finished_on_ctrl_c_and_refuses_bad_input(tmp_pat
     assert bad.returncode == 2
     assert "none.json" in bad.stderr
     assert not (tmp_path / "bad").exists()
+
+
+def test_urplan_bench_with_workers_runs_the_same_sweep_on_dask(tmp_path):
+    single = bench_cli(tmp_path, "single", "--problem", PROBLEMS[0], "--planners", "rrt-connect",
+                       "--runs", "3")
+    status, out, err = run_cli("bench", "--problem", PROBLEMS[0], "--planners", "rrt-connect",
+                               "--runs", "3", "--time-limit", "900", "--no-plots", "--workers",
+                               "2", "--out", str(tmp_path / "dask"))
+    assert status == 0, err
+    assert json.loads(out)["runs"] == 3
+    assert normalized(results(tmp_path / "dask")) == normalized(single)
+    # What a sweep on Dask does not take is refused before any work.
+    status, _, err = run_cli("bench", "--problem", PROBLEMS[0], "--threads", "2", "--workers",
+                             "2", "--out", str(tmp_path / "no"), check=False)
+    assert status == 2 and "--threads is for one machine" in err
+    assert not (tmp_path / "no").exists()
 
 
 def test_a_dataset_is_the_same_on_one_worker_or_two_and_its_paths_are_free(tmp_path):

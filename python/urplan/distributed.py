@@ -9,8 +9,9 @@ of certified solutions.
 or from a shell, `python3 -m urplan.distributed bench --suite mjcf/problems --scheduler
 tcp://HOST:8786 --out bench/` (`--workers N` starts a LocalCluster of N processes here instead).
 
-Every run is one Dask task keyed by (problem, planner, seed, limits): its seed is the run's
-number, 1..runs, as `urplan bench` gives it, never the worker's or the order's, so the same sweep
+A Dask task runs up to runs_per_task seeds (default 10) of one problem and planner and is keyed
+by them and the limits: a run's seed is its number, 1..runs, as `urplan bench` gives it, never
+the worker's or the order's, so the same sweep
 gives the same results anywhere; a worker that dies has its tasks rerun elsewhere by the
 scheduler, and a result is kept once per key. The records come back to this process, which
 writes results.json, report.md, ompl/*.log and plots/ with `urplan bench`'s own writer (the C++
@@ -81,6 +82,12 @@ def _guarded(task: Task, problem: str, planner: str, seed: int, time_limit: Opti
                               % (type(error).__name__, error))
 
 
+def _runs(task: Task, problem: str, planner: str, seeds: List[int], time_limit: Optional[float],
+          cpu_time_limit: float) -> List[str]:
+    """One Dask task: the runs of one problem and planner with these seeds, each guarded."""
+    return [_guarded(task, problem, planner, seed, time_limit, cpu_time_limit) for seed in seeds]
+
+
 # ---- the client side ---------------------------------------------------------------------------
 
 
@@ -117,12 +124,16 @@ def _client(client: Any, scheduler: Optional[str], workers: Optional[int]) -> Tu
     return distributed.Client(cluster), cluster
 
 
-def _gather(client: Any, futures: Dict[Any, Tuple[str, str, int]], total: int,
-            progress: Progress) -> Tuple[Dict[str, str], int, str, Optional[BaseException]]:
-    """The results of the futures as they finish: ({key: result}, signal, stop_reason, error)."""
+Chunk = Tuple[str, str, List[int]]  # a task's problem, planner and seeds
+
+
+def _gather(client: Any, futures: Dict[Any, Chunk], total: int,
+            progress: Progress) -> Tuple[Dict[str, List[str]], int, str, Optional[BaseException]]:
+    """The results of the futures as they finish: ({key: records}, signal, stop_reason, error)."""
     import concurrent.futures
     distributed = _distributed()
-    results: Dict[str, str] = {}
+    results: Dict[str, List[str]] = {}
+    done = 0
     signal, reason, error = 0, "", None
     try:
         for future in distributed.as_completed(list(futures)):
@@ -134,12 +145,13 @@ def _gather(client: Any, futures: Dict[Any, Tuple[str, str, int]], total: int,
                 if (isinstance(failure, (OSError, TimeoutError, concurrent.futures.CancelledError))
                         or future.status == "cancelled"):
                     raise
-                problem, planner, seed = futures[future]
-                results[future.key] = _failed_record(
+                problem, planner, seeds = futures[future]
+                results[future.key] = [_failed_record(
                     problem, planner, seed, "the run failed on the cluster: %s: %s"
-                    % (type(failure).__name__, failure))
+                    % (type(failure).__name__, failure)) for seed in seeds]
+            done += len(results[future.key])
             if progress is not None:
-                progress(len(results), total)
+                progress(done, total)
     except KeyboardInterrupt:
         signal = _signal.SIGINT
     except Exception as failure:  # noqa: BLE001 (the scheduler or the connection went away)
@@ -156,11 +168,13 @@ def bench(*, out: PathLike, suites: Iterable[PathLike] = (), problems: Iterable[
           planners: Optional[Sequence[str]] = None, runs: int = 20,
           time_limit: Optional[float] = 5.0, cpu_time_limit: float = 0.0, no_plots: bool = False,
           client: Any = None, scheduler: Optional[str] = None, workers: Optional[int] = None,
-          progress: Progress = None, _task: Optional[Task] = None) -> Dict[str, Any]:
+          progress: Progress = None, runs_per_task: int = 10,
+          _task: Optional[Task] = None) -> Dict[str, Any]:
     """bench(*, out, suites=(), problems=(), planners=None, runs=20, time_limit=5.0,
     cpu_time_limit=0.0, no_plots=False, client=None, scheduler=None, workers=None,
-    progress=None) -> dict: `urplan bench` on Dask: every planner on every problem of the suite
-    folders and problem files over seeds 1..runs, one Dask task per run, on `client` (a
+    progress=None, runs_per_task=10) -> dict: `urplan bench` on Dask: every planner on every
+    problem of the suite folders and problem files over seeds 1..runs, a Dask task per
+    runs_per_task seeds of one problem and planner (keyed by them), on `client` (a
     distributed.Client), on the scheduler at `scheduler` ("tcp://HOST:PORT"), or on a
     LocalCluster of `workers` processes started here (default: one per CPU). Writes out/
     results.json, report.md, ompl/*.log and plots/ as `urplan bench` writes them and returns
@@ -174,23 +188,33 @@ def bench(*, out: PathLike, suites: Iterable[PathLike] = (), problems: Iterable[
                "planners": list(planners or []), "runs": runs,
                "time_limit": time_limit, "cpu_time_limit": cpu_time_limit,
                "out": os.fspath(out), "no_plots": bool(no_plots), "threads": 1}
+    if not isinstance(runs_per_task, int) or isinstance(runs_per_task, bool) or runs_per_task < 1:
+        raise _urplan.InputError("runs_per_task: runs in one Dask task, 1 or more")
     sweep = _urplan._BenchSweep(json.dumps(options))
     task = _task or _bench_task
     client, cluster = _client(client, scheduler, workers)
     try:
         started, t0 = _urplan._utc_now(), time.monotonic()
-        jobs = sweep.jobs()
+        # The runs of each problem and planner in tasks of runs_per_task seeds (a task costs
+        # Dask about a millisecond: more runs a task, less of it per run).
+        chunks: List[Chunk] = []
+        for problem, planner, seed in sweep.jobs():
+            if (chunks and chunks[-1][0] == problem and chunks[-1][1] == planner
+                    and len(chunks[-1][2]) < runs_per_task):
+                chunks[-1][2].append(seed)
+            else:
+                chunks.append((problem, planner, [seed]))
         # One call for every task (client.map sends them to the scheduler together).
-        keys = [_key("bench", p, planner, seed, time_limit, cpu_time_limit)
-                for p, planner, seed in jobs]
-        submitted = client.map(_guarded, [task] * len(jobs), [j[0] for j in jobs],
-                               [j[1] for j in jobs], [j[2] for j in jobs],
-                               [time_limit] * len(jobs), [cpu_time_limit] * len(jobs),
+        keys = [_key("bench", p, planner, seeds, time_limit, cpu_time_limit)
+                for p, planner, seeds in chunks]
+        n = len(chunks)
+        submitted = client.map(_runs, [task] * n, [c[0] for c in chunks], [c[1] for c in chunks],
+                               [c[2] for c in chunks], [time_limit] * n, [cpu_time_limit] * n,
                                key=keys, pure=False)
-        futures = dict(zip(submitted, jobs))
+        futures = dict(zip(submitted, chunks))
         results, signal, reason, error = _gather(client, futures, sweep.total, progress)
         # In the sweep's order (the writer orders them too).
-        records = [results[f.key] for f in futures if f.key in results]
+        records = [r for f in futures if f.key in results for r in results[f.key]]
         doc = json.loads(sweep.write(records, signal, time.monotonic() - t0, started, reason))
     finally:
         if cluster is not None:
@@ -357,10 +381,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     b.add_argument("--problem", action="append", default=[], help="problem JSON file")
     b.add_argument("--planners", default="", help="comma-separated (default: as urplan bench)")
     b.add_argument("--runs", type=int, default=20, help="seeds 1..N per planner and problem")
-    b.add_argument("--time-limit", type=float, default=5.0, help="wall-clock seconds per run")
+    b.add_argument("--time-limit", type=float, default=None,
+                   help="wall-clock seconds per run (default 5; none when only "
+                        "--cpu-time-limit is given)")
     b.add_argument("--cpu-time-limit", type=float, default=0.0, help="CPU seconds per run")
     b.add_argument("--out", required=True, help="folder for results.json, report.md, ...")
     b.add_argument("--no-plots", action="store_true", help="skip the gnuplot PNGs")
+    b.add_argument("--runs-per-task", type=int, default=10,
+                   help="seeds of one problem and planner in one Dask task (default 10)")
     where = b.add_mutually_exclusive_group()
     where.add_argument("--scheduler", help="the Dask scheduler, tcp://HOST:PORT")
     where.add_argument("--workers", type=int, help="a LocalCluster of N worker processes here")
@@ -379,9 +407,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         summary = module.bench(
             out=args.out, suites=args.suite, problems=args.problem,
             planners=[p for p in args.planners.split(",") if p], runs=args.runs,
-            time_limit=args.time_limit, cpu_time_limit=args.cpu_time_limit,
+            time_limit=(args.time_limit if args.time_limit is not None
+                        else None if args.cpu_time_limit > 0 else 5.0),
+            cpu_time_limit=args.cpu_time_limit,
             no_plots=args.no_plots, scheduler=args.scheduler, workers=args.workers,
-            progress=progress)
+            progress=progress, runs_per_task=args.runs_per_task)
     except _urplan.InputError as error:
         print("urplan.distributed: %s" % error, file=sys.stderr)
         return 2
