@@ -335,7 +335,9 @@ TEST(UserArmsClearance, MenagerieUr5eAgreesWithSurfaceSamplesAt200Configurations
   int configurations = 0, compared = 0, cylinder_pairs = 0;
   double worst_gap = 0;  // reference - checker
   std::vector<double> distances;
-  while (configurations < 200) {
+  // 200 configurations (80 in sanitizer builds, where the reference distances are slow).
+  const int want = testing::CaseCount("URPLAN_UR5E_CONFIGS", 200, 80);
+  while (configurations < want) {
     JointVector q;
     for (int i = 0; i < kArmJoints; ++i) {
       q[i] = std::uniform_real_distribution<double>(scene->lower()[i], scene->upper()[i])(rng);
@@ -371,8 +373,8 @@ TEST(UserArmsClearance, MenagerieUr5eAgreesWithSurfaceSamplesAt200Configurations
       "[ user arm ] UR5e clearance: %d pairs within 0.1 m compared (%d with the cylinder), "
       "largest reference - checker %.3g m\n",
       compared, cylinder_pairs, worst_gap);
-  EXPECT_GE(compared, 200);
-  EXPECT_GE(cylinder_pairs, 10);
+  EXPECT_GE(compared, want);
+  EXPECT_GE(cylinder_pairs, want / 20);
 }
 
 }  // namespace

@@ -61,8 +61,15 @@ def main():
                                    runs=args.runs, time_limit=900, no_plots=True, client=client,
                                    runs_per_task=args.runs_per_task)
                 wall = time.monotonic() - t1
+                # Again on the same workers, which have imported urplan and compiled the scenes.
+                t1 = time.monotonic()
+                ud.bench(out=out + "-warm", suites=[args.suite], planners=planners,
+                         runs=args.runs, time_limit=900, no_plots=True, client=client,
+                         runs_per_task=args.runs_per_task)
+                warm = time.monotonic() - t1
             rows.append(("urplan.distributed, %d worker%s" % (workers, "s" * (workers > 1)),
                          summary["runs"], wall, started, out))
+            rows.append(("  again, workers warm", summary["runs"], warm, None, out))
         with open(os.path.join(rows[0][4], "results.json")) as f:
             doc = json.load(f)
         calls = [r["total_ms"] for res in doc["results"] for r in res["runs_detail"]]
@@ -75,12 +82,16 @@ def main():
         print("%-34s %6d %10.2f %10.1f %12s" % (name, runs, seconds, runs / seconds,
                                                "" if started is None else "%.2f" % started))
     for k in (1, 2):
-        bench_s, dask_s, runs = rows[k - 1][2], rows[k + 1][2], rows[k - 1][1]
+        bench_s, dask_s, runs = rows[k - 1][2], rows[2 * k][2], rows[k - 1][1]
+        warm_s = rows[2 * k + 1][2]
+        print("%d: warm workers: Dask/bench %.2fx, %.2f ms more a run (%.1f %% of a mean call)"
+              % (k, warm_s / bench_s, (warm_s - bench_s) / runs * 1000 * k,
+                 100 * (warm_s - bench_s) / runs * 1000 * k / mean_ms))
         extra_ms = (dask_s - bench_s) / runs * 1000 * k
         print("%d: Dask/bench %.2fx; %.2f ms more a run (%.0f %% of a mean call; fixed costs "
               "included: the workers compile each scene once, the client prepares the sweep); "
               "2 workers vs 1: %.2fx" % (k, dask_s / bench_s, extra_ms, 100 * extra_ms / mean_ms,
-                                          rows[2][2] / rows[3][2]))
+                                          rows[2][2] / rows[4][2]))
 
 
 if __name__ == "__main__":

@@ -50,23 +50,30 @@ def bench_cli(tmp_path, name, *args):
     return results(out)
 
 
-def test_a_sweep_on_two_workers_writes_what_urplan_bench_writes(tmp_path):
+def test_a_suite_sweep_on_two_workers_writes_what_urplan_bench_writes(tmp_path):
+    suite = str(SOURCE_DIR / "mjcf" / "problems")  # eight problems, generated/ included
+    single = bench_cli(tmp_path, "single", "--suite", suite, "--planners", "rrt-connect",
+                       "--runs", "2")
+    out = tmp_path / "dask"
+    done = []
+    summary = ud.bench(out=out, suites=[suite], planners=["rrt-connect"], runs=2,
+                       time_limit=900, no_plots=True, workers=2,
+                       progress=lambda d, t: done.append((d, t)))
+    assert summary["runs"] == 16 and summary["problems"] == 8 and not summary["interrupted"]
+    # Each problem's two runs are one task (runs_per_task=10).
+    assert [d for d, _ in done] == list(range(2, 17, 2)) and done[-1] == (16, 16)
+    assert normalized(results(out)) == normalized(single)
+    assert results(out)["runs_finished"] == 16
+    assert (out / "report.md").read_text().startswith("# ")
+    assert len(os.listdir(out / "ompl")) == 8
+    # And two planners on two problems, pf's runs as deterministic as RRT-Connect's.
     args = []
     for p in PROBLEMS:
         args += ["--problem", p]
-    single = bench_cli(tmp_path, "single", *args, "--planners", "rrt-connect,pf", "--runs", "2")
-    out = tmp_path / "dask"
-    done = []
-    summary = ud.bench(out=out, problems=PROBLEMS, planners=["rrt-connect", "pf"], runs=2,
-                       time_limit=900, no_plots=True, workers=2,
-                       progress=lambda d, t: done.append((d, t)))
-    assert summary["runs"] == 8 and not summary["interrupted"]
-    # Each problem and planner's two runs are one task (runs_per_task=10).
-    assert [d for d, _ in done] == [2, 4, 6, 8] and done[-1] == (8, 8)
-    assert normalized(results(out)) == normalized(single)
-    assert results(out)["runs_finished"] == 8
-    assert (out / "report.md").read_text().startswith("# ")
-    assert sorted(os.listdir(out / "ompl")) == ["cluttered.log", "seed.log"]
+    single = bench_cli(tmp_path, "two", *args, "--planners", "rrt-connect,pf", "--runs", "2")
+    ud.bench(out=tmp_path / "dask2", problems=PROBLEMS, planners=["rrt-connect", "pf"], runs=2,
+             time_limit=900, no_plots=True, workers=2)
+    assert normalized(results(tmp_path / "dask2")) == normalized(single)
 
 
 def test_a_worker_killed_mid_sweep_loses_nothing_and_counts_nothing_twice(tmp_path):
