@@ -378,6 +378,17 @@ if(URPLAN_BUILD_TESTS)
     target_link_libraries(urplan_tests PRIVATE "${OMPL_LIBRARY}")
   endif()
   target_compile_options(urplan_tests PRIVATE ${URPLAN_WERROR_FLAGS})
+  # The external headers most test files include, parsed once for all of them (clang: the
+  # sanitizer build): the test files are about 40 % of its compile time, and their CPU time fell
+  # from 475 s to 362 s. Not with GCC 12: from a precompiled header its system headers' warnings
+  # are no longer silenced (a false -Warray-bounds in std::string's operator+, an error under
+  # URPLAN_WERROR).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    target_precompile_headers(urplan_tests PRIVATE <gtest/gtest.h> <gmock/gmock.h>
+      <nlohmann/json.hpp> <Eigen/Core> <Eigen/Geometry> <mujoco/mujoco.h> <algorithm> <cmath>
+      <filesystem> <fstream> <functional> <map> <memory> <optional> <random> <set> <sstream>
+      <string> <vector>)
+  endif()
   target_compile_definitions(urplan_tests PRIVATE
     URPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     URPLAN_BINARY="$<TARGET_FILE:urplan>")
