@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
-"""Throughput of one sweep (the whole call's wall time: reading the problems, the runs, each
-problem's checker costs, the files; for Dask, with its LocalCluster already started) with
-urplan bench --threads 1 and 2 and with urplan.distributed on a
-LocalCluster of 1 and 2 worker processes, in one run on this machine; and the per-task overhead
-of Dask (the distributed sweep's seconds beyond bench's at the same parallelism, per run).
+"""Throughput of one sweep with urplan bench --threads 1 and 2 and with urplan.distributed on a
+LocalCluster of 1 and 2 worker processes, in one run on this machine, and Dask's overhead per
+task.
 
     PYTHONPATH=build/python python3 tools/bench_distributed.py [--suite mjcf/problems]
-        [--planners rrt-connect] [--runs 20] [--runs-per-task 10]
+        [--planners rrt-connect] [--runs 100] [--runs-per-task 10] [--rounds 2]
+
+Each round measures bench --threads 1 and 2, then each cluster: a first sweep (the workers import
+urplan and compile each scene) and a second on the same, warm workers. A sweep's seconds are the
+whole call's (reading the problems, the runs, each problem's checker costs, the files); for Dask
+with its LocalCluster already started. The per-task overhead is read from Dask's task stream on
+the warm sweeps: a worker's idle time between tasks (the scheduler's round trip); a run's plan
+time inside a worker is compared with bench's (each table row's mean plan ms).
 
 Prints the figures (a benchmark: nothing is asserted)."""
 
@@ -14,6 +19,7 @@ import argparse
 import json
 import logging
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -26,72 +32,113 @@ import urplan.distributed as ud
 SOURCE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
+def plan_ms(doc):
+    """Each run's plan milliseconds (the whole planning call, as results.json gives it)."""
+    return [r["total_ms"] for res in doc["results"] for r in res["runs_detail"]]
+
+
+def dask_sweep(client, out, args, planners):
+    """One distributed sweep: (seconds, summary, task stream)."""
+    with distributed.get_task_stream(client) as stream:
+        t0 = time.monotonic()
+        summary = ud.bench(out=out, suites=[args.suite], planners=planners, runs=args.runs,
+                           time_limit=900, no_plots=True, client=client,
+                           runs_per_task=args.runs_per_task)
+        seconds = time.monotonic() - t0
+    return seconds, summary, stream.data
+
+
+def idle_ms(stream):
+    """Per task: a worker's milliseconds without a task between the end of one and the start of
+    the next (the scheduler's round trip: the result reported, the next task sent)."""
+    compute = {}
+    for task in stream:
+        for ss in task["startstops"]:
+            if ss["action"] == "compute":
+                compute.setdefault(task["worker"], []).append((ss["start"], ss["stop"]))
+    idle, gaps = 0.0, 0
+    for spans in compute.values():
+        spans.sort()
+        idle += sum(spans[i + 1][0] - spans[i][1] for i in range(len(spans) - 1))
+        gaps += len(spans) - 1
+    return 1000 * idle / max(gaps, 1)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--suite", default=os.path.join(SOURCE, "mjcf", "problems"))
     parser.add_argument("--planners", default="rrt-connect")
-    parser.add_argument("--runs", type=int, default=20)
+    parser.add_argument("--runs", type=int, default=100)
     parser.add_argument("--runs-per-task", type=int, default=10)
+    parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--urplan", default=os.path.join(SOURCE, "build", "urplan"))
     args = parser.parse_args()
     planners = args.planners.split(",")
-    rows = []
+    # bench runs in this environment, without what a LocalCluster's nanny puts in it
+    # (MALLOC_TRIM_THRESHOLD_: it is inherited by the processes started after it).
+    env = dict(os.environ)
+    walls = {}  # name -> [seconds of each round]
+    plans = {}  # name -> [mean plan ms of each round]
+    over = {1: [], 2: []}
+    runs = 0
     with tempfile.TemporaryDirectory() as tmp:
-        for threads in (1, 2):
-            out = os.path.join(tmp, "bench%d" % threads)
-            t0 = time.monotonic()
-            proc = subprocess.run([args.urplan, "bench", "--suite", args.suite, "--planners",
-                                   args.planners, "--runs", str(args.runs), "--threads",
-                                   str(threads), "--time-limit", "900", "--no-plots", "--out",
-                                   out], capture_output=True, text=True, check=True)
-            wall = time.monotonic() - t0
-            summary = json.loads(proc.stdout)
-            rows.append(("urplan bench --threads %d" % threads, summary["runs"], wall, None, out))
-        for workers in (1, 2):
-            out = os.path.join(tmp, "dask%d" % workers)
-            t0 = time.monotonic()
-            with distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                          processes=True, host="127.0.0.1",
-                                          dashboard_address=None,
-                                          silence_logs=logging.ERROR) as cluster, \
-                    distributed.Client(cluster) as client:
-                started = time.monotonic() - t0
-                t1 = time.monotonic()
-                summary = ud.bench(out=out, suites=[args.suite], planners=planners,
-                                   runs=args.runs, time_limit=900, no_plots=True, client=client,
-                                   runs_per_task=args.runs_per_task)
-                wall = time.monotonic() - t1
-                # Again on the same workers, which have imported urplan and compiled the scenes.
-                t1 = time.monotonic()
-                ud.bench(out=out + "-warm", suites=[args.suite], planners=planners,
-                         runs=args.runs, time_limit=900, no_plots=True, client=client,
-                         runs_per_task=args.runs_per_task)
-                warm = time.monotonic() - t1
-            rows.append(("urplan.distributed, %d worker%s" % (workers, "s" * (workers > 1)),
-                         summary["runs"], wall, started, out))
-            rows.append(("  again, workers warm", summary["runs"], warm, None, out))
-        with open(os.path.join(rows[0][4], "results.json")) as f:
-            doc = json.load(f)
-        calls = [r["total_ms"] for res in doc["results"] for r in res["runs_detail"]]
-        mean_ms = sum(calls) / max(len(calls), 1)
-    print("sweep: %s, planners %s, %d runs each, %d a Dask task; mean whole call %.2f ms "
-          "(bench --threads 1)" % (os.path.relpath(args.suite, SOURCE), args.planners, args.runs,
-                                   args.runs_per_task, mean_ms))
-    print("%-34s %6s %10s %10s %12s" % ("", "runs", "seconds", "runs/s", "cluster s"))
-    for name, runs, seconds, started, _ in rows:
-        print("%-34s %6d %10.2f %10.1f %12s" % (name, runs, seconds, runs / seconds,
-                                               "" if started is None else "%.2f" % started))
+        for round_ in range(args.rounds):
+            for threads in (1, 2):
+                out = os.path.join(tmp, "bench%d-%d" % (threads, round_))
+                t0 = time.monotonic()
+                proc = subprocess.run(
+                    [args.urplan, "bench", "--suite", args.suite, "--planners", args.planners,
+                     "--runs", str(args.runs), "--threads", str(threads), "--time-limit", "900",
+                     "--no-plots", "--out", out], capture_output=True, text=True, check=True,
+                    env=env)
+                name = "urplan bench --threads %d" % threads
+                walls.setdefault(name, []).append(time.monotonic() - t0)
+                runs = json.loads(proc.stdout)["runs"]
+                with open(os.path.join(out, "results.json")) as f:
+                    plans.setdefault(name, []).append(statistics.mean(plan_ms(json.load(f))))
+            for workers in (1, 2):
+                with distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                              processes=True, host="127.0.0.1",
+                                              dashboard_address=None,
+                                              silence_logs=logging.ERROR) as cluster, \
+                        distributed.Client(cluster) as client:
+                    name = "urplan.distributed, %d worker%s" % (workers, "s" * (workers > 1))
+                    for warm in (False, True):
+                        out = os.path.join(tmp, "dask%d-%d-%d" % (workers, round_, warm))
+                        seconds, _, stream = dask_sweep(client, out, args, planners)
+                        key = name + (", warm" if warm else ", first")
+                        walls.setdefault(key, []).append(seconds)
+                        with open(os.path.join(out, "results.json")) as f:
+                            doc = json.load(f)
+                        plans.setdefault(key, []).append(statistics.mean(plan_ms(doc)))
+                        if warm:
+                            over[workers].append(idle_ms(stream))
+    mean_plan = statistics.mean(plans["urplan bench --threads 1"])
+    print("sweep: %s, planners %s, %d runs each (%d runs), %d a Dask task, %d rounds; mean plan "
+          "%.2f ms (bench --threads 1)" % (os.path.relpath(args.suite, SOURCE), args.planners,
+                                           args.runs, runs, args.runs_per_task, args.rounds,
+                                           mean_plan))
+    print("%-38s %s %10s %14s" % ("", " ".join("%9s" % ("round %d s" % (r + 1))
+                                                for r in range(args.rounds)),
+                                  "runs/s", "mean plan ms"))
+    for name, seconds in walls.items():
+        print("%-38s %s %10.1f %14.2f" % (name, " ".join("%9.2f" % s for s in seconds),
+                                          runs / statistics.mean(seconds),
+                                          statistics.mean(plans[name])))
+    w = {k: statistics.mean(v) for k, v in walls.items()}
     for k in (1, 2):
-        bench_s, dask_s, runs = rows[k - 1][2], rows[2 * k][2], rows[k - 1][1]
-        warm_s = rows[2 * k + 1][2]
-        print("%d: warm workers: Dask/bench %.2fx, %.2f ms more a run (%.1f %% of a mean call)"
-              % (k, warm_s / bench_s, (warm_s - bench_s) / runs * 1000 * k,
-                 100 * (warm_s - bench_s) / runs * 1000 * k / mean_ms))
-        extra_ms = (dask_s - bench_s) / runs * 1000 * k
-        print("%d: Dask/bench %.2fx; %.2f ms more a run (%.0f %% of a mean call; fixed costs "
-              "included: the workers compile each scene once, the client prepares the sweep); "
-              "2 workers vs 1: %.2fx" % (k, dask_s / bench_s, extra_ms, 100 * extra_ms / mean_ms,
-                                          rows[2][2] / rows[4][2]))
+        bench_s = w["urplan bench --threads %d" % k]
+        dask_s = w["urplan.distributed, %d worker%s, warm" % (k, "s" * (k > 1))]
+        print("%d: warm workers / bench --threads %d: %.3fx, %+.2f ms a run (%+.1f %% of a mean "
+              "plan)" % (k, k, dask_s / bench_s, (dask_s - bench_s) / runs * 1000 * k,
+                         100 * (dask_s - bench_s) / runs * 1000 * k / mean_plan))
+        idle = statistics.mean(over[k])
+        print("%d: Dask's overhead per task (a worker idle between tasks): %.2f ms, %.2f %% of "
+              "a task's %d plans, %.1f %% of one plan" % (k, idle, 100 * idle / (
+                  args.runs_per_task * mean_plan), args.runs_per_task, 100 * idle / mean_plan))
+    print("2 workers vs 1 (warm): %.2fx; bench --threads 2 vs 1: %.2fx"
+          % (w["urplan.distributed, 1 worker, warm"] / w["urplan.distributed, 2 workers, warm"],
+             w["urplan bench --threads 1"] / w["urplan bench --threads 2"]))
 
 
 if __name__ == "__main__":

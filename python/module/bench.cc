@@ -3,6 +3,9 @@
 // keys, and the one report writer, src/app/bench_suite's WriteSuite) and _bench_run (one run in
 // this process, as a Dask worker makes it). Options and records cross as JSON text, every field
 // exact (src/app/bench_runs' RunRecordJson).
+#include <malloc.h>
+
+#include <cstdlib>
 #include <limits>
 
 #include "python/module/bindings.h"
@@ -140,6 +143,32 @@ std::string BenchRun(py::handle problem, py::handle planner, py::handle seed, py
   return RunRecordJson(r).dump();
 }
 
+// Dask's nanny starts every worker with MALLOC_TRIM_THRESHOLD_=65536 (its config's
+// distributed.nanny.pre-spawn-environ). Setting any of glibc's thresholds turns off its dynamic
+// ones: the mmap threshold then stays at 128 KiB, so that every block above it (a collision
+// checker's MuJoCo data, a planner's node arrays) is mmapped afresh, faulted in page by page and
+// unmapped on every run, and the heap is trimmed back at every 64 KiB free at its top. That made
+// each plan 8 to 12 % slower than in `urplan bench` (docs/PITFALLS.md). Where the trim threshold
+// is set, this sets both to the dynamic ones' ceilings on 64-bit glibc (mmap 32 MiB, trim 64 MiB:
+// how a process without the setting runs after its first large frees), leaving a threshold the
+// environment sets itself (MALLOC_MMAP_THRESHOLD_) as it is. Once a process; whether it did.
+bool WorkerMalloc() {
+#if defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
+  static const bool tuned = [] {
+    if (std::getenv("MALLOC_TRIM_THRESHOLD_") == nullptr) return false;
+    constexpr int kMmapCeiling = 4 * 1024 * 1024 * static_cast<int>(sizeof(long));
+    bool ok = mallopt(M_TRIM_THRESHOLD, 2 * kMmapCeiling) == 1;
+    if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr) {
+      ok = mallopt(M_MMAP_THRESHOLD, kMmapCeiling) == 1 && ok;
+    }
+    return ok;
+  }();
+  return tuned;
+#else
+  return false;
+#endif
+}
+
 }  // namespace
 
 void BindBench(py::module_& m) {
@@ -172,6 +201,9 @@ void BindBench(py::module_& m) {
         py::arg("time_limit"), py::arg("cpu_time_limit"),
         "_bench_run(problem, planner, seed, time_limit, cpu_time_limit)\n--\n\n"
         "One run of a sweep in this process: its record as JSON text.");
+  m.def("_worker_malloc", &WorkerMalloc,
+        "_worker_malloc()\n--\n\nOn a Dask worker (MALLOC_TRIM_THRESHOLD_ set): glibc's mmap "
+        "and trim thresholds to their dynamic ceilings, once; whether it set them.");
   m.def("_utc_now", &UtcNow, "_utc_now()\n--\n\nThe time now, UTC, as results' logs write it.");
 }
 

@@ -20,6 +20,10 @@ WriteSuite): the same files as `urplan bench` on the same sweep, apart from wall
 Workers read the problem and scene files by path (each worker compiles a scene once and keeps
 it): every worker must see the files at the same paths, e.g. on a shared file system, as Dask's
 file-based tools assume.
+
+On a worker started with MALLOC_TRIM_THRESHOLD_ set (Dask's nanny sets it), the first task sets
+glibc's mmap and trim thresholds to their dynamic ceilings (32 MiB and 64 MiB): with the setting
+alone every plan's large blocks are mmapped afresh, 12 % of a plan's time (docs/PITFALLS.md).
 """
 
 from __future__ import annotations
@@ -85,6 +89,7 @@ def _guarded(task: Task, problem: str, planner: str, seed: int, time_limit: Opti
 def _runs(task: Task, problem: str, planner: str, seeds: List[int], time_limit: Optional[float],
           cpu_time_limit: float) -> List[str]:
     """One Dask task: the runs of one problem and planner with these seeds, each guarded."""
+    _urplan._worker_malloc()
     return [_guarded(task, problem, planner, seed, time_limit, cpu_time_limit) for seed in seeds]
 
 
@@ -252,6 +257,7 @@ def _dataset_shard(scene: Any, planner: str, seed: int, first: int, count: int,
     planned with that seed; the solved ones are certified paths."""
     import numpy as np
     import urplan
+    _urplan._worker_malloc()
     lower, upper = np.asarray(scene.lower), np.asarray(scene.upper)
     rows: List[Row] = []
     for index in range(first, first + count):
