@@ -201,6 +201,18 @@ void BindBench(py::module_& m) {
         py::arg("time_limit"), py::arg("cpu_time_limit"),
         "_bench_run(problem, planner, seed, time_limit, cpu_time_limit)\n--\n\n"
         "One run of a sweep in this process: its record as JSON text.");
+  m.def(
+      "_failed_record",
+      [](py::handle problem, py::handle planner, py::handle seed, py::handle message) {
+        return RunRecordJson(UnreadableRecord(
+                                 StringArg(problem, "problem"), StringArg(planner, "planner"),
+                                 static_cast<std::uint64_t>(IntArg(seed, "seed", 0, (1LL << 62))),
+                                 StringArg(message, "message")))
+            .dump();
+      },
+      py::arg("problem"), py::arg("planner"), py::arg("seed"), py::arg("message"),
+      "_failed_record(problem, planner, seed, message)\n--\n\nThe record (JSON text) of a run "
+      "that could not be made: counted invalid, with the reason.");
   m.def("_worker_malloc", &WorkerMalloc,
         "_worker_malloc()\n--\n\nOn a Dask worker (MALLOC_TRIM_THRESHOLD_ set): glibc's mmap "
         "and trim thresholds to their dynamic ceilings, once; whether it set them.");

@@ -58,15 +58,8 @@ __all__ = ["bench", "plan_dataset", "main"]
 def _failed_record(problem: str, planner: str, seed: int, message: str) -> str:
     """The record of a run that raised: counted invalid with the reason, as bench counts a
     problem it cannot pose; the sweep goes on."""
-    phase = {"ms": 0.0, "checks": 0, "distance_queries": 0}
-    stats = {"iterations": 0, "nodes": 0, "checks": 0, "distance_queries": 0, "plan_ms": 0.0,
-             "total_ms": 0.0, "search": phase, "smoothing": phase, "certification": phase,
-             "timing_ms": 0.0, "raw_length": 0.0, "length": 0.0, "raw_waypoints": 0,
-             "waypoints": 0, "min_clearance": 0.0, "escapes": 0}
-    return json.dumps({"planner": planner, "problem": problem, "seed": seed,
-                       "status": "invalid_start", "stats": stats, "verified": False,
-                       "verify_ms": 0.0, "message": message, "unreadable": True,
-                       "finished": True})
+    record: str = _urplan._failed_record(problem, planner, seed, message)
+    return record
 
 
 def _bench_task(problem: str, planner: str, seed: int, time_limit: Optional[float],

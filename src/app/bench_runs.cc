@@ -113,6 +113,19 @@ RunRecord RunRecordFromJson(const nlohmann::json& j) {
   return r;
 }
 
+RunRecord UnreadableRecord(const std::string& problem_path, const std::string& planner,
+                           std::uint64_t seed, const std::string& why) {
+  RunRecord r;
+  r.planner = planner;
+  r.problem = problem_path;
+  r.seed = seed;
+  r.status = PlanStatus::kInvalidStart;
+  r.message = why;
+  r.unreadable = true;
+  r.finished = true;
+  return r;
+}
+
 RunRecord RunProblemFile(const std::string& problem_path, const std::string& planner,
                          std::uint64_t seed, const RunLimits& limits) {
   // The problems this process has read, with their compiled scenes.
@@ -141,17 +154,7 @@ RunRecord RunProblemFile(const std::string& problem_path, const std::string& pla
     }
     loaded = slot;
   }
-  if (!loaded->why.empty()) {
-    RunRecord r;
-    r.planner = planner;
-    r.problem = problem_path;
-    r.seed = seed;
-    r.status = PlanStatus::kInvalidStart;
-    r.message = loaded->why;
-    r.unreadable = true;
-    r.finished = true;
-    return r;
-  }
+  if (!loaded->why.empty()) return UnreadableRecord(problem_path, planner, seed, loaded->why);
   const BenchJob job{planner, problem_path, &loaded->problem, loaded->scene, seed};
   return RunJobs({job}, limits, 1, true, {}).front();
 }

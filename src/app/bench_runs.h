@@ -66,6 +66,10 @@ RunRecord RunRecordFromJson(const nlohmann::json& j);
 // `unreadable` with the reason (counted invalid, as bench counts a problem it cannot pose).
 RunRecord RunProblemFile(const std::string& problem_path, const std::string& planner,
                          std::uint64_t seed, const RunLimits& limits);
+// The record of a run that could not be made (its problem unreadable, or the run failed in the
+// process that made it): finished, `unreadable` with `why`, counted invalid.
+RunRecord UnreadableRecord(const std::string& problem_path, const std::string& planner,
+                           std::uint64_t seed, const std::string& why);
 
 double Quantile(std::vector<double> values, double q);
 
