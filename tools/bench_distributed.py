@@ -10,7 +10,8 @@ Each round measures bench --threads 1 and 2, then each cluster: a first sweep (t
 urplan and compile each scene) and a second on the same, warm workers. A sweep's seconds are the
 whole call's (reading the problems, the runs, each problem's checker costs, the files); for Dask
 with its LocalCluster already started. The per-task overhead is read from Dask's task stream on
-the warm sweeps: a worker's idle time between tasks (the scheduler's round trip); a run's plan
+the warm sweeps: a worker's time between the end of one task and the start of the next (the
+next is usually already on the worker: this is the worker's own cost a task); a run's plan
 time inside a worker is compared with bench's (each table row's mean plan ms).
 
 Prints the figures (a benchmark: nothing is asserted)."""
@@ -49,8 +50,8 @@ def dask_sweep(client, out, args, planners):
 
 
 def idle_ms(stream):
-    """Per task: a worker's milliseconds without a task between the end of one and the start of
-    the next (the scheduler's round trip: the result reported, the next task sent)."""
+    """Per task: a worker's milliseconds between the end of one task and the start of the next
+    (the result sent, the next task, usually already there, started)."""
     compute = {}
     for task in stream:
         for ss in task["startstops"]:
@@ -133,7 +134,7 @@ def main():
               "plan)" % (k, k, dask_s / bench_s, (dask_s - bench_s) / runs * 1000 * k,
                          100 * (dask_s - bench_s) / runs * 1000 * k / mean_plan))
         idle = statistics.mean(over[k])
-        print("%d: Dask's overhead per task (a worker idle between tasks): %.2f ms, %.2f %% of "
+        print("%d: Dask's overhead per task (a worker's time between tasks): %.2f ms, %.2f %% of "
               "a task's %d plans, %.1f %% of one plan" % (k, idle, 100 * idle / (
                   args.runs_per_task * mean_plan), args.runs_per_task, 100 * idle / mean_plan))
     print("2 workers vs 1 (warm): %.2fx; bench --threads 2 vs 1: %.2fx"

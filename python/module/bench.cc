@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "python/module/bindings.h"
 #include "src/app/bench_runs.h"
@@ -148,20 +149,23 @@ std::string BenchRun(py::handle problem, py::handle planner, py::handle seed, py
 // ones: the mmap threshold then stays at 128 KiB, so that every block above it (a collision
 // checker's MuJoCo data, a planner's node arrays) is mmapped afresh, faulted in page by page and
 // unmapped on every run, and the heap is trimmed back at every 64 KiB free at its top. That made
-// each plan 8 to 12 % slower than in `urplan bench` (docs/PITFALLS.md). Where the trim threshold
-// is set, this sets both to the dynamic ones' ceilings on 64-bit glibc (mmap 32 MiB, trim 64 MiB:
-// how a process without the setting runs after its first large frees), leaving a threshold the
-// environment sets itself (MALLOC_MMAP_THRESHOLD_) as it is. Once a process; whether it did.
+// each plan 8 to 12 % slower than in `urplan bench` (docs/PITFALLS.md). Where the environment
+// holds Dask's value, this raises both to where glibc's dynamic thresholds can rise (mmap 32 MiB
+// and trim 64 MiB on 64-bit, 512 KiB and 1 MiB on 32-bit): how a process without the setting runs
+// once its large blocks have been freed. A trim threshold of another value, or an
+// MALLOC_MMAP_THRESHOLD_, was chosen by someone and is left as it is. Once a process; whether it
+// set them.
 bool WorkerMalloc() {
 #if defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
   static const bool tuned = [] {
-    if (std::getenv("MALLOC_TRIM_THRESHOLD_") == nullptr) return false;
-    constexpr int kMmapCeiling = 4 * 1024 * 1024 * static_cast<int>(sizeof(long));
-    bool ok = mallopt(M_TRIM_THRESHOLD, 2 * kMmapCeiling) == 1;
-    if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr) {
-      ok = mallopt(M_MMAP_THRESHOLD, kMmapCeiling) == 1 && ok;
+    const char* trim = std::getenv("MALLOC_TRIM_THRESHOLD_");
+    if (trim == nullptr || std::string(trim) != "65536" ||
+        std::getenv("MALLOC_MMAP_THRESHOLD_") != nullptr) {
+      return false;
     }
-    return ok;
+    constexpr int kMmapCeiling = sizeof(long) == 8 ? 32 * 1024 * 1024 : 512 * 1024;
+    return mallopt(M_MMAP_THRESHOLD, kMmapCeiling) == 1 &&
+           mallopt(M_TRIM_THRESHOLD, 2 * kMmapCeiling) == 1;
   }();
   return tuned;
 #else
@@ -214,8 +218,9 @@ void BindBench(py::module_& m) {
       "_failed_record(problem, planner, seed, message)\n--\n\nThe record (JSON text) of a run "
       "that could not be made: counted invalid, with the reason.");
   m.def("_worker_malloc", &WorkerMalloc,
-        "_worker_malloc()\n--\n\nOn a Dask worker (MALLOC_TRIM_THRESHOLD_ set): glibc's mmap "
-        "and trim thresholds to their dynamic ceilings, once; whether it set them.");
+        "_worker_malloc()\n--\n\nOn a Dask worker (MALLOC_TRIM_THRESHOLD_=65536, Dask's, and no "
+        "MALLOC_MMAP_THRESHOLD_): glibc's mmap and trim thresholds raised to where its dynamic "
+        "ones can rise, once; whether it set them.");
   m.def("_utc_now", &UtcNow, "_utc_now()\n--\n\nThe time now, UTC, as results' logs write it.");
 }
 

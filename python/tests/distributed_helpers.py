@@ -17,3 +17,9 @@ def wait_then_run(problem, planner, seed, time_limit, cpu_time_limit):
     # not how long anything took).
     time.sleep(0.5)
     return urplan.distributed._bench_task(problem, planner, seed, time_limit, cpu_time_limit)
+
+
+def worker_malloc():
+    """urplan._urplan._worker_malloc() on a worker."""
+    import urplan._urplan
+    return urplan._urplan._worker_malloc()

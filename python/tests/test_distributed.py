@@ -76,22 +76,20 @@ def test_a_suite_sweep_on_two_workers_writes_what_urplan_bench_writes(tmp_path):
     assert normalized(results(tmp_path / "dask2")) == normalized(single)
 
 
-def _worker_malloc():
-    import urplan._urplan
-    return urplan._urplan._worker_malloc()
-
-
-def test_the_malloc_tuning_applies_where_the_trim_threshold_is_set_and_only_there():
+def test_the_malloc_tuning_applies_with_dasks_trim_threshold_and_only_there():
     code = "import urplan._urplan as u; print(u._worker_malloc(), u._worker_malloc())"
     env = {k: v for k, v in os.environ.items() if not k.startswith("MALLOC_")}
     plain = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert plain.returncode == 0, plain.stderr
     assert plain.stdout.split() == ["False", "False"]
-    env["MALLOC_TRIM_THRESHOLD_"] = "65536"
-    dask_like = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                               text=True)
-    assert dask_like.returncode == 0, dask_like.stderr
-    assert dask_like.stdout.split() == ["True", "True"]
+    for extra, expected in (({"MALLOC_TRIM_THRESHOLD_": "65536"}, "True"),
+                            ({"MALLOC_TRIM_THRESHOLD_": "131072"}, "False"),
+                            ({"MALLOC_TRIM_THRESHOLD_": "65536",
+                              "MALLOC_MMAP_THRESHOLD_": "262144"}, "False")):
+        run = subprocess.run([sys.executable, "-c", code], env={**env, **extra},
+                             capture_output=True, text=True)
+        assert run.returncode == 0, run.stderr
+        assert run.stdout.split() == [expected, expected], extra
 
 
 def test_a_worker_killed_mid_sweep_loses_nothing_and_counts_nothing_twice(tmp_path):
@@ -104,7 +102,8 @@ def test_a_worker_killed_mid_sweep_loses_nothing_and_counts_nothing_twice(tmp_pa
         pids = client.run(os.getpid)
         # Dask starts its workers with MALLOC_TRIM_THRESHOLD_ set: the tasks' malloc tuning
         # applies there.
-        assert set(client.run(_worker_malloc).values()) == {True}
+        import distributed_helpers
+        assert set(client.run(distributed_helpers.worker_malloc).values()) == {True}
         victim = sorted(pids.values())[0]
         killed = []
 

@@ -21,9 +21,10 @@ Workers read the problem and scene files by path (each worker compiles a scene o
 it): every worker must see the files at the same paths, e.g. on a shared file system, as Dask's
 file-based tools assume.
 
-On a worker started with MALLOC_TRIM_THRESHOLD_ set (Dask's nanny sets it), the first task sets
-glibc's mmap and trim thresholds to their dynamic ceilings (32 MiB and 64 MiB): with the setting
-alone every plan's large blocks are mmapped afresh, 12 % of a plan's time (docs/PITFALLS.md).
+On a worker started with Dask's MALLOC_TRIM_THRESHOLD_=65536 (its nanny sets it) and no
+MALLOC_MMAP_THRESHOLD_, the first task raises glibc's mmap and trim thresholds to where its dynamic
+ones can rise (32 MiB and 64 MiB): with the setting alone every plan's large blocks are mmapped
+afresh, 12 % of a plan's time (docs/PITFALLS.md).
 """
 
 from __future__ import annotations
@@ -58,7 +59,9 @@ __all__ = ["bench", "plan_dataset", "main"]
 def _failed_record(problem: str, planner: str, seed: int, message: str) -> str:
     """The record of a run that raised: counted invalid with the reason, as bench counts a
     problem it cannot pose; the sweep goes on."""
-    record: str = _urplan._failed_record(problem, planner, seed, message)
+    # A message from an exception may hold what UTF-8 cannot (a lone surrogate of a file name).
+    text = message.encode("utf-8", "backslashreplace").decode("utf-8")
+    record: str = _urplan._failed_record(problem, planner, seed, text)
     return record
 
 
