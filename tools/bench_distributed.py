@@ -33,20 +33,25 @@ import urplan.distributed as ud
 SOURCE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def plan_ms(doc):
-    """Each run's plan milliseconds (the whole planning call, as results.json gives it)."""
-    return [r["total_ms"] for res in doc["results"] for r in res["runs_detail"]]
+def mean_plan_ms(folder):
+    """The mean of the runs' plan milliseconds (the whole planning call) in folder/results.json."""
+    with open(os.path.join(folder, "results.json")) as f:
+        doc = json.load(f)
+    return statistics.mean(r["total_ms"] for res in doc["results"] for r in res["runs_detail"])
+
+
+def dask_name(workers):
+    return "urplan.distributed, %d worker%s" % (workers, "s" * (workers > 1))
 
 
 def dask_sweep(client, out, args, planners):
-    """One distributed sweep: (seconds, summary, task stream)."""
+    """One distributed sweep: (seconds, task stream)."""
     with distributed.get_task_stream(client) as stream:
         t0 = time.monotonic()
-        summary = ud.bench(out=out, suites=[args.suite], planners=planners, runs=args.runs,
-                           time_limit=900, no_plots=True, client=client,
-                           runs_per_task=args.runs_per_task)
+        ud.bench(out=out, suites=[args.suite], planners=planners, runs=args.runs,
+                 time_limit=900, no_plots=True, client=client, runs_per_task=args.runs_per_task)
         seconds = time.monotonic() - t0
-    return seconds, summary, stream.data
+    return seconds, stream.data
 
 
 def idle_ms(stream):
@@ -95,23 +100,19 @@ def main():
                 name = "urplan bench --threads %d" % threads
                 walls.setdefault(name, []).append(time.monotonic() - t0)
                 runs = json.loads(proc.stdout)["runs"]
-                with open(os.path.join(out, "results.json")) as f:
-                    plans.setdefault(name, []).append(statistics.mean(plan_ms(json.load(f))))
+                plans.setdefault(name, []).append(mean_plan_ms(out))
             for workers in (1, 2):
                 with distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                               processes=True, host="127.0.0.1",
                                               dashboard_address=None,
                                               silence_logs=logging.ERROR) as cluster, \
                         distributed.Client(cluster) as client:
-                    name = "urplan.distributed, %d worker%s" % (workers, "s" * (workers > 1))
                     for warm in (False, True):
                         out = os.path.join(tmp, "dask%d-%d-%d" % (workers, round_, warm))
-                        seconds, _, stream = dask_sweep(client, out, args, planners)
-                        key = name + (", warm" if warm else ", first")
+                        seconds, stream = dask_sweep(client, out, args, planners)
+                        key = dask_name(workers) + (", warm" if warm else ", first")
                         walls.setdefault(key, []).append(seconds)
-                        with open(os.path.join(out, "results.json")) as f:
-                            doc = json.load(f)
-                        plans.setdefault(key, []).append(statistics.mean(plan_ms(doc)))
+                        plans.setdefault(key, []).append(mean_plan_ms(out))
                         if warm:
                             over[workers].append(idle_ms(stream))
     mean_plan = statistics.mean(plans["urplan bench --threads 1"])
@@ -129,7 +130,7 @@ def main():
     w = {k: statistics.mean(v) for k, v in walls.items()}
     for k in (1, 2):
         bench_s = w["urplan bench --threads %d" % k]
-        dask_s = w["urplan.distributed, %d worker%s, warm" % (k, "s" * (k > 1))]
+        dask_s = w[dask_name(k) + ", warm"]
         print("%d: warm workers / bench --threads %d: %.3fx, %+.2f ms a run (%+.1f %% of a mean "
               "plan)" % (k, k, dask_s / bench_s, (dask_s - bench_s) / runs * 1000 * k,
                          100 * (dask_s - bench_s) / runs * 1000 * k / mean_plan))
@@ -138,7 +139,7 @@ def main():
               "a task's %d plans, %.1f %% of one plan" % (k, idle, 100 * idle / (
                   args.runs_per_task * mean_plan), args.runs_per_task, 100 * idle / mean_plan))
     print("2 workers vs 1 (warm): %.2fx; bench --threads 2 vs 1: %.2fx"
-          % (w["urplan.distributed, 1 worker, warm"] / w["urplan.distributed, 2 workers, warm"],
+          % (w[dask_name(1) + ", warm"] / w[dask_name(2) + ", warm"],
              w["urplan bench --threads 1"] / w["urplan bench --threads 2"]))
 
 
