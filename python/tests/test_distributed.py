@@ -79,10 +79,8 @@ def test_a_suite_sweep_on_two_workers_writes_what_urplan_bench_writes(tmp_path):
 def test_the_malloc_tuning_applies_with_dasks_trim_threshold_and_only_there():
     code = "import urplan._urplan as u; print(u._worker_malloc(), u._worker_malloc())"
     env = {k: v for k, v in os.environ.items() if not k.startswith("MALLOC_")}
-    plain = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
-    assert plain.returncode == 0, plain.stderr
-    assert plain.stdout.split() == ["False", "False"]
-    for extra, expected in (({"MALLOC_TRIM_THRESHOLD_": "65536"}, "True"),
+    for extra, expected in (({}, "False"),
+                            ({"MALLOC_TRIM_THRESHOLD_": "65536"}, "True"),
                             ({"MALLOC_TRIM_THRESHOLD_": "131072"}, "False"),
                             ({"MALLOC_TRIM_THRESHOLD_": "65536",
                               "MALLOC_MMAP_THRESHOLD_": "262144"}, "False")):
